@@ -1,0 +1,1 @@
+"""Sub-commands of ``exocosim``; each module has ``register(subparsers)``."""
