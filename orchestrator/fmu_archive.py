@@ -1,0 +1,438 @@
+"""Safe extraction and validation of untrusted FMU archives (FMI 2.0 Co-Simulation only).
+
+An FMU is a zip archive. Unpacking one naively (``zipfile.extractall``, which fmpy's
+``extract`` uses) trusts its entry names, types and sizes. :func:`extract_fmu` instead
+
+1. checks the whole archive **before writing anything**: it must be a zip; no entry may be
+   absolute, carry a drive letter or ``:``, a backslash, a control character, an empty,
+   ``.`` or ``..`` path component; no symlinks or other special files (the Unix mode in the
+   entry's ``external_attr``); no duplicate names, no file used as a directory; no
+   encryption or unknown compression; no overlapping entries; entry count, declared
+   unpacked size and compression ratio within :class:`ArchiveLimits`;
+2. reads ``modelDescription.xml`` from the archive (bounded size, hardened parser, no
+   DOCTYPE) and requires FMI 2.0, a ``CoSimulation`` element with a plain
+   ``modelIdentifier`` and an entry ``binaries/<platform>/<modelIdentifier><ext>`` for this
+   platform (``fmpy.platform``, ``fmpy.sharedLibraryExtension``);
+3. extracts into ``dest`` (an existing, empty directory not writable by others) through
+   directory file descriptors with ``O_NOFOLLOW | O_EXCL``, so no link is ever followed and
+   nothing is overwritten, streaming each entry and stopping at its declared size;
+4. walks ``dest`` and verifies that exactly the expected regular files and directories,
+   all inside ``dest``, were written;
+5. returns ``fmpy.read_model_description(dest)``.
+
+Every failure raises :class:`FMUArchiveError` (a ``ValueError``) whose one-line message
+names the archive and the offending entry. Extraction does not make an FMU safe to *run*:
+loading it executes its native code (and, for pythonfmu FMUs, its Python) in this process.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import stat
+import zipfile
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+
+import fmpy
+from fmpy.model_description import ModelDescription
+from lxml import etree
+
+__all__ = [
+    "FMUArchiveError",
+    "ArchiveLimits",
+    "DEFAULT_LIMITS",
+    "MAX_TOTAL_SIZE",
+    "MAX_ENTRIES",
+    "MAX_COMPRESSION_RATIO",
+    "RATIO_CHECK_MIN_SIZE",
+    "MAX_MODEL_DESCRIPTION_SIZE",
+    "extract_fmu",
+    "binary_entry_name",
+]
+
+MAX_TOTAL_SIZE: int = 2 * 1024**3
+"""Largest total declared unpacked size of all entries [byte] (2 GiB)."""
+MAX_ENTRIES: int = 100_000
+"""Largest number of entries (files and directories) in an archive."""
+MAX_COMPRESSION_RATIO: float = 200.0
+"""Largest unpacked/packed size ratio of one entry (deflate peaks at ~1030 on zeros)."""
+RATIO_CHECK_MIN_SIZE: int = 1024**2
+"""Entries smaller than this unpacked size [byte] (1 MiB) are exempt from the ratio guard."""
+MAX_MODEL_DESCRIPTION_SIZE: int = 64 * 1024**2
+"""Largest ``modelDescription.xml`` [byte] (64 MiB) read into memory for validation."""
+
+_CHUNK = 1024**2  # [byte] copy buffer
+_LOCAL_HEADER_MIN = 30  # [byte] fixed part of a zip local file header
+_SUPPORTED_COMPRESSION = frozenset(
+    {zipfile.ZIP_STORED, zipfile.ZIP_DEFLATED, zipfile.ZIP_BZIP2, zipfile.ZIP_LZMA})
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
+_XML = "modelDescription.xml"
+
+
+class FMUArchiveError(ValueError):
+    """An FMU archive is unsafe or not a usable FMI 2.0 Co-Simulation FMU.
+
+    Attributes
+    ----------
+    path : str
+        The archive (or destination directory) concerned.
+    entry : str or None
+        The first offending archive entry, ``None`` if the problem is not about one entry.
+    problem : str
+        What is wrong with it.
+    problems : tuple of (str or None, str)
+        Every ``(entry, problem)`` found by the same check (the message shows the first).
+    """
+
+    def __init__(self, path: str | os.PathLike[str],
+                 problems: Sequence[tuple[str | None, str]]) -> None:
+        if not problems:
+            raise ValueError("FMUArchiveError needs at least one problem")
+        self.path = os.fspath(path)
+        self.problems = tuple(problems)
+        self.entry, self.problem = self.problems[0]
+        where = f"entry {self.entry!r}: " if self.entry is not None else ""
+        more = len(self.problems) - 1
+        tail = f" (and {more} more problem{'s' if more > 1 else ''})" if more else ""
+        super().__init__(f"{self.path}: {where}{self.problem}{tail}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ArchiveLimits:
+    """Zip-bomb thresholds applied before anything is unpacked.
+
+    Parameters
+    ----------
+    max_total_size : int
+        Largest sum of the entries' declared unpacked sizes [byte].
+    max_entries : int
+        Largest number of entries [-].
+    max_compression_ratio : float
+        Largest unpacked/packed ratio of one entry of at least ``ratio_check_min_size`` [-].
+    ratio_check_min_size : int
+        Unpacked size [byte] below which the ratio guard does not apply.
+    """
+
+    max_total_size: int = MAX_TOTAL_SIZE
+    max_entries: int = MAX_ENTRIES
+    max_compression_ratio: float = MAX_COMPRESSION_RATIO
+    ratio_check_min_size: int = RATIO_CHECK_MIN_SIZE
+
+    def __post_init__(self) -> None:
+        for name in ("max_total_size", "max_entries", "max_compression_ratio"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"ArchiveLimits.{name} must be > 0, got {getattr(self, name)!r}")
+        if self.ratio_check_min_size < 0:
+            raise ValueError("ArchiveLimits.ratio_check_min_size must be >= 0")
+
+
+DEFAULT_LIMITS = ArchiveLimits()
+
+
+def binary_entry_name(model_identifier: str) -> str:
+    """Archive path of the shared library this platform loads, e.g. ``binaries/linux64/X.so``."""
+    return f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
+
+
+def _name_problem(name: str) -> str | None:
+    """Why an entry name is unsafe to use as a relative path, or ``None`` if it is fine."""
+    if not name:
+        return "empty name"
+    if _CONTROL.search(name):
+        return "control character (e.g. NUL or newline) in the name"
+    if "\\" in name:
+        return "backslash in the name (only '/' separates path components)"
+    if name.startswith("/"):
+        return "absolute path"
+    if ":" in name:
+        return "drive letter or ':' in the name"
+    parts = name.rstrip("/").split("/") if name != "/" else [""]
+    if any(part == ".." for part in parts):
+        return "'..' path component (escapes the extraction directory)"
+    if any(part in ("", ".") for part in parts):
+        return "empty or '.' path component"
+    return None
+
+
+def _entry_problems(info: zipfile.ZipInfo, limits: ArchiveLimits) -> list[str]:
+    """Problems of one entry that do not depend on the other entries."""
+    problems = []
+    name_problem = _name_problem(info.filename)
+    if info.orig_filename != info.filename and name_problem is None:
+        name_problem = "name altered by the zip reader (NUL byte or separator trick)"
+    if name_problem:
+        problems.append(name_problem)
+    mode = info.external_attr >> 16
+    kind = stat.S_IFMT(mode)
+    if stat.S_ISLNK(mode):
+        problems.append("symbolic link")
+    elif kind not in (0, stat.S_IFREG, stat.S_IFDIR):
+        problems.append(f"special file (Unix mode {oct(mode)})")
+    if kind == stat.S_IFDIR and not info.is_dir():
+        problems.append("directory mode on a file name (no trailing '/')")
+    if info.flag_bits & 0x1:
+        problems.append("encrypted entry")
+    if info.compress_type not in _SUPPORTED_COMPRESSION:
+        problems.append(f"unsupported compression method {info.compress_type}")
+    if info.is_dir() and info.file_size:
+        problems.append(f"directory entry with {info.file_size} bytes of data")
+    ratio = info.file_size / max(info.compress_size, 1)
+    if info.file_size >= limits.ratio_check_min_size and ratio > limits.max_compression_ratio:
+        problems.append(f"compression ratio {ratio:.0f} > {limits.max_compression_ratio:g} "
+                        f"(declared {info.file_size} bytes from {info.compress_size}; zip bomb?)")
+    return problems
+
+
+def _check_entries(path: str, infos: list[zipfile.ZipInfo], archive_size: int,
+                   limits: ArchiveLimits) -> None:
+    """Raise :class:`FMUArchiveError` listing every unsafe entry, before anything is written."""
+    if len(infos) > limits.max_entries:
+        raise FMUArchiveError(path, [(None, f"{len(infos)} entries > limit {limits.max_entries}"
+                                            " (zip bomb?)")])
+    total = sum(info.file_size for info in infos)
+    if total > limits.max_total_size:
+        biggest = max(infos, key=lambda info: info.file_size)
+        raise FMUArchiveError(path, [(biggest.filename,
+                                      f"declared unpacked size {total} bytes in total > limit "
+                                      f"{limits.max_total_size} (zip bomb?); largest entry "
+                                      f"{biggest.file_size} bytes")])
+    problems: list[tuple[str | None, str]] = []
+    seen: dict[str, str] = {}
+    files: set[str] = set()
+    for info in infos:
+        problems += [(info.filename, text) for text in _entry_problems(info, limits)]
+        key = info.filename.rstrip("/")
+        if key in seen:
+            problems.append((info.filename, f"duplicate name (also {seen[key]!r})"))
+        seen[key] = info.filename
+        if not info.is_dir():
+            files.add(key)
+    for key in seen:
+        parents = PurePosixPath(key).parents
+        for parent in list(parents)[:-1]:
+            if str(parent) in files:
+                problems.append((seen[key], f"parent {str(parent)!r} is a file, not a directory"))
+                break
+    problems += _overlap_problems(infos, archive_size)
+    if problems:
+        raise FMUArchiveError(path, problems)
+
+
+def _overlap_problems(infos: list[zipfile.ZipInfo],
+                      archive_size: int) -> list[tuple[str | None, str]]:
+    """Entries whose data would overlap the next entry or the end (overlapping-file bombs)."""
+    problems: list[tuple[str | None, str]] = []
+    ordered = sorted(infos, key=lambda info: info.header_offset)
+    for info, nxt in zip(ordered, ordered[1:] + [None]):
+        end = (info.header_offset + _LOCAL_HEADER_MIN + len(info.orig_filename.encode())
+               + info.compress_size)
+        limit = nxt.header_offset if nxt is not None else archive_size
+        if end > limit:
+            other = f"entry {nxt.filename!r}" if nxt is not None else "the end of the archive"
+            problems.append((info.filename, f"data overlaps {other} (overlapping-entry zip bomb "
+                                            "or truncated archive)"))
+    return problems
+
+
+def _check_model_description(path: str, zf: zipfile.ZipFile, names: set[str]) -> str:
+    """Validate ``modelDescription.xml`` inside the archive; return the model identifier."""
+    def fail(problem: str, entry: str | None = _XML) -> FMUArchiveError:
+        return FMUArchiveError(path, [(entry, problem)])
+
+    if _XML not in names:
+        raise fail("missing: an FMU has modelDescription.xml at the top level", None)
+    info = zf.getinfo(_XML)
+    if info.file_size > MAX_MODEL_DESCRIPTION_SIZE:
+        raise fail(f"{info.file_size} bytes > limit {MAX_MODEL_DESCRIPTION_SIZE}")
+    with zf.open(info) as stream:
+        data = stream.read(MAX_MODEL_DESCRIPTION_SIZE + 1)
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
+                             huge_tree=False, remove_comments=True)
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        line = str(exc).splitlines()[0] if str(exc) else "syntax error"
+        raise fail(f"not valid XML: {line}") from None
+    if root.getroottree().docinfo.internalDTD is not None or \
+            root.getroottree().docinfo.doctype:
+        raise fail("DOCTYPE / entity declarations are not allowed in a model description")
+    if root.tag != "fmiModelDescription":
+        raise fail(f"root element is <{root.tag}>, not <fmiModelDescription>")
+    version = root.get("fmiVersion")
+    if version is None:
+        raise fail("no fmiVersion attribute")
+    if version != "2.0":
+        family = "FMI 1.0" if version.startswith("1.") else \
+            "FMI 3.0" if version.startswith("3.") else f"FMI version {version!r}"
+        raise fail(f"{family} FMU (fmiVersion={version!r}); only FMI 2.0 is supported")
+    cs = root.find("CoSimulation")
+    if cs is None:
+        kind = "Model-Exchange-only FMU" if root.find("ModelExchange") is not None \
+            else "neither CoSimulation nor ModelExchange declared"
+        raise fail(f"{kind}; a Co-Simulation FMU is required")
+    identifier = cs.get("modelIdentifier") or ""
+    if not _IDENTIFIER.match(identifier):
+        raise fail(f"CoSimulation modelIdentifier {identifier!r} is not a plain identifier")
+    binary = binary_entry_name(identifier)
+    if binary not in names or zf.getinfo(binary).is_dir():
+        present = sorted({n.split("/")[1] for n in names
+                          if n.startswith("binaries/") and n.count("/") >= 2})
+        raise fail(f"no binary for this platform ({fmpy.platform}); "
+                   f"platforms present: {present or 'none'}", binary)
+    return identifier
+
+
+def _check_dest(dest: Path) -> None:
+    """``dest`` must be an existing, empty, real directory that others cannot write."""
+    def fail(problem: str) -> FMUArchiveError:
+        return FMUArchiveError(dest, [(None, f"extraction directory {problem}")])
+
+    try:
+        st = os.lstat(dest)
+    except OSError as exc:
+        raise fail(f"is not accessible: {exc.strerror}") from None
+    if stat.S_ISLNK(st.st_mode) or not stat.S_ISDIR(st.st_mode):
+        raise fail("is not a directory (or is a symlink)")
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        raise fail(f"is writable by others (mode {oct(st.st_mode & 0o777)}); "
+                   "create it with tempfile.mkdtemp()")
+    if os.listdir(dest):
+        raise fail("is not empty")
+
+
+def _write_entry(zf: zipfile.ZipFile, info: zipfile.ZipInfo, root_fd: int) -> None:
+    """Create one entry below ``root_fd`` without following any link or overwriting."""
+    parts = info.filename.rstrip("/").split("/")
+    dir_names = parts if info.is_dir() else parts[:-1]
+    fds: list[int] = []
+    fd = root_fd
+    flags = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
+    try:
+        for part in dir_names:
+            try:
+                os.mkdir(part, 0o700, dir_fd=fd)
+            except FileExistsError:
+                pass
+            fd = os.open(part, flags, dir_fd=fd)
+            fds.append(fd)
+        if info.is_dir():
+            return
+        out = os.open(parts[-1], os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW
+                      | os.O_CLOEXEC, 0o600, dir_fd=fd)
+        with os.fdopen(out, "wb") as sink, zf.open(info) as source:
+            left = info.file_size
+            while chunk := source.read(min(_CHUNK, left + 1)):
+                left -= len(chunk)
+                if left < 0:
+                    raise zipfile.BadZipFile("more data than its declared size")
+                sink.write(chunk)
+    finally:
+        for opened in reversed(fds):
+            os.close(opened)
+
+
+def _verify_tree(path: str, dest: Path, infos: list[zipfile.ZipInfo]) -> None:
+    """Check that ``dest`` holds exactly the archive's files and directories, all inside it."""
+    root = os.path.realpath(dest)
+    want_files = {info.filename for info in infos if not info.is_dir()}
+    got_files: set[str] = set()
+    for current, dirs, files in os.walk(root, followlinks=False):
+        for name in dirs + files:
+            full = os.path.join(current, name)
+            rel = os.path.relpath(full, root).replace(os.sep, "/")
+            st = os.lstat(full)
+            if stat.S_ISLNK(st.st_mode) or os.path.commonpath([root, os.path.realpath(full)]) \
+                    != root:
+                raise FMUArchiveError(path, [(rel, "extracted path is a link or outside "
+                                                   "the extraction directory")])
+            if stat.S_ISREG(st.st_mode):
+                got_files.add(rel)
+    if got_files != want_files:
+        odd = sorted(got_files ^ want_files)
+        raise FMUArchiveError(path, [(name, "extracted tree differs from the archive")
+                                     for name in odd])
+
+
+def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
+                limits: ArchiveLimits = DEFAULT_LIMITS) -> ModelDescription:
+    """Check an untrusted FMU archive, extract it into ``dest`` and return its description.
+
+    Parameters
+    ----------
+    fmu_path : str or os.PathLike
+        The ``.fmu`` file (a zip archive).
+    dest : pathlib.Path
+        Existing, empty directory not writable by group/others (``tempfile.mkdtemp()``);
+        the caller owns it and removes it afterwards. On failure it is left empty.
+    limits : ArchiveLimits, optional
+        Zip-bomb thresholds (default: the module constants).
+
+    Returns
+    -------
+    fmpy.model_description.ModelDescription
+        ``fmpy.read_model_description(dest)`` of the extracted FMU.
+
+    Raises
+    ------
+    FMUArchiveError
+        The archive is unsafe (see the module docstring) or not an FMI 2.0 Co-Simulation FMU
+        with a binary for this platform; raised before anything is written, except for data
+        errors (bad CRC, truncated stream) found while unpacking.
+    """
+    path = os.fspath(fmu_path)
+    dest = Path(dest)
+    try:
+        size = os.stat(path).st_size
+        if not os.path.isfile(path):
+            raise FMUArchiveError(path, [(None, "not a regular file")])
+        zf = zipfile.ZipFile(path, "r")
+    except zipfile.BadZipFile as exc:
+        raise FMUArchiveError(path, [(None, f"not a zip archive (an FMU is one): {exc}")]) \
+            from None
+    except OSError as exc:
+        raise FMUArchiveError(path, [(None, f"cannot open: {exc.strerror or exc}")]) from None
+    with zf:
+        infos = zf.infolist()
+        _check_entries(path, infos, size, limits)
+        names = {info.filename for info in infos}
+        try:
+            _check_model_description(path, zf, names)
+        except (zipfile.BadZipFile, OSError, EOFError) as exc:
+            raise FMUArchiveError(path, [(_XML, f"unreadable: {exc}")]) from None
+        _check_dest(dest)
+        root_fd = os.open(dest, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
+        current: zipfile.ZipInfo | None = None
+        try:
+            for current in infos:
+                _write_entry(zf, current, root_fd)
+        except (zipfile.BadZipFile, OSError, EOFError, NotImplementedError, RuntimeError,
+                ValueError) as exc:
+            _empty(dest)
+            entry = current.filename if current is not None else None
+            raise FMUArchiveError(path, [(entry, f"cannot unpack: {exc}")]) from None
+        finally:
+            os.close(root_fd)
+    try:
+        _verify_tree(path, dest, infos)
+        return fmpy.read_model_description(dest)
+    except FMUArchiveError:
+        _empty(dest)
+        raise
+    except Exception as exc:  # fmpy raises bare Exception / ValidationError / lxml errors
+        _empty(dest)
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise FMUArchiveError(path, [(_XML, f"rejected by fmpy: {first}")]) from None
+
+
+def _empty(dest: Path) -> None:
+    """Remove everything inside ``dest`` (not ``dest`` itself), never following links."""
+    for child in os.listdir(dest):
+        full = os.path.join(dest, child)
+        if os.path.isdir(full) and not os.path.islink(full):
+            shutil.rmtree(full)
+        else:
+            os.unlink(full)
