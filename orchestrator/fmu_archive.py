@@ -307,6 +307,8 @@ def _check_dest(dest: Path) -> None:
 def _write_entry(zf: zipfile.ZipFile, info: zipfile.ZipInfo, root_fd: int) -> None:
     """Create one entry below ``root_fd`` without following any link or overwriting."""
     parts = info.filename.rstrip("/").split("/")
+    if any(part in ("", ".", "..") or "\0" in part for part in parts):  # second line of defence
+        raise ValueError("unsafe path component")
     dir_names = parts if info.is_dir() else parts[:-1]
     fds: list[int] = []
     fd = root_fd
