@@ -178,6 +178,9 @@ def _entry_problems(info: zipfile.ZipInfo, limits: ArchiveLimits) -> list[str]:
         problems.append("encrypted entry")
     if info.compress_type not in _SUPPORTED_COMPRESSION:
         problems.append(f"unsupported compression method {info.compress_type}")
+    if info.compress_type == zipfile.ZIP_STORED and info.file_size != info.compress_size:
+        problems.append(f"stored entry declares {info.file_size} bytes but holds "
+                        f"{info.compress_size}")
     if info.is_dir() and info.file_size:
         problems.append(f"directory entry with {info.file_size} bytes of data")
     ratio = info.file_size / max(info.compress_size, 1)
@@ -228,8 +231,9 @@ def _overlap_problems(infos: list[zipfile.ZipInfo],
     problems: list[tuple[str | None, str]] = []
     ordered = sorted(infos, key=lambda info: info.header_offset)
     for info, nxt in zip(ordered, ordered[1:] + [None]):
-        end = (info.header_offset + _LOCAL_HEADER_MIN + len(info.orig_filename.encode())
-               + info.compress_size)
+        codec = "utf-8" if info.flag_bits & 0x800 else "cp437"  # how the name was stored
+        raw_name = len(info.orig_filename.encode(codec, errors="replace"))
+        end = info.header_offset + _LOCAL_HEADER_MIN + raw_name + info.compress_size
         limit = nxt.header_offset if nxt is not None else archive_size
         if end > limit:
             other = f"entry {nxt.filename!r}" if nxt is not None else "the end of the archive"

@@ -363,3 +363,18 @@ def test_writer_never_creates_links(real_fmu: Path, box: Path, tmp_path: Path,
     extract_fmu(variant(real_fmu, tmp_path / "l.fmu", extra=[(link, b"/etc/passwd")]), box)
     written = box / "resources" / "link"
     assert not written.is_symlink() and written.read_bytes() == b"/etc/passwd"
+
+
+def test_directory_entries_and_unicode_names_accepted(real_fmu: Path, box: Path,
+                                                      tmp_path: Path) -> None:
+    """Explicit directory entries (as `zip -r` writes) and UTF-8 names are not false alarms."""
+    dirs = []
+    for name in ("binaries/", f"binaries/{fmpy.platform}/", "resources/", "resources/données/"):
+        info = zipfile.ZipInfo(name)
+        info.external_attr = (stat.S_IFDIR | 0o755) << 16
+        dirs.append((info, b""))
+    fmu = rezip(tmp_path / "dirs.fmu", dirs + [(i.filename, d) for i, d in entries(real_fmu)]
+                + [("resources/données/résumé.txt", "é".encode())])
+    md = extract_fmu(fmu, box)
+    assert md.coSimulation.modelIdentifier == "Doubler"
+    assert (box / "resources" / "données" / "résumé.txt").read_text() == "é"
