@@ -1,0 +1,409 @@
+"""The exoskeleton plant as a plain Python class over a DART world (paper §2, no FMI here).
+
+:class:`ExoPlant` owns the DART world built by :func:`plant_fmu.model.build_model`: reset to
+an initial posture, set the 10 joint torques and an optional world-frame force on the
+pelvis, advance by any step ``h`` (exact sub-stepping of DART's step), read the outputs
+(:mod:`plant_fmu.outputs`), save and restore the full state.
+
+Placement at reset: the right foot is laid flat (its axes = world axes), the ankle midpoint
+goes to ``position`` (x, y), and the skeleton is lowered until the lowest sole corner of both
+feet touches the terrain height under that midpoint (on stairs: the step there). With the
+``fixed`` base the pelvis is welded :data:`FIXED_BASE_CLEARANCE` higher, so the feet hang
+free.
+
+Sub-stepping: ``advance(h)`` makes ``floor(h/dt)`` DART steps of ``dt`` and one step of the
+remainder ``r``; a remainder shorter than :data:`MIN_DART_STEP` (a float sliver such as
+1e-14 s, where an impulse-based contact step would be meaningless) only integrates the
+positions with the current velocities. Time is advanced by exactly ``h``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import dartpy as dart
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from plant_fmu.errors import DivergenceError, ParameterError
+from plant_fmu.model import GRAVITY, ExoModel, TerrainSpec, build_model
+from plant_fmu.outputs import N_REAL_OUTPUTS, REAL_SLICES, PlantOutputs
+from plant_fmu.params import N_JOINTS, ExoParams
+from plant_fmu.state import PlantState
+
+__all__ = [
+    "ExoPlant",
+    "FIXED_BASE_CLEARANCE",
+    "MIN_DART_STEP",
+    "CONTACT_FORCE_MIN",
+    "FALL_HEIGHT",
+    "VELOCITY_LIMIT",
+]
+
+FIXED_BASE_CLEARANCE = 0.10
+"""Height of the soles above the terrain with the fixed base [m]."""
+MIN_DART_STEP = 1e-7
+"""Shortest remainder integrated by a DART step; shorter ones are integrated kinematically [s]."""
+CONTACT_FORCE_MIN = 1.0
+"""Vertical force above which a foot counts as in contact [N]."""
+FALL_HEIGHT = 0.45
+"""``fallen`` when the pelvis is lower than this above the terrain [m]."""
+VELOCITY_LIMIT = 200.0
+"""Generalised velocity beyond which the state counts as diverged [rad/s] or [m/s]."""
+_SOLE_TOL = 0.01  # [m] margin around a sole when assigning contact points to a foot
+
+_S = REAL_SLICES
+_Y_Q, _Y_DQ, _Y_DDQ = _S["q"], _S["dq"], _S["ddq"]
+
+
+def _rpy(R: NDArray[np.float64]) -> tuple[float, float, float]:
+    """Roll, pitch, yaw [rad] of ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+    return (math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0]))),
+            math.atan2(R[1, 0], R[0, 0]))
+
+
+class ExoPlant:
+    """Exoskeleton + wearer on DART: torques in, joint/pelvis/contact outputs out.
+
+    Parameters
+    ----------
+    params : ExoParams, optional
+        Physical parameters; ``ExoParams()`` by default.
+    base : str
+        ``"floating"`` (walks on its feet) or ``"fixed"`` (pelvis welded, feet hanging).
+    terrain : str
+        ``"flat"`` or ``"stairs"``.
+    stair_count : int
+        Number of steps (stairs).
+    stair_rise, stair_run : float
+        Step height and depth [m] (stairs).
+    stair_start : float
+        x of the first step's front edge [m] (stairs).
+    dart_step : float
+        DART time step [s].
+
+    Raises
+    ------
+    ParameterError
+        A bad parameter, named in the message.
+    """
+
+    def __init__(self, params: ExoParams | None = None, *, base: str = "floating",
+                 terrain: str = "flat", stair_count: int = 4, stair_rise: float = 0.10,
+                 stair_run: float = 0.30, stair_start: float = 0.50,
+                 dart_step: float = 1e-3) -> None:
+        self.params = params if params is not None else ExoParams()
+        spec = TerrainSpec(kind=terrain, stair_count=stair_count, stair_rise=stair_rise,
+                           stair_run=stair_run, stair_start=stair_start)
+        self.base = base
+        self.model: ExoModel = build_model(self.params, base=base, terrain=spec,
+                                           dart_step=dart_step)
+        m = self.model
+        self._world, self._skel = m.world, m.skeleton
+        self._idx = m.dof_index
+        self._dt = float(dart_step)
+        self._pelvis = m.bodies["pelvis"]
+        self._feet = (m.bodies["right_foot"], m.bodies["left_foot"])
+        self._limbs = tuple(m.bodies[n] for n in ("pelvis", "right_thigh", "right_shank",
+                                                  "left_thigh", "left_shank"))
+        self._joint_of_dof = {int(d): j + 1 for j, d in enumerate(self._idx)}
+        self._cmd = np.zeros(self._skel.getNumDofs())
+        self._f_ext = np.zeros(3)
+        self._has_f_ext = False
+        self._zero3 = np.zeros(3)
+        self._y = np.zeros(N_REAL_OUTPUTS)
+        self._flags = np.zeros(3, dtype=bool)
+        self._contact_sign = 0.0  # +1/-1: sign of contact.force on the exoskeleton
+        p = self.params
+        self._sole_c = np.array([(p.l_ff - p.l_fb) / 2.0, 0.0, -p.l_fh / 2.0])
+        self._sole_h = np.array([p.foot_length / 2.0, p.foot_width / 2.0, p.l_fh / 2.0]) \
+            + _SOLE_TOL
+        self._t = 0.0
+        self.reset()
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def time(self) -> float:
+        """Simulation time [s]."""
+        return self._t
+
+    @property
+    def dart_step(self) -> float:
+        """DART's time step [s]."""
+        return self._dt
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the DART skeleton [kg] (ExoParams.total_mass + the light links)."""
+        return float(self._skel.getMass())
+
+    @property
+    def gravity(self) -> float:
+        """Gravitational acceleration [m/s²]."""
+        return GRAVITY
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, q0: ArrayLike | None = None, *,
+              position: Sequence[float] = (0.0, 0.0)) -> None:
+        """Put the skeleton at rest in posture ``q0`` on the terrain, time 0.
+
+        Parameters
+        ----------
+        q0 : (10,) array_like [rad], optional
+            Joint angles (Table 1 order); ``params.q0`` by default.
+        position : (2,) sequence [m]
+            World x, y of the midpoint between the ankles.
+
+        Raises
+        ------
+        ParameterError
+            ``q0[i]`` not finite or outside the joint limits.
+        """
+        p = self.params
+        q = np.array(p.q0 if q0 is None else q0, dtype=float)
+        if q.shape != (N_JOINTS,):
+            raise ParameterError("q0", q0, f"must have {N_JOINTS} entries")
+        for i in range(N_JOINTS):
+            if not (math.isfinite(q[i]) and p.q_min[i] <= q[i] <= p.q_max[i]):
+                raise ParameterError(f"q0[{i + 1}]", float(q[i]),
+                                     f"must be finite, in [{p.q_min[i]}, {p.q_max[i]}]")
+        s = self._skel
+        base_joint = s.getRootJoint()
+        if self.base == "fixed":
+            base_joint.setTransformFromParentBodyNode(dart.math.Isometry3())
+        pos = np.zeros(s.getNumDofs())
+        pos[self._idx] = q
+        s.setPositions(pos)
+        T_pel = self._placement(float(position[0]), float(position[1]))
+        iso = dart.math.Isometry3()
+        iso.set_matrix(T_pel)
+        if self.base == "floating":
+            pos[:6] = dart.dynamics.FreeJoint.convertToPositions(iso)
+            s.setPositions(pos)
+        else:
+            base_joint.setTransformFromParentBodyNode(iso)
+        s.resetVelocities()
+        s.resetAccelerations()
+        s.resetCommands()
+        self._cmd[:] = 0.0
+        self._f_ext[:] = 0.0
+        self._has_f_ext = False
+        self._t = 0.0
+        self._world.setTime(0.0)
+        self._flags[:] = False
+        self._update_outputs(with_contacts=False)
+
+    def _placement(self, x: float, y: float) -> NDArray[np.float64]:
+        """Pelvis world pose (4, 4) for the current joint angles (see module docstring)."""
+        Tp = self._pelvis.getWorldTransform().matrix()  # identity at this point
+        Tr = np.linalg.inv(Tp) @ self._feet[0].getWorldTransform().matrix()
+        Tl = np.linalg.inv(Tp) @ self._feet[1].getWorldTransform().matrix()
+        T = np.linalg.inv(Tr)  # pelvis pose with the right foot flat at the origin
+        c, h = self._sole_c, self._sole_h - _SOLE_TOL
+        corners = np.array([[c[0] + sx * h[0], sy * h[1], -2 * h[2]]
+                            for sx in (-1, 1) for sy in (-1, 1)])
+        zmin = math.inf
+        ankles = []
+        for Tf in (Tr, Tl):
+            Tw = T @ Tf
+            ankles.append(Tw[:3, 3])
+            zmin = min(zmin, float((corners @ Tw[:3, :3].T + Tw[:3, 3])[:, 2].min()))
+        mid = 0.5 * (ankles[0] + ankles[1])
+        z_ground = self.model.terrain.height_at(x)
+        if self.base == "fixed":
+            z_ground += FIXED_BASE_CLEARANCE
+        T[:3, 3] += np.array([x - mid[0], y - mid[1], z_ground - zmin])
+        return T
+
+    # ------------------------------------------------------------------ inputs
+    def set_torques(self, tau: ArrayLike) -> None:
+        """Set the joint torques held until changed [N·m], shape (10,), Table 1 order.
+
+        Torques beyond ``params.tau_max`` are saturated by the actuator model (DART's force
+        limits). Raises ``ValueError`` for a wrong shape or a non-finite torque.
+        """
+        t = np.asarray(tau, dtype=float)
+        if t.shape != (N_JOINTS,):
+            raise ValueError(f"tau must have shape ({N_JOINTS},), got {t.shape}")
+        if not np.isfinite(t).all():
+            j = int(np.flatnonzero(~np.isfinite(t))[0]) + 1
+            raise ValueError(f"tau[{j}] = {t[j - 1]!r} at t = {self._t:.6f} s is not finite")
+        self._cmd[self._idx] = t
+
+    def set_external_force(self, f: ArrayLike) -> None:
+        """Set a world-frame force on the pelvis origin, held until changed [N], shape (3,)."""
+        v = np.asarray(f, dtype=float)
+        if v.shape != (3,) or not np.isfinite(v).all():
+            raise ValueError(f"F_ext must be 3 finite numbers [N], got {f!r}")
+        self._f_ext[:] = v
+        self._has_f_ext = bool(np.any(v != 0.0))
+
+    # ------------------------------------------------------------------ stepping
+    def advance(self, h: float) -> None:
+        """Advance the simulation by exactly ``h`` [s] (any ``h >= 0``).
+
+        Raises
+        ------
+        ValueError
+            ``h`` negative or not finite.
+        DivergenceError
+            The state became non-finite or exploded (names time and joint).
+        """
+        if not (h >= 0.0 and math.isfinite(h)):
+            raise ValueError(f"step size h = {h!r} s must be finite and >= 0")
+        dt = self._dt
+        k = int(math.floor(h / dt + 1e-9))
+        r = h - k * dt
+        if abs(r) <= 1e-9 * dt:
+            r = 0.0
+        elif r < 0.0:
+            k -= 1
+            r = h - k * dt
+        t_end = self._t + h
+        for _ in range(k):
+            self._dart_step()
+        if r >= MIN_DART_STEP:
+            self._world.setTimeStep(r)
+            try:
+                self._dart_step()
+            finally:
+                self._world.setTimeStep(dt)
+        elif r > 0.0:
+            self._skel.integratePositions(r)
+        self._t = t_end
+        self._world.setTime(t_end)
+        self._update_outputs(with_contacts=k > 0 or r >= MIN_DART_STEP)
+
+    def _dart_step(self) -> None:
+        s = self._skel
+        s.setCommands(self._cmd)
+        if self._has_f_ext:
+            self._pelvis.setExtForce(self._f_ext, self._zero3, False, True)
+        self._world.step()
+        v = s.getVelocities()
+        vmax = np.abs(v).max()
+        if not vmax < VELOCITY_LIMIT:
+            self._diverged(v)
+        if not self._flags[2]:
+            res = self._world.getLastCollisionResult()
+            for b in self._limbs:
+                if res.inCollision(b):
+                    self._flags[2] = True
+                    break
+
+    def _diverged(self, v: NDArray[np.float64]) -> None:
+        bad = np.flatnonzero(~(np.abs(v) < VELOCITY_LIMIT))
+        d = int(bad[0])
+        joint = self._joint_of_dof.get(d)
+        raise DivergenceError(self._world.getTime(), joint, float(v[d]),
+                              f"velocity (limit {VELOCITY_LIMIT})")
+
+    # ------------------------------------------------------------------ outputs
+    def _update_outputs(self, *, with_contacts: bool) -> None:
+        s, y, idx = self._skel, self._y, self._idx
+        y[_Y_Q] = s.getPositions()[idx]
+        y[_Y_DQ] = s.getVelocities()[idx]
+        y[_Y_DDQ] = s.getAccelerations()[idx]
+        Tp = self._pelvis.getTransform().matrix()
+        y[_S['pelvis_pos']] = Tp[:3, 3]
+        y[_S['pelvis_rpy']] = _rpy(Tp)
+        y[_S['pelvis_vel']] = self._pelvis.getLinearVelocity()
+        com = s.getCOM()
+        y[_S['com']] = com
+        Tr = self._feet[0].getTransform().matrix()
+        Tl = self._feet[1].getTransform().matrix()
+        y[_S['ankle_right']] = Tr[:3, 3]
+        y[_S['ankle_left']] = Tl[:3, 3]
+        y[_S['foot_rpy_right']] = _rpy(Tr)
+        y[_S['foot_rpy_left']] = _rpy(Tl)
+        fz_r = fz_l = 0.0
+        cop_r, cop_l, zmp = Tr[:2, 3], Tl[:2, 3], com[:2]
+        if with_contacts:
+            cs = self._world.getLastCollisionResult().getContacts()
+            if cs:
+                P = np.array([c.point for c in cs])
+                fz = np.array([c.force[2] for c in cs]) * self._sign(cs[0])
+                ftot = fz.sum()
+                if ftot > 0.0:
+                    zmp = fz @ P[:, :2] / ftot
+                on_r, on_l = self._on_sole(P, Tr), self._on_sole(P, Tl)
+                fz_r, fz_l = float(fz[on_r].sum()), float(fz[on_l].sum())
+                if fz_r > 0.0:
+                    cop_r = fz[on_r] @ P[on_r, :2] / fz_r
+                if fz_l > 0.0:
+                    cop_l = fz[on_l] @ P[on_l, :2] / fz_l
+        y[_S['F_z_right']] = fz_r
+        y[_S['F_z_left']] = fz_l
+        y[_S['cop_right']] = cop_r
+        y[_S['cop_left']] = cop_l
+        y[_S['zmp']] = zmp
+        f = self._flags
+        f[0] = fz_r > CONTACT_FORCE_MIN
+        f[1] = fz_l > CONTACT_FORCE_MIN
+        if not f[2]:
+            x = Tp[0, 3]
+            f[2] = Tp[2, 3] - self.model.terrain.height_at(x) < FALL_HEIGHT
+
+    def _on_sole(self, P: NDArray[np.float64], T: NDArray[np.float64]) -> NDArray[np.bool_]:
+        local = (P - T[:3, 3]) @ T[:3, :3] - self._sole_c
+        return (np.abs(local) <= self._sole_h).all(axis=1)
+
+    def _sign(self, contact: dart.collision.Contact) -> float:
+        """+1 if ``contact.force`` acts on the exoskeleton, -1 if on the terrain (cached)."""
+        if self._contact_sign == 0.0:
+            frame = contact.collisionObject1.getShapeFrame()
+            terrain = self.model.terrain_skeleton
+            names = {terrain.getBodyNode(i).getName()
+                     for i in range(terrain.getNumBodyNodes())}
+            on_terrain = any(frame.getName().startswith(n + "_") for n in names)
+            self._contact_sign = -1.0 if on_terrain else 1.0
+        return self._contact_sign
+
+    def output_vector(self) -> NDArray[np.float64]:
+        """The flat real output vector (:data:`plant_fmu.outputs.REAL_OUTPUTS` order).
+
+        Returned without copying: valid until the next ``advance``/``reset``; copy to keep.
+        """
+        return self._y
+
+    def output_flags(self) -> NDArray[np.bool_]:
+        """``[contact_right, contact_left, fallen]`` (not copied, like :meth:`output_vector`)."""
+        return self._flags
+
+    def outputs(self) -> PlantOutputs:
+        """All outputs as a named, copied :class:`~plant_fmu.outputs.PlantOutputs`."""
+        return PlantOutputs.from_vectors(self._y, self._flags)
+
+    # ------------------------------------------------------------------ state
+    def save_state(self) -> PlantState:
+        """Snapshot of everything the continuation depends on (DART state, inputs, outputs)."""
+        s = self._skel
+        return PlantState(time=self._t, positions=s.getPositions().copy(),
+                          velocities=s.getVelocities().copy(),
+                          accelerations=s.getAccelerations().copy(),
+                          commands=self._cmd.copy(), f_ext=self._f_ext.copy(),
+                          outputs=self._y.copy(), flags=self._flags.copy(),
+                          contact_sign=self._contact_sign)
+
+    def restore_state(self, state: PlantState) -> None:
+        """Continue from ``state`` (bit-identical to never having stopped).
+
+        Raises ``ValueError`` if the state does not fit this plant's skeleton.
+        """
+        s = self._skel
+        if state.positions.shape != (s.getNumDofs(),):
+            raise ValueError(f"state has {state.positions.shape[0]} DOF, plant has "
+                             f"{s.getNumDofs()} (base {self.base!r})")
+        s.setPositions(state.positions)
+        s.setVelocities(state.velocities)
+        s.setAccelerations(state.accelerations)
+        s.resetCommands()
+        self._cmd[:] = state.commands
+        self._f_ext[:] = state.f_ext
+        self._has_f_ext = bool(np.any(self._f_ext != 0.0))
+        self._y[:] = state.outputs
+        self._flags[:] = state.flags
+        self._contact_sign = state.contact_sign
+        self._t = state.time
+        self._world.setTime(state.time)
