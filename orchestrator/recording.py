@@ -1,0 +1,147 @@
+"""Recording: one structured numpy array (``time`` + ``comp.var`` columns) and its CSV form.
+
+The CSV has one header line with the column names and one line per recorded tick; Reals are
+written with ``repr`` (the shortest text that reads back to the same double), Integers and
+Booleans as integers, so a run written twice is byte-identical and ``read_csv`` restores the
+exact values.
+"""
+
+from __future__ import annotations
+
+import csv
+import fnmatch
+import os
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["Recorder", "write_csv", "read_csv", "select_names"]
+
+
+def select_names(available: Sequence[str], patterns: Iterable[str] | None,
+                 *, where: str = "record") -> list[str]:
+    """Pick the variables to record from ``available`` by exact names or glob patterns.
+
+    Parameters
+    ----------
+    available : sequence of str
+        Recordable qualified names, in their natural order.
+    patterns : iterable of str or None
+        Names or ``fnmatch`` patterns (``plant.q[[]*]`` matches ``plant.q[1]`` …;
+        brackets are literal when a pattern matches a name exactly). ``None`` selects all.
+    where : str
+        Key named in the error.
+
+    Returns
+    -------
+    list of str
+        Matching names in the order of ``available``, each once.
+
+    Raises
+    ------
+    LookupError
+        A pattern matches nothing (the message lists all such patterns).
+    """
+    if patterns is None:
+        return list(available)
+    chosen: set[str] = set()
+    unmatched = []
+    for p in patterns:
+        hits = [n for n in available if n == p] or fnmatch.filter(available, p)
+        if not hits:
+            unmatched.append(p)
+        chosen.update(hits)
+    if unmatched:
+        raise LookupError(f"{where}: no recordable variable matches "
+                          + ", ".join(repr(p) for p in unmatched))
+    return [n for n in available if n in chosen]
+
+
+class Recorder:
+    """Preallocated row buffer of ``float64`` values, one row per recorded tick.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Column names after ``time``.
+    dtypes : sequence of numpy.dtype
+        Column dtypes in the final structured array (float64, int64 or int8).
+    capacity : int
+        Largest number of rows.
+    """
+
+    def __init__(self, names: Sequence[str], dtypes: Sequence[np.dtype], capacity: int) -> None:
+        self.names = list(names)
+        self.dtypes = list(dtypes)
+        self._buf = np.empty((max(capacity, 1), 1 + len(self.names)))
+        self.n_rows = 0
+
+    def append(self, t: float, values: np.ndarray) -> None:
+        """Store one row: time [s] and the column values (same order as ``names``)."""
+        row = self._buf[self.n_rows]
+        row[0] = t
+        row[1:] = values
+        self.n_rows += 1
+
+    def to_array(self) -> np.ndarray:
+        """Return the recorded rows as a structured array with a ``time`` field first."""
+        dtype = np.dtype([("time", np.float64)] + list(zip(self.names, self.dtypes)))
+        out = np.empty(self.n_rows, dtype=dtype)
+        data = self._buf[: self.n_rows]
+        out["time"] = data[:, 0]
+        for j, (n, dt) in enumerate(zip(self.names, self.dtypes), start=1):
+            out[n] = data[:, j] if dt.kind == "f" else np.rint(data[:, j]).astype(dt)
+        return out
+
+
+def write_csv(path: str | os.PathLike[str], records: np.ndarray) -> Path:
+    """Write a structured array as CSV with a header line; returns the path.
+
+    Reals use ``repr`` (exact round trip), integer fields plain integers.
+    """
+    path = Path(path)
+    names = list(records.dtype.names or ())
+    is_float = [records.dtype[n].kind == "f" for n in names]
+    cols = [records[n].tolist() for n in names]
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        fh.write(",".join(_quote(n) for n in names) + "\n")
+        fmt = [repr if f else str for f in is_float]
+        for row in zip(*cols):
+            fh.write(",".join([f(v) for f, v in zip(fmt, row)]) + "\n")
+    return path
+
+
+def _quote(name: str) -> str:
+    return f'"{name}"' if ("," in name or '"' in name) else name
+
+
+def read_csv(path: str | os.PathLike[str]) -> np.ndarray:
+    """Read a CSV written by :func:`write_csv` (or any header + numbers CSV) to a structured
+    array of ``float64`` columns.
+
+    Raises
+    ------
+    ValueError
+        The file is empty, has no header, or a value is not a number (names file and line).
+    """
+    path = Path(path)
+    with open(path, newline="", encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    if not rows or not rows[0]:
+        raise ValueError(f"{path}: empty CSV file (expected a header line)")
+    header = [h.strip() for h in rows[0]]
+    if len(set(header)) != len(header):
+        raise ValueError(f"{path}: duplicate column names in the header")
+    data = np.empty((len(rows) - 1, len(header)))
+    for i, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise ValueError(f"{path}, line {i}: {len(row)} values for {len(header)} columns")
+        try:
+            data[i - 2] = [float(v) for v in row]
+        except ValueError:
+            raise ValueError(f"{path}, line {i}: not a number in {row!r}") from None
+    out = np.empty(len(data), dtype=[(h, np.float64) for h in header])
+    for j, h in enumerate(header):
+        out[h] = data[:, j]
+    return out
