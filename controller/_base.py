@@ -1,0 +1,153 @@
+"""Shared bookkeeping of the control laws: time checks, input checks, saturation (private)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from controller._checks import check_joint_array
+from controller.config import PIDConfig
+from controller.errors import ControllerError
+
+__all__ = ["LawBase", "Inputs"]
+
+_DT_RTOL = 1e-6  # relative tolerance on the sample spacing t_k - t_{k-1} = dt
+
+
+class Inputs:
+    """Validated inputs of one sample, as ``(n,)`` float arrays in SI units."""
+
+    __slots__ = ("t", "y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
+
+    def __init__(self, t: float, y: NDArray[np.float64], dy: NDArray[np.float64],
+                 ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
+                 dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]) -> None:
+        self.t, self.y, self.dy, self.ddy = t, y, dy, ddy
+        self.y_ref, self.dy_ref, self.ddy_ref = y_ref, dy_ref, ddy_ref
+
+    @property
+    def e(self) -> NDArray[np.float64]:
+        """Tracking error e = y_ref - y [rad]."""
+        return self.y_ref - self.y
+
+    @property
+    def de(self) -> NDArray[np.float64]:
+        """Error rate ė = ẏ_ref - ẏ [rad/s]."""
+        return self.dy_ref - self.dy
+
+
+class LawBase:
+    """Common part of the three laws: checks the call, saturates, keeps the integral.
+
+    Subclasses set ``_uses_ddy`` (whether the measured ``ddy`` must be finite) and
+    implement ``_law(inp) -> u`` (applied torque) and ``_reset_law()``.
+    """
+
+    _uses_ddy: bool = False
+
+    def __init__(self, config: PIDConfig) -> None:
+        self.config = config
+        self.dt: float = config.dt
+        self.n_joints: int = config.n_joints
+        self._tau_max = np.asarray(config.tau_max, dtype=float)
+        self._t_last: float | None = None
+        self._integral = np.zeros(self.n_joints)  # ∫e dt [rad·s]
+        self.u_last: NDArray[np.float64] = np.zeros(self.n_joints)
+        self._reset_law()
+
+    # ------------------------------------------------------------------ interface
+    def reset(self) -> None:
+        """Forget all memory (integral, delayed samples, last time, last torque)."""
+        self._t_last = None
+        self._integral[:] = 0.0
+        self.u_last = np.zeros(self.n_joints)
+        self._reset_law()
+
+    def step(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike, y_ref: ArrayLike,
+             dy_ref: ArrayLike, ddy_ref: ArrayLike) -> NDArray[np.float64]:
+        """Torque for sample time ``t`` [N·m]; see :class:`controller.JointController`."""
+        inp = self._check(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
+        u = self._law(inp)
+        bad = np.flatnonzero(~np.isfinite(u))
+        if bad.size:  # only reachable through overflow of huge but finite inputs
+            j = int(bad[0])
+            raise ControllerError(f"torque u[{j + 1}] = {u[j]!r} is not finite",
+                                  time=inp.t, joint=j + 1)
+        self._t_last = inp.t
+        self.u_last = u
+        return u.copy()
+
+    @property
+    def integral(self) -> NDArray[np.float64]:
+        """Current error integral ∫e dt per joint [rad·s] (a copy)."""
+        return self._integral.copy()
+
+    # ------------------------------------------------------------------ helpers
+    def _check(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike,
+               y_ref: ArrayLike, dy_ref: ArrayLike, ddy_ref: ArrayLike) -> Inputs:
+        try:
+            tf = float(t)
+        except (TypeError, ValueError) as exc:
+            raise ControllerError(f"time {t!r} is not a number", time=math.nan) from exc
+        if not math.isfinite(tf):
+            raise ControllerError("time is not finite", time=tf)
+        if self._t_last is not None:
+            h = tf - self._t_last
+            if h <= 0.0:
+                raise ControllerError(f"time does not advance (previous sample at "
+                                      f"{self._t_last:.6f} s)", time=tf)
+            if abs(h - self.dt) > _DT_RTOL * self.dt:
+                raise ControllerError(f"time advanced by {h:.9g} s, the configured sample "
+                                      f"period is dt = {self.dt:.9g} s", time=tf)
+        n = self.n_joints
+        return Inputs(
+            tf,
+            check_joint_array("y", y, n, tf),
+            check_joint_array("dy", dy, n, tf),
+            check_joint_array("ddy", ddy, n, tf, finite=self._uses_ddy),
+            check_joint_array("y_ref", y_ref, n, tf),
+            check_joint_array("dy_ref", dy_ref, n, tf),
+            check_joint_array("ddy_ref", ddy_ref, n, tf),
+        )
+
+    def _saturate(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Clip to ±tau_max [N·m]."""
+        return np.clip(u, -self._tau_max, self._tau_max)
+
+    def _update_integral(self, e: NDArray[np.float64],
+                         torque_of: Callable[[NDArray[np.float64]], NDArray[np.float64]]
+                         ) -> NDArray[np.float64]:
+        """Advance ∫e by e·dt unless that winds up a saturated joint; return the torque.
+
+        Conditional integration (anti-windup): on a joint whose unsaturated torque with the
+        advanced integral exceeds its limit, the integral keeps its old value when the
+        advance moved the torque further towards that limit.
+
+        Parameters
+        ----------
+        e : (n,) ndarray [rad]
+            Current error.
+        torque_of : callable
+            Unsaturated torque [N·m] as a function of the integral [rad·s].
+
+        Returns
+        -------
+        u_unsat : (n,) ndarray [N·m]
+            Unsaturated torque with the integral actually kept.
+        """
+        old = self._integral
+        new = old + e * self.dt
+        u_old, u_new = torque_of(old), torque_of(new)
+        push = u_new - u_old
+        winds_up = (np.abs(u_new) > self._tau_max) & (push * u_new > 0.0)
+        self._integral = np.where(winds_up, old, new)
+        return np.where(winds_up, u_old, u_new)
+
+    def _reset_law(self) -> None:
+        """Reset the subclass's own memory."""
+
+    def _law(self, inp: Inputs) -> NDArray[np.float64]:  # pragma: no cover - abstract
+        raise NotImplementedError

@@ -1,0 +1,140 @@
+"""Build a joint controller by name with the default tuning and scenario overrides."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
+from controller.errors import ConfigError
+from controller.nominal import alpha_from_model
+from controller.pid import PIDController
+from controller.protocol import JointController
+from controller.tde_ipid import TDEiPIDController
+from controller.tde_ipidesmc import TDEiPIDESMCController
+from controller.tuning import esmc_surface, ipid_gains, load_tuning, per_joint, section_value
+from plant_fmu.params import N_JOINTS, ExoParams
+
+__all__ = ["KINDS", "OVERRIDE_KEYS", "make_controller", "make_config"]
+
+KINDS: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
+"""Names accepted by :func:`make_controller` (``controller.type`` in a scenario)."""
+
+_PROCEDURE_KEYS = ("bandwidth", "alpha_margin", "s_pole_ratio")
+_PAPER_KEYS = ("Kp", "Ki", "Kd", "alpha", "c", "E", "eta", "delta", "tau_max", "eps_steps",
+               "estimate_ddy")
+OVERRIDE_KEYS: tuple[str, ...] = _PROCEDURE_KEYS + _PAPER_KEYS
+"""Keys an ``overrides`` mapping may hold (besides ``type``), each a scalar or per-joint list.
+
+Procedure inputs (``bandwidth`` [rad/s], ``alpha_margin`` [-], ``s_pole_ratio`` [-]) re-derive
+the gains; paper-named values replace the derived ones. Keys a law does not use are
+accepted and have no effect (so one ``[controller]`` table serves all three kinds)."""
+
+
+def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
+                overrides: Mapping[str, object] | None = None,
+                params: ExoParams | None = None
+                ) -> PIDConfig | TDEiPIDConfig | TDEiPIDESMCConfig:
+    """The validated configuration :func:`make_controller` would use (same arguments)."""
+    if kind not in KINDS:
+        raise ConfigError("controller.type", f"unknown controller {kind!r}; "
+                                             f"choose one of {', '.join(KINDS)}")
+    if isinstance(n_joints, bool) or not isinstance(n_joints, int) or n_joints < 1:
+        raise ConfigError("controller.n_joints", f"must be a whole number >= 1, got {n_joints!r}")
+    ov = dict(overrides or {})
+    if "type" in ov:
+        if ov.pop("type") != kind:
+            raise ConfigError("controller.type", "overrides name a different controller type")
+    unknown = sorted(set(ov) - set(OVERRIDE_KEYS))
+    if unknown:
+        raise ConfigError(f"controller.{unknown[0]}", "unknown parameter; known: "
+                                                      f"{', '.join(OVERRIDE_KEYS)}")
+    exo = n_joints == N_JOINTS
+    if params is not None and not exo:
+        raise ConfigError("controller.n_joints", f"a nominal ExoParams model has {N_JOINTS} "
+                                                 f"joints, n_joints = {n_joints}")
+    section_name = "exoskeleton" if exo else "generic"
+    section = load_tuning()[section_name]
+    where = f"tuning.{section_name}"
+
+    def value(key: str) -> object:
+        return ov[key] if key in ov else section_value(section, key, where)
+
+    n = n_joints
+    lam = per_joint("bandwidth", value("bandwidth"), n)
+    if "alpha" in ov or not exo:
+        alpha = per_joint("alpha", value("alpha"), n)
+    else:
+        margin = float(per_joint("alpha_margin", value("alpha_margin"), 1)[0])
+        if not margin > 1.0:
+            raise ConfigError("controller.alpha_margin", f"must be > 1, got {margin!r}")
+        alpha = alpha_from_model(params if params is not None else ExoParams(), margin=margin)
+    if "tau_max" in ov or not exo:
+        tau_max = per_joint("tau_max", value("tau_max"), n)
+    else:
+        tau_max = np.asarray((params if params is not None else ExoParams()).tau_max)
+    Kp, Ki, Kd = ipid_gains(lam)
+    gains = {"Kp": Kp, "Ki": Ki, "Kd": Kd}
+    if kind == "pid":
+        m_bar = 1.0 / alpha  # [kg·m²] same nominal inertia as the model-free laws
+        gains = {k: v * m_bar for k, v in gains.items()}
+    for key in ("Kp", "Ki", "Kd"):
+        if key in ov:
+            gains[key] = per_joint(key, ov[key], n)
+    common = {"dt": dt, "tau_max": tuple(tau_max), **{k: tuple(v) for k, v in gains.items()}}
+    if kind == "pid":
+        return PIDConfig(**common)
+    tde = {"alpha": tuple(alpha), "eps_steps": value("eps_steps"),
+           "estimate_ddy": value("estimate_ddy")}
+    if kind == "tde-ipid":
+        return TDEiPIDConfig(**common, **tde)
+    E = per_joint("E", value("E"), n)
+    eta = per_joint("eta", value("eta"), n)
+    c, delta = esmc_surface(lam, E, eta, per_joint("s_pole_ratio", value("s_pole_ratio"), n))
+    if "c" in ov:
+        c = per_joint("c", ov["c"], n)
+    if "delta" in ov:
+        delta = per_joint("delta", ov["delta"], n)
+    return TDEiPIDESMCConfig(**common, **tde, c=tuple(c), E=tuple(E), eta=tuple(eta),
+                             delta=tuple(delta))
+
+
+def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
+                    overrides: Mapping[str, object] | None = None,
+                    params: ExoParams | None = None) -> JointController:
+    """Build one of the three joint controllers with the default tuning.
+
+    Parameters
+    ----------
+    kind : {"pid", "tde-ipid", "tde-ipidesmc"}
+        The law (``controller.type``).
+    dt : float
+        Sample period [s].
+    n_joints : int
+        Number of joints. 10 uses the ``[exoskeleton]`` tuning sized from ``params``
+        (α from :func:`controller.nominal.alpha_from_model`, torque limits from
+        ``params.tau_max``); any other number uses the ``[generic]`` tuning.
+    overrides : mapping, optional
+        Scenario values (:data:`OVERRIDE_KEYS`), each a scalar or a per-joint list.
+        For ``pid``, ``Kp``/``Ki``/``Kd`` are torque gains ([N·m/rad], [N·m/(rad·s)],
+        [N·m·s/rad]); for the model-free laws, error-dynamics gains ([1/s²], [1/s³], [1/s]).
+    params : ExoParams, optional
+        Nominal model for the 10-joint defaults (default ``ExoParams()``).
+
+    Returns
+    -------
+    JointController
+
+    Raises
+    ------
+    ConfigError
+        Unknown kind (key ``controller.type``), unknown override, or a bad value (the key
+        names it, e.g. ``controller.Kp[3]``).
+    """
+    config = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides, params=params)
+    if isinstance(config, TDEiPIDESMCConfig):
+        return TDEiPIDESMCController(config)
+    if isinstance(config, TDEiPIDConfig):
+        return TDEiPIDController(config)
+    return PIDController(config)

@@ -1,0 +1,44 @@
+"""Classic joint PID, the paper's baseline (§4, compared against in §5)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller._base import Inputs, LawBase
+from controller.config import PIDConfig
+
+__all__ = ["PIDController"]
+
+
+class PIDController(LawBase):
+    """Decoupled PID per joint with torque saturation and conditional-integration anti-windup.
+
+    .. math::
+
+        u = \\operatorname{sat}_{\\tau_{max}}\\left(K_p e + K_I \\int e\\,dt + K_D \\dot e\\right),
+        \\qquad e = y_d - y,\\ \\dot e = \\dot y_d - \\dot y
+
+    The integral advances by ``e·dt`` per sample and is frozen on a joint whose output is
+    saturated in the direction the integral pushes. ``ddy`` and ``ddy_ref`` are checked for
+    shape only (the law does not use accelerations).
+
+    Parameters
+    ----------
+    config : PIDConfig
+        Gains in torque units (``Kp`` [N·m/rad], ``Ki`` [N·m/(rad·s)], ``Kd`` [N·m·s/rad]).
+    """
+
+    _uses_ddy = False
+
+    def __init__(self, config: PIDConfig) -> None:
+        self._Kp = np.asarray(config.Kp, dtype=float)
+        self._Ki = np.asarray(config.Ki, dtype=float)
+        self._Kd = np.asarray(config.Kd, dtype=float)
+        super().__init__(config)
+
+    def _law(self, inp: Inputs) -> NDArray[np.float64]:
+        e, de = inp.e, inp.de
+        pd = self._Kp * e + self._Kd * de
+        u_unsat = self._update_integral(e, lambda integral: pd + self._Ki * integral)
+        return self._saturate(u_unsat)

@@ -1,0 +1,156 @@
+"""The default tuning procedure, shared by all three laws (data in ``tuning.toml``).
+
+One closed-loop bandwidth λ [rad/s] per joint sets every gain, and all laws use the same
+nominal inertia :math:`\\bar M = 1/\\alpha`:
+
+- TDE-iPID, error dynamics :math:`\\ddot e + K_D\\dot e + K_p e + K_I\\int e = 0` with a
+  triple pole at :math:`-\\lambda`: :math:`K_D = 3\\lambda`, :math:`K_p = 3\\lambda^2`,
+  :math:`K_I = \\lambda^3` (:func:`ipid_gains`).
+- PID: the same polynomial on the nominal inertia, gains times :math:`\\bar M`.
+- TDE-iPIDESMC: surface :math:`c = \\lambda`; the boundary layer's linear gain
+  :math:`(E+\\eta)/\\Delta = r\\lambda` (``s_pole_ratio`` r), so inside the layer
+  :math:`(p+\\lambda)(p+r\\lambda)\\,e = 0` (:func:`esmc_surface`).
+- α from the TDE stability condition on the nominal model,
+  ``alpha = alpha_margin / (2 min M_ii)`` (:func:`controller.nominal.alpha_from_model`).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from controller.errors import ConfigError
+
+__all__ = ["TUNING_FILE", "load_tuning", "ipid_gains", "esmc_surface", "per_joint"]
+
+TUNING_FILE = "tuning.toml"
+"""Name of the packaged default-tuning file (in the :mod:`controller` package)."""
+
+_SECTIONS = ("exoskeleton", "generic")
+
+
+def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
+    """Read the tuning TOML (default: the packaged ``controller/tuning.toml``).
+
+    Returns
+    -------
+    dict
+        ``{"exoskeleton": {...}, "generic": {...}}`` with the file's values.
+
+    Raises
+    ------
+    ConfigError
+        A section is missing or the file is not valid TOML (the key names the file).
+    OSError
+        The file cannot be read.
+    """
+    if path is None:
+        text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
+        where = f"controller/{TUNING_FILE}"
+    else:
+        text = Path(path).read_text("utf-8")
+        where = str(path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(where, f"not valid TOML: {exc}") from exc
+    for section in _SECTIONS:
+        if not isinstance(data.get(section), dict):
+            raise ConfigError(f"{where}:{section}", "section missing")
+    return {s: dict(data[s]) for s in _SECTIONS}
+
+
+def per_joint(key: str, value: object, n: int) -> NDArray[np.float64]:
+    """Broadcast a scalar or check a per-joint list, returning ``(n,)`` floats.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``controller.<key>`` (or ``controller.<key>[j]`` for a bad entry).
+    """
+    if isinstance(value, bool):
+        raise ConfigError(f"controller.{key}", f"must be a number, got {value!r}")
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        return np.full(n, float(value))
+    if isinstance(value, (list, tuple, np.ndarray)):
+        if len(value) != n:
+            raise ConfigError(f"controller.{key}", f"must be a scalar or have {n} entries "
+                                                   f"(one per joint), has {len(value)}")
+        out = np.empty(n)
+        for j, v in enumerate(value, start=1):
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+                raise ConfigError(f"controller.{key}[{j}]", f"must be a number, got {v!r}")
+            out[j - 1] = float(v)
+        return out
+    raise ConfigError(f"controller.{key}", f"must be a number or a list of numbers, "
+                                           f"got {value!r}")
+
+
+def ipid_gains(bandwidth: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                               NDArray[np.float64]]:
+    """iPID error-dynamics gains with a triple pole at ``-bandwidth``.
+
+    Parameters
+    ----------
+    bandwidth : array_like [rad/s]
+        λ per joint (> 0).
+
+    Returns
+    -------
+    Kp : ndarray [1/s²]
+        :math:`3\\lambda^2`.
+    Ki : ndarray [1/s³]
+        :math:`\\lambda^3`.
+    Kd : ndarray [1/s]
+        :math:`3\\lambda`.
+    """
+    lam = _positive("bandwidth", bandwidth)
+    return 3.0 * lam ** 2, lam ** 3, 3.0 * lam
+
+
+def esmc_surface(bandwidth: ArrayLike, E: ArrayLike, eta: ArrayLike,
+                 s_pole_ratio: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Sliding surface and boundary layer of the default ESMC tuning.
+
+    Parameters
+    ----------
+    bandwidth : array_like [rad/s]
+        λ per joint.
+    E, eta : array_like [rad/s²]
+        Estimation-error bound and reaching rate (K = E + η).
+    s_pole_ratio : array_like [-]
+        Boundary-layer pole in units of λ.
+
+    Returns
+    -------
+    c : ndarray [1/s]
+        :math:`c = \\lambda`.
+    delta : ndarray [rad/s]
+        :math:`\\Delta = (E + \\eta)/(r\\lambda)`.
+    """
+    lam = _positive("bandwidth", bandwidth)
+    ratio = _positive("s_pole_ratio", s_pole_ratio)
+    K = np.asarray(E, dtype=float) + _positive("eta", eta)
+    return lam.copy(), K / (ratio * lam)
+
+
+def _positive(key: str, value: ArrayLike) -> NDArray[np.float64]:
+    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    for j, v in enumerate(arr, start=1):
+        if not (math.isfinite(v) and v > 0.0):
+            name = f"controller.{key}" if arr.size == 1 else f"controller.{key}[{j}]"
+            raise ConfigError(name, f"must be a finite number > 0, got {v!r}")
+    return arr
+
+
+def section_value(section: Mapping[str, object], key: str, where: str) -> object:
+    """Value of ``key`` in a tuning section, or ConfigError naming ``where.key``."""
+    if key not in section:
+        raise ConfigError(f"{where}.{key}", "missing from the tuning file")
+    return section[key]
