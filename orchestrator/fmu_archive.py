@@ -27,11 +27,14 @@ loading it executes its native code (and, for pythonfmu FMUs, its Python) in thi
 
 from __future__ import annotations
 
+import lzma
 import os
 import re
 import shutil
 import stat
+import struct
 import zipfile
+import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
@@ -71,6 +74,9 @@ _SUPPORTED_COMPRESSION = frozenset(
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 _XML = "modelDescription.xml"
+_READ_ERRORS = (  # what zipfile and its decompressors raise on a corrupt archive
+    zipfile.BadZipFile, zlib.error, lzma.LZMAError, struct.error, OSError, EOFError,
+    ValueError, LookupError, NotImplementedError, RuntimeError)
 
 
 class FMUArchiveError(ValueError):
@@ -138,6 +144,11 @@ def binary_entry_name(model_identifier: str) -> str:
     return f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
 
 
+def _is_dir(info: zipfile.ZipInfo) -> bool:
+    """Whether an entry is a directory (``ZipInfo.is_dir`` fails on an empty name)."""
+    return info.filename.endswith("/")
+
+
 def _name_problem(name: str) -> str | None:
     """Why an entry name is unsafe to use as a relative path, or ``None`` if it is fine."""
     if not name:
@@ -172,7 +183,7 @@ def _entry_problems(info: zipfile.ZipInfo, limits: ArchiveLimits) -> list[str]:
         problems.append("symbolic link")
     elif kind not in (0, stat.S_IFREG, stat.S_IFDIR):
         problems.append(f"special file (Unix mode {oct(mode)})")
-    if kind == stat.S_IFDIR and not info.is_dir():
+    if kind == stat.S_IFDIR and not _is_dir(info):
         problems.append("directory mode on a file name (no trailing '/')")
     if info.flag_bits & 0x1:
         problems.append("encrypted entry")
@@ -181,7 +192,7 @@ def _entry_problems(info: zipfile.ZipInfo, limits: ArchiveLimits) -> list[str]:
     if info.compress_type == zipfile.ZIP_STORED and info.file_size != info.compress_size:
         problems.append(f"stored entry declares {info.file_size} bytes but holds "
                         f"{info.compress_size}")
-    if info.is_dir() and info.file_size:
+    if _is_dir(info) and info.file_size:
         problems.append(f"directory entry with {info.file_size} bytes of data")
     ratio = info.file_size / max(info.compress_size, 1)
     if info.file_size >= limits.ratio_check_min_size and ratio > limits.max_compression_ratio:
@@ -212,7 +223,7 @@ def _check_entries(path: str, infos: list[zipfile.ZipInfo], archive_size: int,
         if key in seen:
             problems.append((info.filename, f"duplicate name (also {seen[key]!r})"))
         seen[key] = info.filename
-        if not info.is_dir():
+        if not _is_dir(info):
             files.add(key)
     for key in seen:
         parents = PurePosixPath(key).parents
@@ -282,7 +293,7 @@ def _check_model_description(path: str, zf: zipfile.ZipFile, names: set[str]) ->
     if not _IDENTIFIER.match(identifier):
         raise fail(f"CoSimulation modelIdentifier {identifier!r} is not a plain identifier")
     binary = binary_entry_name(identifier)
-    if binary not in names or zf.getinfo(binary).is_dir():
+    if binary not in names or _is_dir(zf.getinfo(binary)):
         present = sorted({n.split("/")[1] for n in names
                           if n.startswith("binaries/") and n.count("/") >= 2})
         raise fail(f"no binary for this platform ({fmpy.platform}); "
@@ -313,7 +324,7 @@ def _write_entry(zf: zipfile.ZipFile, info: zipfile.ZipInfo, root_fd: int) -> No
     parts = info.filename.rstrip("/").split("/")
     if any(part in ("", ".", "..") or "\0" in part for part in parts):  # second line of defence
         raise ValueError("unsafe path component")
-    dir_names = parts if info.is_dir() else parts[:-1]
+    dir_names = parts if _is_dir(info) else parts[:-1]
     fds: list[int] = []
     fd = root_fd
     flags = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC
@@ -325,7 +336,7 @@ def _write_entry(zf: zipfile.ZipFile, info: zipfile.ZipInfo, root_fd: int) -> No
                 pass
             fd = os.open(part, flags, dir_fd=fd)
             fds.append(fd)
-        if info.is_dir():
+        if _is_dir(info):
             return
         out = os.open(parts[-1], os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW
                       | os.O_CLOEXEC, 0o600, dir_fd=fd)
@@ -344,7 +355,7 @@ def _write_entry(zf: zipfile.ZipFile, info: zipfile.ZipInfo, root_fd: int) -> No
 def _verify_tree(path: str, dest: Path, infos: list[zipfile.ZipInfo]) -> None:
     """Check that ``dest`` holds exactly the archive's files and directories, all inside it."""
     root = os.path.realpath(dest)
-    want_files = {info.filename for info in infos if not info.is_dir()}
+    want_files = {info.filename for info in infos if not _is_dir(info)}
     got_files: set[str] = set()
     for current, dirs, files in os.walk(root, followlinks=False):
         for name in dirs + files:
@@ -393,21 +404,23 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
     dest = Path(dest)
     try:
         size = os.stat(path).st_size
-        if not os.path.isfile(path):
-            raise FMUArchiveError(path, [(None, "not a regular file")])
-        zf = zipfile.ZipFile(path, "r")
-    except zipfile.BadZipFile as exc:
-        raise FMUArchiveError(path, [(None, f"not a zip archive (an FMU is one): {exc}")]) \
-            from None
     except OSError as exc:
         raise FMUArchiveError(path, [(None, f"cannot open: {exc.strerror or exc}")]) from None
+    if not os.path.isfile(path):
+        raise FMUArchiveError(path, [(None, "not a regular file")])
+    try:
+        zf = zipfile.ZipFile(path, "r")
+    except _READ_ERRORS as exc:
+        raise FMUArchiveError(path, [(None, f"not a zip archive (an FMU is one): {exc}")]) \
+            from None
     with zf:
         infos = zf.infolist()
         _check_entries(path, infos, size, limits)
-        names = {info.filename for info in infos}
         try:
-            _check_model_description(path, zf, names)
-        except (zipfile.BadZipFile, OSError, EOFError) as exc:
+            _check_model_description(path, zf, {info.filename for info in infos})
+        except _READ_ERRORS as exc:
+            if isinstance(exc, FMUArchiveError):
+                raise
             raise FMUArchiveError(path, [(_XML, f"unreadable: {exc}")]) from None
         _check_dest(dest)
         root_fd = os.open(dest, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
@@ -415,8 +428,7 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
         try:
             for current in infos:
                 _write_entry(zf, current, root_fd)
-        except (zipfile.BadZipFile, OSError, EOFError, NotImplementedError, RuntimeError,
-                ValueError) as exc:
+        except _READ_ERRORS as exc:
             _empty(dest)
             entry = current.filename if current is not None else None
             raise FMUArchiveError(path, [(entry, f"cannot unpack: {exc}")]) from None

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import fmpy
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from pythonfmu.builder import FmuBuilder
 
 from orchestrator.fmu_archive import (
@@ -378,3 +380,53 @@ def test_directory_entries_and_unicode_names_accepted(real_fmu: Path, box: Path,
     md = extract_fmu(fmu, box)
     assert md.coSimulation.modelIdentifier == "Doubler"
     assert (box / "resources" / "données" / "résumé.txt").read_text() == "é"
+
+
+@settings(max_examples=150, deadline=2000, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(flips=st.lists(st.tuples(st.booleans(), st.floats(0, 1, exclude_max=True),
+                                st.integers(0, 255)), min_size=1, max_size=8),
+       cut=st.one_of(st.none(), st.floats(0.5, 1, exclude_max=True)))
+def test_corrupted_archives_fail_cleanly(real_fmu: Path, tmp_path: Path,
+                                         flips: list[tuple[bool, float, int]],
+                                         cut: float | None) -> None:
+    """Random byte flips / truncation of a real FMU: a ModelDescription or FMUArchiveError only."""
+    raw = bytearray(real_fmu.read_bytes())
+    tail = 4096  # central directory + end record of this archive live in the last ~2 kB
+    for in_tail, where, value in flips:
+        pos = len(raw) - tail + int(where * tail) if in_tail else int(where * len(raw))
+        raw[pos] = value
+    if cut is not None:
+        raw = raw[: int(cut * len(raw))]
+    with tempfile.TemporaryDirectory(dir=tmp_path) as work:
+        fmu = Path(work) / "fuzz.fmu"
+        fmu.write_bytes(bytes(raw))
+        dest = Path(tempfile.mkdtemp(dir=work))
+        before = snapshot(Path(work), dest)
+        try:
+            extract_fmu(fmu, dest)
+        except FMUArchiveError as err:
+            assert "\n" not in str(err) and os.listdir(dest) == []
+        assert snapshot(Path(work), dest) == before
+
+
+@settings(max_examples=100, deadline=2000, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(edits=st.lists(st.tuples(st.floats(0, 1, exclude_max=True),
+                                st.sampled_from(list(b'<>/="\' &;!?-x0.:\x00\xff'))),
+                      min_size=1, max_size=6))
+def test_mangled_model_description_fails_cleanly(real_fmu: Path, tmp_path: Path,
+                                                 edits: list[tuple[float, int]]) -> None:
+    """Random byte edits of modelDescription.xml: a ModelDescription or FMUArchiveError only."""
+    xml = bytearray(md_text(real_fmu).encode())
+    for where, value in edits:
+        xml[int(where * len(xml))] = value
+    with tempfile.TemporaryDirectory(dir=tmp_path) as work:
+        fmu = variant(real_fmu, Path(work) / "md.fmu", replace={XML: bytes(xml)})
+        dest = Path(tempfile.mkdtemp(dir=work))
+        try:
+            md = extract_fmu(fmu, dest)
+        except FMUArchiveError as err:
+            assert "\n" not in str(err) and os.listdir(dest) == []
+        else:
+            assert md.fmiVersion == "2.0" and md.coSimulation is not None
