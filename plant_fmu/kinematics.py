@@ -10,9 +10,10 @@ the left leg to the left ankle (frame 10). Modified (Craig) D-H convention, Eq. 
 Frame 0 is fixed to the right foot with ``x0`` up, ``y0`` to the right and ``z0`` forward
 (world axes when the foot is flat: :data:`R_WORLD_FRAME0`), so that joint 1 (ankle roll)
 turns about the forward axis. Frame ``i`` moves with the body after joint ``i``:
-frames 0-1 the right foot, 2 the right ankle-pitch link, 3 the right shank, 4 the right
-thigh, 5 the pelvis, 6 the left hip-roll link, 7 the left thigh, 8 the left shank, 9 the
-left ankle-pitch link, 10 the left foot (:data:`BODY_OF_FRAME`).
+frame 0 the right foot, 1 the right ankle link (between ankle roll and pitch), 2 the right
+shank, 3 the right thigh, 4 the right hip link (between hip pitch and roll), 5 the pelvis,
+6 the left hip link, 7 the left thigh, 8 the left shank, 9 the left ankle link, 10 the left
+foot (:data:`BODY_OF_FRAME`; checked against DART in tests/plant_fmu).
 
 Frame origins: 0-2 right ankle, 3 right knee, 4-5 right hip, 6-7 left hip, 8 left knee,
 9-10 left ankle. With all angles zero both legs are straight and vertical.
@@ -42,7 +43,7 @@ R_WORLD_FRAME0: NDArray[np.float64] = np.array(
 """Rotation of D-H frame 0 in world axes when the right foot is flat (columns x0, y0, z0)."""
 
 BODY_OF_FRAME: tuple[str, ...] = (
-    "right_foot", "right_foot", "right_ankle_link", "right_shank", "right_thigh",
+    "right_foot", "right_ankle_link", "right_shank", "right_thigh", "right_hip_link",
     "pelvis", "left_hip_link", "left_thigh", "left_shank", "left_ankle_link", "left_foot",
 )
 """Name of the body that D-H frame ``i`` (index ``i`` = 0..10) is attached to."""

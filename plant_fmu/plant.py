@@ -26,9 +26,10 @@ import dartpy as dart
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from plant_fmu.contacts import foot_loads
 from plant_fmu.errors import DivergenceError, ParameterError
 from plant_fmu.model import GRAVITY, ExoModel, TerrainSpec, build_model
-from plant_fmu.outputs import N_REAL_OUTPUTS, REAL_SLICES, PlantOutputs
+from plant_fmu.outputs import N_REAL_OUTPUTS, PlantOutputs
 from plant_fmu.params import N_JOINTS, ExoParams
 from plant_fmu.state import PlantState
 
@@ -51,16 +52,13 @@ FALL_HEIGHT = 0.45
 """``fallen`` when the pelvis is lower than this above the terrain [m]."""
 VELOCITY_LIMIT = 200.0
 """Generalised velocity beyond which the state counts as diverged [rad/s] or [m/s]."""
-_SOLE_TOL = 0.01  # [m] margin around a sole when assigning contact points to a foot
-
-_S = REAL_SLICES
-_Y_Q, _Y_DQ, _Y_DDQ = _S["q"], _S["dq"], _S["ddq"]
 
 
-def _rpy(R: NDArray[np.float64]) -> tuple[float, float, float]:
-    """Roll, pitch, yaw [rad] of ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
-    return (math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0]))),
-            math.atan2(R[1, 0], R[0, 0]))
+
+def _rpy(T: NDArray[np.float64]) -> tuple[float, float, float]:
+    """Roll, pitch, yaw [rad] of the rotation ``R = Rz(yaw) Ry(pitch) Rx(roll)`` in ``T``."""
+    (r00, _, _, _), (r10, _, _, _), (r20, r21, r22, _), _ = T.tolist()
+    return (math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20))), math.atan2(r10, r00))
 
 
 class ExoPlant:
@@ -117,8 +115,9 @@ class ExoPlant:
         self._contact_sign = 0.0  # +1/-1: sign of contact.force on the exoskeleton
         p = self.params
         self._sole_c = np.array([(p.l_ff - p.l_fb) / 2.0, 0.0, -p.l_fh / 2.0])
-        self._sole_h = np.array([p.foot_length / 2.0, p.foot_width / 2.0, p.l_fh / 2.0]) \
-            + _SOLE_TOL
+        self._sole_h = np.array([p.foot_length / 2.0, p.foot_width / 2.0, p.l_fh / 2.0])
+        self._idx30 = np.concatenate([self._idx + k * self._cmd.size for k in range(3)])
+        self._limb_contact = False
         self._t = 0.0
         self.reset()
 
@@ -192,6 +191,7 @@ class ExoPlant:
         self._t = 0.0
         self._world.setTime(0.0)
         self._flags[:] = False
+        self._limb_contact = False
         self._update_outputs(with_contacts=False)
 
     def _placement(self, x: float, y: float) -> NDArray[np.float64]:
@@ -200,7 +200,7 @@ class ExoPlant:
         Tr = np.linalg.inv(Tp) @ self._feet[0].getWorldTransform().matrix()
         Tl = np.linalg.inv(Tp) @ self._feet[1].getWorldTransform().matrix()
         T = np.linalg.inv(Tr)  # pelvis pose with the right foot flat at the origin
-        c, h = self._sole_c, self._sole_h - _SOLE_TOL
+        c, h = self._sole_c, self._sole_h
         corners = np.array([[c[0] + sx * h[0], sy * h[1], -2 * h[2]]
                             for sx in (-1, 1) for sy in (-1, 1)])
         zmin = math.inf
@@ -285,12 +285,13 @@ class ExoPlant:
         vmax = np.abs(v).max()
         if not vmax < VELOCITY_LIMIT:
             self._diverged(v)
-        if not self._flags[2]:
-            res = self._world.getLastCollisionResult()
-            for b in self._limbs:
-                if res.inCollision(b):
-                    self._flags[2] = True
-                    break
+        res = self._world.getLastCollisionResult()
+        self._limb_contact = False
+        for b in self._limbs:
+            if res.inCollision(b):
+                self._limb_contact = True
+                self._flags[2] = True
+                break
 
     def _diverged(self, v: NDArray[np.float64]) -> None:
         bad = np.flatnonzero(~(np.abs(v) < VELOCITY_LIMIT))
@@ -301,53 +302,33 @@ class ExoPlant:
 
     # ------------------------------------------------------------------ outputs
     def _update_outputs(self, *, with_contacts: bool) -> None:
-        s, y, idx = self._skel, self._y, self._idx
-        y[_Y_Q] = s.getPositions()[idx]
-        y[_Y_DQ] = s.getVelocities()[idx]
-        y[_Y_DDQ] = s.getAccelerations()[idx]
+        s = self._skel
         Tp = self._pelvis.getTransform().matrix()
-        y[_S['pelvis_pos']] = Tp[:3, 3]
-        y[_S['pelvis_rpy']] = _rpy(Tp)
-        y[_S['pelvis_vel']] = self._pelvis.getLinearVelocity()
-        com = s.getCOM()
-        y[_S['com']] = com
         Tr = self._feet[0].getTransform().matrix()
         Tl = self._feet[1].getTransform().matrix()
-        y[_S['ankle_right']] = Tr[:3, 3]
-        y[_S['ankle_left']] = Tl[:3, 3]
-        y[_S['foot_rpy_right']] = _rpy(Tr)
-        y[_S['foot_rpy_left']] = _rpy(Tl)
+        com = s.getCOM()
         fz_r = fz_l = 0.0
-        cop_r, cop_l, zmp = Tr[:2, 3], Tl[:2, 3], com[:2]
+        cop_r = cop_l = zmp = None
         if with_contacts:
-            cs = self._world.getLastCollisionResult().getContacts()
+            res = self._world.getLastCollisionResult()
+            cs = res.getContacts()
             if cs:
-                P = np.array([c.point for c in cs])
-                fz = np.array([c.force[2] for c in cs]) * self._sign(cs[0])
-                ftot = fz.sum()
-                if ftot > 0.0:
-                    zmp = fz @ P[:, :2] / ftot
-                on_r, on_l = self._on_sole(P, Tr), self._on_sole(P, Tl)
-                fz_r, fz_l = float(fz[on_r].sum()), float(fz[on_l].sum())
-                if fz_r > 0.0:
-                    cop_r = fz[on_r] @ P[on_r, :2] / fz_r
-                if fz_l > 0.0:
-                    cop_l = fz[on_l] @ P[on_l, :2] / fz_l
-        y[_S['F_z_right']] = fz_r
-        y[_S['F_z_left']] = fz_l
-        y[_S['cop_right']] = cop_r
-        y[_S['cop_left']] = cop_l
-        y[_S['zmp']] = zmp
+                touching = (res.inCollision(self._feet[0]), res.inCollision(self._feet[1]))
+                fz_r, fz_l, cop_r, cop_l, zmp = foot_loads(
+                    cs, self._sign(cs[0]), Tr, Tl, self._sole_c, self._sole_h, touching,
+                    self._limb_contact)
+        pva = np.concatenate((s.getPositions(), s.getVelocities(), s.getAccelerations()))
+        self._y[:] = np.concatenate((
+            pva[self._idx30], Tp[:3, 3], _rpy(Tp), self._pelvis.getLinearVelocity(), com,
+            (fz_r, fz_l), Tr[:2, 3] if cop_r is None else cop_r,
+            Tl[:2, 3] if cop_l is None else cop_l, com[:2] if zmp is None else zmp,
+            Tr[:3, 3], Tl[:3, 3], _rpy(Tr), _rpy(Tl)))
         f = self._flags
         f[0] = fz_r > CONTACT_FORCE_MIN
         f[1] = fz_l > CONTACT_FORCE_MIN
         if not f[2]:
-            x = Tp[0, 3]
-            f[2] = Tp[2, 3] - self.model.terrain.height_at(x) < FALL_HEIGHT
-
-    def _on_sole(self, P: NDArray[np.float64], T: NDArray[np.float64]) -> NDArray[np.bool_]:
-        local = (P - T[:3, 3]) @ T[:3, :3] - self._sole_c
-        return (np.abs(local) <= self._sole_h).all(axis=1)
+            f[2] = self._limb_contact or \
+                Tp[2, 3] - self.model.terrain.height_at(Tp[0, 3]) < FALL_HEIGHT
 
     def _sign(self, contact: dart.collision.Contact) -> float:
         """+1 if ``contact.force`` acts on the exoskeleton, -1 if on the terrain (cached)."""
