@@ -68,7 +68,7 @@ class FMIStatusError(RuntimeError):
         self.time = time
         self.log = tuple(log)
         when = "" if time is None else f" at t = {time:.6f} s"
-        last = f" (FMU log: {self.log[-1]})" if self.log else ""
+        last = (" (FMU log: " + " | ".join(self.log[-1].split("\n")) + ")") if self.log else ""
         super().__init__(f"{component}: {function} returned {status_label(status)}{when}{last}")
 
 

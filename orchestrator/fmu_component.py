@@ -177,7 +177,7 @@ class FMUComponent:
         self.time = None
         self._component = self._f["fmi2Instantiate"](
             self.name.encode(), 1, md.guid.encode(), resources,
-            ctypes.byref(self._callbacks), 0, 0)
+            ctypes.byref(self._callbacks), 0, 1)
         if not self._component:
             last = f" (FMU log: {self.log[-1]})" if self.log else ""
             raise ComponentError(self.name, f"fmi2Instantiate failed{last}")

@@ -44,7 +44,7 @@ Status = Literal["completed", "stopped", "discarded", "error", "interrupted"]
 
 @dataclass(frozen=True, kw_only=True)
 class MasterConfig:
-    """Time grid and coupling of a run.
+    r"""Time grid and coupling of a run.
 
     Parameters
     ----------
@@ -118,6 +118,8 @@ class RunResult:
         Time of the last recorded tick [s].
     wall_time : float
         Wall-clock time of the loop [s].
+    comm_step : float
+        Communication step h [s].
     error : BaseException or None
         The exception that ended the run.
     """
@@ -129,6 +131,7 @@ class RunResult:
     n_steps: int = 0
     end_time: float = 0.0
     wall_time: float = 0.0
+    comm_step: float = 0.0
     error: BaseException | None = field(default=None, repr=False)
 
 
@@ -146,7 +149,7 @@ class Master:
         ``{component: {variable: value}}`` parameters and start values.
     record : sequence of str or None, optional
         Names or glob patterns of ``comp.var`` to record (outputs, or connected inputs,
-        which record their source); ``None`` records every bound output.
+        which record their source); ``None`` records every numeric output.
     outputs : sequence of str, optional
         Extra outputs to read each tick although nothing consumes them (``comp.var`` or
         glob patterns; ``exocosim simulate`` passes all outputs).
@@ -225,7 +228,7 @@ class Master:
                           for v in c.variables.values() if v.causality == "output"
                           and v.numeric]
         if record is None:
-            rec_names = [n for n in recordable_out if n in needed]
+            rec_names = list(recordable_out)
         else:
             available = recordable_out + [d for d in src_of]
             rec_names = self._expand(record, available, "record", problems)
@@ -382,7 +385,8 @@ class Master:
         end = float(records["time"][-1]) if len(records) else t0
         steps = int(round((end - t0) / h)) if len(records) else 0
         return RunResult(records=records, status=status, reason=reason, stop_signal=signal,
-                         n_steps=steps, end_time=end, wall_time=wall, error=err)
+                         n_steps=steps, end_time=end, wall_time=wall, comm_step=h,
+                         error=err)
 
     def _shutdown(self, started: list[Component], status: str) -> None:
         """Terminate the started components (where FMI allows) and free all of them.

@@ -1,0 +1,49 @@
+"""Helpers shared by the run-type commands: SIGTERM handling and writing partial results."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import signal
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from ..master import RunResult
+from ..recording import write_csv
+
+__all__ = ["sigterm_as_interrupt", "write_run_outputs", "raise_for_result"]
+
+
+@contextlib.contextmanager
+def sigterm_as_interrupt() -> Iterator[None]:
+    """Within the block, SIGTERM raises KeyboardInterrupt (the run ends as ``interrupted``)."""
+    def handler(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not in the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def write_run_outputs(out: Path, result: RunResult, summary: dict[str, Any]) -> None:
+    """Write ``results.csv`` and ``summary.json`` into ``out`` (created if missing)."""
+    out.mkdir(parents=True, exist_ok=True)
+    write_csv(out / "results.csv", result.records)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
+                                      encoding="utf-8")
+
+
+def raise_for_result(result: RunResult) -> None:
+    """Re-raise what ended a failed run (after its outputs were written)."""
+    if result.status == "interrupted":
+        raise KeyboardInterrupt
+    if result.error is not None:
+        raise result.error
+    if result.status == "discarded":
+        raise RuntimeError(result.reason)
