@@ -230,9 +230,8 @@ def _build_terrain(terrain: TerrainSpec, friction: float) -> dart.dynamics.Skele
     size = np.array(_GROUND_SIZE)
     _add_box(body, size, np.array([size[0] / 2 - 5.0, 0.0, -size[2] / 2]), friction)
     for k, (sz, c) in enumerate(terrain.step_boxes(), start=1):
-        props = dart.dynamics.WeldJointProperties()
-        props.mName = f"stair_{k}_weld"
-        _, step = ground.createWeldJointAndBodyNodePair(body, props)
+        weld, step = ground.createWeldJointAndBodyNodePair(body)
+        weld.setName(f"stair_{k}_weld")
         step.setName(f"stair_{k}")
         _add_box(step, sz, c, friction)
     return ground

@@ -294,8 +294,9 @@ class ExoPlant:
                 break
 
     def _diverged(self, v: NDArray[np.float64]) -> None:
-        bad = np.flatnonzero(~(np.abs(v) < VELOCITY_LIMIT))
-        d = int(bad[0])
+        a = np.abs(v)
+        bad = np.flatnonzero(~np.isfinite(a))
+        d = int(bad[0]) if bad.size else int(np.argmax(a))
         joint = self._joint_of_dof.get(d)
         raise DivergenceError(self._world.getTime(), joint, float(v[d]),
                               f"velocity (limit {VELOCITY_LIMIT})")
