@@ -1,0 +1,145 @@
+"""The summary of a scenario run: tracking, torque, walking and balance metrics.
+
+Every metric is computed from the recorded results (what the plant FMU reported), not from
+the plan, except ``steps_completed`` which counts planned swings that landed before the run
+ended. Keys that do not apply (no gait, fixed base, foreign plant) are ``None``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["summarize", "tracking_metrics", "cop_metrics", "stairs_climbed",
+           "steps_completed", "STATUS_OF"]
+
+STATUS_OF = {"completed": "completed", "stopped": "fallen", "discarded": "error",
+             "error": "error", "interrupted": "interrupted"}
+"""summary ``status`` for each master status (a stop signal is the plant's ``fallen``)."""
+
+
+def _cols(rec: np.ndarray, names: list[str]) -> NDArray[np.float64] | None:
+    fields = rec.dtype.names or ()
+    if not all(n in fields for n in names) or len(rec) == 0:
+        return None
+    return np.column_stack([np.asarray(rec[n], dtype=float) for n in names])
+
+
+def _list(x: NDArray[np.float64] | None) -> list[float] | None:
+    return None if x is None else [float(v) for v in x]
+
+
+def tracking_metrics(rec: np.ndarray, n: int, position: str) -> dict[str, Any]:
+    """RMS / max |q_ref − q| per joint [rad] and RMS / peak |u| per joint [N·m]."""
+    q = _cols(rec, [f"plant.{position.format(i=i)}" for i in range(1, n + 1)])
+    q_ref = _cols(rec, [f"reference.q_ref[{i}]" for i in range(1, n + 1)])
+    u = _cols(rec, [f"controller.u[{i}]" for i in range(1, n + 1)])
+    out: dict[str, Any] = {"rms_error_rad": None, "max_error_rad": None,
+                           "rms_torque_Nm": None, "peak_torque_Nm": None}
+    if q is not None and q_ref is not None:
+        e = q_ref - q
+        out["rms_error_rad"] = _list(np.sqrt(np.mean(e ** 2, axis=0)))
+        out["max_error_rad"] = _list(np.max(np.abs(e), axis=0))
+    if u is not None:
+        out["rms_torque_Nm"] = _list(np.sqrt(np.mean(u ** 2, axis=0)))
+        out["peak_torque_Nm"] = _list(np.max(np.abs(u), axis=0))
+    return out
+
+
+def cop_metrics(rec: np.ndarray, params: Any) -> dict[str, Any]:
+    """Measured ZMP (``plant.zmp``) inside the measured support polygon.
+
+    The polygon is the convex hull of the soles of the feet in contact (``contact_*``), each
+    a rectangle of ``l_ff``, ``l_fb``, ``foot_width`` around the measured ankle with the
+    measured foot yaw. Samples without any contact are not counted.
+
+    Returns
+    -------
+    dict
+        ``cop_in_support_fraction`` [-] and ``min_cop_margin_m`` [m] (signed, > 0 inside),
+        ``None`` when the plant does not report these signals.
+    """
+    from controller.gait.zmp import foot_rectangle, signed_margin, support_polygon
+    none = {"cop_in_support_fraction": None, "min_cop_margin_m": None}
+    zmp = _cols(rec, ["plant.zmp[1]", "plant.zmp[2]"])
+    feet = {}
+    for side in ("right", "left"):
+        ank = _cols(rec, [f"plant.ankle_{side}[1]", f"plant.ankle_{side}[2]"])
+        yaw = _cols(rec, [f"plant.foot_rpy_{side}[3]"])
+        contact = _cols(rec, [f"plant.contact_{side}"])
+        if ank is None or yaw is None or contact is None:
+            return none
+        feet[side] = (ank, yaw[:, 0], contact[:, 0] > 0.5)
+    if zmp is None or params is None:
+        return none
+    margins = []
+    for k in range(len(rec)):
+        rects = [foot_rectangle(a[k], params.l_ff, params.l_fb, params.foot_width, float(y[k]))
+                 for a, y, c in feet.values() if c[k]]
+        if rects:
+            margins.append(float(signed_margin(zmp[k:k + 1], support_polygon(rects))[0]))
+    if not margins:
+        return none
+    m = np.asarray(margins)
+    return {"cop_in_support_fraction": float(np.mean(m >= 0.0)),
+            "min_cop_margin_m": float(m.min())}
+
+
+def steps_completed(plan: Any, end_time: float) -> int | None:
+    """Planned swings (footsteps after the two initial ones) landed by ``end_time``."""
+    if plan is None:
+        return None
+    return int(sum(1 for f in plan.footsteps[2:] if f.t <= end_time + 1e-9))
+
+
+def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
+    """Highest stair level a foot stood on in contact: round((z_ankle − l_fh) / rise)."""
+    if scenario.plant.terrain != "stairs" or params is None or scenario.gait is None:
+        return None
+    best = 0
+    rise = scenario.gait.stair_rise
+    for side in ("right", "left"):
+        z = _cols(rec, [f"plant.ankle_{side}[3]"])
+        c = _cols(rec, [f"plant.contact_{side}"])
+        if z is None or c is None:
+            return None
+        on = c[:, 0] > 0.5
+        if on.any():
+            level = np.rint((z[on, 0] - params.l_fh) / rise)
+            best = max(best, int(min(level.max(), scenario.gait.stair_count)))
+    return best
+
+
+def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
+              wall_time: float) -> dict[str, Any]:
+    """All ``summary.json`` keys of a run (see the README's table)."""
+    rec = result.records
+    status = STATUS_OF.get(result.status, "error")
+    fallen = status == "fallen"
+    exo = scenario.is_exoskeleton
+    end = float(result.end_time)
+    sim_time = end - float(rec["time"][0]) if len(rec) else 0.0
+    out: dict[str, Any] = {
+        "status": status,
+        "reason": result.reason,
+        "controller": scenario.controller.type,
+        "terrain": scenario.plant.terrain if exo else None,
+        "base": scenario.plant.base if exo else None,
+        "algorithm": scenario.master.algorithm,
+        "comm_step_s": scenario.master.step,
+        "n_comm_steps": int(result.n_steps),
+        "sim_time_s": sim_time,
+        "wall_time_s": wall_time,
+        "real_time_factor": (sim_time / wall_time) if wall_time > 0 else None,
+        "steps_completed": steps_completed(plan, end if not fallen else end - 1e-9),
+        "stairs_climbed": stairs_climbed(rec, scenario, params),
+        "fallen": fallen if (exo or fallen) else None,
+        "fall_time_s": end if fallen else None,
+    }
+    out.update(tracking_metrics(rec, scenario.plant.n_joints, scenario.plant.position))
+    floating = exo and scenario.plant.base == "floating"
+    out.update(cop_metrics(rec, params) if floating else
+               {"cop_in_support_fraction": None, "min_cop_margin_m": None})
+    return out
