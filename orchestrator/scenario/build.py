@@ -31,7 +31,7 @@ from .system import SystemBuilder
 
 __all__ = ["Built", "build_system", "exo_fmu_path", "ensure_exo_fmu", "EXO_PARAM_KEYS"]
 
-EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction")
+EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction", "foot_width")
 """``[plant] parameters`` that also shape the nominal model (planner, controller α)."""
 _STAIR_KEYS = ("stair_count", "stair_rise", "stair_run", "stair_start")
 
@@ -116,7 +116,10 @@ def build_system(scenario: Scenario) -> Built:
                           algorithm=scenario.master.algorithm,
                           record_every=scenario.output.record_every)
     t_grid = grid(t0, h, config.n_steps)
-    ref_grid = on_grid(ref, t_grid)
+    if scenario.reference is not None:
+        ref_grid = reference_from_csv(scenario.reference.csv, n, t_grid)
+    else:
+        ref_grid = on_grid(ref, t_grid)
     path = pl.fmu if pl.fmu is not None else ensure_exo_fmu()
     system = SystemBuilder()
     try:

@@ -41,10 +41,20 @@ def resample(t_src: NDArray[np.float64], values: NDArray[np.float64],
     return np.where(exact, values[idx], out)
 
 
-def reference_from_csv(path: Path, n_joints: int) -> Reference:
+def reference_from_csv(path: Path, n_joints: int,
+                       t_grid: NDArray[np.float64] | None = None) -> Reference:
     """Read a reference CSV: ``time`` [s], ``q[i]`` [rad], optional ``dq[i]``, ``ddq[i]``.
 
-    Missing derivative columns come from a cubic spline (not-a-knot) of the positions.
+    Positions are interpolated by a cubic spline (not-a-knot) through the samples; missing
+    derivative columns are the spline's derivatives, given ones are interpolated linearly.
+    Outside the file's time span the end values are held.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    n_joints : int
+    t_grid : (N,) ndarray, optional
+        Times to evaluate at [s]; default the file's own sample times.
 
     Raises
     ------
@@ -67,18 +77,20 @@ def reference_from_csv(path: Path, n_joints: int) -> Reference:
     t = data["time"]
     if len(t) < 4 or not np.all(np.diff(t) > 0):
         raise ConfigError("reference.csv", f"{path}: need >= 4 rows with increasing time")
-    q = np.column_stack([data[f"q[{i}]"] for i in range(1, n_joints + 1)])
-    if not np.isfinite(q).all() or not np.isfinite(t).all():
+    if not all(np.isfinite(data[c]).all() for c in names):
         raise ConfigError("reference.csv", f"{path}: non-finite values")
+    q = np.column_stack([data[f"q[{i}]"] for i in range(1, n_joints + 1)])
     spline = CubicSpline(t, q, axis=0)
+    tg = t if t_grid is None else np.asarray(t_grid, dtype=float)
+    te = np.clip(tg, t[0], t[-1])
 
     def column(prefix: str, order: int) -> NDArray[np.float64]:
         cols = [f"{prefix}[{i}]" for i in range(1, n_joints + 1)]
         if all(c in names for c in cols):
-            return np.column_stack([data[c] for c in cols])
-        return spline(t, order)
+            return resample(t, np.column_stack([data[c] for c in cols]), te)
+        return spline(te, order)
 
-    return t, q, column("dq", 1), column("ddq", 2)
+    return tg, spline(te), column("dq", 1), column("ddq", 2)
 
 
 def on_grid(ref: Reference, t: NDArray[np.float64]) -> Reference:

@@ -2,7 +2,7 @@
 
 I_i·q̈_i = τ_i − b·q̇_i − mgl_i·sin(q_i), integrated with semi-implicit Euler on exact
 sub-steps of at most ``dt_sub``; ``ddq[i]`` is the mean acceleration over the last
-communication step, (q̇(t+h) − q̇(t))/h.
+communication step, (q̇(t+h) − q̇(t))/h. ``fail_at`` [s] ≥ 0: doStep raises from then on.
 """
 
 import math
@@ -21,6 +21,7 @@ class TwoJoint(Fmi2Slave):
         self.mgl = [2.0, 3.0]  # [N·m]
         self.b = 0.5  # [N·m·s/rad]
         self.dt_sub = 1e-4  # [s]
+        self.fail_at = -1.0  # [s]
         self.q0 = [0.0, 0.0]
         self.tau = [0.0, 0.0]
         self.q = [0.0, 0.0]
@@ -33,8 +34,9 @@ class TwoJoint(Fmi2Slave):
             self._reg(f"tau[{i + 1}]", "tau", i, Fmi2Causality.input, None)
             for name in ("q", "dq", "ddq"):
                 self._reg(f"{name}[{i + 1}]", name, i, Fmi2Causality.output, None)
-        self.register_variable(Real("b", causality=Fmi2Causality.parameter,
-                                    variability=Fmi2Variability.fixed))
+        for name in ("b", "fail_at"):
+            self.register_variable(Real(name, causality=Fmi2Causality.parameter,
+                                        variability=Fmi2Variability.fixed))
 
     def _reg(self, fmi_name, attr, i, causality, variability):
         def get():
@@ -52,6 +54,8 @@ class TwoJoint(Fmi2Slave):
         self.dq = [0.0] * N
 
     def do_step(self, current_time, step_size):
+        if 0.0 <= self.fail_at <= current_time:
+            raise RuntimeError(f"TwoJoint failed on purpose at t = {current_time}")
         n_sub = max(1, math.ceil(step_size / self.dt_sub - 1e-9))
         dt = step_size / n_sub
         dq_start = list(self.dq)
