@@ -1,0 +1,221 @@
+"""Property-based fuzzing of the config loaders (issue 8): load, or raise ConfigError.
+
+Random values of every type TOML can carry (and Python-only ones for the mapping entry
+points), random nested tables and arrays, near-valid numbers around the defaults, unknown
+keys and raw text: a loader must return a valid config or raise
+:class:`controller.errors.ConfigError` naming a key, never another exception, and must not
+hang (hypothesis ``deadline``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime as dt
+import math
+import tempfile
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from controller import KINDS, OVERRIDE_KEYS, make_config
+from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
+from controller.errors import ConfigError
+from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
+
+FUZZ = settings(max_examples=200, deadline=1000, derandomize=True,
+                suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+HUGE = st.sampled_from([10**400, -(10**400), 2**1024, 2**63, -(2**63) - 1])
+SCALARS = st.one_of(
+    st.booleans(), st.integers(), HUGE, st.floats(), st.floats(-2.0, 2.0),
+    st.text(max_size=12), st.sampled_from(TERRAINS + ("FLAT", "", "stairs ")),
+    st.datetimes(), st.dates(), st.times(),
+)
+WILD = st.recursive(
+    SCALARS, lambda inner: st.one_of(st.lists(inner, max_size=4),
+                                     st.dictionaries(st.text(max_size=6), inner, max_size=4)),
+    max_leaves=8)
+
+GAIT_FIELDS = {f.name: f for f in dataclasses.fields(GaitConfig)}
+GAIT_DEFAULTS = {name: f.default for name, f in GAIT_FIELDS.items()}
+
+
+def near(default: Any) -> st.SearchStrategy[Any]:
+    """Values of the default's type around it (0, negatives, ×0.1 … ×10, boundaries, huge)."""
+    if default is None:
+        return st.floats(-1.0, 2.0)
+    if isinstance(default, int):
+        return st.one_of(st.integers(-3, 3 * default + 3), HUGE)
+    if isinstance(default, float):
+        return st.one_of(st.floats(-2.0 * abs(default) - 0.1, 10.0 * abs(default) + 0.1),
+                         st.sampled_from([0.0, -0.0, default, 2 * default, default / 4,
+                                          math.inf, math.nan, math.ulp(0.0)]), HUGE)
+    return st.sampled_from(TERRAINS)
+
+
+def gait_mappings(python_only: bool) -> st.SearchStrategy[dict[str, Any]]:
+    """Partial gait tables: each known key near-valid or wild, plus unknown keys."""
+    extra = [st.none()] if python_only else []  # TOML has no null
+    values = {name: st.one_of(near(default), WILD, *extra)
+              for name, default in GAIT_DEFAULTS.items()}
+    known = st.fixed_dictionaries({}, optional=values)
+    unknown = st.dictionaries(st.text(max_size=10), WILD, max_size=2)
+    return st.tuples(known, st.one_of(st.just({}), unknown)).map(lambda kv: {**kv[1], **kv[0]})
+
+
+def check_gait(cfg: GaitConfig) -> None:
+    """A loaded GaitConfig satisfies the constraints its docstring states."""
+    assert cfg.terrain in TERRAINS
+    for name in ("steps", "stair_count"):
+        value = getattr(cfg, name)
+        assert isinstance(value, int) and not isinstance(value, bool) and value >= 0
+    for name, f in GAIT_FIELDS.items():
+        value = getattr(cfg, name)
+        if name in ("steps", "stair_count", "terrain") or value is None:
+            continue
+        assert type(value) is float and math.isfinite(value), name
+    assert 0.0 < cfg.T_d < cfg.T_c and 0.0 < cfg.dt <= cfg.T_d / 4.0
+    assert cfg.T_o is None or cfg.T_d < cfg.T_o < cfg.T_c
+    assert cfg.L is None or 0.0 < cfg.L < 2.0 * cfg.D_s
+
+
+def check_key(err: ConfigError, where: str, mapping: Mapping[str, Any]) -> None:
+    """The ConfigError names a key under ``where`` that exists or was given."""
+    assert err.key.startswith(where + "."), err.key
+    leaf = err.key[len(where) + 1:]
+    assert leaf in GAIT_FIELDS or leaf in mapping, err.key
+    assert "\n" not in str(err).strip()
+
+
+@FUZZ
+@given(mapping=gait_mappings(python_only=True), where=st.sampled_from(["gait", "walk.gait"]))
+def test_gait_from_mapping(mapping: dict[str, Any], where: str) -> None:
+    """GaitConfig.from_mapping on random tables: a valid config or a ConfigError naming a key."""
+    try:
+        cfg = GaitConfig.from_mapping(mapping, where=where)
+    except ConfigError as err:
+        check_key(err, where, mapping)
+    else:
+        check_gait(cfg)
+
+
+@FUZZ
+@given(value=st.one_of(WILD, st.none(), st.binary(max_size=8), st.just(object())))
+def test_gait_from_non_mapping(value: Any) -> None:
+    """A gait table that is not a mapping at all is a ConfigError on the table's key."""
+    if isinstance(value, Mapping):
+        value = [value]
+    try:
+        GaitConfig.from_mapping(value)
+    except ConfigError as err:
+        assert err.key == "gait"
+    else:
+        raise AssertionError(f"accepted {value!r}")
+
+
+def toml_value(value: Any) -> str:
+    """TOML text of a value (ints, floats incl. inf/nan, strings, dates, arrays, tables)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return "nan" if math.isnan(value) else "inf" if value == math.inf else \
+            "-inf" if value == -math.inf else repr(value)
+    if isinstance(value, str):
+        return '"' + "".join(f"\\u{ord(c):04x}" if c in '"\\' or ord(c) < 0x20 or ord(c) == 0x7f
+                             else c for c in value) + '"'
+    if isinstance(value, (dt.datetime, dt.date, dt.time)):
+        return value.isoformat()
+    if isinstance(value, list):
+        return "[" + ", ".join(toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{toml_value(str(k))} = {toml_value(v)}"
+                               for k, v in value.items()) + "}"
+    raise TypeError(type(value))
+
+
+@FUZZ
+@given(mapping=gait_mappings(python_only=False), table=st.booleans())
+def test_gait_toml_file(mapping: dict[str, Any], table: bool) -> None:
+    """load_gait_config on random TOML files: a valid config or a ConfigError naming the file."""
+    text = "".join(f"{toml_value(k)} = {toml_value(v)}\n" for k, v in mapping.items())
+    text = ("[gait]\n" + text) if table else text
+    tomllib.loads(text)  # the fuzz input is real TOML, so values (not syntax) are tested
+    with tempfile.TemporaryDirectory() as work:
+        path = Path(work) / "gait.toml"
+        path.write_text(text, encoding="utf-8")
+        try:
+            cfg = load_gait_config(path)
+        except ConfigError as err:
+            assert str(path) in str(err) and "\n" not in str(err).strip()
+            assert err.key.startswith("gait")
+        else:
+            check_gait(cfg)
+
+
+@FUZZ
+@given(text=st.one_of(st.text(max_size=200),
+                      st.lists(st.sampled_from(["[gait]", "[[gait]]", "T_c = ", "= 1", "T_d",
+                                                "0.8", "[", "]", "{", "}", '"', "'''", "\n",
+                                                "steps = 1e3", "terrain = stairs", "#", "."]),
+                               max_size=30).map("".join)))
+def test_gait_toml_garbage(text: str) -> None:
+    """Arbitrary text as a gait TOML file: a config or a ConfigError, never another error."""
+    with tempfile.TemporaryDirectory() as work:
+        path = Path(work) / "gait.toml"
+        path.write_text(text, encoding="utf-8")
+        try:
+            check_gait(load_gait_config(path))
+        except ConfigError as err:
+            assert str(path) in str(err) or err.key.startswith("gait")
+
+
+CTRL_NEAR = {"bandwidth": 100.0, "alpha_margin": 2.0, "s_pole_ratio": 2.0, "Kp": 3e4,
+             "Ki": 1e6, "Kd": 300.0, "alpha": 0.05, "c": 100.0, "E": 100.0, "eta": 10.0,
+             "delta": 1.0, "tau_max": 100.0}
+
+
+def ctrl_value(key: str) -> st.SearchStrategy[Any]:
+    """A controller override: near-valid scalar, per-joint list (right or wrong length), wild."""
+    if key == "eps_steps":
+        return st.one_of(st.integers(-2, 5), HUGE, WILD)
+    if key == "estimate_ddy":
+        return st.one_of(st.booleans(), WILD)
+    if key == "type":
+        return st.one_of(st.sampled_from(KINDS), WILD)
+    scalar = st.one_of(near(CTRL_NEAR[key]), st.sampled_from([math.inf, -1.0, 0.0]))
+    return st.one_of(scalar, scalar, st.lists(scalar, min_size=9, max_size=11),
+                     st.lists(scalar, max_size=3), WILD)
+
+
+@settings(FUZZ, max_examples=100)
+@given(kind=st.one_of(*[st.sampled_from(KINDS)] * 3, st.text(max_size=12)),  # 3:1 valid
+       dt=st.one_of(st.just(1e-3), st.just(1e-3), near(1e-3), WILD),
+       n_joints=st.one_of(st.just(10), st.integers(1, 4), st.integers(-2, 0)),
+       overrides=st.fixed_dictionaries(
+           {}, optional={k: ctrl_value(k) for k in OVERRIDE_KEYS + ("type",)}),
+       unknown=st.one_of(*[st.just({})] * 3, st.dictionaries(st.text(max_size=8), WILD,
+                                                              max_size=1)))
+def test_controller_make_config(kind: str, dt: Any, n_joints: int,
+                                overrides: dict[str, Any], unknown: dict[str, Any]) -> None:
+    """make_config on random kinds, dt and overrides: a valid config or a ConfigError."""
+    overrides = {**unknown, **overrides}
+    try:
+        cfg = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides)
+    except ConfigError as err:
+        assert err.key.startswith(("controller.", "tuning.")), err.key
+        assert "\n" not in str(err).strip()
+    else:
+        assert math.isfinite(cfg.dt) and cfg.dt > 0.0 and cfg.n_joints == n_joints
+        for name in ("Kp", "Ki", "Kd", "tau_max"):
+            values = getattr(cfg, name)
+            assert len(values) == n_joints and all(v >= 0.0 for v in values)
+        if isinstance(cfg, TDEiPIDConfig):
+            assert all(math.isfinite(a) and a > 0.0 for a in cfg.alpha) and cfg.eps_steps >= 1
+        if isinstance(cfg, TDEiPIDESMCConfig):
+            assert all(v > 0.0 for v in cfg.c + cfg.eta + cfg.delta)
