@@ -9,8 +9,8 @@ exact values.
 from __future__ import annotations
 
 import csv
-import fnmatch
 import os
+import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
@@ -28,8 +28,9 @@ def select_names(available: Sequence[str], patterns: Iterable[str] | None,
     available : sequence of str
         Recordable qualified names, in their natural order.
     patterns : iterable of str or None
-        Names or ``fnmatch`` patterns (``plant.q[[]*]`` matches ``plant.q[1]`` …;
-        brackets are literal when a pattern matches a name exactly). ``None`` selects all.
+        Names or wildcard patterns: ``*`` matches any text, ``?`` one character, brackets
+        are literal (``plant.q[*]`` matches ``plant.q[1]`` … ``plant.q[10]``).
+        ``None`` selects all.
     where : str
         Key named in the error.
 
@@ -48,7 +49,8 @@ def select_names(available: Sequence[str], patterns: Iterable[str] | None,
     chosen: set[str] = set()
     unmatched = []
     for p in patterns:
-        hits = [n for n in available if n == p] or fnmatch.filter(available, p)
+        rx = _wildcard(p)
+        hits = [n for n in available if rx.fullmatch(n)]
         if not hits:
             unmatched.append(p)
         chosen.update(hits)
@@ -56,6 +58,10 @@ def select_names(available: Sequence[str], patterns: Iterable[str] | None,
         raise LookupError(f"{where}: no recordable variable matches "
                           + ", ".join(repr(p) for p in unmatched))
     return [n for n in available if n in chosen]
+
+
+def _wildcard(pattern: str) -> re.Pattern[str]:
+    return re.compile(re.escape(pattern).replace(r"\*", ".*").replace(r"\?", "."))
 
 
 class Recorder:

@@ -1,0 +1,97 @@
+"""End-to-end scenarios on the exoskeleton FMU (real DART, real controllers, our master)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from orchestrator.cli import main
+from orchestrator.recording import read_csv
+from orchestrator.scenario import load_scenario, run_scenario
+
+
+def _toml(tmp_path, fmu, body: str) -> str:
+    path = tmp_path / "exo.toml"
+    path.write_text(f'[plant]\nfmu = "{fmu}"\n{body}')
+    return str(path)
+
+
+def test_fixed_base_two_seconds_with_default_controller_completes(exo_fmu, tmp_path):
+    """A 2 s fixed-base run with the default controller (tde-ipidesmc) completes and reports
+    every summary key; balance metrics do not apply to a held pelvis."""
+    out = tmp_path / "out"
+    cfg = _toml(tmp_path, exo_fmu, 'base = "fixed"\n[master]\nstop_time = 2.0\n')
+    assert main(["run", "--config", cfg, "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "completed" and s["controller"] == "tde-ipidesmc"
+    assert s["base"] == "fixed" and s["terrain"] == "flat" and s["fallen"] is False
+    assert s["n_comm_steps"] == 2000 and s["comm_step_s"] == 1e-3
+    assert s["cop_in_support_fraction"] is None and s["min_cop_margin_m"] is None
+    assert len(s["rms_error_rad"]) == 10 and len(s["peak_torque_Nm"]) == 10
+    rec = read_csv(out / "results.csv")
+    assert len(rec) == 2001 and rec["time"][-1] == 2.0
+    u = np.column_stack([rec[f"controller.u[{i}]"] for i in range(1, 11)])
+    from plant_fmu.params import ExoParams
+    assert np.all(np.abs(u) <= np.asarray(ExoParams().tau_max) + 1e-9)
+    # the plant starts where the reference starts (q0 set from the plan)
+    for i in range(1, 11):
+        assert rec[f"plant.q[{i}]"][0] == pytest.approx(rec[f"reference.q_ref[{i}]"][0],
+                                                        abs=1e-9)
+    assert (out / "tracking.png").is_file() and (out / "torque.png").is_file()
+
+
+def test_exo_run_twice_is_byte_identical(exo_fmu, tmp_path):
+    """The same exoskeleton configuration run twice gives byte-identical results.csv."""
+    cfg = _toml(tmp_path, exo_fmu, 'base = "fixed"\n[master]\nstop_time = 0.3\n'
+                                   '[output]\nfigures = false\n')
+    data = []
+    for name in ("a", "b"):
+        assert main(["run", "--config", cfg, "--out", str(tmp_path / name)]) == 0
+        data.append((tmp_path / name / "results.csv").read_bytes())
+    assert data[0] == data[1] and len(data[0]) > 10_000
+
+
+def test_floating_base_without_torque_stops_fallen(exo_fmu, tmp_path, capsys):
+    """With zero gains the floating exoskeleton falls: the run stops at the first tick the
+    plant reports `fallen`, status fallen, exit 1, results up to that time written."""
+    out = tmp_path / "out"
+    cfg = _toml(tmp_path, exo_fmu, '[controller]\ntype = "pid"\nKp = 0.0\nKi = 0.0\n'
+                                   'Kd = 0.0\n[master]\nstop_time = 4.0\n'
+                                   '[output]\nfigures = false\n')
+    assert main(["run", "--config", cfg, "--out", str(out)]) == 1
+    assert "fallen" in capsys.readouterr().err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "fallen" and s["fallen"] is True
+    assert 0.0 < s["fall_time_s"] < 4.0
+    rec = read_csv(out / "results.csv")
+    assert rec["time"][-1] == s["fall_time_s"]
+    assert rec["plant.fallen"][-1] == 1 and np.all(rec["plant.fallen"][:-1] == 0)
+    assert np.all(rec["controller.u[1]"] == 0.0)
+
+
+def test_default_scenario_is_floating_flat_esmc_planned_gait():
+    """`exocosim run` without options: floating base, flat, tde-ipidesmc, planner, h = 1 ms."""
+    sc = load_scenario(None)
+    assert sc.plant.base == "floating" and sc.plant.terrain == "flat"
+    assert sc.controller.type == "tde-ipidesmc" and sc.master.step == 1e-3
+    assert sc.gait is not None and sc.reference is None and sc.gait.steps >= 10
+    stairs = load_scenario(None, {"plant": {"terrain": "stairs"}, "gait": {"steps": 4}})
+    assert stairs.gait.terrain == "stairs" and stairs.gait.steps == 4
+
+
+def test_push_reaches_the_plant(exo_fmu, tmp_path):
+    """A [disturbance] push is applied to F_ext only during its window."""
+    cfg = _toml(tmp_path, exo_fmu, 'base = "fixed"\n[master]\nstop_time = 0.05\n'
+                                   '[disturbance]\npush_force = 50.0\n'
+                                   'push_direction = [1.0, 0.0, 0.0]\npush_time = 0.01\n'
+                                   'push_duration = 0.02\n[output]\nfigures = false\n'
+                                   'record = ["plant.F_ext[1]", "push.F[*]"]\n')
+    sr = run_scenario(load_scenario(cfg))
+    assert sr.result.status == "completed"
+    rec = sr.result.records
+    on = (rec["time"] >= 0.01 - 1e-12) & (rec["time"] < 0.03 - 1e-12)
+    np.testing.assert_array_equal(rec["plant.F_ext[1]"], np.where(on, 50.0, 0.0))
+    assert rec.dtype.names == ("time", "push.F[1]", "push.F[2]", "push.F[3]",
+                               "plant.F_ext[1]")
