@@ -21,6 +21,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     # each module appends itself here when it lands
     "simulate",
     "run",
+    "sweep",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,

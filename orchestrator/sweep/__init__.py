@@ -1,0 +1,24 @@
+"""Sweeps, robustness studies and Monte-Carlo draws of scenarios, run on Dask.
+
+``load_sweep_spec(path)`` reads a spec (:mod:`.spec`); ``plan_runs(spec)`` expands it into
+runs with stable ids and ``validate_runs`` checks every run's scenario before anything runs
+(:mod:`.plan`); ``dask_client`` gives an embedded ``LocalCluster`` or connects to an
+existing scheduler (:mod:`.cluster`); ``run_sweep`` runs them, one full co-simulation per
+Dask task in a worker process, and writes ``DIR/sweep.csv`` (:mod:`.execute`,
+:mod:`.table`); ``write_sweep_report`` aggregates and plots (:mod:`.report`).
+"""
+
+from .cluster import dask_client, default_workers
+from .distributions import Distribution, parse_distribution
+from .errors import SchedulerUnreachableError
+from .execute import SweepOutcome, run_sweep
+from .plan import RunTask, plan_runs, run_id_of, validate_runs
+from .spec import SweepSpec, load_sweep_spec, sweep_spec_from_mapping
+from .table import flatten_summary, read_sweep_csv, write_sweep_csv
+from .worker import execute_run
+
+__all__ = ["dask_client", "default_workers", "Distribution", "parse_distribution",
+           "SchedulerUnreachableError", "SweepOutcome", "run_sweep", "RunTask", "plan_runs",
+           "run_id_of", "validate_runs", "SweepSpec", "load_sweep_spec",
+           "sweep_spec_from_mapping", "flatten_summary", "read_sweep_csv", "write_sweep_csv",
+           "execute_run"]

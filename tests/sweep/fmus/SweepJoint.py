@@ -1,0 +1,63 @@
+"""Test FMU of the sweep tests: one torque-driven gravity pendulum that can fail or crash.
+
+I·q̈ = τ − b·q̇ − mgl·sin(q), semi-implicit Euler on exact sub-steps of at most 1e-4 s;
+``ddq[1]`` is the mean acceleration over the last communication step.
+``fail_at`` [s] ≥ 0: doStep raises (fmi2Error) from then on.
+``crash_at`` [s] ≥ 0: doStep ends the whole host process with ``os._exit(3)`` (a real crash
+of the Dask worker), but only while the file ``crash_flag`` exists (it is removed first,
+so the crash happens once; empty ``crash_flag`` = crash every time).
+"""
+
+import math
+import os
+
+from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
+
+
+class SweepJoint(Fmi2Slave):
+    description = "one torque-driven pendulum that can fail or crash (exocosim sweep test)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.I = 1.0  # [kg·m²]
+        self.mgl = 2.0  # [N·m]
+        self.b = 0.5  # [N·m·s/rad]
+        self.fail_at = -1.0  # [s]
+        self.crash_at = -1.0  # [s]
+        self.crash_flag = ""
+        self.tau = 0.0
+        self.q = 0.0
+        self.dq = 0.0
+        self.ddq = 0.0
+        for name in ("I", "mgl", "b", "fail_at", "crash_at"):
+            self.register_variable(Real(name, causality=Fmi2Causality.parameter,
+                                        variability=Fmi2Variability.fixed))
+        self.register_variable(String("crash_flag", causality=Fmi2Causality.parameter,
+                                      variability=Fmi2Variability.fixed))
+        self.register_variable(Real("tau[1]", causality=Fmi2Causality.input,
+                                    getter=lambda: self.tau, setter=self._set_tau))
+        for name in ("q", "dq", "ddq"):
+            self.register_variable(Real(f"{name}[1]", causality=Fmi2Causality.output,
+                                        getter=(lambda n=name: getattr(self, n))))
+
+    def _set_tau(self, value):
+        self.tau = value
+
+    def do_step(self, current_time, step_size):
+        if 0.0 <= self.fail_at <= current_time:
+            raise RuntimeError(f"SweepJoint failed on purpose at t = {current_time}")
+        if 0.0 <= self.crash_at <= current_time:
+            if not self.crash_flag:
+                os._exit(3)
+            if os.path.exists(self.crash_flag):
+                os.remove(self.crash_flag)
+                os._exit(3)
+        n_sub = max(1, math.ceil(step_size / 1e-4 - 1e-9))
+        dt = step_size / n_sub
+        dq_start = self.dq
+        for _ in range(n_sub):
+            acc = (self.tau - self.b * self.dq - self.mgl * math.sin(self.q)) / self.I
+            self.dq += dt * acc
+            self.q += dt * self.dq
+        self.ddq = (self.dq - dq_start) / step_size
+        return True
