@@ -292,11 +292,18 @@ class Master:
         rec = Recorder(self.record_names, self._rec_dtypes, n // every + 2)
         V = np.zeros(self._n_values)
         jacobi = cfg.algorithm == "jacobi"
-        inproc = [(c, self._gather[c.name], self._slices[c.name])
+        def gather(c: Component) -> np.ndarray | None:
+            g = self._gather[c.name]
+            return g if len(g) else None  # None: nothing to copy in
+
+        inproc = [(c, gather(c), self._slices[c.name])
                   for c in self.components if c.in_process]
-        fmus = [(c, self._gather[c.name], self._slices[c.name])
+        fmus = [(c, gather(c), self._slices[c.name])
                 for c in self.components if not c.in_process]
-        rec_idx, stops = self._rec_idx, self._stop
+        stops = self._stop
+        rec_idx: np.ndarray | slice = self._rec_idx
+        if np.array_equal(self._rec_idx, np.arange(self._n_values)):
+            rec_idx = slice(None)  # recording everything, in order: no gather needed
         t0, h = cfg.start_time, cfg.step
         status, reason, signal, err = "completed", "", None, None
         k, t, current = 0, t0, None
@@ -319,8 +326,9 @@ class Master:
                 src = V.copy() if jacobi else V
                 for c, g, sl in inproc:
                     current = c
-                    c.u[:] = src[g]
-                    c.write_inputs()
+                    if g is not None:
+                        c.u[:] = src[g]
+                        c.write_inputs()
                     if not c.do_step(t, h):
                         status, reason = "discarded", f"{c.name} ended the run at t = {t:.6f} s"
                         break
@@ -336,7 +344,7 @@ class Master:
                     rec.append(t, V[rec_idx])
                 if signal is not None:
                     break
-                if not np.isfinite(V).all():
+                if not math.isfinite(V.sum()) and not np.isfinite(V).all():
                     bad = self._value_names[int(np.flatnonzero(~np.isfinite(V))[0])]
                     comp = split_name(bad)[0]
                     raise ComponentError(comp, f"output {bad} is not finite", time=t)
@@ -344,12 +352,14 @@ class Master:
                     break
                 if jacobi:
                     for c, g, sl in fmus:
-                        c.u[:] = src[g]
+                        if g is not None:
+                            c.u[:] = src[g]
                 for c, g, sl in fmus:
                     current = c
-                    if not jacobi:
-                        c.u[:] = V[g]
-                    c.write_inputs()
+                    if g is not None:
+                        if not jacobi:
+                            c.u[:] = V[g]
+                        c.write_inputs()
                     if not c.do_step(t, h):
                         status = "discarded"
                         reason = f"{c.name}: fmi2DoStep returned fmi2Discard at t = {t:.6f} s"
