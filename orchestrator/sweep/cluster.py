@@ -75,8 +75,10 @@ def dask_client(*, workers: int | None = None, scheduler: str | None = None,
     if n < 1:
         raise ValueError(f"--workers must be >= 1, got {n}")
     with dask.config.set(DASK_CONFIG):
+        # no dashboard; the scheduler's small HTTP server (health routes) on a free port
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.CRITICAL)
+                               dashboard_address=None, silence_logs=logging.CRITICAL,
+                               scheduler_kwargs={"dashboard_address": ":0"})
         try:
             client = Client(cluster)
             try:

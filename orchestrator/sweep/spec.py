@@ -37,7 +37,7 @@ import numpy as np
 
 from controller.errors import ConfigError
 
-from .distributions import Distribution, is_distribution, parse_distribution
+from .distributions import Distribution, parse_distribution
 from .errors import spec_error
 from .paths import flatten_leaves, split_path
 
@@ -50,6 +50,18 @@ _RESULTS = ("summary", "all")
 
 def _is_range(value: Any) -> bool:
     return isinstance(value, Mapping) and set(value) == _RANGE_KEYS
+
+
+def _is_grid_leaf(value: Any) -> bool:
+    """A grid table of scalars only is a value (a range, checked later), not a sub-path."""
+    return isinstance(value, Mapping) and bool(value) and all(
+        not isinstance(v, (Mapping, list)) for v in value.values())
+
+
+def _is_random_leaf(value: Any) -> bool:
+    """A random table without sub-tables is a distribution, not a sub-path."""
+    return isinstance(value, Mapping) and bool(value) and all(
+        not isinstance(v, Mapping) for v in value.values())
 
 
 def _grid_values(path: str, value: Any) -> tuple[Any, ...]:
@@ -176,7 +188,7 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
     for path in fixed:
         _check_path(source, "set", path)
     grid = []
-    for path, value in flatten_leaves(data.get("grid", {}), _is_range):
+    for path, value in flatten_leaves(data.get("grid", {}), _is_grid_leaf):
         _check_path(source, "grid", path)
         grid.append((path, _grid_values(path, value)))
     if "grid" in data and not grid:
@@ -190,7 +202,7 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
             raise ConfigError("random.count", f"must be a whole number >= 1, got {count!r}")
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ConfigError("random.seed", f"must be a whole number >= 0, got {seed!r}")
-        for path, value in flatten_leaves(rnd, is_distribution):
+        for path, value in flatten_leaves(rnd, _is_random_leaf):
             _check_path(source, "random", path)
             dists.append(parse_distribution(path, value))
         if not dists:

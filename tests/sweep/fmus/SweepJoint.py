@@ -4,8 +4,8 @@ I·q̈ = τ − b·q̇ − mgl·sin(q), semi-implicit Euler on exact sub-steps o
 ``ddq[1]`` is the mean acceleration over the last communication step.
 ``fail_at`` [s] ≥ 0: doStep raises (fmi2Error) from then on.
 ``crash_at`` [s] ≥ 0: doStep ends the whole host process with ``os._exit(3)`` (a real crash
-of the Dask worker), but only while the file ``crash_flag`` exists (it is removed first,
-so the crash happens once; empty ``crash_flag`` = crash every time).
+of the Dask worker), but only if the file ``crash_flag`` exists (it is removed first, so
+the crash happens once and a rerun completes).
 """
 
 import math
@@ -47,9 +47,7 @@ class SweepJoint(Fmi2Slave):
         if 0.0 <= self.fail_at <= current_time:
             raise RuntimeError(f"SweepJoint failed on purpose at t = {current_time}")
         if 0.0 <= self.crash_at <= current_time:
-            if not self.crash_flag:
-                os._exit(3)
-            if os.path.exists(self.crash_flag):
+            if self.crash_flag and os.path.exists(self.crash_flag):
                 os.remove(self.crash_flag)
                 os._exit(3)
         n_sub = max(1, math.ceil(step_size / 1e-4 - 1e-9))

@@ -1,0 +1,142 @@
+"""Sweeps on a real 2-worker LocalCluster: equal to in-process runs, failures, crash, resume."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from orchestrator.cli import main
+from orchestrator.scenario import run_scenario, scenario_from_mapping
+from orchestrator.sweep import (
+    load_sweep_spec,
+    plan_runs,
+    read_sweep_csv,
+    run_sweep,
+    validate_runs,
+)
+
+from .conftest import write_base
+
+TIMING_KEYS = ("wall_time_s", "real_time_factor")
+
+
+def _spec(directory: Path, body: str) -> Path:
+    path = directory / "spec.toml"
+    path.write_text('base = "base.toml"\n' + body)
+    return path
+
+
+def _cell(x: object) -> str:
+    """How sweep.csv writes a metric (repr of floats, empty for null)."""
+    if x is None:
+        return ""
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    return repr(x) if isinstance(x, float) else str(x)
+
+
+def test_sweep_rows_equal_in_process_runs(sweep_fmu, tmp_path, client):
+    """6 runs on 2 Dask workers give exactly the summaries of the same runs done in-process."""
+    write_base(tmp_path, sweep_fmu)
+    spec = load_sweep_spec(_spec(tmp_path, """
+[grid]
+"controller.type" = ["pid", "tde-ipidesmc"]
+"plant.parameters.mgl" = { start = 1.0, stop = 3.0, num = 3 }
+"""))
+    tasks = plan_runs(spec)
+    validate_runs(spec, tasks)
+    out = tmp_path / "out"
+    outcome = run_sweep(client, tasks, out, spec.varied)
+    assert len(outcome.rows) == 6 and outcome.count("completed") == 6
+    csv_rows = {r["run_id"]: r for r in read_sweep_csv(out / "sweep.csv")}
+    assert [r["run_id"] for r in read_sweep_csv(out / "sweep.csv")] == [t.run_id for t in tasks]
+    for task in tasks:
+        alone = run_scenario(scenario_from_mapping(task.document,
+                                                   base_dir=Path(task.base_dir))).summary
+        mine = json.loads((out / "runs" / task.run_id / "summary.json").read_text())
+        for key, value in alone.items():
+            if key in TIMING_KEYS:
+                continue
+            assert mine[key] == (None if isinstance(value, float) and not math.isfinite(value)
+                                 else value), key
+        row = csv_rows[task.run_id]
+        assert row["controller.type"] == task.values_dict["controller.type"]
+        assert float(row["plant.parameters.mgl"]) == task.values_dict["plant.parameters.mgl"]
+        assert row["rms_error_rad[1]"] == _cell(alone["rms_error_rad"][0])
+        assert row["peak_torque_Nm[1]"] == _cell(alone["peak_torque_Nm"][0])
+
+
+def test_failures_and_a_killed_worker_are_recorded_and_resume_finishes_them(
+        sweep_fmu, tmp_path, client):
+    """A raising run is 'failed', a worker killed by os._exit is 'crashed', the others
+    complete; --resume reruns only those two and leaves finished runs untouched."""
+    write_base(tmp_path, sweep_fmu)
+    (tmp_path / "broken.csv").write_text("time,q[1]\n0.0,not-a-number\n")
+    flag = tmp_path / "crash.flag"
+    flag.write_text("crash once")
+    spec = load_sweep_spec(_spec(tmp_path, f"""
+[set]
+"plant.parameters.crash_at" = 0.1
+[grid]
+"plant.parameters.crash_flag" = ["{tmp_path / 'absent.flag'}", "{flag}"]
+"reference.csv" = ["ref.csv", "broken.csv"]
+"controller.type" = ["pid", "tde-ipid"]
+"""))
+    tasks = plan_runs(spec)
+    out = tmp_path / "out"
+    first = run_sweep(client, tasks, out, spec.varied)
+    by_status: dict[str, list[str]] = {}
+    for row in first.rows:
+        by_status.setdefault(row["status"], []).append(row["run_id"])
+    # (absent, ref) × 2 controllers complete; broken.csv × 4 fail; (flag, ref): one crashes,
+    # the other runs after the flag is gone (or before it is reached) and completes
+    assert len(by_status["failed"]) == 4
+    assert len(by_status["crashed"]) == 1
+    assert len(by_status["completed"]) == 3
+    rows = {r["run_id"]: r for r in read_sweep_csv(out / "sweep.csv")}
+    crashed = by_status["crashed"][0]
+    assert rows[crashed]["status"] == "crashed" and "died" in rows[crashed]["error"]
+    assert rows[crashed]["rms_error_rad[1]"] == ""
+    assert not flag.exists()
+    for rid in by_status["failed"]:
+        assert "broken.csv" in rows[rid]["reference.csv"] and rows[rid]["error"]
+        assert not (out / "runs" / rid / "summary.json").exists()
+    for rid in by_status["completed"]:
+        assert float(rows[rid]["rms_error_rad[1]"]) > 0.0
+    stamps = {rid: (out / "runs" / rid / "summary.json").stat().st_mtime_ns
+              for rid in by_status["completed"]}
+
+    assert main(["sweep", str(spec.source), "--out", str(out), "--resume", "--workers", "2",
+                 "--no-plots"]) == 1  # the broken.csv runs still fail
+    rows = {r["run_id"]: r for r in read_sweep_csv(out / "sweep.csv")}
+    assert rows[crashed]["status"] == "completed"
+    assert sorted(r["status"] for r in rows.values()) == ["completed"] * 4 + ["failed"] * 4
+    for rid, stamp in stamps.items():
+        assert (out / "runs" / rid / "summary.json").stat().st_mtime_ns == stamp
+
+
+def test_a_row_reruns_alone_from_its_run_toml(sweep_fmu, tmp_path, client):
+    """`exocosim run --config runs/<id>/run.toml` reproduces a Monte-Carlo row's metrics."""
+    write_base(tmp_path, sweep_fmu)
+    spec = load_sweep_spec(_spec(tmp_path, """
+[set]
+"disturbance.noise_q" = 1e-4
+[random]
+count = 2
+seed = 5
+"plant.parameters.b" = { uniform = [0.1, 1.0] }
+"""))
+    tasks = plan_runs(spec)
+    out = tmp_path / "out"
+    outcome = run_sweep(client, tasks, out, [p for p, _ in tasks[0].values])
+    row = read_sweep_csv(out / "sweep.csv")[1]
+    assert row["seed"] == "5" and row["draw"] == "1"
+    alone = tmp_path / "alone"
+    assert main(["run", "--config", str(out / "runs" / row["run_id"] / "run.toml"),
+                 "--out", str(alone)]) == 0
+    s = json.loads((alone / "summary.json").read_text())
+    assert _cell(s["rms_error_rad"][0]) == row["rms_error_rad[1]"]
+    assert outcome.rows[1]["values"]["plant.parameters.b"] == float(row["plant.parameters.b"])
