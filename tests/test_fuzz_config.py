@@ -18,13 +18,16 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from controller import KINDS, OVERRIDE_KEYS, make_config
 from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
 from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
+from orchestrator.master import ALGORITHMS
+from orchestrator.scenario import load_scenario, scenario_from_mapping
+from orchestrator.scenario.config import BASES, SECTIONS
 
 FUZZ = settings(max_examples=200, deadline=1000, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -219,3 +222,136 @@ def test_controller_make_config(kind: str, dt: Any, n_joints: int,
             assert all(math.isfinite(a) and a > 0.0 for a in cfg.alpha) and cfg.eps_steps >= 1
         if isinstance(cfg, TDEiPIDESMCConfig):
             assert all(v > 0.0 for v in cfg.c + cfg.eta + cfg.delta)
+
+
+PATHS = st.one_of(st.sampled_from(["plant.fmu", "/abs/p.fmu", "~/p.fmu", "~nosuchuser/p.fmu",
+                                   "", " ", "sub/../x.csv", "a\\b"]), st.text(max_size=10))
+PATTERNS = st.sampled_from(["q[{i}]", "x_{i}", "{i}", "q", "{j}", "{i}{", "{0}{i}", "{x}{i}",
+                            "{i:>3}", "{i!r}"])
+SCENARIO_KEYS: dict[str, dict[str, st.SearchStrategy[Any]]] = {
+    "plant": {"fmu": PATHS, "n_joints": st.one_of(st.integers(-1, 12), HUGE),
+              "parameters": st.dictionaries(st.text(max_size=6), WILD, max_size=3),
+              "position": PATTERNS, "velocity": PATTERNS, "acceleration": PATTERNS,
+              "torque": PATTERNS, "base": st.sampled_from(BASES + ("free",)),
+              "terrain": st.sampled_from(TERRAINS + ("ice",))},
+    "reference": {"csv": PATHS},
+    "controller": {k: ctrl_value(k) for k in OVERRIDE_KEYS + ("type",)},
+    "master": {"step": near(1e-3), "stop_time": near(2.0),
+               "algorithm": st.sampled_from(ALGORITHMS + ("newton",))},
+    "disturbance": {"push_force": near(50.0), "push_time": near(1.0),
+                    "push_duration": near(0.1), "noise_q": near(1e-3), "noise_ddq": near(0.1),
+                    "seed": st.one_of(st.integers(-2, 2**40), HUGE),
+                    "push_direction": st.lists(st.one_of(near(1.0), st.just(1e200)),
+                                               min_size=2, max_size=4)},
+    "output": {"dir": PATHS, "record": st.lists(st.text(max_size=8), max_size=3),
+               "record_every": st.integers(-1, 5), "figures": st.booleans(),
+               "animate": st.booleans()},
+}
+
+
+def section(name: str) -> st.SearchStrategy[Any]:
+    """One scenario section: known keys near-valid or wild, sometimes an unknown key or junk."""
+    if name == "gait":
+        known = gait_mappings(python_only=False)
+    else:
+        known = st.fixed_dictionaries(
+            {}, optional={k: st.one_of(v, v, WILD) for k, v in SCENARIO_KEYS[name].items()})
+    return st.one_of(known, known, known, WILD)
+
+
+DOCUMENTS = st.fixed_dictionaries(
+    {}, optional={name: section(name) for name in SECTIONS}).flatmap(
+    lambda doc: st.one_of(st.just(doc), st.just(doc),
+                          st.dictionaries(st.text(max_size=8), WILD, max_size=1).map(
+                              lambda junk: {**junk, **doc})))
+
+
+def check_scenario_error(err: ConfigError, doc: Mapping[str, Any]) -> None:
+    """The ConfigError names a section (or the document) and is one line."""
+    head = err.key.split(".", 1)[0].split("[", 1)[0]
+    assert head in SECTIONS or err.key in doc or head in doc or head in ("scenario", "tuning"), \
+        err.key
+    assert "\n" not in str(err).strip()
+
+
+def check_scenario(sc: Any) -> None:
+    """A loaded scenario satisfies its sections' stated constraints and is usable."""
+    assert (sc.gait is None) != (sc.reference is None)
+    if sc.gait is not None:
+        check_gait(sc.gait)
+    assert math.isfinite(sc.master.step) and sc.master.step > 0.0
+    assert abs(math.hypot(*sc.disturbance.push_direction) - 1.0) < 1e-9
+    assert sc.plant.n_joints >= 1 and sc.output.record_every >= 1
+    for kind in ("position", "velocity", "acceleration", "torque"):
+        assert isinstance(sc.plant.name(kind, 1), str)
+
+
+@settings(FUZZ, max_examples=150)
+@example(doc={"plant": {"fmu": "~nosuchuser/p.fmu"}})  # known inputs that broke the loader
+@example(doc={"plant": {"position": "{x}{i}"}})
+@example(doc={"disturbance": {"push_direction": [1e200, 0.0, 0.0]}})
+@example(doc={"master": {"step": 10**400}})
+@given(doc=DOCUMENTS)
+def test_scenario_from_mapping(doc: dict[str, Any]) -> None:
+    """scenario_from_mapping on random documents: a usable Scenario or a ConfigError."""
+    try:
+        sc = scenario_from_mapping(doc)
+    except ConfigError as err:
+        check_scenario_error(err, doc)
+    else:
+        check_scenario(sc)
+
+
+def toml_document(doc: Mapping[str, Any]) -> str:
+    """TOML text of a document: top-level scalars first, then one [table] per mapping."""
+    tables = {k: v for k, v in doc.items() if isinstance(v, dict)}
+    lines = [f"{toml_value(k)} = {toml_value(v)}" for k, v in doc.items() if k not in tables]
+    for name, table in tables.items():
+        lines.append(f"[{toml_value(name)}]")
+        lines += [f"{toml_value(k)} = {toml_value(v)}" for k, v in table.items()]
+    return "\n".join(lines) + "\n"
+
+
+def no_nulls(value: Any) -> bool:
+    """Whether a value is representable in TOML (no None anywhere)."""
+    if isinstance(value, dict):
+        return all(no_nulls(v) for v in value.values())
+    if isinstance(value, list):
+        return all(no_nulls(v) for v in value)
+    return value is not None
+
+
+@settings(FUZZ, max_examples=100)
+@given(doc=DOCUMENTS.filter(no_nulls))
+def test_scenario_toml_file(doc: dict[str, Any]) -> None:
+    """load_scenario on random TOML files: a usable Scenario or a ConfigError naming the file."""
+    text = toml_document(doc)
+    tomllib.loads(text)  # the input is real TOML
+    with tempfile.TemporaryDirectory() as work:
+        path = Path(work) / "scenario.toml"
+        path.write_text(text, encoding="utf-8")
+        try:
+            sc = load_scenario(path)
+        except ConfigError as err:
+            check_scenario_error(err, doc)
+            assert str(err).startswith(str(path))
+        else:
+            check_scenario(sc)
+
+
+@FUZZ
+@example(text="[plant]\nn_joints = " + "[" * 1000 + "]" * 1000)
+@example(text=b"\xff\xfe[plant]".decode("latin-1"))
+@given(text=st.one_of(st.text(max_size=300), st.lists(st.sampled_from(
+    ["[plant]", "[gait]", "[controller]", "[[master]]", "type = ", '"pid"', "step = 0",
+     "n_joints = 2", "[reference]", "csv = 'x.csv'", "\n", "=", "{", "}", "[", "]", "'",
+     "#", "inf", "-0.0", "1e999", "steps = -1"]), max_size=40).map("".join)))
+def test_scenario_toml_garbage(text: str) -> None:
+    """Arbitrary text as a scenario file: a Scenario or a ConfigError, never another error."""
+    with tempfile.TemporaryDirectory() as work:
+        path = Path(work) / "scenario.toml"
+        path.write_text(text, encoding="utf-8")
+        try:
+            check_scenario(load_scenario(path))
+        except ConfigError as err:
+            assert str(err).startswith(str(path)) and "\n" not in str(err).strip()
