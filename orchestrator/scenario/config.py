@@ -4,7 +4,8 @@ Sections: ``[plant]``, ``[gait]`` *or* ``[reference]``, ``[controller]``, ``[mas
 ``[disturbance]``, ``[output]``, plus the sections registered by extensions
 (:mod:`.extensions`). Unknown sections and keys raise
 :class:`~controller.errors.ConfigError` whose message starts with the file and names the key.
-Relative paths are resolved against the TOML file's directory. TOML is read only here.
+Relative input paths (``plant.fmu``, ``reference.csv``) are resolved against the TOML file's
+directory, ``output.dir`` against the working directory. TOML is read only here.
 """
 
 from __future__ import annotations
@@ -299,8 +300,8 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
     disturbance = DisturbanceSection(**d)
     o = dict(sec["output"])
     chk.reject_unknown("output", o, ("dir", "record", "record_every", "figures", "animate"))
-    if "dir" in o:
-        o["dir"] = _path("output.dir", o["dir"], base)
+    if "dir" in o:  # relative to the working directory, not to the file
+        o["dir"] = Path(chk.string("output.dir", o["dir"])).expanduser()
     if "record" in o:
         o["record"] = chk.string_list("output.record", o["record"])
     output = OutputSection(**o)

@@ -1,0 +1,35 @@
+"""The scenario files under examples/ load, and the own-FMU example runs as documented."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+from pythonfmu.builder import FmuBuilder
+
+from orchestrator.cli import main
+from orchestrator.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = sorted((ROOT / "examples").rglob("*.toml"))
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_loads(path):
+    """Every example scenario is valid (all sections and keys known, values in range)."""
+    sc = load_scenario(path)
+    assert sc.source == path
+
+
+def test_own_fmu_example_runs_as_documented(tmp_path, monkeypatch):
+    """The own-FMU example runs after building its FMU with pythonfmu, as its comment says."""
+    work = tmp_path / "own_fmu"
+    shutil.copytree(ROOT / "examples" / "own_fmu", work)
+    FmuBuilder.build_FMU(ROOT / "tests/orchestrator/fmus/TwoJoint.py", dest=work)
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "--config", str(work / "two_joint.toml"), "--controller",
+                 "tde-ipid", "--no-figures"]) == 0
+    s = json.loads((tmp_path / "results/own_fmu/summary.json").read_text())
+    assert s["status"] == "completed" and max(s["rms_error_rad"]) < 0.005
