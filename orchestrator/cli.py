@@ -22,6 +22,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "simulate",
     "run",
     "sweep",
+    "optimize_gait",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,
