@@ -1,28 +1,20 @@
 """Safe extraction and validation of untrusted FMU archives (FMI 2.0 Co-Simulation only).
 
-An FMU is a zip archive. Unpacking one naively (``zipfile.extractall``, which fmpy's
-``extract`` uses) trusts its entry names, types and sizes. :func:`extract_fmu` instead
+``zipfile.extractall`` (which ``fmpy.extract`` uses) trusts an archive's entry names, types
+and sizes. :func:`extract_fmu` instead (1) checks every entry **before writing anything**
+(absolute paths, drive letters, ``..``/``.``/empty components, backslashes, control
+characters, symlinks and special files, duplicates, files used as directories,
+encryption, overlapping data, entry count, declared size, compression ratio); (2) checks
+``modelDescription.xml`` inside the archive (bounded size, hardened parser, no DOCTYPE,
+FMI 2.0, ``CoSimulation``, plain ``modelIdentifier``, a binary for this platform);
+(3) extracts into an empty private ``dest`` through directory descriptors with
+``O_NOFOLLOW | O_EXCL``, streaming each entry up to its declared size; (4) verifies that
+exactly the archive's files, none a link, were written inside ``dest``; (5) returns
+``fmpy.read_model_description(dest)``. Every failure is an :class:`FMUArchiveError`
+(``ValueError``) whose one-line message names the archive and the entry.
 
-1. checks the whole archive **before writing anything**: it must be a zip; no entry may be
-   absolute, carry a drive letter or ``:``, a backslash, a control character, an empty,
-   ``.`` or ``..`` path component; no symlinks or other special files (the Unix mode in the
-   entry's ``external_attr``); no duplicate names, no file used as a directory; no
-   encryption or unknown compression; no overlapping entries; entry count, declared
-   unpacked size and compression ratio within :class:`ArchiveLimits`;
-2. reads ``modelDescription.xml`` from the archive (bounded size, hardened parser, no
-   DOCTYPE) and requires FMI 2.0, a ``CoSimulation`` element with a plain
-   ``modelIdentifier`` and an entry ``binaries/<platform>/<modelIdentifier><ext>`` for this
-   platform (``fmpy.platform``, ``fmpy.sharedLibraryExtension``);
-3. extracts into ``dest`` (an existing, empty directory not writable by others) through
-   directory file descriptors with ``O_NOFOLLOW | O_EXCL``, so no link is ever followed and
-   nothing is overwritten, streaming each entry and stopping at its declared size;
-4. walks ``dest`` and verifies that exactly the expected regular files and directories,
-   all inside ``dest``, were written;
-5. returns ``fmpy.read_model_description(dest)``.
-
-Every failure raises :class:`FMUArchiveError` (a ``ValueError``) whose one-line message
-names the archive and the offending entry. Extraction does not make an FMU safe to *run*:
-loading it executes its native code (and, for pythonfmu FMUs, its Python) in this process.
+None of this makes an FMU safe to *run*: loading it executes its native code (and, for
+pythonfmu FMUs, its Python) in this process.
 """
 
 from __future__ import annotations
@@ -105,6 +97,10 @@ class FMUArchiveError(ValueError):
         more = len(self.problems) - 1
         tail = f" (and {more} more problem{'s' if more > 1 else ''})" if more else ""
         super().__init__(f"{self.path}: {where}{self.problem}{tail}")
+
+    def __reduce__(self) -> tuple[type, tuple[str, tuple[tuple[str | None, str], ...]]]:
+        """Pickle with the constructor's arguments (errors cross process boundaries)."""
+        return (type(self), (self.path, self.problems))
 
 
 @dataclass(frozen=True, kw_only=True)

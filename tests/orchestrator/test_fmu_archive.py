@@ -430,3 +430,14 @@ def test_mangled_model_description_fails_cleanly(real_fmu: Path, tmp_path: Path,
             assert "\n" not in str(err) and os.listdir(dest) == []
         else:
             assert md.fmiVersion == "2.0" and md.coSimulation is not None
+
+
+def test_error_pickles(real_fmu: Path, box: Path, tmp_path: Path) -> None:
+    """FMUArchiveError survives pickling with all its data (workers send errors back)."""
+    import pickle
+    fmu = variant(real_fmu, tmp_path / "p.fmu", extra=[("../a", b""), ("/b", b"")])
+    err = rejected(fmu, box, tmp_path)
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is FMUArchiveError and str(back) == str(err)
+    assert (back.path, back.entry, back.problem, back.problems) == \
+        (err.path, err.entry, err.problem, err.problems)
