@@ -441,3 +441,17 @@ def test_error_pickles(real_fmu: Path, box: Path, tmp_path: Path) -> None:
     assert type(back) is FMUArchiveError and str(back) == str(err)
     assert (back.path, back.entry, back.problem, back.problems) == \
         (err.path, err.entry, err.problem, err.problems)
+
+
+def test_cli_rejects_zip_slip(real_fmu: Path, tmp_path: Path,
+                              capsys: pytest.CaptureFixture[str]) -> None:
+    """`exocosim simulate` on a zip-slip FMU exits 1 with one line naming the entry."""
+    from orchestrator.cli import main
+    fmu = variant(real_fmu, tmp_path / "slip.fmu", extra=[("../../slipped.txt", b"x")])
+    before = sorted(tmp_path.parent.iterdir())
+    status = main(["simulate", str(fmu), "--stop", "0.01", "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err.strip()
+    assert status == 1 and len(err.splitlines()) == 1
+    assert "'../../slipped.txt'" in err and "'..' path component" in err
+    assert sorted(tmp_path.parent.iterdir()) == before
+    assert not (tmp_path.parent / "slipped.txt").exists()
