@@ -1,0 +1,253 @@
+"""Gait planner configuration (paper §3 symbols), a frozen keyword-only dataclass.
+
+Conventions (see also :mod:`controller.gait.planner`)
+-----------------------------------------------------
+- ``D_s`` is the **step length**: the x distance between two successive footprints (left,
+  right, left …) and the hip's advance per half period ``T_c``. A swing foot in steady gait
+  travels ``2 D_s`` (Huang et al. 2001's convention; the paper's Eq. (9) writes the swing as
+  ``kD_s → (k+1)D_s``, i.e. the paper's ``D_s`` is our ``2 D_s``).
+- ``x_sd`` / ``x_ed`` are the hip's x ahead of the **rear** (about to swing) foot's ankle at
+  the start / end of double support (Eq. 12); ``y_sd`` / ``y_ed`` the lateral hip offsets of
+  Eq. (13) toward the stance foot at the end of double support / at the swing apex.
+- Times are measured from the start of a step (= the start of its double support).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from controller.errors import ConfigError
+
+__all__ = ["GaitConfig", "TERRAINS", "MAX_COUNT", "load_gait_config"]
+
+TERRAINS: tuple[str, ...] = ("flat", "stairs")
+"""Terrains the planner knows."""
+
+MAX_COUNT = 1000
+"""Largest accepted ``steps`` / ``stair_count``."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class GaitConfig:
+    """All parameters of the ZMP gait planner (validated on construction).
+
+    Parameters
+    ----------
+    T_c : float
+        Half walking period, duration of one step [s].
+    T_d : float
+        Double-support duration inside a step [s] (``0 < T_d < T_c``).
+    T_o : float or None
+        Time of the swing apex after the step's start [s] (``T_d < T_o < T_c``);
+        ``None`` → mid-swing ``(T_c + T_d)/2``.
+    D_s : float
+        Step length (footprint to footprint) [m].
+    L : float or None
+        Swing-ankle x at the apex, measured from the lift-off position [m], for a full
+        ``2 D_s`` swing (scaled for half steps); ``None`` → ``D_s`` (mid-way).
+    H : float
+        Swing-ankle height at the apex above the higher of the lift-off and landing
+        ground [m] (must exceed the ankle height ``l_fh``).
+    z_h : float
+        Hip height above the ground under the feet [m] (constant on flat ground).
+    x_sd, x_ed : float
+        Hip x ahead of the rear ankle at the start / end of double support [m] (Eq. 12).
+    y_sd, y_ed : float
+        Lateral hip offset toward the stance foot at the end of double support / at the
+        swing apex [m] (Eq. 13).
+    x_start : float
+        Hip x ahead of the feet at the end of the start gait's weight shift [m].
+    x_stop : float
+        Hip x ahead of the final footprints when the last swing lands [m].
+    y_start : float
+        Lateral hip shift toward the first swing foot during the start gait's weight shift
+        (anticipatory, at lift-off − T_d) [m].
+    y_stop : float
+        Lateral hip offset past the midline, away from the last stance foot, at the last
+        touchdown + T_d [m].
+    steps : int
+        Full walking steps between the start half step and the closing half step (flat
+        terrain; on stairs the footprints follow the stairs).
+    terrain : str
+        ``"flat"`` or ``"stairs"``.
+    stair_count : int
+        Number of stairs (risers).
+    stair_rise, stair_run : float
+        Riser height and tread depth [m].
+    stair_start : float
+        x of the first riser (front edge of the first stair) [m].
+    stair_H : float
+        Sole clearance above the highest tread under the swing foot at the stair swing's
+        two inner via-points [m].
+    stair_hip_lead : float
+        Where the hip height sits at mid double support on stairs, between the rear
+        foot's ground (0) and the stance foot's (1) [-].
+    t_rest : float
+        Quiet standing before the start and after the stop [s].
+    T_start : float
+        Duration of the start gait's weight-shift double support [s].
+    T_stop : float
+        Duration of the final double support into standing [s].
+    dt : float
+        Sample period of the plan [s].
+    dt_opt : float
+        Sample period used for the cost J inside the optimiser [s].
+    """
+
+    T_c: float = 0.8  # [s]
+    T_d: float = 0.16  # [s]
+    T_o: float | None = None  # [s]
+    D_s: float = 0.30  # [m]
+    L: float | None = None  # [m]
+    H: float = 0.118  # [m] ankle apex (5 cm sole clearance over l_fh = 0.068 m)
+    z_h: float = 0.83  # [m]
+    x_sd: float = 0.1237  # [m]
+    x_ed: float = 0.2000  # [m]
+    y_sd: float = 0.0213  # [m]
+    y_ed: float = 0.0522  # [m]
+    x_start: float = 0.0075  # [m]
+    x_stop: float = 0.0035  # [m]
+    y_start: float = 0.0121  # [m]
+    y_stop: float = 0.0103  # [m]
+    steps: int = 10
+    terrain: str = "flat"
+    stair_count: int = 4
+    stair_rise: float = 0.10  # [m]
+    stair_run: float = 0.30  # [m]
+    stair_start: float = 0.80  # [m]
+    stair_H: float = 0.05  # [m]
+    stair_hip_lead: float = 0.5  # [-]
+    t_rest: float = 0.5  # [s]
+    T_start: float = 0.8  # [s]
+    T_stop: float = 0.8  # [s]
+    dt: float = 0.001  # [s]
+    dt_opt: float = 0.01  # [s]
+
+    def __post_init__(self) -> None:
+        where = "gait"
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if f.name == "terrain":
+                if value not in TERRAINS:
+                    raise ConfigError(f"{where}.terrain",
+                                      f"must be one of {', '.join(TERRAINS)}, got {value!r}")
+                continue
+            if f.name in ("steps", "stair_count"):
+                if not isinstance(value, int) or isinstance(value, bool):
+                    raise ConfigError(f"{where}.{f.name}", f"must be an integer, got {value!r}")
+                low = 1 if f.name == "stair_count" else 0
+                if not low <= value <= MAX_COUNT:
+                    raise ConfigError(f"{where}.{f.name}",
+                                      f"must lie in [{low}, {MAX_COUNT}], got {value}")
+                continue
+            if value is None and f.name in ("T_o", "L"):
+                continue
+            if not isinstance(value, (int, float)) or isinstance(value, bool):
+                raise ConfigError(f"{where}.{f.name}", f"must be a number, got {value!r}")
+            try:
+                value = float(value)
+            except OverflowError:
+                raise ConfigError(f"{where}.{f.name}", "must be finite, got an integer "
+                                  "beyond the float range") from None
+            if not math.isfinite(value):
+                raise ConfigError(f"{where}.{f.name}", f"must be finite, got {value}")
+            object.__setattr__(self, f.name, value)
+        positive = ("T_c", "T_d", "D_s", "H", "z_h", "stair_rise", "stair_run", "stair_H",
+                    "T_start", "T_stop", "dt", "dt_opt")
+        for name in positive:
+            if getattr(self, name) <= 0.0:
+                raise ConfigError(f"{where}.{name}", f"must be > 0, got {getattr(self, name)}")
+        if not 0.0 <= self.stair_hip_lead <= 1.0:
+            raise ConfigError(f"{where}.stair_hip_lead",
+                              f"must lie in [0, 1], got {self.stair_hip_lead}")
+        if self.t_rest < 0.0:
+            raise ConfigError(f"{where}.t_rest", f"must be >= 0, got {self.t_rest}")
+        if self.T_d >= self.T_c:
+            raise ConfigError(f"{where}.T_d", f"must be < T_c = {self.T_c} s, got {self.T_d}")
+        if self.T_o is not None and not self.T_d < self.T_o < self.T_c:
+            raise ConfigError(f"{where}.T_o",
+                              f"must lie in (T_d, T_c) = ({self.T_d}, {self.T_c}) s, "
+                              f"got {self.T_o}")
+        if self.L is not None and not 0.0 < self.L < 2.0 * self.D_s:
+            raise ConfigError(f"{where}.L", f"must lie in (0, 2 D_s) = (0, {2 * self.D_s}) m, "
+                              f"got {self.L}")
+        for name in ("y_sd", "y_ed", "y_start", "y_stop"):
+            if getattr(self, name) < 0.0:
+                raise ConfigError(f"{where}.{name}", f"must be >= 0, got {getattr(self, name)}")
+        if self.dt > self.T_d / 4.0:
+            raise ConfigError(f"{where}.dt", f"must be <= T_d/4 = {self.T_d / 4} s, got {self.dt}")
+        if self.dt_opt > self.T_d / 2.0:
+            raise ConfigError(f"{where}.dt_opt",
+                              f"must be <= T_d/2 = {self.T_d / 2} s, got {self.dt_opt}")
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def T_apex(self) -> float:
+        """Swing apex time after the step's start [s] (``T_o`` or mid-swing)."""
+        return self.T_o if self.T_o is not None else 0.5 * (self.T_c + self.T_d)
+
+    @property
+    def L_apex(self) -> float:
+        """Swing apex x from lift-off for a full ``2 D_s`` swing [m] (``L`` or ``D_s``)."""
+        return self.L if self.L is not None else self.D_s
+
+    def replace(self, **changes: Any) -> GaitConfig:
+        """Return a validated copy with ``changes`` applied."""
+        return dataclasses.replace(self, **changes)
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any], where: str = "gait") -> GaitConfig:
+        """Build a config from a mapping (e.g. a TOML table), validating every key.
+
+        Raises
+        ------
+        ConfigError
+            For an unknown key, a value of the wrong type or out of range; the error's
+            ``key`` is dotted (``gait.T_d``).
+        """
+        if not isinstance(mapping, Mapping):
+            raise ConfigError(where, f"must be a table, got {type(mapping).__name__}")
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(mapping) - names, key=str)
+        if unknown:
+            leaf = str(unknown[0])
+            err = ConfigError(f"{where}.{leaf}", f"unknown key (known: {', '.join(sorted(names))})")
+            if not leaf.isprintable():  # keep the message on one line
+                err.args = (f"{where}.{leaf!r}: unknown key",)
+            raise err
+        try:
+            return cls(**dict(mapping))
+        except ConfigError as exc:
+            if where != "gait" and exc.key.startswith("gait."):
+                raise ConfigError(where + exc.key[4:], str(exc).split(": ", 1)[-1]) from None
+            raise
+
+
+def load_gait_config(path: str | Path, table: str = "gait") -> GaitConfig:
+    """Read a TOML file's ``[gait]`` table (or the whole file if it has none).
+
+    Raises
+    ------
+    OSError
+        If the file cannot be read.
+    ConfigError
+        For bad TOML or bad values; the message names the file and the dotted key.
+    """
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(str(path), f"not valid TOML: {exc}") from None
+    mapping = data.get(table, data) if isinstance(data.get(table), dict) else data
+    try:
+        return GaitConfig.from_mapping(mapping, where=table)
+    except ConfigError as exc:
+        err = ConfigError(exc.key, f"{str(exc).split(': ', 1)[-1]} (in {path})")
+        err.args = (f"{exc} (in {path})",)
+        raise err from None

@@ -1,0 +1,253 @@
+"""The gait planner: ``plan_gait(config, params) -> GaitPlan`` (paper §3).
+
+Public API (stable; consumed by the walking co-simulation)
+----------------------------------------------------------
+``plan_gait(config=GaitConfig(), params=ExoParams()) -> GaitPlan``. All arrays are sampled
+at ``t_k = k·config.dt`` from 0 to the end of the final standing:
+
+=================  =========  ==========================================================
+attribute          shape      meaning [unit]
+=================  =========  ==========================================================
+``t``              (N,)       sample times [s]
+``q, dq, ddq``     (N, 10)    joint angles [rad], rates [rad/s], accelerations [rad/s²],
+                              Table 1 numbering (column ``i-1`` = joint ``i``), D-H signs
+``ankle_right``    (N, 3)     right ankle joint centre, world [m] (``ankle_left`` same)
+``hip``            (N, 3)     pelvis origin = midpoint of the hip joints, world [m]
+``com, dcom``      (N, 3)     whole-body CoM [m] and its velocity [m/s]
+``zmp``            (N, 2)     planned multi-mass ZMP, Eq. (7)-(8) [m]
+``margin``         (N,)       signed ZMP distance to the support polygon's edge [m]
+``phase``          (N,)       0 double support / standing, 1 right stance (left swing),
+                              2 left stance (right swing)
+``stance_flags``   (N, 2)     bool, foot on the ground: column 0 right, 1 left
+``polygon_index``  (N,)       index into ``polygons`` (``support_polygon(k)``)
+=================  =========  ==========================================================
+
+``polygons`` is a tuple of (M, 2) counter-clockwise vertex arrays [m]; ``footsteps`` a
+tuple of :class:`Footstep` (both initial footprints, then one per swing, in order);
+``n_steps`` the number of swings (start half step + ``steps`` + closing half step on flat
+ground); ``J, J_s, J_d`` the cost of Eq. (17)-(18) over the walking samples [m²].
+
+dq and ddq are central differences (step ``H_DIFF`` = 0.1 ms) of the closed-form IK
+evaluated on the analytic splines, not of the sampled q (error < 1e-5 rad/s² away from
+knots); the hip and ankle derivatives are the splines' own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller.gait.config import GaitConfig
+from controller.gait.footsteps import Timeline, build_timeline
+from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
+from controller.gait.trajectories import HipKnots, ankle_trajectory, hip_knots, hip_trajectory
+from controller.gait.zmp import (
+    cost_J,
+    cost_weights,
+    foot_rectangle,
+    multimass_zmp,
+    signed_margin,
+    support_polygon,
+)
+from plant_fmu.params import ExoParams
+
+__all__ = ["H_DIFF", "Footstep", "GaitPlan", "plan_gait", "sample_times", "Support",
+           "support_of"]
+
+H_DIFF = 1e-4
+"""Time step of the central differences for dq, ddq and the segment accelerations [s]."""
+
+
+@dataclass(frozen=True)
+class Footstep:
+    """A footprint: ``side`` ("left"/"right"), ankle ``x, y, z`` [m], ``yaw`` [rad], and the
+    time ``t`` [s] from which the foot rests there (0 for the initial footprints)."""
+
+    side: str
+    x: float
+    y: float
+    z: float
+    yaw: float
+    t: float
+
+
+@dataclass(frozen=True)
+class Support:
+    """Per-sample support data: phase, stance flags, polygon index, J centre [m]."""
+
+    phase: NDArray[np.int64]
+    stance_flags: NDArray[np.bool_]
+    polygon_index: NDArray[np.int64]
+    polygons: tuple[NDArray[np.float64], ...]
+    centre: NDArray[np.float64]
+    walking: NDArray[np.bool_]
+
+
+@dataclass(frozen=True, eq=False)
+class GaitPlan:
+    """A sampled gait reference (see the module docstring for every attribute)."""
+
+    config: GaitConfig
+    t: NDArray[np.float64]
+    q: NDArray[np.float64]
+    dq: NDArray[np.float64]
+    ddq: NDArray[np.float64]
+    ankle_right: NDArray[np.float64]
+    ankle_left: NDArray[np.float64]
+    hip: NDArray[np.float64]
+    com: NDArray[np.float64]
+    dcom: NDArray[np.float64]
+    zmp: NDArray[np.float64]
+    margin: NDArray[np.float64]
+    phase: NDArray[np.int64]
+    stance_flags: NDArray[np.bool_]
+    polygon_index: NDArray[np.int64]
+    polygons: tuple[NDArray[np.float64], ...]
+    footsteps: tuple[Footstep, ...]
+    n_steps: int
+    J: float
+    J_s: float
+    J_d: float
+
+    def support_polygon(self, k: int) -> NDArray[np.float64]:
+        """Support polygon of sample ``k``, (M, 2) counter-clockwise [m]."""
+        return self.polygons[int(self.polygon_index[k])]
+
+    @property
+    def zmp_in_support_fraction(self) -> float:
+        """Fraction of samples whose planned ZMP is inside the support polygon [-]."""
+        return float(np.mean(self.margin > 0.0))
+
+    @property
+    def min_zmp_margin(self) -> float:
+        """Smallest signed ZMP margin over the plan [m]."""
+        return float(self.margin.min())
+
+
+def sample_times(t_end: float, dt: float) -> NDArray[np.float64]:
+    """Sample grid ``k·dt``, ``k = 0 .. round(t_end/dt)`` [s]."""
+    return np.arange(int(round(t_end / dt)) + 1) * dt
+
+
+def support_of(config: GaitConfig, params: ExoParams, timeline: Timeline,
+               t: NDArray[np.float64]) -> Support:
+    """Phase, stance flags, support polygons and J centres at the times ``t``."""
+    y = {"left": 0.5 * params.l_1, "right": -0.5 * params.l_1}
+    rect = {s: foot_rectangle((0.0, y[s]), params.l_ff, params.l_fb, params.foot_width)
+            for s in y}
+    c_off = np.array([0.5 * (params.l_ff - params.l_fb), 0.0])
+    n = t.shape[0]
+    phase = np.zeros(n, dtype=np.int64)
+    flags = np.ones((n, 2), dtype=bool)
+    index = np.zeros(n, dtype=np.int64)
+    centre = np.zeros((n, 2))
+    polygons: list[NDArray[np.float64]] = []
+    pos = {"left": 0.0, "right": 0.0}
+
+    def add(feet: list[str], mask: NDArray[np.bool_]) -> None:
+        rects = [rect[f] + np.array([pos[f], 0.0]) for f in feet]
+        polygons.append(support_polygon(rects))
+        index[mask] = len(polygons) - 1
+        cs = [np.array([pos[f], y[f]]) + c_off for f in feet]
+        centre[mask] = np.mean(cs, axis=0)
+
+    first = timeline.swings[0]
+    add(["left", "right"], t < first.t_lift)
+    for s in timeline.swings:
+        stance = "right" if s.side == "left" else "left"
+        ds = (t >= s.t_start) & (t < s.t_lift)
+        if s.index > 0:
+            add(["left", "right"], ds)
+        ss = (t >= s.t_lift) & (t < s.t_land)
+        add([stance], ss)
+        phase[ss] = 1 if stance == "right" else 2
+        flags[ss, 0 if s.side == "right" else 1] = False
+        pos[s.side] = s.x_to
+    add(["left", "right"], t >= timeline.swings[-1].t_land)
+    walking = (t >= first.t_start) & (t <= timeline.t_motion_end)
+    return Support(phase, flags, index, tuple(polygons), centre, walking)
+
+
+def kinematic_state(config: GaitConfig, params: ExoParams, knots: HipKnots,
+                    ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
+                    t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+    """``(hip, q, coms)`` at times ``t`` for given ankle positions (N, 3) each [m, rad]."""
+    hip = hip_trajectory(knots, t)
+    half = np.array([0.0, 0.5 * params.l_1, 0.0])
+    a_r, a_l = ankles
+    q = leg_ik(params, hip - half, hip + half, a_r, a_l, t=t)
+    return hip, q, segment_coms(params, q, hip, a_r, a_l)
+
+
+def zmp_and_margin(params: ExoParams, support: Support, coms3: tuple[NDArray[np.float64], ...],
+                   h: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Multi-mass ZMP and its margin from CoMs at ``t - h, t, t + h`` [m]."""
+    cm, c0, cp = coms3
+    acc = (cp - 2.0 * c0 + cm) / (h * h)
+    zmp = multimass_zmp(segment_masses(params), c0, acc)
+    margin = np.empty(zmp.shape[0])
+    for k, poly in enumerate(support.polygons):
+        sel = support.polygon_index == k
+        if np.any(sel):
+            margin[sel] = signed_margin(zmp[sel], poly)
+    return zmp, margin
+
+
+def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:
+    """Plan a gait: footsteps, splines, IK, multi-mass ZMP, margins and cost J.
+
+    Parameters
+    ----------
+    config : GaitConfig, optional
+        Planner parameters (default: the human-scale flat gait).
+    params : ExoParams, optional
+        Nominal model (default ``ExoParams()``).
+
+    Raises
+    ------
+    ConfigError
+        If ``H`` is not above the ankle height ``l_fh``.
+    PlanningError
+        If a target is unreachable (names the time and the leg) or the stairs do not fit.
+    """
+    from controller.errors import ConfigError
+
+    config = GaitConfig() if config is None else config
+    params = ExoParams() if params is None else params
+    if config.H <= params.l_fh:
+        raise ConfigError("gait.H", f"must be above the ankle height l_fh = "
+                          f"{params.l_fh:.4f} m, got {config.H}")
+    timeline = build_timeline(config, params)
+    t = sample_times(timeline.t_end, config.dt)
+    knots = hip_knots(config, timeline, config.x_sd, config.x_ed, config.y_sd, config.y_ed)
+    states = []
+    for off in (-H_DIFF, 0.0, H_DIFF):
+        tt = t + off
+        ank = (ankle_trajectory(config, params, timeline, "right", tt),
+               ankle_trajectory(config, params, timeline, "left", tt))
+        states.append((ank, kinematic_state(config, params, knots, ank, tt)))
+    (a_r, a_l), (hip, q, com0) = states[1]
+    qm, qp = states[0][1][1], states[2][1][1]
+    support = support_of(config, params, timeline, t)
+    zmp, margin = zmp_and_margin(params, support, tuple(s[1][2] for s in states), H_DIFF)
+    m = segment_masses(params)
+    com = (m[:, None] * com0).sum(axis=1) / m.sum()
+    comm = (m[:, None] * states[0][1][2]).sum(axis=1) / m.sum()
+    comp = (m[:, None] * states[2][1][2]).sum(axis=1) / m.sum()
+    a, b = cost_weights(params.foot_width, params.foot_length)
+    w = support.walking
+    J_s, J_d = cost_J(zmp[w], support.centre[w], support.phase[w] > 0, a, b)
+    y = {"left": 0.5 * params.l_1, "right": -0.5 * params.l_1}
+    steps = [Footstep("right", 0.0, y["right"], params.l_fh, 0.0, 0.0),
+             Footstep("left", 0.0, y["left"], params.l_fh, 0.0, 0.0)]
+    steps += [Footstep(s.side, s.x_to, y[s.side], s.g_to + params.l_fh, 0.0, s.t_land)
+              for s in timeline.swings]
+    return GaitPlan(
+        config=config, t=t, q=q, dq=(qp - qm) / (2 * H_DIFF),
+        ddq=(qp - 2.0 * q + qm) / (H_DIFF * H_DIFF), ankle_right=a_r, ankle_left=a_l,
+        hip=hip, com=com, dcom=(comp - comm) / (2 * H_DIFF), zmp=zmp, margin=margin,
+        phase=support.phase, stance_flags=support.stance_flags,
+        polygon_index=support.polygon_index, polygons=support.polygons,
+        footsteps=tuple(steps), n_steps=len(timeline.swings), J=J_s + J_d, J_s=J_s, J_d=J_d)

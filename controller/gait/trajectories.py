@@ -1,0 +1,166 @@
+"""Cartesian ankle and hip trajectories from the via-points of Eq. (12)-(14) and (19).
+
+Ankles (Eq. 19, rigid sole): each foot rests flat between swings; a swing is a
+:func:`~controller.gait.splines.rest_to_rest` spline through lift-off, apex and touchdown,
+x and z separately: ``x: x_from → x_from + L_j → x_to``, ``z: g_from + l_fh → z_apex →
+g_to + l_fh``, with ``L_j = L·(x_to - x_from)/(2 D_s)`` and ``z_apex = max(g_from, g_to)
++ H``. A swing that changes ground height (stairs) lifts first: via-points at
+:data:`CLIMB_TAU` of the swing time with x progress :data:`CLIMB_X`; z via-points at
+:data:`CLIMB_TAU_Z` put the sole ``stair_H`` above the highest tread under the first /
+second part of the swing's path. Ankle y is fixed at ``±l_1/2``.
+The right foot's swings are the left's delayed by ``T_c`` (plus the footprint shift).
+
+Hip (pelvis midpoint, level): one rest-to-rest spline per axis over the whole plan, C²
+everywhere. Via-points per step ``j`` (times from the :class:`Timeline`):
+
+- x (Eq. 12): ``x_rear + σ_j x_sd`` at the step start and ``x_rear + σ_j x_ed`` at
+  lift-off, ``σ_j = (x_stance - x_rear)/D_s``; the start gait uses ``x_start`` at the end
+  of its weight shift, the stop ``x_final + x_stop`` at the last touchdown and ``x_final`` at
+  rest.
+- y start / stop: the weight shift first moves the hip ``y_start`` toward the swing foot
+  (at lift-off − ``T_d``) and then ``y_sd`` toward the stance foot at lift-off, like a
+  steady double support; after the last touchdown the hip goes to ``y_stop`` past the
+  midline (at touchdown + ``T_d``) and then to 0.
+- y (Eq. 13): ``-s y_sd`` at the step start, ``s y_sd`` at lift-off and ``s y_ed`` at the
+  apex, ``s = ±1`` toward the stance foot (left = +y); 0 at rest. Eq. (14)'s zero lateral
+  velocity at the apex holds by symmetry for a mid-swing apex (``T_o = (T_c+T_d)/2``).
+- z: ``z_h`` above the stance ground at the apex, and above ``g_rear + stair_hip_lead·
+  (g_stance - g_rear)`` at mid double support (constant ``z_h`` on flat ground).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from controller.gait.config import GaitConfig
+from controller.gait.footsteps import Swing, Timeline, terrain_height
+from controller.gait.splines import held, rest_to_rest
+from plant_fmu.params import ExoParams
+
+__all__ = ["CLIMB_TAU", "CLIMB_X", "CLIMB_TAU_Z", "HipKnots", "hip_knots", "ankle_trajectory", "hip_trajectory", "swing_knots"]
+
+
+CLIMB_TAU: tuple[float, float] = (0.35, 0.65)
+"""Times of the two inner x via-points of a stair swing, fractions of the swing time [-]."""
+
+CLIMB_X: tuple[float, float] = (0.15, 0.8)
+"""Swing-ankle x progress at those via-points, fractions of the swing length [-]."""
+
+CLIMB_TAU_Z: tuple[float, float] = (0.25, 0.65)
+"""Times of the two inner z via-points of a stair swing, fractions of the swing time [-]."""
+
+
+def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
+                ) -> tuple[NDArray[np.float64], ...]:
+    """Via-points ``(t_x, x, t_z, z)`` of one swing [s], [m], [s], [m] (module docstring)."""
+    z0, z1 = s.g_from + params.l_fh, s.g_to + params.l_fh
+    if s.g_to == s.g_from:
+        L_j = config.L_apex * (s.x_to - s.x_from) / (2.0 * config.D_s)
+        t = np.array([s.t_lift, s.t_apex, s.t_land])
+        x = np.array([s.x_from, s.x_from + L_j, s.x_to])
+        return t, x, t, np.array([z0, max(s.g_from, s.g_to) + config.H, z1])
+    # a stair swing lifts the foot before it moves forward, then sets it down from above
+    sw, dx = s.t_land - s.t_lift, s.x_to - s.x_from
+    t_x = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU) * sw, [s.t_land]])
+    x = np.concatenate([[s.x_from], s.x_from + np.asarray(CLIMB_X) * dx, [s.x_to]])
+    t_z = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU_Z) * sw, [s.t_land]])
+    spans = ((s.x_from - params.l_fb, s.x_from + 0.5 * dx + params.l_ff),
+             (s.x_from + 0.3 * dx - params.l_fb, s.x_to + params.l_ff))
+    ground = [float(terrain_height(config, np.linspace(a, b, 50)).max()) for a, b in spans]
+    z = np.array([z0, ground[0] + params.l_fh + config.stair_H,
+                  ground[1] + params.l_fh + config.stair_H, z1])
+    return t_x, x, t_z, z
+
+
+def ankle_trajectory(config: GaitConfig, params: ExoParams, timeline: Timeline, side: str,
+                     t: ArrayLike, nu: int = 0) -> NDArray[np.float64]:
+    """Ankle position (``nu = 0``) or its ``nu``-th time derivative of one foot.
+
+    Parameters
+    ----------
+    side : str
+        ``"left"`` or ``"right"``.
+    t : (N,) array_like [s]
+    nu : int
+        Derivative order (0, 1, 2).
+
+    Returns
+    -------
+    (N, 3) ndarray [m], [m/s] or [m/s²]
+    """
+    t = np.asarray(t, dtype=float)
+    out = np.zeros(t.shape + (3,))
+    if nu == 0:
+        out[..., 1] = (0.5 if side == "left" else -0.5) * params.l_1
+        out[..., 2] = params.l_fh
+    for s in timeline.swings:
+        if s.side != side:
+            continue
+        tx, xk, tz, zk = swing_knots(config, params, s)
+        m = t >= s.t_lift
+        if not np.any(m):
+            break
+        sx, sz = rest_to_rest(tx, xk), rest_to_rest(tz, zk)
+        out[m, 0] = held(sx, s.t_lift, s.t_land, t[m], nu)
+        out[m, 2] = held(sz, s.t_lift, s.t_land, t[m], nu)
+    return out
+
+
+@dataclass(frozen=True)
+class HipKnots:
+    """Hip via-points of the whole plan (times [s], values [m]); x and y depend on
+    ``(x_sd, x_ed, y_sd, y_ed)``, z does not."""
+
+    t_x: NDArray[np.float64]
+    x: NDArray[np.float64]
+    t_y: NDArray[np.float64]
+    y: NDArray[np.float64]
+    t_z: NDArray[np.float64]
+    z: NDArray[np.float64]
+
+
+def hip_knots(config: GaitConfig, timeline: Timeline, x_sd: float, x_ed: float,
+              y_sd: float, y_ed: float) -> HipKnots:
+    """Hip via-points for the given Eq. (12)-(13) parameters [m] (see module docstring)."""
+    sw = timeline.swings
+    t_x, xs = [sw[0].t_start, sw[0].t_lift], [0.0, config.x_start]
+    s0 = sw[0].stance_sign
+    t_y = [sw[0].t_start, sw[0].t_lift - config.T_d, sw[0].t_lift, sw[0].t_apex]
+    ys = [0.0, -s0 * config.y_start, s0 * y_sd, s0 * y_ed]
+    t_z, zs = [sw[0].t_start], [config.z_h]
+    for s in sw[1:]:
+        sigma = (s.x_stance - s.x_from) / config.D_s
+        t_x += [s.t_start, s.t_lift]
+        xs += [s.x_from + sigma * x_sd, s.x_from + sigma * x_ed]
+        sg = s.stance_sign
+        t_y += [s.t_start, s.t_lift, s.t_apex]
+        ys += [-sg * y_sd, sg * y_sd, sg * y_ed]
+    for s in sw:
+        t_z += [0.5 * (s.t_start + s.t_lift), s.t_apex]
+        lead = config.stair_hip_lead
+        zs += [config.z_h + (1.0 - lead) * s.g_from + lead * s.g_stance, config.z_h + s.g_stance]
+    last = sw[-1]
+    t_x += [last.t_land, timeline.t_motion_end]
+    xs += [timeline.x_final + config.x_stop, timeline.x_final]
+    t_y += [last.t_land, last.t_land + config.T_d, timeline.t_motion_end]
+    ys += [last.stance_sign * y_sd, -last.stance_sign * config.y_stop, 0.0]
+    t_z += [timeline.t_motion_end]
+    zs += [config.z_h + timeline.g_final]
+    f = np.asarray
+    return HipKnots(f(t_x), f(xs), f(t_y), f(ys), f(t_z), f(zs))
+
+
+def hip_trajectory(knots: HipKnots, t: ArrayLike, nu: int = 0) -> NDArray[np.float64]:
+    """Hip (pelvis midpoint) position or its ``nu``-th derivative, (N, 3) [m, m/s, m/s²]."""
+    t = np.asarray(t, dtype=float)
+    out = np.empty(t.shape + (3,))
+    for axis, (tk, vk) in enumerate(((knots.t_x, knots.x), (knots.t_y, knots.y),
+                                     (knots.t_z, knots.z))):
+        if np.all(vk == vk[0]):
+            out[..., axis] = vk[0] if nu == 0 else 0.0
+            continue
+        out[..., axis] = held(rest_to_rest(tk, vk), tk[0], tk[-1], t, nu)
+    return out
