@@ -455,3 +455,10 @@ def test_cli_rejects_zip_slip(real_fmu: Path, tmp_path: Path,
     assert "'../../slipped.txt'" in err and "'..' path component" in err
     assert sorted(tmp_path.parent.iterdir()) == before
     assert not (tmp_path.parent / "slipped.txt").exists()
+
+
+def test_overlong_name_fails_cleanly(real_fmu: Path, box: Path, tmp_path: Path) -> None:
+    """A 300-byte path component (> NAME_MAX) is a one-line error and leaves dest empty."""
+    name = "resources/" + "n" * 300
+    err = rejected(variant(real_fmu, tmp_path / "long.fmu", extra=[(name, b"x")]), box, tmp_path)
+    assert err.entry == name and "cannot unpack" in err.problem
