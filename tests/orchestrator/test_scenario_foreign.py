@@ -139,11 +139,17 @@ def test_signal_interrupts_with_partial_results(test_fmus, tmp_path, sig):
     toml = write_two_joint_scenario(tmp_path, test_fmus["TwoJoint"],
                                     master="step = 0.001\nstop_time = 600.0")
     out = tmp_path / "out"
+    private_tmp = tmp_path / "tmp"  # the FMU is extracted here once the run is being set up
+    private_tmp.mkdir()
     proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", "--config",
                              str(toml), "--controller", "pid", "--out", str(out)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    time.sleep(4.0)
+                            env={**os.environ, "TMPDIR": str(private_tmp)})
+    deadline = time.monotonic() + 60.0
+    while not list(private_tmp.glob("exocosim-fmu-*")) and time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()[1]
+        time.sleep(0.05)
+    time.sleep(1.5)  # well inside the 600 s loop
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
