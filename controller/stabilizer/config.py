@@ -1,0 +1,92 @@
+"""Configuration of the ZMP/CoM stability compensation (frozen, keyword-only, validated)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from controller.errors import ConfigError
+
+__all__ = ["StabilizerConfig"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class StabilizerConfig:
+    """Parameters of the stabiliser (feed-forward reference + feedback), SI units.
+
+    Parameters
+    ----------
+    enabled : bool
+        ``False``: the joint references pass through unchanged (pure joint tracking).
+    preview_horizon : float
+        Preview-control horizon of the CoM path [s].
+    zmp_inset_y : float
+        Lateral shift of the single-support ZMP reference from the sole centre towards the
+        body's midline [m].
+    com_iterations : int
+        Fixed-point iterations matching the multi-mass CoM to the preview CoM [-].
+    K1 : float
+        ZMP target shift per metre of CoM error, p = p_ref + K1 (c - c_ref) + … [-].
+    K2 : float
+        ZMP target shift per m/s of CoM velocity error [s].
+    k_ankle : float
+        Ankle admittance gain: angle rate per N·m of CoP torque error [rad/(s·N·m)].
+    T_ankle : float
+        Time constant with which the ankle offsets return to zero [s].
+    max_ankle_offset : float
+        Bound on each ankle reference offset [rad].
+    cop_margin : float
+        The CoP target is kept this far inside the sole [m].
+    f_min : float
+        Vertical foot force below which a foot is not regulated [N].
+    T_vel : float
+        Time constant of the low-pass filter on the estimated CoM velocity [s].
+    """
+
+    enabled: bool = True
+    preview_horizon: float = 1.6  # [s]
+    zmp_inset_y: float = 0.0  # [m]
+    com_iterations: int = 3
+    K1: float = 0.5  # [-]
+    K2: float = 0.1  # [s]
+    k_ankle: float = 0.001  # [rad/(s·N·m)]
+    T_ankle: float = 0.3  # [s]
+    max_ankle_offset: float = 0.25  # [rad]
+    cop_margin: float = 0.02  # [m]
+    f_min: float = 50.0  # [N]
+    T_vel: float = 0.02  # [s]
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            key = f"stabilizer.{f.name}"
+            if f.name == "enabled":
+                if not isinstance(v, bool):
+                    raise ConfigError(key, f"must be true or false, got {v!r}")
+                continue
+            if f.name == "com_iterations":
+                if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                    raise ConfigError(key, f"must be a whole number >= 0, got {v!r}")
+                continue
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ConfigError(key, f"must be a finite number, got {v!r}")
+            object.__setattr__(self, f.name, float(v))
+            if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset") and v <= 0:
+                raise ConfigError(key, f"must be > 0, got {v}")
+            if f.name in ("K1", "K2", "k_ankle", "cop_margin", "f_min") and v < 0:
+                raise ConfigError(key, f"must be >= 0, got {v}")
+
+    @classmethod
+    def from_mapping(cls, mapping: Mapping[str, Any]) -> StabilizerConfig:
+        """Build from a TOML table; unknown keys raise :class:`ConfigError` naming them."""
+        if not isinstance(mapping, Mapping):
+            raise ConfigError("stabilizer", f"must be a table, got {type(mapping).__name__}")
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(mapping) - names)
+        if unknown:
+            raise ConfigError(f"stabilizer.{unknown[0]}",
+                              f"unknown key (known: {', '.join(sorted(names))})")
+        return cls(**dict(mapping))

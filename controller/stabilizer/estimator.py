@@ -1,0 +1,101 @@
+"""CoM estimate from measured joint angles and pelvis attitude with the nominal model.
+
+What a real exoskeleton measures: joint encoders (``q``), an IMU on the pelvis (roll,
+pitch, yaw) and the foot load cells. The nominal model (:class:`plant_fmu.params.ExoParams`,
+D-H chain of :mod:`plant_fmu.kinematics`) gives every segment's CoM relative to the right
+ankle for the measured ``q``; the pelvis attitude rotates that shape into the world, and
+the loaded feet anchor it: each foot is assumed to rest where the reference put it (no
+slip), and with both feet loaded the two anchorings are averaged by vertical force.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from plant_fmu.kinematics import body_frames_from_right_foot
+from plant_fmu.params import ExoParams
+
+__all__ = ["ComEstimator", "rpy_matrix"]
+
+# (D-H frame whose transform locates the segment, offset of the body origin from that
+# frame's origin in body axes as a function of params) for the seven massive segments.
+
+
+def rpy_matrix(roll: float, pitch: float, yaw: float) -> NDArray[np.float64]:
+    """Rotation ``Rz(yaw) Ry(pitch) Rx(roll)`` (the plant's ``pelvis_rpy`` convention)."""
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
+                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+class ComEstimator:
+    """Whole-body CoM from ``q`` and the pelvis attitude (nominal model).
+
+    Parameters
+    ----------
+    params : ExoParams
+        Nominal model.
+    """
+
+    def __init__(self, params: ExoParams) -> None:
+        self.params = params
+        p = params
+        segs = {s.name: s for s in p.segments()}
+        # frame index, body-origin offset from the frame origin (body axes), segment
+        self._parts = (
+            (5, np.array([0.0, 0.5 * p.l_1, 0.0]), segs["pelvis"]),
+            (3, np.array([0.0, 0.0, p.l_2]), segs["right_thigh"]),
+            (2, np.array([0.0, 0.0, p.l_3]), segs["right_shank"]),
+            (0, np.zeros(3), segs["right_foot"]),
+            (7, np.zeros(3), segs["left_thigh"]),
+            (8, np.zeros(3), segs["left_shank"]),
+            (10, np.zeros(3), segs["left_foot"]),
+        )
+        self._frames = np.array([f for f, _, _ in self._parts])
+        self._local = np.array([off + np.asarray(s.com) for _, off, s in self._parts])
+        self._m = np.array([s.mass for _, _, s in self._parts])
+        self._m_total = float(self._m.sum())
+
+    def shape(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
+        """Model CoM, left ankle and pelvis rotation with the right foot flat at the origin.
+
+        Returns
+        -------
+        com : (3,) ndarray [m], ankle_left : (3,) ndarray [m], R_pelvis : (3, 3) ndarray
+        """
+        T = body_frames_from_right_foot(self.params, q)
+        Tf = T[self._frames]
+        pts = Tf[:, :3, 3] + np.einsum("nij,nj->ni", Tf[:, :3, :3], self._local)
+        com = (self._m[:, None] * pts).sum(axis=0) / self._m_total
+        return com, T[10, :3, 3].copy(), T[5, :3, :3].copy()
+
+    def estimate(self, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
+                 ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
+                 weights: tuple[float, float]) -> NDArray[np.float64]:
+        """World CoM estimate [m].
+
+        Parameters
+        ----------
+        q : (10,) ndarray [rad]
+            Measured joint angles.
+        pelvis_rpy : (3,) ndarray [rad]
+            Measured pelvis roll, pitch, yaw.
+        ankles : pair of (3,) ndarray [m]
+            World positions where the right and left foot rest (from the reference).
+        weights : pair of float
+            Anchoring weights of the right and left foot (vertical forces [N]); both 0
+            falls back to equal weights.
+        """
+        com, a_left, R_model = self.shape(q)
+        R = rpy_matrix(*pelvis_rpy) @ R_model.T  # model (right foot flat) -> world
+        w_r, w_l = max(weights[0], 0.0), max(weights[1], 0.0)
+        if w_r + w_l <= 0.0:
+            w_r = w_l = 1.0
+        est_r = ankles[0] + R @ com
+        est_l = ankles[1] + R @ (com - a_left)
+        return (w_r * est_r + w_l * est_l) / (w_r + w_l)

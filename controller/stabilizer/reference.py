@@ -1,0 +1,167 @@
+"""A dynamically consistent walking reference from a gait plan (feed-forward compensation).
+
+The planner's hip path (Eq. 12-14) is a spline through via-points; its multi-mass ZMP can
+leave the support polygon (measured on the default plan: inside for 50 % of the samples,
+minimum margin -0.10 m). A body that tracks such a hip path must fall, whatever the joint
+controller. This module keeps the plan's footprints, timing and ankle paths and replaces
+the hip's horizontal path by one whose ZMP stays in the support polygon:
+
+1. ZMP reference from the footprints: at the stance foot's sole centre in single support,
+   at the midpoint of both feet when standing, linear in between (double support).
+2. CoM path by cart-table preview control of that ZMP (:mod:`.preview`).
+3. Hip x, y corrected so that the multi-mass CoM of the nominal model
+   (:func:`controller.gait.kinematics.segment_coms`) follows that CoM path (fixed-point
+   iterations), joint angles from the planner's leg IK (Eq. 2-3).
+
+``dq`` and ``ddq`` are second-order central differences of ``q`` on the 1 ms grid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
+from controller.gait.planner import GaitPlan
+from controller.gait.zmp import multimass_zmp, signed_margin
+from controller.stabilizer.config import StabilizerConfig
+from controller.stabilizer.preview import preview_com
+from plant_fmu.params import ExoParams
+
+__all__ = ["WalkingReference", "walking_reference", "zmp_reference"]
+
+
+@dataclass(frozen=True, eq=False)
+class WalkingReference:
+    """The reference the joint controllers track while walking (sampled at ``t``).
+
+    Attributes
+    ----------
+    t : (N,) ndarray [s]
+    q, dq, ddq : (N, 10) ndarray [rad], [rad/s], [rad/s²]
+    hip : (N, 3) ndarray [m]
+        Pelvis origin (hip midpoint).
+    com, dcom : (N, 3) ndarray [m], [m/s]
+        Nominal-model CoM and its velocity.
+    zmp : (N, 2) ndarray [m]
+        ZMP reference (inside the support polygon by construction).
+    zmp_multimass : (N, 2) ndarray [m]
+        Multi-mass ZMP (Eq. 7-8) of the corrected motion.
+    margin : (N,) ndarray [m]
+        Signed distance of ``zmp_multimass`` to the support polygon's edge.
+    plan : GaitPlan
+        The plan it was built from (footprints, ankle paths, phases, polygons).
+    """
+
+    t: NDArray[np.float64]
+    q: NDArray[np.float64]
+    dq: NDArray[np.float64]
+    ddq: NDArray[np.float64]
+    hip: NDArray[np.float64]
+    com: NDArray[np.float64]
+    dcom: NDArray[np.float64]
+    zmp: NDArray[np.float64]
+    zmp_multimass: NDArray[np.float64]
+    margin: NDArray[np.float64]
+    plan: GaitPlan
+
+
+def _segments(phase: NDArray[np.int64]) -> list[tuple[int, int, int]]:
+    """Runs of equal phase: ``(phase, k_first, k_last)``."""
+    edges = np.flatnonzero(np.diff(phase)) + 1
+    starts = np.concatenate(([0], edges))
+    ends = np.concatenate((edges - 1, [phase.size - 1]))
+    return [(int(phase[a]), int(a), int(b)) for a, b in zip(starts, ends)]
+
+
+def zmp_reference(plan: GaitPlan, params: ExoParams, config: StabilizerConfig
+                  ) -> NDArray[np.float64]:
+    """ZMP reference per sample from the plan's footprints, (N, 2) [m] (module docstring)."""
+    c_off = 0.5 * (params.l_ff - params.l_fb)
+    t = plan.t
+    ankles = (plan.ankle_right, plan.ankle_left)
+
+    def centre(k: int, side: int) -> NDArray[np.float64]:
+        a = ankles[side][k, :2]
+        inset = config.zmp_inset_y * (1.0 if side == 0 else -1.0)
+        return np.array([a[0] + c_off, a[1] + inset])
+
+    def mid(k: int) -> NDArray[np.float64]:
+        return 0.5 * (centre(k, 0) + centre(k, 1))
+
+    knots_t: list[float] = [float(t[0])]
+    knots_p: list[NDArray[np.float64]] = [mid(0)]
+    runs = _segments(plan.phase)
+    singles = [r for r in runs if r[0] != 0]
+    if singles:
+        t_first = float(t[singles[0][1]])
+        knots_t.append(min(plan.config.t_rest, t_first))
+        knots_p.append(mid(0))
+    for ph, a, b in singles:
+        side = 0 if ph == 1 else 1
+        knots_t += [float(t[a]), float(t[b])]
+        knots_p += [centre(a, side), centre(b, side)]
+    if singles:
+        t_last = float(t[singles[-1][2]])
+        k_end = plan.t.size - 1
+        t_settle = min(t_last + plan.config.T_stop, float(t[k_end]))
+        knots_t += [t_settle, float(t[k_end])]
+        knots_p += [mid(k_end), mid(k_end)]
+    kt = np.array(knots_t)
+    kp = np.array(knots_p)
+    return np.column_stack([np.interp(t, kt, kp[:, 0]), np.interp(t, kt, kp[:, 1])])
+
+
+def walking_reference(plan: GaitPlan, params: ExoParams,
+                      config: StabilizerConfig) -> WalkingReference:
+    """Build the walking reference from ``plan`` (see the module docstring).
+
+    Parameters
+    ----------
+    plan : GaitPlan
+        The planner's gait (footprints, ankle paths, hip height, phases).
+    params : ExoParams
+        Nominal model.
+    config : StabilizerConfig
+        Preview horizon, ZMP inset, fixed-point iterations.
+
+    Returns
+    -------
+    WalkingReference
+    """
+    dt = float(plan.t[1] - plan.t[0])
+    a_r, a_l = plan.ankle_right, plan.ankle_left
+    m = segment_masses(params)
+    half = np.array([0.0, 0.5 * params.l_1, 0.0])
+
+    def com_of(hip: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                                   NDArray[np.float64]]:
+        q = leg_ik(params, hip - half, hip + half, a_r, a_l, t=plan.t)
+        segs = segment_coms(params, q, hip, a_r, a_l)
+        return q, segs, (m[:, None] * segs).sum(axis=1) / m.sum()
+
+    ground = np.minimum(a_r[:, 2], a_l[:, 2]) - params.l_fh
+    z_c = float(np.median(plan.com[:, 2] - ground))
+    zmp = zmp_reference(plan, params, config)
+    c_des = preview_com(zmp, dt, z_c, config.preview_horizon, c0=plan.com[0, :2])
+    hip = plan.hip.copy()
+    q, segs, com = com_of(hip)
+    hip[:, :2] += c_des - com[:, :2] + (plan.com[0, :2] - c_des[0])  # start where the plan starts
+    for _ in range(config.com_iterations):
+        q, segs, com = com_of(hip)
+        hip[:, :2] += c_des - com[:, :2]
+    q, segs, com = com_of(hip)
+    dq = np.gradient(q, dt, axis=0, edge_order=2)
+    ddq = np.gradient(dq, dt, axis=0, edge_order=2)
+    acc = np.gradient(np.gradient(segs, dt, axis=0, edge_order=2), dt, axis=0, edge_order=2)
+    zmp_mm = multimass_zmp(m, segs, acc)
+    margin = np.empty(zmp_mm.shape[0])
+    for k, poly in enumerate(plan.polygons):
+        sel = plan.polygon_index == k
+        if np.any(sel):
+            margin[sel] = signed_margin(zmp_mm[sel], poly)
+    return WalkingReference(t=plan.t, q=q, dq=dq, ddq=ddq, hip=hip, com=com,
+                            dcom=np.gradient(com, dt, axis=0, edge_order=2), zmp=zmp,
+                            zmp_multimass=zmp_mm, margin=margin, plan=plan)

@@ -1,0 +1,127 @@
+"""The online ZMP/CoM stability compensation, the same for every joint controller.
+
+Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot loads:
+
+1. CoM estimate ``c`` (:class:`~.estimator.ComEstimator`) and its low-passed rate ``ċ``.
+2. ZMP target moved by the CoM error (the paper's "real-time stability compensation"):
+
+   .. math:: p = p_{ref} + K_1 (c - c_{ref}) + K_2 (\\dot c - \\dot c_{ref})
+
+3. Each loaded foot's CoP target is ``p`` clipped to its sole (``cop_margin`` inside).
+4. Each loaded foot's ankle yields (admittance) so that its measured CoP follows the target:
+
+   .. math:: \\dot\\theta = k\\,F_z\\,(\\mathrm{cop} - p_{foot}) - \\theta / T
+
+   for ankle pitch (x) and roll (y). An increase of any of the four ankle angles (D-H signs)
+   moves that foot's CoP towards -x (pitch) or -y (roll), measured on the plant; unloaded
+   feet only relax their offsets.
+5. Joint references out: the walking reference plus the ankle offsets (``dq_ref`` plus
+   their rates), other joints unchanged.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller.stabilizer.config import StabilizerConfig
+from controller.stabilizer.estimator import ComEstimator
+from controller.stabilizer.reference import WalkingReference
+from plant_fmu.params import ExoParams
+
+__all__ = ["Stabilizer", "ANKLE_JOINTS"]
+
+ANKLE_SIGN = np.array([[1.0, -1.0], [1.0, -1.0]])
+"""Sign of the CoP shift per ankle-angle increase, per foot (pitch, roll): +1 = towards -x/-y."""
+
+ANKLE_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((2, 1), (9, 10))
+"""(pitch, roll) joint numbers of the right and the left ankle (Table 1)."""
+
+
+class Stabilizer:
+    """ZMP/CoM stabiliser over a :class:`WalkingReference` (see the module docstring).
+
+    Parameters
+    ----------
+    reference : WalkingReference
+    params : ExoParams
+        Nominal model (CoM estimate, sole size).
+    config : StabilizerConfig
+    dt : float
+        Sample period [s] (the reference's grid step).
+    """
+
+    def __init__(self, reference: WalkingReference, params: ExoParams,
+                 config: StabilizerConfig, dt: float) -> None:
+        self.ref = reference
+        self.params = params
+        self.config = config
+        self.dt = float(dt)
+        self._est = ComEstimator(params)
+        plan = reference.plan
+        self._ankles = (plan.ankle_right, plan.ankle_left)
+        m = config.cop_margin
+        self._box = (-params.l_fb + m, params.l_ff - m, -0.5 * params.foot_width + m,
+                     0.5 * params.foot_width - m)
+        self._idx = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS])
+        self.reset()
+
+    def reset(self) -> None:
+        """Zero the ankle offsets and the CoM-rate filter."""
+        self.offset = np.zeros((2, 2))  # [foot, (pitch, roll)] [rad]
+        self.com = self.ref.com[0].copy()
+        self.dcom = np.zeros(3)
+        self.zmp_target = self.ref.zmp[0].copy()
+        self._c_last: NDArray[np.float64] | None = None
+
+    def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
+             F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
+             ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Joint references for sample ``k``.
+
+        Parameters
+        ----------
+        k : int
+            Sample index on the reference grid (held at the last sample beyond it).
+        q : (10,) ndarray [rad]
+        pelvis_rpy : (3,) ndarray [rad]
+        F_z : (float, float) [N]
+            Vertical load of the right and left foot.
+        cop : pair of (2,) ndarray [m]
+            Measured CoP of the right and left foot.
+
+        Returns
+        -------
+        q_ref, dq_ref, ddq_ref : (10,) ndarray [rad], [rad/s], [rad/s²]
+        """
+        r = self.ref
+        k = min(max(int(k), 0), r.t.size - 1)
+        q_ref, dq_ref, ddq_ref = r.q[k].copy(), r.dq[k].copy(), r.ddq[k].copy()
+        if not self.config.enabled:
+            return q_ref, dq_ref, ddq_ref
+        cfg, dt = self.config, self.dt
+        ankles = (self._ankles[0][k], self._ankles[1][k])
+        c = self._est.estimate(q, pelvis_rpy, ankles, F_z)
+        if self._c_last is not None:
+            a = dt / (cfg.T_vel + dt)
+            self.dcom += a * ((c - self._c_last) / dt - self.dcom)
+        self._c_last = c
+        self.com = c
+        p = (r.zmp[k] + cfg.K1 * (c[:2] - r.com[k, :2])
+             + cfg.K2 * (self.dcom[:2] - r.dcom[k, :2]))
+        self.zmp_target = p
+        x0, x1, y0, y1 = self._box
+        rate = np.zeros((2, 2))
+        for f in (0, 1):
+            if F_z[f] > cfg.f_min:
+                a = ankles[f]
+                target = np.array([a[0] + np.clip(p[0] - a[0], x0, x1),
+                                   a[1] + np.clip(p[1] - a[1], y0, y1)])
+                rate[f] = ANKLE_SIGN[f] * cfg.k_ankle * F_z[f] * (np.asarray(cop[f]) - target)
+            rate[f] -= self.offset[f] / cfg.T_ankle
+        new = np.clip(self.offset + dt * rate, -cfg.max_ankle_offset, cfg.max_ankle_offset)
+        rate = (new - self.offset) / dt
+        self.offset = new
+        q_ref[self._idx.ravel()] += new.ravel()
+        dq_ref[self._idx.ravel()] += rate.ravel()
+        return q_ref, dq_ref, ddq_ref

@@ -1,0 +1,82 @@
+"""Walking tuning of the joint controllers (``controller/walking.toml``), as overrides.
+
+One procedure for PID, TDE-iPID and TDE-iPIDESMC (see the comments in the TOML file): the
+same nominal inertia ``Mbar`` (α = 1/Mbar) sized against the coupled TDE stability
+condition, the same error-dynamics polynomial :math:`(p+\\lambda)^2(p+\\lambda_i)`, PID
+gains = Mbar × the error-dynamics gains.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from controller.errors import ConfigError
+from controller.tuning import esmc_surface
+
+__all__ = ["WALKING_TOML", "load_walking_tuning", "walking_overrides", "error_gains"]
+
+WALKING_TOML = Path(__file__).resolve().parents[1] / "walking.toml"
+"""Path of the walking tuning file."""
+
+
+@lru_cache(maxsize=1)
+def load_walking_tuning() -> dict[str, Any]:
+    """The ``[walking]`` table of :data:`WALKING_TOML` (cached).
+
+    Raises
+    ------
+    ConfigError
+        Missing table or keys, or values of the wrong shape (the key names it).
+    """
+    data = tomllib.loads(WALKING_TOML.read_text(encoding="utf-8"))
+    table = data.get("walking")
+    if not isinstance(table, dict):
+        raise ConfigError("walking", f"missing [walking] table in {WALKING_TOML}")
+    for key in ("Mbar", "bandwidth", "integral_pole", "s_pole_ratio", "E", "eta"):
+        if key not in table:
+            raise ConfigError(f"walking.{key}", f"missing in {WALKING_TOML}")
+    mbar = np.asarray(table["Mbar"], dtype=float)
+    if mbar.shape != (10,) or not np.all(mbar > 0):
+        raise ConfigError("walking.Mbar", "must be 10 positive numbers [kg·m²]")
+    return table
+
+
+def error_gains(lam: float, lam_i: float) -> tuple[float, float, float]:
+    """``(Kp, Ki, Kd)`` of :math:`(p+\\lambda)^2(p+\\lambda_i)` [1/s², 1/s³, 1/s]."""
+    return lam * lam + 2.0 * lam * lam_i, lam * lam * lam_i, 2.0 * lam + lam_i
+
+
+def walking_overrides(kind: str) -> dict[str, Any]:
+    """``make_controller`` overrides of the walking tuning for law ``kind``.
+
+    Parameters
+    ----------
+    kind : {"pid", "tde-ipid", "tde-ipidesmc"}
+
+    Returns
+    -------
+    dict
+        ``alpha``, ``Kp``, ``Ki``, ``Kd`` (torque gains for ``pid``) and for ESMC ``c``,
+        ``E``, ``eta``, ``delta`` — per-joint lists.
+    """
+    t = load_walking_tuning()
+    mbar = np.asarray(t["Mbar"], dtype=float)
+    lam = float(t["bandwidth"])
+    Kp, Ki, Kd = error_gains(lam, float(t["integral_pole"]))
+    n = mbar.size
+    ov: dict[str, Any] = {"alpha": list(1.0 / mbar)}
+    if kind == "pid":
+        ov.update(Kp=list(mbar * Kp), Ki=list(mbar * Ki), Kd=list(mbar * Kd))
+        return ov
+    ov.update(Kp=[Kp] * n, Ki=[Ki] * n, Kd=[Kd] * n)
+    if kind == "tde-ipidesmc":
+        E = np.full(n, float(t["E"]))
+        eta = np.full(n, float(t["eta"]))
+        c, delta = esmc_surface(np.full(n, lam), E, eta, np.full(n, float(t["s_pole_ratio"])))
+        ov.update(c=list(c), E=list(E), eta=list(eta), delta=list(delta))
+    return ov
