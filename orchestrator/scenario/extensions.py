@@ -32,6 +32,7 @@ __all__ = ["Extension", "BuildContext", "PostContext", "register_extension", "ex
 
 EXTENSION_MODULES: tuple[str, ...] = (
     "orchestrator.scenario.figures",
+    "orchestrator.walking.extension",
     # the walking stabiliser, comparison figures … add their modules here
 )
 
