@@ -70,7 +70,8 @@ class LawBase:
              dy_ref: ArrayLike, ddy_ref: ArrayLike) -> NDArray[np.float64]:
         """Torque for sample time ``t`` [N·m]; see :class:`controller.JointController`."""
         inp = self._check(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
-        u = self._law(inp)
+        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+            u = self._law(inp)
         bad = np.flatnonzero(~np.isfinite(u))
         if bad.size:  # only reachable through overflow of huge but finite inputs
             j = int(bad[0])

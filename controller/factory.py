@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import lru_cache
 
 import numpy as np
 
@@ -30,6 +31,12 @@ OVERRIDE_KEYS: tuple[str, ...] = _PROCEDURE_KEYS + _PAPER_KEYS
 Procedure inputs (``bandwidth`` [rad/s], ``alpha_margin`` [-], ``s_pole_ratio`` [-]) re-derive
 the gains; paper-named values replace the derived ones. Keys a law does not use are
 accepted and have no effect (so one ``[controller]`` table serves all three kinds)."""
+
+
+@lru_cache(maxsize=8)
+def _model_alpha(params: ExoParams, margin: float) -> tuple[float, ...]:
+    """α of the nominal model (cached: the posture grid takes ~0.2 s)."""
+    return tuple(alpha_from_model(params, margin=margin))
 
 
 def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
@@ -69,7 +76,8 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         margin = float(per_joint("alpha_margin", value("alpha_margin"), 1)[0])
         if not margin > 1.0:
             raise ConfigError("controller.alpha_margin", f"must be > 1, got {margin!r}")
-        alpha = alpha_from_model(params if params is not None else ExoParams(), margin=margin)
+        alpha = np.asarray(_model_alpha(params if params is not None else ExoParams(),
+                                             margin))
     if "tau_max" in ov or not exo:
         tau_max = per_joint("tau_max", value("tau_max"), n)
     else:

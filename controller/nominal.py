@@ -23,12 +23,13 @@ armature. Axes and positions come from the D-H chain of :mod:`plant_fmu.kinemati
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from plant_fmu.kinematics import R_WORLD_FRAME0, chain_transforms
 from plant_fmu.params import N_JOINTS, ExoParams, Segment
 
-__all__ = ["DISTAL_SEGMENTS", "swing_inertia", "min_joint_inertia", "alpha_from_model"]
+__all__ = ["DISTAL_SEGMENTS", "swing_inertia", "swing_mass_matrix", "min_joint_inertia",
+           "min_effective_inertia", "tde_coupling_number", "alpha_from_model"]
 
 # Each massive leg segment's body frame from the D-H chain: (frame giving its origin,
 # frame giving its rotation). The right-leg D-H frame i turns with theta_i, i.e. with the
@@ -109,6 +110,20 @@ def swing_inertia(params: ExoParams, q: NDArray[np.float64]) -> NDArray[np.float
     return out
 
 
+def _posture_grid(params: ExoParams, n_grid: int) -> NDArray[np.float64]:
+    """``n_grid**4`` postures: a full grid of the four foot-side joints of each leg [rad]."""
+    if n_grid < 2:
+        raise ValueError(f"n_grid must be >= 2, got {n_grid!r}")
+    lo, hi = np.asarray(params.q_min), np.asarray(params.q_max)
+    q = np.zeros((n_grid ** 4, N_JOINTS))
+    axes = np.meshgrid(*([np.linspace(0.0, 1.0, n_grid)] * 4), indexing="ij")
+    frac = np.stack([a.ravel() for a in axes], axis=1)  # (n_grid**4, 4)
+    for k, (jr, jl) in enumerate(zip((0, 1, 2, 3), (9, 8, 7, 6), strict=True)):
+        q[:, jr] = lo[jr] + (hi[jr] - lo[jr]) * frac[:, k]
+        q[:, jl] = lo[jl] + (hi[jl] - lo[jl]) * frac[:, k]
+    return q
+
+
 def min_joint_inertia(params: ExoParams, *, n_grid: int = 9) -> NDArray[np.float64]:
     """Smallest joint-space inertia :math:`\\min_q M_{ii}(q)` of each joint [kg·m²].
 
@@ -121,23 +136,84 @@ def min_joint_inertia(params: ExoParams, *, n_grid: int = 9) -> NDArray[np.float
     -------
     M_min : (10,) ndarray [kg·m²]
     """
-    if n_grid < 2:
-        raise ValueError(f"n_grid must be >= 2, got {n_grid!r}")
-    lo, hi = np.asarray(params.q_min), np.asarray(params.q_max)
-    q = np.zeros((n_grid ** 4, N_JOINTS))
-    axes = np.meshgrid(*([np.linspace(0.0, 1.0, n_grid)] * 4), indexing="ij")
-    frac = np.stack([a.ravel() for a in axes], axis=1)  # (n_grid**4, 4)
-    for k, (jr, jl) in enumerate(zip((0, 1, 2, 3), (9, 8, 7, 6), strict=True)):
-        q[:, jr] = lo[jr] + (hi[jr] - lo[jr]) * frac[:, k]
-        q[:, jl] = lo[jl] + (hi[jl] - lo[jl]) * frac[:, k]
+    q = _posture_grid(params, n_grid)
     return swing_inertia(params, q).min(axis=0) + np.asarray(params.armature)
 
 
-def alpha_from_model(params: ExoParams, *, margin: float = 2.0) -> NDArray[np.float64]:
-    """α per joint with a stability margin: ``alpha = margin / (2 min M_ii)`` [rad/(s²·N·m)].
+def swing_mass_matrix(params: ExoParams, q: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Joint-space inertia of both swinging legs with the pelvis fixed, armature included.
 
-    ``margin > 1`` keeps the nominal inertia ``1/alpha = 2 min M_ii / margin`` below the
-    stability bound ``2 min M_ii``; the default ``margin = 2`` gives ``M̄ = min M_ii``.
+    :math:`M = \\sum_b m_b J_{v,b}^T J_{v,b} + J_{\\omega,b}^T I_b J_{\\omega,b}` over the
+    six leg segments, with Jacobian columns ``a × (c - p)`` and ``a`` for the joints
+    between the pelvis and the segment. The two legs do not couple (block diagonal).
+
+    Parameters
+    ----------
+    params : ExoParams
+    q : (N, 10) ndarray [rad]
+
+    Returns
+    -------
+    M : (N, 10, 10) ndarray [kg·m²]
+    """
+    q = np.atleast_2d(np.asarray(q, dtype=float))
+    T_dh, bodies = _segment_frames(params, q)
+    axes = np.einsum("ij,nkj->nki", R_WORLD_FRAME0, T_dh[:, 1:, :3, 2])  # (N, 10, 3)
+    points = np.einsum("ij,nkj->nki", R_WORLD_FRAME0, T_dh[:, 1:, :3, 3])
+    segs = {s.name: s for s in params.segments()}
+    M = np.zeros((q.shape[0], N_JOINTS, N_JOINTS))
+    for name, seg in segs.items():
+        if name not in _FRAMES_OF_SEGMENT:
+            continue
+        joints = [i for i in range(N_JOINTS) if name in DISTAL_SEGMENTS[i]]
+        R = bodies[name][:, :3, :3]
+        com = bodies[name][:, :3, 3] + R @ np.asarray(seg.com)
+        a = axes[:, joints]  # (N, k, 3)
+        Jv = np.cross(a, com[:, None, :] - points[:, joints])  # (N, k, 3)
+        I_world = R @ np.diag(seg.inertia) @ np.swapaxes(R, 1, 2)
+        block = seg.mass * Jv @ np.swapaxes(Jv, 1, 2) + a @ I_world @ np.swapaxes(a, 1, 2)
+        M[:, np.ix_(joints, joints)[0], np.ix_(joints, joints)[1]] += block
+    M[:, np.arange(N_JOINTS), np.arange(N_JOINTS)] += np.asarray(params.armature)
+    return M
+
+
+def min_effective_inertia(params: ExoParams, *, n_grid: int = 9) -> NDArray[np.float64]:
+    """Smallest effective inertia :math:`\\min_q 1/(M(q)^{-1})_{ii}` of each joint [kg·m²].
+
+    The inertia joint ``i`` feels when the other swing-leg joints are free (articulated
+    inertia); it is at most :math:`M_{ii}` and accounts for the coupling between joints.
+    Minimised over the grid of :func:`min_joint_inertia` (armature included).
+    """
+    M = swing_mass_matrix(params, _posture_grid(params, n_grid))
+    return (1.0 / np.diagonal(np.linalg.inv(M), axis1=1, axis2=2)).min(axis=0)
+
+
+def tde_coupling_number(params: ExoParams, alpha: ArrayLike, *,
+                        n_grid: int = 9) -> float:
+    """:math:`\\kappa = \\max_q \\lambda_{max}(M(q)^{-1}\\bar M)`, :math:`\\bar M = diag(1/\\alpha)`.
+
+    With measured acceleration and ε = one period the acceleration error of decoupled TDE
+    on the coupled swing legs evolves as :math:`(I - M^{-1}\\bar M)` per sample, so TDE
+    is stable for :math:`\\kappa < 2` (for one joint: :math:`\\bar M < 2 M_{ii}`).
+
+    Returns
+    -------
+    kappa : float [-]
+    """
+    M = swing_mass_matrix(params, _posture_grid(params, n_grid))
+    s = np.sqrt(1.0 / np.asarray(alpha, dtype=float))
+    B = s[:, None] * np.linalg.inv(M) * s[None, :]  # symmetric, same spectrum
+    return float(np.linalg.eigvalsh(B)[:, -1].max())
+
+
+def alpha_from_model(params: ExoParams, *, margin: float = 2.5,
+                     n_grid: int = 9) -> NDArray[np.float64]:
+    """α per joint with a stability margin, ``alpha = margin / (2 m_eff)`` [rad/(s²·N·m)].
+
+    ``m_eff`` is :func:`min_effective_inertia` (<= ``min M_ii``), so the single-joint
+    condition ``alpha > 1/(2 min M_ii)`` holds with the factor ``margin``, and the coupled
+    condition :func:`tde_coupling_number` ``< 2`` is met too for the nominal model (the
+    default 2.5 gives κ ≈ 1.45, measured in the tests).
 
     Raises
     ------
@@ -146,4 +222,4 @@ def alpha_from_model(params: ExoParams, *, margin: float = 2.0) -> NDArray[np.fl
     """
     if not margin > 1.0:
         raise ValueError(f"alpha margin must be > 1 (TDE stability), got {margin!r}")
-    return margin / (2.0 * min_joint_inertia(params))
+    return margin / (2.0 * min_effective_inertia(params, n_grid=n_grid))

@@ -11,7 +11,9 @@ nominal inertia :math:`\\bar M = 1/\\alpha`:
   :math:`(E+\\eta)/\\Delta = r\\lambda` (``s_pole_ratio`` r), so inside the layer
   :math:`(p+\\lambda)(p+r\\lambda)\\,e = 0` (:func:`esmc_surface`).
 - α from the TDE stability condition on the nominal model,
-  ``alpha = alpha_margin / (2 min M_ii)`` (:func:`controller.nominal.alpha_from_model`).
+  ``alpha = alpha_margin / (2 m_eff)`` with ``m_eff`` the smallest effective swing-leg
+  inertia, so that ``alpha > 1/(2 min M_ii)`` and the coupled condition hold
+  (:func:`controller.nominal.alpha_from_model`).
 """
 
 from __future__ import annotations
