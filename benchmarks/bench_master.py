@@ -72,7 +72,7 @@ def _libcosim(fmu: Path, params: dict[str, object], h: float, warm: int, n: int)
     log_output_level(CosimLogLevel.ERROR)
     md = fmpy.read_model_description(str(fmu))
     vr = {v.name: (v.valueReference, v.type) for v in md.modelVariables}
-    ex = CosimExecution.from_step_size(step_size=int(round(h * 1e9)))
+    ex = CosimExecution.from_step_size(step_size=round(h * 1e9))
     slave = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmu), instance_name="plant"))
     for name, value in params.items():
         ref, typ = vr[name]

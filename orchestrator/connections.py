@@ -15,8 +15,15 @@ from .component import Component
 from .errors import ConnectionCheckError
 from .variables import Variable
 
-__all__ = ["Connection", "parse_connection", "split_name", "check_connections",
-           "resolve_variable", "type_family", "connected_inputs"]
+__all__ = [
+    "Connection",
+    "check_connections",
+    "connected_inputs",
+    "parse_connection",
+    "resolve_variable",
+    "split_name",
+    "type_family",
+]
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -10,8 +10,13 @@ from collections.abc import Sequence
 
 from controller.errors import ConfigError
 
-__all__ = ["ConfigError", "ConnectionCheckError", "FMIStatusError", "ComponentError",
-           "SimulationError"]
+__all__ = [
+    "ComponentError",
+    "ConfigError",
+    "ConnectionCheckError",
+    "FMIStatusError",
+    "SimulationError",
+]
 
 _STATUS_LABELS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal",
                   "fmi2Pending")

@@ -22,9 +22,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.fmi1 import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
 
 from .errors import ComponentError, FMIStatusError, status_label
 from .fmu_archive import extract_fmu
@@ -96,7 +101,7 @@ class FMUComponent:
                 self._fmu = FMU2Slave(guid=md.guid, unzipDirectory=self._dir,
                                       modelIdentifier=md.coSimulation.modelIdentifier,
                                       instanceName=name)
-            except Exception as exc:  # fmpy raises bare Exception on load failures
+            except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
                 raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
         except BaseException:
             shutil.rmtree(self._dir, ignore_errors=True)

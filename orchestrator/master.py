@@ -36,7 +36,7 @@ from .errors import ComponentError, ConfigError, ConnectionCheckError, FMIStatus
 from .recording import Recorder, select_names
 from .variables import RECORD_DTYPE
 
-__all__ = ["MasterConfig", "Master", "RunResult", "ALGORITHMS", "Status"]
+__all__ = ["ALGORITHMS", "Master", "MasterConfig", "RunResult", "Status"]
 
 ALGORITHMS = ("gauss-seidel", "jacobi")
 Status = Literal["completed", "stopped", "discarded", "error", "interrupted"]
@@ -90,7 +90,7 @@ class MasterConfig:
     def n_steps(self) -> int:
         """Number of communication steps N [-]."""
         span = (self.stop_time - self.start_time) / self.step
-        return int(math.floor(span * (1 + 1e-9) + 1e-9))
+        return math.floor(span * (1 + 1e-9) + 1e-9)
 
     def time(self, k: int) -> float:
         """Communication point :math:`t_k = t_0 + k h` [s]."""
@@ -378,7 +378,7 @@ class Master:
                     progress(k + 1)
         except KeyboardInterrupt as exc:
             status, reason, err = "interrupted", f"interrupted at t = {t:.6f} s", exc
-        except Exception as exc:  # any failure ends the run; the caller decides what to do
+        except Exception as exc:  # noqa: BLE001 (any failure ends the run with its status)
             if not isinstance(exc, (FMIStatusError, ComponentError)):
                 name = current.name if current is not None else "master"
                 wrapped = ComponentError(name, f"{type(exc).__name__}: {exc}", time=t)
@@ -393,7 +393,7 @@ class Master:
         wall = _time.perf_counter() - wall0
         records = rec.to_array()
         end = float(records["time"][-1]) if len(records) else t0
-        steps = int(round((end - t0) / h)) if len(records) else 0
+        steps = round((end - t0) / h) if len(records) else 0
         return RunResult(records=records, status=status, reason=reason, stop_signal=signal,
                          n_steps=steps, end_time=end, wall_time=wall, comm_step=h,
                          error=err)
@@ -408,12 +408,12 @@ class Master:
         for c in reversed(started):
             try:
                 c.terminate()
-            except Exception as exc:
+            except Exception as exc:  # noqa: BLE001 (keep shutting the others down)
                 if self._shutdown_error is None and status != "error":
                     self._shutdown_error = exc
         for c in reversed(self.components):
             try:
                 c.free()
-            except Exception as exc:
+            except Exception as exc:  # noqa: BLE001 (keep freeing the others)
                 if self._shutdown_error is None and status != "error":
                     self._shutdown_error = exc

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Recorder", "write_csv", "read_csv", "select_names"]
+__all__ = ["Recorder", "read_csv", "select_names", "write_csv"]
 
 
 def select_names(available: Sequence[str], patterns: Iterable[str] | None,
@@ -113,8 +113,8 @@ def write_csv(path: str | os.PathLike[str], records: np.ndarray) -> Path:
     with open(path, "w", newline="", encoding="utf-8") as fh:
         fh.write(",".join(_quote(n) for n in names) + "\n")
         fmt = [repr if f else str for f in is_float]
-        for row in zip(*cols):
-            fh.write(",".join([f(v) for f, v in zip(fmt, row)]) + "\n")
+        fh.writelines(",".join([f(v) for f, v in zip(fmt, row)]) + "\n"
+                      for row in zip(*cols))
     return path
 
 

@@ -9,7 +9,7 @@ from .errors import ConfigError
 from .fmu_component import FMUComponent
 from .master import Master, MasterConfig, RunResult
 
-__all__ = ["simulate_single_fmu", "default_experiment"]
+__all__ = ["default_experiment", "simulate_single_fmu"]
 
 
 def default_experiment(fmu: FMUComponent) -> tuple[float, float | None, float | None]:

@@ -12,7 +12,7 @@ from typing import Literal
 
 import numpy as np
 
-__all__ = ["Variable", "Causality", "VarType", "RECORD_DTYPE", "parse_start"]
+__all__ = ["RECORD_DTYPE", "Causality", "VarType", "Variable", "parse_start"]
 
 Causality = Literal["input", "output", "parameter", "calculatedParameter", "local",
                     "independent"]

@@ -12,7 +12,7 @@ from typing import Any
 from ..master import RunResult
 from ..recording import write_csv
 
-__all__ = ["sigterm_as_interrupt", "write_run_outputs", "raise_for_result"]
+__all__ = ["raise_for_result", "sigterm_as_interrupt", "write_run_outputs"]
 
 
 @contextlib.contextmanager

@@ -9,7 +9,7 @@ from typing import Any
 
 from ._common import raise_for_result, sigterm_as_interrupt
 
-__all__ = ["register", "run", "scenario_overrides", "add_scenario_options"]
+__all__ = ["add_scenario_options", "register", "run", "scenario_overrides"]
 
 
 def add_scenario_options(p: argparse.ArgumentParser) -> None:

@@ -13,6 +13,14 @@ from .extensions import Extension, register_extension
 from .runner import ScenarioResult, run_scenario, write_outputs
 from .system import SystemBuilder
 
-__all__ = ["Scenario", "load_scenario", "scenario_from_mapping", "Extension",
-           "register_extension", "ScenarioResult", "run_scenario", "write_outputs",
-           "SystemBuilder"]
+__all__ = [
+           "Extension",
+           "Scenario",
+           "ScenarioResult",
+           "SystemBuilder",
+           "load_scenario",
+           "register_extension",
+           "run_scenario",
+           "scenario_from_mapping",
+           "write_outputs",
+]

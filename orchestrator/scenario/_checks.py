@@ -8,8 +8,17 @@ from typing import Any
 
 from ..errors import ConfigError
 
-__all__ = ["number", "integer", "boolean", "string", "choice", "table", "string_list",
-           "reject_unknown", "vector"]
+__all__ = [
+    "boolean",
+    "choice",
+    "integer",
+    "number",
+    "reject_unknown",
+    "string",
+    "string_list",
+    "table",
+    "vector",
+]
 
 
 def number(key: str, value: Any, *, lower: float | None = None, strict: bool = False,

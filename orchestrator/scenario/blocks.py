@@ -11,8 +11,13 @@ from controller.protocol import JointController
 
 from ..component import PythonComponent
 
-__all__ = ["ReferenceSource", "ControllerBlock", "NoisySensor", "PushDisturbance",
-           "joint_names"]
+__all__ = [
+    "ControllerBlock",
+    "NoisySensor",
+    "PushDisturbance",
+    "ReferenceSource",
+    "joint_names",
+]
 
 
 def joint_names(prefix: str, n: int) -> list[str]:
@@ -41,7 +46,7 @@ class ReferenceSource(PythonComponent):
         self._t0, self._h, self._last = t0, h, len(q) - 1
 
     def step(self, t: float, h: float) -> None:
-        k = min(int(round((t - self._t0) / self._h)), self._last)
+        k = min(round((t - self._t0) / self._h), self._last)
         self.outputs[:] = self._table[k]
 
 

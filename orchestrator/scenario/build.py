@@ -29,7 +29,7 @@ from .extensions import BuildContext, extensions
 from .reference import Reference, grid, on_grid, reference_from_csv
 from .system import SystemBuilder
 
-__all__ = ["Built", "build_system", "exo_fmu_path", "ensure_exo_fmu", "EXO_PARAM_KEYS"]
+__all__ = ["EXO_PARAM_KEYS", "Built", "build_system", "ensure_exo_fmu", "exo_fmu_path"]
 
 EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction", "foot_width")
 """``[plant] parameters`` that also shape the nominal model (planner, controller α)."""
@@ -66,7 +66,7 @@ def ensure_exo_fmu() -> Path:
     if path.is_file():
         return path
     proc = subprocess.run([sys.executable, "-m", "plant_fmu.build"], cwd=path.parents[1],
-                          capture_output=True, text=True, env=dict(os.environ))
+                          capture_output=True, text=True, env=dict(os.environ), check=False)
     if proc.returncode != 0 or not path.is_file():
         last = (proc.stderr or proc.stdout or "").strip().splitlines()
         raise RuntimeError(f"building {path} failed: {last[-1] if last else proc.returncode}")

@@ -17,15 +17,25 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-
 from ..errors import ConfigError
 from ..master import ALGORITHMS
 from . import _checks as chk
 from .extensions import extensions
 
-__all__ = ["PlantSection", "ReferenceSection", "ControllerSection", "MasterSection",
-           "DisturbanceSection", "OutputSection", "Scenario", "load_scenario",
-           "scenario_from_mapping", "SECTIONS", "BASES", "TERRAINS"]
+__all__ = [
+    "BASES",
+    "SECTIONS",
+    "TERRAINS",
+    "ControllerSection",
+    "DisturbanceSection",
+    "MasterSection",
+    "OutputSection",
+    "PlantSection",
+    "ReferenceSection",
+    "Scenario",
+    "load_scenario",
+    "scenario_from_mapping",
+]
 
 BASES = ("floating", "fixed")
 TERRAINS = ("flat", "stairs")

@@ -27,8 +27,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Extension", "BuildContext", "PostContext", "register_extension", "extensions",
-           "EXTENSION_MODULES"]
+__all__ = [
+    "EXTENSION_MODULES",
+    "BuildContext",
+    "Extension",
+    "PostContext",
+    "extensions",
+    "register_extension",
+]
 
 EXTENSION_MODULES: tuple[str, ...] = (
     "orchestrator.scenario.figures",

@@ -13,7 +13,7 @@ import numpy as np
 
 from .extensions import Extension, PostContext, register_extension
 
-__all__ = ["plot_tracking", "plot_torques"]
+__all__ = ["plot_torques", "plot_tracking"]
 
 
 def _joints(rec: np.ndarray, prefix: str) -> list[int]:

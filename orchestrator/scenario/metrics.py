@@ -12,8 +12,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["summarize", "tracking_metrics", "cop_metrics", "stairs_climbed",
-           "steps_completed", "STATUS_OF"]
+__all__ = [
+    "STATUS_OF",
+    "cop_metrics",
+    "stairs_climbed",
+    "steps_completed",
+    "summarize",
+    "tracking_metrics",
+]
 
 STATUS_OF = {"completed": "completed", "stopped": "fallen", "discarded": "error",
              "error": "error", "interrupted": "interrupted"}

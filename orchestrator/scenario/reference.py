@@ -11,7 +11,7 @@ from scipy.interpolate import CubicSpline
 from ..errors import ConfigError
 from ..recording import read_csv
 
-__all__ = ["grid", "resample", "reference_from_csv", "Reference"]
+__all__ = ["Reference", "grid", "reference_from_csv", "resample"]
 
 Reference = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64],
                   NDArray[np.float64]]

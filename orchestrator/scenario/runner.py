@@ -112,7 +112,7 @@ def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
                 continue
             try:
                 ext.postprocess(ctx)
-            except Exception as exc:  # figures must never lose the results
+            except Exception as exc:  # noqa: BLE001 (figures must never lose the results)
                 sr.summary.setdefault("figure_error", f"{ext.name}: {exc}")
                 _write_summary(out, sr.summary)
     return out

@@ -92,5 +92,5 @@ class SystemBuilder:
         for c in self.components:
             try:
                 c.free()
-            except Exception:  # best effort on an already failing path
+            except Exception:  # noqa: BLE001, S110 (best effort on an already failing path)
                 pass
