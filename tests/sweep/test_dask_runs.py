@@ -140,3 +140,34 @@ seed = 5
     s = json.loads((alone / "summary.json").read_text())
     assert _cell(s["rms_error_rad"][0]) == row["rms_error_rad[1]"]
     assert outcome.rows[1]["values"]["plant.parameters.b"] == float(row["plant.parameters.b"])
+
+
+def test_shipped_robustness_example_plans_and_its_runs_match_in_process(tmp_path, client):
+    """examples/robustness.toml validates into 3×4×5 runs with common random numbers; three
+    of its exoskeleton runs (30 kg payload, shortened to 0.3 s) give on Dask exactly the
+    in-process numbers."""
+    import dataclasses
+
+    root = Path(__file__).resolve().parents[2]
+    spec = load_sweep_spec(root / "examples" / "robustness.toml")
+    tasks = plan_runs(spec)
+    validate_runs(spec, tasks)
+    assert len(tasks) == 60 and len({t.run_id for t in tasks}) == 60
+    pushes = {t.values_dict["disturbance.push_force"] for t in tasks if t.draw == 0}
+    assert len(pushes) == 1
+    short = []
+    for t in tasks:
+        if t.draw == 0 and t.values_dict["plant.parameters.payload_mass"] == 30.0:
+            doc = json.loads(json.dumps(t.document))
+            doc["master"]["stop_time"] = 0.3
+            short.append(dataclasses.replace(t, document=doc))
+    assert [t.values_dict["controller.type"] for t in short] == ["pid", "tde-ipid",
+                                                                 "tde-ipidesmc"]
+    outcome = run_sweep(client, short, tmp_path / "out", spec.varied)
+    assert [r["status"] for r in outcome.rows] == ["completed"] * 3
+    for task, row in zip(short, outcome.rows):
+        alone = run_scenario(scenario_from_mapping(task.document,
+                                                   base_dir=Path(task.base_dir))).summary
+        assert row["summary"]["rms_error_rad"] == alone["rms_error_rad"]
+        assert row["summary"]["peak_torque_Nm"] == alone["peak_torque_Nm"]
+        assert row["summary"]["controller"] == task.values_dict["controller.type"]
