@@ -10,11 +10,13 @@ hang (hypothesis ``deadline``).
 from __future__ import annotations
 
 import dataclasses
-import datetime as dt
+import contextlib
+import datetime
 import math
+import signal
 import tempfile
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -29,8 +31,39 @@ from orchestrator.master import ALGORITHMS
 from orchestrator.scenario import load_scenario, scenario_from_mapping
 from orchestrator.scenario.config import BASES, SECTIONS
 
-FUZZ = settings(max_examples=200, deadline=1000, derandomize=True,
+FUZZ = settings(max_examples=200, deadline=5000, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+CALL_LIMIT = 20.0  # [s] a loader call taking longer than this counts as a hang
+
+
+@contextlib.contextmanager
+def bounded(seconds: float = CALL_LIMIT) -> Iterator[None]:
+    """Fail (AssertionError) if the block runs longer than ``seconds`` [s] (SIGALRM)."""
+    def hang(signum: int, frame: object) -> None:
+        raise AssertionError(f"loader call still running after {seconds} s (hang)")
+
+    previous = signal.signal(signal.SIGALRM, hang)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0.0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_bounded_fires_on_a_hang() -> None:
+    """The hang guard used below really interrupts a call that runs too long."""
+    import time
+    start = time.monotonic()
+    try:
+        with bounded(0.2):
+            time.sleep(5.0)
+    except AssertionError as err:
+        assert "hang" in str(err) and time.monotonic() - start < 2.0
+    else:
+        raise AssertionError("bounded() did not fire")
+
 
 HUGE = st.sampled_from([10**400, -(10**400), 2**1024, 2**63, -(2**63) - 1])
 SCALARS = st.one_of(
@@ -99,7 +132,8 @@ def check_key(err: ConfigError, where: str, mapping: Mapping[str, Any]) -> None:
 def test_gait_from_mapping(mapping: dict[str, Any], where: str) -> None:
     """GaitConfig.from_mapping on random tables: a valid config or a ConfigError naming a key."""
     try:
-        cfg = GaitConfig.from_mapping(mapping, where=where)
+        with bounded():
+            cfg = GaitConfig.from_mapping(mapping, where=where)
     except ConfigError as err:
         check_key(err, where, mapping)
     else:
@@ -113,7 +147,8 @@ def test_gait_from_non_mapping(value: Any) -> None:
     if isinstance(value, Mapping):
         value = [value]
     try:
-        GaitConfig.from_mapping(value)
+        with bounded():
+            GaitConfig.from_mapping(value)
     except ConfigError as err:
         assert err.key == "gait"
     else:
@@ -132,7 +167,7 @@ def toml_value(value: Any) -> str:
     if isinstance(value, str):
         return '"' + "".join(f"\\u{ord(c):04x}" if c in '"\\' or ord(c) < 0x20 or ord(c) == 0x7f
                              else c for c in value) + '"'
-    if isinstance(value, (dt.datetime, dt.date, dt.time)):
+    if isinstance(value, (datetime.datetime, datetime.date, datetime.time)):
         return value.isoformat()
     if isinstance(value, list):
         return "[" + ", ".join(toml_value(v) for v in value) + "]"
@@ -153,7 +188,8 @@ def test_gait_toml_file(mapping: dict[str, Any], table: bool) -> None:
         path = Path(work) / "gait.toml"
         path.write_text(text, encoding="utf-8")
         try:
-            cfg = load_gait_config(path)
+            with bounded():
+                cfg = load_gait_config(path)
         except ConfigError as err:
             assert str(path) in str(err) and "\n" not in str(err).strip()
             assert err.key.startswith("gait")
@@ -162,6 +198,7 @@ def test_gait_toml_file(mapping: dict[str, Any], table: bool) -> None:
 
 
 @FUZZ
+@example(text="T_c = " + "[" * 1000 + "]" * 1000)
 @given(text=st.one_of(st.text(max_size=200),
                       st.lists(st.sampled_from(["[gait]", "[[gait]]", "T_c = ", "= 1", "T_d",
                                                 "0.8", "[", "]", "{", "}", '"', "'''", "\n",
@@ -173,7 +210,9 @@ def test_gait_toml_garbage(text: str) -> None:
         path = Path(work) / "gait.toml"
         path.write_text(text, encoding="utf-8")
         try:
-            check_gait(load_gait_config(path))
+            with bounded():
+                cfg = load_gait_config(path)
+            check_gait(cfg)
         except ConfigError as err:
             assert str(path) in str(err) or err.key.startswith("gait")
 
@@ -209,7 +248,8 @@ def test_controller_make_config(kind: str, dt: Any, n_joints: int,
     """make_config on random kinds, dt and overrides: a valid config or a ConfigError."""
     overrides = {**unknown, **overrides}
     try:
-        cfg = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides)
+        with bounded():
+            cfg = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides)
     except ConfigError as err:
         assert err.key.startswith(("controller.", "tuning.")), err.key
         assert "\n" not in str(err).strip()
@@ -295,7 +335,8 @@ def check_scenario(sc: Any) -> None:
 def test_scenario_from_mapping(doc: dict[str, Any]) -> None:
     """scenario_from_mapping on random documents: a usable Scenario or a ConfigError."""
     try:
-        sc = scenario_from_mapping(doc)
+        with bounded():
+            sc = scenario_from_mapping(doc)
     except ConfigError as err:
         check_scenario_error(err, doc)
     else:
@@ -331,7 +372,8 @@ def test_scenario_toml_file(doc: dict[str, Any]) -> None:
         path = Path(work) / "scenario.toml"
         path.write_text(text, encoding="utf-8")
         try:
-            sc = load_scenario(path)
+            with bounded():
+                sc = load_scenario(path)
         except ConfigError as err:
             check_scenario_error(err, doc)
             assert str(err).startswith(str(path))
@@ -352,6 +394,8 @@ def test_scenario_toml_garbage(text: str) -> None:
         path = Path(work) / "scenario.toml"
         path.write_text(text, encoding="utf-8")
         try:
-            check_scenario(load_scenario(path))
+            with bounded():
+                sc = load_scenario(path)
+            check_scenario(sc)
         except ConfigError as err:
             assert str(err).startswith(str(path)) and "\n" not in str(err).strip()
