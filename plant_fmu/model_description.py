@@ -1,0 +1,95 @@
+"""Post-processing of pythonfmu's modelDescription.xml: units, ModelStructure, experiment.
+
+pythonfmu 0.7 writes no units and an Outputs list without ``dependencies`` (read as "depends
+on everything": masters then see an algebraic loop plant ↔ controller) and no
+InitialUnknowns. :func:`complete_model_description` adds
+
+- ``UnitDefinitions`` and ``unit=`` on every Real (from :mod:`plant_fmu.fmu_variables`);
+- ``Outputs`` with ``dependencies=""``: every output is a function of the state reached at
+  the end of the last step, so an input set at a communication point affects the outputs
+  only after the next ``fmi2DoStep`` (no direct feedthrough);
+- ``InitialUnknowns``: every output, depending on the parameters only (the initial posture,
+  placement and model), not on the inputs;
+- a ``DefaultExperiment`` (0 … 5 s, 1 ms) if missing.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+from plant_fmu.fmu_variables import VARIABLES
+
+__all__ = ["UNITS", "complete_model_description"]
+
+UNITS: dict[str, dict[str, int]] = {
+    "rad": {"rad": 1},
+    "rad/s": {"rad": 1, "s": -1},
+    "rad/s2": {"rad": 1, "s": -2},
+    "m": {"m": 1},
+    "m/s": {"m": 1, "s": -1},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
+    "kg": {"kg": 1},
+    "kg.m2": {"kg": 1, "m": 2},
+    "s": {"s": 1},
+    "1": {},
+}
+"""Units used by the FMU and their SI base-unit exponents."""
+
+_ORDER = ("ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
+          "LogCategories", "DefaultExperiment", "VendorAnnotations", "ModelVariables",
+          "ModelStructure")
+
+
+def _insert_ordered(root: ET.Element, elem: ET.Element) -> None:
+    rank = _ORDER.index(elem.tag)
+    for i, child in enumerate(list(root)):
+        if child.tag in _ORDER and _ORDER.index(child.tag) > rank:
+            root.insert(i, elem)
+            return
+    root.append(elem)
+
+
+def complete_model_description(xml: bytes) -> bytes:
+    """Return ``xml`` (pythonfmu's modelDescription) completed as described above.
+
+    Raises
+    ------
+    ValueError
+        The variables in ``xml`` do not match :data:`plant_fmu.fmu_variables.VARIABLES`.
+    """
+    root = ET.fromstring(xml)
+    for tag in ("UnitDefinitions", "ModelStructure"):
+        for old in root.findall(tag):
+            root.remove(old)
+    units = ET.Element("UnitDefinitions")
+    for name, exps in UNITS.items():
+        u = ET.SubElement(units, "Unit", {"name": name})
+        ET.SubElement(u, "BaseUnit", {k: str(v) for k, v in exps.items()})
+    _insert_ordered(root, units)
+    if root.find("DefaultExperiment") is None:
+        _insert_ordered(root, ET.Element("DefaultExperiment", {
+            "startTime": "0.0", "stopTime": "5.0", "stepSize": "0.001"}))
+
+    scalars = root.find("ModelVariables").findall("ScalarVariable")  # type: ignore[union-attr]
+    if [s.get("name") for s in scalars] != [v.name for v in VARIABLES]:
+        raise ValueError("modelDescription variables differ from plant_fmu.fmu_variables")
+    outputs, params = [], []
+    for i, (sv, v) in enumerate(zip(scalars, VARIABLES), start=1):
+        if v.type == "Real":
+            sv.find("Real").set("unit", v.unit)  # type: ignore[union-attr,arg-type]
+        if v.causality == "output":
+            outputs.append(i)
+        elif v.causality == "parameter":
+            params.append(i)
+    structure = ET.SubElement(root, "ModelStructure")
+    out_node = ET.SubElement(structure, "Outputs")
+    init_node = ET.SubElement(structure, "InitialUnknowns")
+    deps = " ".join(str(i) for i in params)
+    kinds = " ".join("dependent" for _ in params)
+    for i in outputs:
+        ET.SubElement(out_node, "Unknown", {"index": str(i), "dependencies": ""})
+        ET.SubElement(init_node, "Unknown", {"index": str(i), "dependencies": deps,
+                                             "dependenciesKind": kinds})
+    ET.indent(root)
+    return ET.tostring(root, encoding="UTF-8", xml_declaration=True)

@@ -1,0 +1,14 @@
+"""Session fixtures shared by all test packages."""
+
+from pathlib import Path
+
+import pytest
+
+
+@pytest.fixture(scope="session")
+def plant_fmu_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """``ExoPlant.fmu`` built once per test session from the repo's sources (real pythonfmu
+    build, post-processed modelDescription) into a temporary directory."""
+    from plant_fmu.build import build_fmu
+
+    return build_fmu(tmp_path_factory.mktemp("fmu"))

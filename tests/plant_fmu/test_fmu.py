@@ -1,0 +1,247 @@
+"""The built ExoPlant.fmu: model description, FMI behaviour through fmpy and libcosim,
+FMU state, error reporting and clean process exit."""
+
+import re
+import subprocess
+import sys
+import textwrap
+import xml.etree.ElementTree as ET
+import zipfile
+
+import numpy as np
+import pytest
+
+from plant_fmu.fmu_client import FmuCallError, FmuPlantClient
+from plant_fmu.fmu_variables import VARIABLES
+from plant_fmu.params import ExoParams
+from plant_fmu.plant import ExoPlant
+
+from .helpers import KD, KP
+
+Q0 = np.array(ExoParams().q0)
+
+
+def _pd(y: np.ndarray) -> np.ndarray:
+    return KP * (Q0 - y[0:10]) - KD * y[10:20]
+
+
+def _run_fmpy(client: FmuPlantClient, n: int, t0: float = 0.0) -> np.ndarray:
+    out = np.empty((n, 62))
+    y, _ = client.get_outputs()
+    for k in range(n):
+        client.set_inputs(_pd(y))
+        client.do_step(t0 + k * 1e-3, 1e-3)
+        y, _ = client.get_outputs()
+        out[k] = y
+    return out
+
+
+def test_fmpy_validation_is_clean(plant_fmu_path):
+    """fmpy.validation.validate_fmu reports no problem."""
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(plant_fmu_path)) == []
+
+
+def test_model_description_contract(plant_fmu_path):
+    """Every Real has a unit, every variable a description; outputs have empty dependencies;
+    capability flags are honest; the FMU carries plant_fmu and a requirements file."""
+    with zipfile.ZipFile(plant_fmu_path) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+        names = set(z.namelist())
+    assert "resources/plant_fmu/plant.py" in names
+    assert "resources/requirements.txt" in names
+    cs = root.find("CoSimulation").attrib
+    assert cs["canGetAndSetFMUstate"] == "true" and cs["canSerializeFMUstate"] == "true"
+    assert cs["canHandleVariableCommunicationStepSize"] == "true"
+    assert cs.get("providesDirectionalDerivative", "false") == "false"
+    assert cs.get("canInterpolateInputs", "false") == "false"
+    svs = root.find("ModelVariables").findall("ScalarVariable")
+    assert [s.get("name") for s in svs] == [v.name for v in VARIABLES]
+    units = {u.get("name") for u in root.find("UnitDefinitions")}
+    for s in svs:
+        assert s.get("description")
+        real = s.find("Real")
+        if real is not None:
+            assert real.get("unit") in units, s.get("name")
+    outputs = root.find("ModelStructure/Outputs").findall("Unknown")
+    assert len(outputs) == 65
+    assert all(u.get("dependencies") == "" for u in outputs)
+    assert len(root.find("ModelStructure/InitialUnknowns")) == 65
+    assert root.find("DefaultExperiment").get("stepSize") == "0.001"
+    assert root.find("LogCategories") is not None
+    for name in ("tau[10]", "F_ext[3]", "q[10]", "ddq[1]", "zmp[2]", "foot_rpy_left[3]",
+                 "fallen", "body_mass", "base", "terrain", "stair_count", "dart_step",
+                 "armature[10]", "q0[10]"):
+        assert any(s.get("name") == name for s in svs), name
+
+
+def test_fmu_matches_the_plain_class(plant_fmu_path):
+    """200 closed-loop PD steps through fmpy give bit-identical outputs to ExoPlant."""
+    plant = ExoPlant()
+    ref = np.empty((200, 62))
+    for k in range(200):
+        plant.set_torques(_pd(plant.output_vector()))
+        plant.advance(1e-3)
+        ref[k] = plant.output_vector()
+    with FmuPlantClient(plant_fmu_path) as client:
+        got = _run_fmpy(client, 200)
+    np.testing.assert_array_equal(got, ref)
+
+
+def test_fmpy_and_libcosim_agree(plant_fmu_path):
+    """The same closed-loop PD run under libcosim and under fmpy gives identical outputs."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    n = 150
+    with FmuPlantClient(plant_fmu_path) as client:
+        y0, _ = client.get_outputs()
+        ref = _run_fmpy(client, n)
+    execution = CosimExecution.from_step_size(step_size=1_000_000)  # [ns]
+    slave = execution.add_local_slave(CosimLocalSlave(fmu_path=str(plant_fmu_path),
+                                                      instance_name="plant"))
+    vr = {v.name: i for i, v in enumerate(VARIABLES)}
+    vr_out = list(range(62))
+    vr_in = [vr[f"tau[{j}]"] for j in range(1, 11)]
+    manipulator = CosimManipulator.create_override()
+    observer = CosimObserver.create_last_value()
+    execution.add_manipulator(manipulator=manipulator)
+    execution.add_observer(observer=observer)
+    got = np.empty((n, 62))
+    y = y0
+    for k in range(n):
+        manipulator.slave_real_values(slave, vr_in, _pd(y).tolist())
+        assert execution.step()
+        y = np.array(observer.last_real_values(slave, vr_out))
+        got[k] = y
+    manipulator.reset_variables(slave, CosimVariableType.REAL, vr_in)
+    del execution
+    np.testing.assert_array_equal(got, ref)
+
+
+def test_get_set_state_is_bit_identical(plant_fmu_path):
+    """fmi2GetFMUstate → 100 steps → fmi2SetFMUstate → the same 100 steps: identical."""
+    with FmuPlantClient(plant_fmu_path) as client:
+        _run_fmpy(client, 50)
+        state = client.get_state()
+        first = _run_fmpy(client, 100, t0=client.time)
+        client.set_state(state)
+        second = _run_fmpy(client, 100, t0=client.time)
+        client.free_state(state)
+    np.testing.assert_array_equal(first, second)
+
+
+def test_serialized_state_restores_in_a_fresh_instance(plant_fmu_path):
+    """State serialised from one instance and deserialised into a new one continues
+    bit-identically."""
+    with FmuPlantClient(plant_fmu_path) as a:
+        _run_fmpy(a, 50)
+        data = a.serialize_state()
+        first = _run_fmpy(a, 100, t0=a.time)
+    with FmuPlantClient(plant_fmu_path, instance_name="other") as b:
+        b.deserialize_state(data)
+        assert b.time == pytest.approx(0.05, abs=1e-12)
+        second = _run_fmpy(b, 100, t0=b.time)
+    np.testing.assert_array_equal(first, second)
+
+
+def test_two_fresh_instances_are_bit_identical(plant_fmu_path):
+    """Two fresh FMU instances with the same inputs give identical outputs."""
+    with FmuPlantClient(plant_fmu_path) as a:
+        first = _run_fmpy(a, 100)
+    with FmuPlantClient(plant_fmu_path) as b:
+        second = _run_fmpy(b, 100)
+    np.testing.assert_array_equal(first, second)
+
+
+def test_parameters_reach_the_model(plant_fmu_path):
+    """A 10 kg payload raises the standing vertical force by 10 kg × g (1 %)."""
+    forces = []
+    for payload in (0.0, 10.0):
+        with FmuPlantClient(plant_fmu_path, {"payload_mass": payload}) as c:
+            y = _run_fmpy(c, 500)[-1]
+            forces.append(y[42] + y[43])
+    assert forces[1] - forces[0] == pytest.approx(98.1, rel=0.01)
+
+
+def test_sliver_step(plant_fmu_path):
+    """A 1e-14 s communication step is accepted and the next regular step continues."""
+    with FmuPlantClient(plant_fmu_path) as c:
+        c.do_step(0.0, 1e-3)
+        c.do_step(1e-3, 1e-14)
+        c.do_step(1e-3 + 1e-14, 1e-3)
+        _, flags = c.get_outputs()
+        assert not flags[2]
+
+
+@pytest.mark.parametrize("params, name", [
+    ({"body_mass": -1.0}, "body_mass"),
+    ({"stair_rise": 0.0, "terrain": "stairs"}, "stair_rise"),
+    ({"dart_step": 0.0}, "dart_step"),
+    ({"base": "hanging"}, "base"),
+    ({"q0[3]": 3.0}, r"q0\[3\]"),
+])
+def test_bad_parameter_fails_initialisation_naming_it(plant_fmu_path, params, name):
+    """A bad parameter makes initialisation fail; the categorised error log names it."""
+    with pytest.raises(FmuCallError) as info:
+        FmuPlantClient(plant_fmu_path, params)
+    assert info.value.function == "fmi2ExitInitializationMode"
+    ours = [(s, c, m) for s, c, m in info.value.log if c == "logStatusError"]
+    assert ours and ours[0][0] == 3
+    assert re.search(name, ours[0][2])
+
+
+def test_fixed_parameter_cannot_change_after_initialisation(plant_fmu_path):
+    """Setting body_mass after initialisation is refused with a message naming it."""
+    with FmuPlantClient(plant_fmu_path) as c:
+        with pytest.raises(FmuCallError, match="body_mass"):
+            c.set_parameters({"body_mass": 80.0})
+
+
+_EXIT_SCRIPT = textwrap.dedent("""
+    import sys
+    import numpy as np
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    path = sys.argv[1]
+    md = read_model_description(path)
+    vr_tau = [v.valueReference for v in md.modelVariables if v.name.startswith("tau[")]
+    for i in range(3):
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
+                        modelIdentifier="ExoPlant", instanceName=f"p{i}")
+        fmu.instantiate()
+        fmu.setupExperiment(startTime=0.0)
+        if sys.argv[2] == "bad":
+            vr = [v.valueReference for v in md.modelVariables if v.name == "body_mass"]
+            fmu.setReal(vr, [-1.0])
+        fmu.enterInitializationMode()
+        try:
+            fmu.exitInitializationMode()
+            for k in range(20):
+                fmu.setReal(vr_tau, [1.0] * 10)
+                fmu.doStep(k * 1e-3, 1e-3)
+            s = fmu.getFMUState()
+            fmu.setFMUState(s)
+            fmu.freeFMUState(s)
+            fmu.terminate()
+        except Exception:
+            pass
+        fmu.freeInstance()
+    import plant_fmu
+    print(plant_fmu.__file__)
+""")
+
+
+@pytest.mark.parametrize("mode", ["ok", "bad"])
+def test_processes_using_the_fmu_exit_cleanly(plant_fmu_path, tmp_path, mode):
+    """Five fmpy processes (3 instances each, normal or failing initialisation) all exit 0,
+    and the FMU runs its bundled plant_fmu copy."""
+    for _ in range(5):
+        r = subprocess.run([sys.executable, "-c", _EXIT_SCRIPT, str(plant_fmu_path), mode],
+                           capture_output=True, text=True, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr[-2000:]
+        assert "resources" in r.stdout.strip().splitlines()[-1]
