@@ -104,19 +104,23 @@ class LawBase:
                 raise ControllerError(f"time advanced by {h:.9g} s, the configured sample "
                                       f"period is dt = {self.dt:.9g} s", time=tf)
         n = self.n_joints
-        return Inputs(
-            tf,
-            check_joint_array("y", y, n, tf),
-            check_joint_array("dy", dy, n, tf),
-            check_joint_array("ddy", ddy, n, tf, finite=self._uses_ddy),
-            check_joint_array("y_ref", y_ref, n, tf),
-            check_joint_array("dy_ref", dy_ref, n, tf),
-            check_joint_array("ddy_ref", ddy_ref, n, tf),
-        )
+        names = ("y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
+        arrs = []
+        for name, v in zip(names, (y, dy, ddy, y_ref, dy_ref, ddy_ref), strict=True):
+            arr = v if (isinstance(v, np.ndarray) and v.dtype == np.float64) else None
+            if arr is None or arr.shape != (n,):
+                arr = check_joint_array(name, v, n, tf, finite=False)
+            arrs.append(arr)
+        checked = arrs if self._uses_ddy else arrs[:2] + arrs[3:]
+        if not np.isfinite(np.concatenate(checked)).all():  # one fast check, then locate
+            for name, arr in zip(names, arrs, strict=True):
+                if name != "ddy" or self._uses_ddy:
+                    check_joint_array(name, arr, n, tf)
+        return Inputs(tf, *arrs)
 
     def _saturate(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
         """Clip to ±tau_max [N·m]."""
-        return np.clip(u, -self._tau_max, self._tau_max)
+        return np.minimum(np.maximum(u, -self._tau_max), self._tau_max)
 
     def _update_integral(self, e: NDArray[np.float64],
                          torque_of: Callable[[NDArray[np.float64]], NDArray[np.float64]]

@@ -26,7 +26,8 @@ def sat(s: ArrayLike, delta: ArrayLike) -> NDArray[np.float64]:
     -------
     ndarray [-]
     """
-    return np.clip(np.asarray(s, dtype=float) / np.asarray(delta, dtype=float), -1.0, 1.0)
+    return np.minimum(np.maximum(np.asarray(s, dtype=float) / np.asarray(delta, dtype=float),
+                                 -1.0), 1.0)
 
 
 class TDEiPIDESMCController(LawBase):
