@@ -23,6 +23,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "run",
     "sweep",
     "optimize_gait",
+    "plan",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,

@@ -1,0 +1,48 @@
+"""Differential-evolution optimisation of (x_sd, x_ed, y_sd, y_ed): lowers J, reproducible."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controller.gait import GaitConfig
+from controller.gait.optimize import GaitCost, optimize_gait
+from plant_fmu.params import ExoParams
+
+P = ExoParams()
+# a short plan on a coarse J grid, from a deliberately poor starting point
+CFG = GaitConfig(steps=1, dt_opt=0.02, x_sd=0.08, x_ed=0.25, y_sd=0.01, y_ed=0.08)
+KW = dict(maxiter=4, popsize=5, penalty=0.0)
+
+
+def test_optimizer_lowers_J_from_its_start():
+    """The paper's J (no penalty) at the optimum is below J at the starting parameters."""
+    res = optimize_gait(CFG, P, seed=3, **KW)
+    assert np.isfinite(res.J_start)
+    assert res.J < 0.8 * res.J_start
+    assert res.J == GaitCost(CFG, P, penalty=0.0).evaluate(list(res.x.values()))[0]
+
+
+def test_unreachable_parameters_cost_infinity():
+    """Parameters whose hip path leaves an ankle out of reach get J = inf (never chosen)."""
+    J, m, obj = GaitCost(CFG, P).evaluate([0.05, 0.28, 0.0, 0.09])
+    assert J == np.inf and obj == 1e12
+
+
+def test_optimizer_reproducible_and_accepts_map_like_workers():
+    """The same seed gives the same optimum, serially and through a map-like ``workers``."""
+    a = optimize_gait(CFG, P, seed=7, **KW)
+    b = optimize_gait(CFG, P, seed=7, **KW)
+    c = optimize_gait(CFG, P, seed=7, workers=map, **KW)
+    assert a.x == b.x
+    assert a.nfev == b.nfev
+    assert np.isfinite(c.J) and c.J < c.J_start
+
+
+def test_cost_penalises_margin_shortfall():
+    """The penalised objective equals J when the ZMP keeps the margin and exceeds it otherwise."""
+    good = GaitCost(GaitConfig(steps=1), P, penalty=1e4, min_margin=0.01)
+    J, m, obj = good.evaluate([good.config.x_sd, good.config.x_ed, good.config.y_sd,
+                               good.config.y_ed])
+    assert m >= 0.01 and obj == J
+    J, m, obj = good.evaluate([0.08, 0.25, 0.01, 0.08])
+    assert np.isfinite(J) and m < 0.01 and obj > J

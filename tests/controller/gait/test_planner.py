@@ -1,0 +1,139 @@
+"""Default plans (flat and stairs): ZMP inside the support polygon, joint limits, consistency."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from controller.gait import default_config, plan_gait
+from controller.gait.footsteps import sole_clearance
+from controller.gait.kinematics import leg_ik
+from plant_fmu.kinematics import body_frames_from_right_foot
+from plant_fmu.params import ExoParams
+
+P = ExoParams()
+
+
+@pytest.fixture(scope="module")
+def flat():
+    return plan_gait(default_config("flat"))
+
+
+@pytest.fixture(scope="module")
+def stairs():
+    return plan_gait(default_config("stairs"))
+
+
+@pytest.mark.parametrize("name", ["flat", "stairs"])
+def test_default_plan_zmp_inside_support_with_1cm_margin(name, request):
+    """The default plan's multi-mass ZMP is ≥ 1 cm inside the support polygon at every sample."""
+    plan = request.getfixturevalue(name)
+    assert plan.zmp_in_support_fraction == 1.0
+    assert plan.min_zmp_margin >= 0.01
+
+
+def test_default_flat_plan_has_start_10_steps_and_stop(flat):
+    """The default flat plan: start half step, 10 full steps, closing half step, 1 kHz grid."""
+    assert flat.n_steps == 12
+    assert np.array_equal(flat.t, np.arange(flat.t.shape[0]) * 0.001)
+    xs = [f.x for f in flat.footsteps]
+    assert xs[:3] == [0.0, 0.0, pytest.approx(0.30)]
+    assert xs[-1] == xs[-2] == pytest.approx(11 * 0.30)
+
+
+def test_flat_plan_joint_angles_inside_model_limits(flat):
+    """All 10 joint angles of the default flat plan stay inside ExoParams' q_min / q_max."""
+    assert np.all(flat.q >= np.array(P.q_min)) and np.all(flat.q <= np.array(P.q_max))
+
+
+def test_stairs_knees_and_hips_inside_limits_and_bent(stairs):
+    """On stairs the knee and hip joints stay inside their limits (the ankle pitch of a
+    flat swing foot does not: see the gait README section)."""
+    for j in (2, 3, 4, 5, 6, 7):
+        assert P.q_min[j] <= stairs.q[:, j].min() and stairs.q[:, j].max() <= P.q_max[j]
+
+
+@pytest.mark.parametrize("name", ["flat", "stairs"])
+def test_knees_stay_bent(name, request):
+    """Knees stay bent by more than 0.3 rad over the whole gait (straight is IK-singular)."""
+    plan = request.getfixturevalue(name)
+    assert plan.q[:, 2].max() < -0.3 and plan.q[:, 7].min() > 0.3
+
+
+@pytest.mark.parametrize("name", ["flat", "stairs"])
+def test_q_reproduces_planned_ankles_through_dh_chain(name, request):
+    """FK of the planned q (Table 1 chain from the right ankle) puts the left ankle and the
+    hips where the plan says, and the pelvis level."""
+    plan = request.getfixturevalue(name)
+    k = np.arange(0, plan.t.shape[0], 97)
+    T = body_frames_from_right_foot(P, plan.q[k])
+    a_r = plan.ankle_right[k]
+    assert np.allclose(T[:, 9, :3, 3] + a_r, plan.ankle_left[k], atol=1e-10)
+    hip_mid = 0.5 * (T[:, 4, :3, 3] + T[:, 7, :3, 3]) + a_r
+    assert np.allclose(hip_mid, plan.hip[k], atol=1e-10)
+    assert np.allclose(T[:, 5, :3, :3], np.eye(3), atol=1e-10)
+
+
+def test_dq_ddq_are_derivatives_of_q(flat):
+    """dq and ddq agree with finite differences of the sampled q and dq."""
+    dt = flat.config.dt
+    dq_fd = np.gradient(flat.q, dt, axis=0)
+    ddq_fd = np.gradient(flat.dq, dt, axis=0)
+    assert np.max(np.abs(dq_fd[1:-1] - flat.dq[1:-1])) < 2e-3 * max(1.0, np.abs(flat.dq).max())
+    assert np.max(np.abs(ddq_fd[1:-1] - flat.ddq[1:-1])) < 0.05 * np.abs(flat.ddq).max()
+
+
+def test_starts_and_ends_standing(flat):
+    """The plan starts and ends at rest, hip over the middle of the feet, both feet down."""
+    for k in (0, -1):
+        assert np.allclose(flat.dq[k], 0.0, atol=1e-9)
+        assert flat.phase[k] == 0 and flat.stance_flags[k].all()
+        mid = 0.5 * (flat.ankle_right[k] + flat.ankle_left[k])
+        assert np.allclose(flat.hip[k, :2], mid[:2], atol=1e-12)
+
+
+def test_phases_match_feet(flat):
+    """A foot off the ground (stance flag False) is exactly the swing foot of phase 1 / 2,
+    and a foot flagged on the ground rests at the ankle height."""
+    assert np.array_equal(~flat.stance_flags[:, 1], flat.phase == 1)
+    assert np.array_equal(~flat.stance_flags[:, 0], flat.phase == 2)
+    on_r = flat.stance_flags[:, 0]
+    assert np.allclose(flat.ankle_right[on_r, 2], P.l_fh)
+
+
+def test_stairs_soles_never_enter_the_stairs_and_clear_the_edges(stairs):
+    """On stairs no sole point is ever below the terrain (to 20 µm), and a sole over a stair
+    edge clears it by at least 1.5 cm (1.8 cm measured with the default stair_H = 5 cm)."""
+    cfg = stairs.config
+    for a in (stairs.ankle_right, stairs.ankle_left):
+        assert sole_clearance(cfg, P, a).min() > -2e-5  # quintic undershoot ~9 µm
+        edges = cfg.stair_start + cfg.stair_run * np.arange(cfg.stair_count)
+        heights = cfg.stair_rise * np.arange(1, cfg.stair_count + 1)
+        for x_e, h in zip(edges, heights):
+            over = (a[:, 0] - P.l_fb < x_e) & (a[:, 0] + P.l_ff > x_e)
+            airborne = a[:, 2] - P.l_fh > h - 1e-9
+            sel = over & ~np.isclose(a[:, 2] - P.l_fh, h)
+            assert np.all(airborne[sel]), x_e
+            clearance = a[sel, 2] - P.l_fh - h
+            assert clearance.min() >= 0.015, (x_e, clearance.min())
+
+
+def test_stairs_footprints_on_treads(stairs):
+    """Each stair footprint's sole lies on one tread, at the tread's height."""
+    cfg = stairs.config
+    for f in stairs.footsteps:
+        i = np.floor((f.x - cfg.stair_start) / cfg.stair_run) + 1
+        heel, toe = f.x - P.l_fb, f.x + P.l_ff
+        if i >= 1:
+            lo = cfg.stair_start + (i - 1) * cfg.stair_run
+            assert lo <= heel and toe <= lo + cfg.stair_run
+            assert f.z == pytest.approx(min(i, cfg.stair_count) * cfg.stair_rise + P.l_fh)
+        else:
+            assert toe < cfg.stair_start and f.z == pytest.approx(P.l_fh)
+
+
+def test_ik_matches_plan_q(flat):
+    """Re-running the leg IK on the plan's Cartesian trajectories reproduces q."""
+    half = np.array([0.0, 0.5 * P.l_1, 0.0])
+    q = leg_ik(P, flat.hip - half, flat.hip + half, flat.ankle_right, flat.ankle_left)
+    assert np.allclose(q, flat.q, atol=1e-12)
