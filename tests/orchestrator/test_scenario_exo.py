@@ -93,5 +93,6 @@ def test_push_reaches_the_plant(exo_fmu, tmp_path):
     rec = sr.result.records
     on = (rec["time"] >= 0.01 - 1e-12) & (rec["time"] < 0.03 - 1e-12)
     np.testing.assert_array_equal(rec["plant.F_ext[1]"], np.where(on, 50.0, 0.0))
-    assert rec.dtype.names == ("time", "push.F[1]", "push.F[2]", "push.F[3]",
-                               "plant.F_ext[1]")
+    names = rec.dtype.names
+    assert {"push.F[1]", "push.F[2]", "push.F[3]", "plant.F_ext[1]"} <= set(names)
+    assert "plant.q[1]" not in names  # only what [output] record selects (+ extensions')
