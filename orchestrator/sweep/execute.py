@@ -18,7 +18,7 @@ from typing import Any
 from .cluster import total_threads
 from .plan import RunTask
 from .table import write_sweep_csv
-from .worker import execute_run, failed_row, run_dir_of
+from .worker import execute_run, failed_row, prepare_run_dir, run_dir_of, store_row
 
 __all__ = ["SweepOutcome", "run_sweep", "finished_row"]
 
@@ -134,6 +134,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
         slots = total_threads(client)
         while pending and len(inflight) < slots:
             task = pending.pop(0)
+            prepare_run_dir(task, out_dir)
             fut = client.submit(execute_run, task, str(out_dir.resolve()), pure=False,
                                 key=f"exocosim-run-{task.run_id}-{tag}", retries=0)
             inflight[fut.key] = task
@@ -148,6 +149,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
             status = "crashed" if "KilledWorker" in type(exc).__name__ else "failed"
             row = failed_row(task, status, _error_line(exc))
         fut.release()
+        store_row(row, out_dir)
         rows[task.index] = row
         outcome.ran.append(task.run_id)
         flush()
