@@ -34,7 +34,7 @@ from controller.gait.planner import (
     zmp_and_margin,
 )
 from controller.gait.trajectories import ankle_trajectory, hip_knots
-from controller.gait.zmp import cost_J, cost_weights
+from controller.gait.zmp import cost_J, cost_weights, polygon_edges
 from plant_fmu.params import ExoParams
 
 __all__ = ["PARAM_NAMES", "DEFAULT_BOUNDS", "PAPER_OPTIMUM", "GaitCost", "OptimumResult",
@@ -74,9 +74,10 @@ class GaitCost:
         self.timeline = build_timeline(config, params)
         self.t = sample_times(self.timeline.t_end, config.dt_opt)
         self.support = support_of(config, params, self.timeline, self.t)
-        self.ankles = [(ankle_trajectory(config, params, self.timeline, "right", self.t + o),
-                        ankle_trajectory(config, params, self.timeline, "left", self.t + o))
-                       for o in (-H_DIFF, 0.0, H_DIFF)]
+        self.t3 = np.concatenate([self.t - H_DIFF, self.t, self.t + H_DIFF])
+        self.ankles3 = (ankle_trajectory(config, params, self.timeline, "right", self.t3),
+                        ankle_trajectory(config, params, self.timeline, "left", self.t3))
+        self.edges = polygon_edges(self.support.polygons, self.support.polygon_index)
         self.weights = cost_weights(params.foot_width, params.foot_length)
 
     def evaluate(self, x: ArrayLike) -> tuple[float, float, float]:
@@ -84,11 +85,11 @@ class GaitCost:
         try:
             cfg = self.config.replace(**{n: float(v) for n, v in zip(self.names, x)})
             knots = hip_knots(cfg, self.timeline, cfg.x_sd, cfg.x_ed, cfg.y_sd, cfg.y_ed)
-            coms = tuple(kinematic_state(cfg, self.params, knots, ank, self.t + o)[2]
-                         for ank, o in zip(self.ankles, (-H_DIFF, 0.0, H_DIFF)))
+            coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3)[2]
         except (PlanningError, ConfigError):
             return np.inf, -np.inf, 1e12
-        zmp, margin = zmp_and_margin(self.params, self.support, coms, H_DIFF)
+        zmp, margin = zmp_and_margin(self.params, self.support, tuple(np.split(coms, 3)),
+                                     H_DIFF, self.edges)
         w = self.support.walking
         J_s, J_d = cost_J(zmp[w], self.support.centre[w], self.support.phase[w] > 0,
                           *self.weights)

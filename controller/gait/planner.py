@@ -48,7 +48,8 @@ from controller.gait.zmp import (
     cost_weights,
     foot_rectangle,
     multimass_zmp,
-    signed_margin,
+    polygon_edges,
+    signed_margin_edges,
     support_polygon,
 )
 from plant_fmu.params import ExoParams
@@ -182,17 +183,18 @@ def kinematic_state(config: GaitConfig, params: ExoParams, knots: HipKnots,
 
 
 def zmp_and_margin(params: ExoParams, support: Support, coms3: tuple[NDArray[np.float64], ...],
-                   h: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Multi-mass ZMP and its margin from CoMs at ``t - h, t, t + h`` [m]."""
+                   h: float, edges: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Multi-mass ZMP and its margin from CoMs at ``t - h, t, t + h`` [m].
+
+    ``edges`` (from :func:`~controller.gait.zmp.polygon_edges`) may be passed precomputed.
+    """
     cm, c0, cp = coms3
     acc = (cp - 2.0 * c0 + cm) / (h * h)
     zmp = multimass_zmp(segment_masses(params), c0, acc)
-    margin = np.empty(zmp.shape[0])
-    for k, poly in enumerate(support.polygons):
-        sel = support.polygon_index == k
-        if np.any(sel):
-            margin[sel] = signed_margin(zmp[sel], poly)
-    return zmp, margin
+    if edges is None:
+        edges = polygon_edges(support.polygons, support.polygon_index)
+    return zmp, signed_margin_edges(zmp, *edges)
 
 
 def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:

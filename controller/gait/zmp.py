@@ -16,6 +16,8 @@ __all__ = [
     "foot_rectangle",
     "support_polygon",
     "signed_margin",
+    "polygon_edges",
+    "signed_margin_edges",
     "cost_weights",
     "cost_J",
 ]
@@ -122,6 +124,41 @@ def signed_margin(points: ArrayLike, polygon: ArrayLike) -> NDArray[np.float64]:
     s = np.clip((rel * E[None]).sum(axis=-1) / (length * length), 0.0, 1.0)
     near = A[None] + s[..., None] * E[None]
     seg = np.hypot(P[:, None, 0] - near[..., 0], P[:, None, 1] - near[..., 1]).min(axis=1)
+    return np.where(inside_d >= 0.0, inside_d, -seg)
+
+
+def polygon_edges(polygons: list[NDArray[np.float64]] | tuple[NDArray[np.float64], ...],
+                  index: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per-sample edge arrays of indexed convex polygons, for :func:`signed_margin_edges`.
+
+    Polygons with fewer vertices are padded by repeating their first edge (which changes
+    neither distance). Returns ``(A, E)``, each (N, M_max, 2) [m]: edge starts and vectors.
+    """
+    m = max(len(p) for p in polygons)
+    starts = np.empty((len(polygons), m, 2))
+    vecs = np.empty((len(polygons), m, 2))
+    for k, p in enumerate(polygons):
+        p = np.asarray(p, dtype=float)
+        a, e = p, np.roll(p, -1, axis=0) - p
+        pad = m - len(p)
+        starts[k] = np.vstack([a, np.repeat(a[:1], pad, axis=0)])
+        vecs[k] = np.vstack([e, np.repeat(e[:1], pad, axis=0)])
+    idx = np.asarray(index, dtype=np.int64)
+    return starts[idx], vecs[idx]
+
+
+def signed_margin_edges(points: ArrayLike, A: NDArray[np.float64], E: NDArray[np.float64]
+                        ) -> NDArray[np.float64]:
+    """:func:`signed_margin` of each point to its own polygon given as edges (N, M, 2) [m]."""
+    P = np.asarray(points, dtype=float)
+    length2 = E[..., 0] ** 2 + E[..., 1] ** 2
+    rel = P[:, None, :] - A
+    cross = E[..., 0] * rel[..., 1] - E[..., 1] * rel[..., 0]
+    inside_d = (cross / np.sqrt(length2)).min(axis=1)
+    s = np.clip((rel[..., 0] * E[..., 0] + rel[..., 1] * E[..., 1]) / length2, 0.0, 1.0)
+    dx = rel[..., 0] - s * E[..., 0]
+    dy = rel[..., 1] - s * E[..., 1]
+    seg = np.sqrt((dx * dx + dy * dy).min(axis=1))
     return np.where(inside_d >= 0.0, inside_d, -seg)
 
 

@@ -76,3 +76,18 @@ def test_cost_weights_and_J():
     J_s, J_d = cost_J(zmp, centre, np.array([True, True, False]), a, b)
     assert J_s == pytest.approx(a * 0.01 + b * 0.04)
     assert J_d == pytest.approx(0.25)
+
+
+def test_padded_edge_margin_equals_polygon_margin():
+    """signed_margin_edges on padded per-sample edges equals signed_margin per polygon."""
+    from controller.gait.zmp import polygon_edges, signed_margin_edges
+
+    r1 = foot_rectangle((0.0, -0.11), 0.17, 0.07, 0.14)
+    r2 = foot_rectangle((0.3, 0.11), 0.17, 0.07, 0.14)
+    polys = (r1, support_polygon([r1, r2]), r2)
+    rng = np.random.default_rng(4)
+    pts = rng.uniform([-0.2, -0.3], [0.6, 0.3], (300, 2))
+    idx = rng.integers(0, 3, 300)
+    got = signed_margin_edges(pts, *polygon_edges(polys, idx))
+    ref = np.array([signed_margin(p[None], polys[i])[0] for p, i in zip(pts, idx)])
+    assert np.allclose(got, ref, atol=1e-14)
