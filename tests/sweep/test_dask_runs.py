@@ -171,3 +171,22 @@ def test_shipped_robustness_example_plans_and_its_runs_match_in_process(tmp_path
         assert row["summary"]["rms_error_rad"] == alone["rms_error_rad"]
         assert row["summary"]["peak_torque_Nm"] == alone["peak_torque_Nm"]
         assert row["summary"]["controller"] == task.values_dict["controller.type"]
+
+
+def test_cli_sweep_on_an_existing_scheduler(sweep_fmu, tmp_path, client, capsys):
+    """`exocosim sweep --scheduler ADDRESS` runs on that cluster and writes csv and plot."""
+    write_base(tmp_path, sweep_fmu)
+    spec = _spec(tmp_path, """
+[grid]
+"controller.type" = ["pid", "tde-ipid"]
+"plant.parameters.mgl" = [1.0, 2.0]
+""")
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--scheduler", client.scheduler.address,
+                 "--out", str(out)]) == 0
+    assert "4 runs (4 run, 0 resumed): 4 with results" in capsys.readouterr().out
+    rows = read_sweep_csv(out / "sweep.csv")
+    assert [r["status"] for r in rows] == ["completed"] * 4
+    assert (out / "sweep_plot.png").stat().st_size > 1000
+    table = (out / "sweep_table.md").read_text()
+    assert table.count("| pid |") == 2 and table.count("| tde-ipid |") == 2
