@@ -73,7 +73,12 @@ class FMIStatusError(RuntimeError):
         self.time = time
         self.log = tuple(log)
         when = "" if time is None else f" at t = {time:.6f} s"
-        last = (" (FMU log: " + " | ".join(self.log[-1].split("\n")) + ")") if self.log else ""
+        # the last two error-level messages: pythonfmu logs the slave's own message (naming
+        # the cause), then a generic "Fatal py exception" line
+        severe = [m for m in self.log if m.startswith(("[fmi2Error]", "[fmi2Fatal]"))][-2:]
+        shown = severe or list(self.log[-1:])
+        last = (" (FMU log: " + " | ".join(" | ".join(m.split("\n")) for m in shown) + ")"
+                if shown else "")
         super().__init__(f"{component}: {function} returned {status_label(status)}{when}{last}")
 
 
