@@ -136,7 +136,7 @@ def optimize_gait(config: GaitConfig, params: ExoParams | None = None, *,
                   bounds: Sequence[tuple[float, float]] = DEFAULT_BOUNDS, seed: int = 0,
                   maxiter: int = 30, popsize: int = 10, tol: float = 1e-6,
                   workers: int | Callable[..., Any] = 1, penalty: float = 1e4,
-                  min_margin: float = 0.01, polish: bool = False,
+                  min_margin: float = 0.02, polish: bool = False,
                   names: Sequence[str] = PARAM_NAMES) -> OptimumResult:
     """Minimise the (penalised) cost J over ``(x_sd, x_ed, y_sd, y_ed)`` within ``bounds``.
 
