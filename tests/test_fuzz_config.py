@@ -65,6 +65,12 @@ def test_bounded_fires_on_a_hang() -> None:
         raise AssertionError("bounded() did not fire")
 
 
+def mostly(common: st.SearchStrategy[Any], rare: st.SearchStrategy[Any],
+           one_in: int = 5) -> st.SearchStrategy[Any]:
+    """``rare`` about once in ``one_in`` draws, else ``common`` (explicit weighting)."""
+    return st.integers(0, one_in - 1).flatmap(lambda k: rare if k == 0 else common)
+
+
 HUGE = st.sampled_from([10**400, -(10**400), 2**1024, 2**63, -(2**63) - 1])
 SCALARS = st.one_of(
     st.booleans(), st.integers(), HUGE, st.floats(), st.floats(-2.0, 2.0),
@@ -231,18 +237,17 @@ def ctrl_value(key: str) -> st.SearchStrategy[Any]:
     if key == "type":
         return st.one_of(st.sampled_from(KINDS), WILD)
     scalar = st.one_of(near(CTRL_NEAR[key]), st.sampled_from([math.inf, -1.0, 0.0]))
-    return st.one_of(scalar, scalar, st.lists(scalar, min_size=9, max_size=11),
-                     st.lists(scalar, max_size=3), WILD)
+    return mostly(st.one_of(scalar, st.lists(scalar, min_size=9, max_size=11)),
+                  st.one_of(st.lists(scalar, max_size=3), WILD), one_in=4)
 
 
 @settings(FUZZ, max_examples=100)
-@given(kind=st.one_of(*[st.sampled_from(KINDS)] * 3, st.text(max_size=12)),  # 3:1 valid
+@given(kind=mostly(st.sampled_from(KINDS), st.text(max_size=12)),
        dt=st.one_of(st.just(1e-3), st.just(1e-3), near(1e-3), WILD),
        n_joints=st.one_of(st.just(10), st.integers(1, 4), st.integers(-2, 0)),
        overrides=st.fixed_dictionaries(
            {}, optional={k: ctrl_value(k) for k in OVERRIDE_KEYS + ("type",)}),
-       unknown=st.one_of(*[st.just({})] * 3, st.dictionaries(st.text(max_size=8), WILD,
-                                                              max_size=1)))
+       unknown=mostly(st.just({}), st.dictionaries(st.text(max_size=8), WILD, max_size=1)))
 def test_controller_make_config(kind: str, dt: Any, n_joints: int,
                                 overrides: dict[str, Any], unknown: dict[str, Any]) -> None:
     """make_config on random kinds, dt and overrides: a valid config or a ConfigError."""
@@ -293,17 +298,18 @@ def section(name: str) -> st.SearchStrategy[Any]:
     """One scenario section: known keys near-valid or wild, sometimes an unknown key or junk."""
     if name == "gait":
         known = gait_mappings(python_only=False)
+    elif name == "reference":
+        known = st.fixed_dictionaries({"csv": mostly(PATHS, WILD, one_in=6)})
     else:
         known = st.fixed_dictionaries(
-            {}, optional={k: st.one_of(v, v, WILD) for k, v in SCENARIO_KEYS[name].items()})
-    return st.one_of(known, known, known, WILD)
+            {}, optional={k: mostly(v, WILD, one_in=6) for k, v in SCENARIO_KEYS[name].items()})
+    return mostly(st.one_of(st.just({}), known), WILD, one_in=8)
 
 
-DOCUMENTS = st.fixed_dictionaries(
-    {}, optional={name: section(name) for name in SECTIONS}).flatmap(
-    lambda doc: st.one_of(st.just(doc), st.just(doc),
-                          st.dictionaries(st.text(max_size=8), WILD, max_size=1).map(
-                              lambda junk: {**junk, **doc})))
+DOCUMENTS = st.tuples(
+    st.fixed_dictionaries({}, optional={name: section(name) for name in SECTIONS}),
+    mostly(st.just({}), st.dictionaries(st.text(max_size=8), WILD, max_size=1), one_in=8),
+).map(lambda parts: {**parts[1], **parts[0]})
 
 
 def check_scenario_error(err: ConfigError, doc: Mapping[str, Any]) -> None:
