@@ -67,12 +67,17 @@ def bench_plain(plant: ExoPlant, tau: np.ndarray, blocks: int) -> float:
     return total / (blocks * BLOCK) * 1e6
 
 
-def bench_fmu(fmu: Path, state_bytes: bytes, tau: np.ndarray, blocks: int) -> float:
+def bench_fmu(fmu: Path, tau: np.ndarray, blocks: int) -> float:
     from plant_fmu.fmu_client import FmuPlantClient
 
     total = 0.0
     with FmuPlantClient(fmu) as client:
-        client.deserialize_state(state_bytes)
+        q0 = np.array(ExoPlant().params.q0)
+        y, _ = client.get_outputs()
+        for k in range(1000):  # the same settling as settled_plant()
+            client.set_inputs(KP * (q0 - y[0:10]) - KD * y[10:20])
+            client.do_step(k * 1e-3, 1e-3)
+            y, _ = client.get_outputs()
         saved = client.get_state()
         for _ in range(blocks):
             client.set_state(saved)
@@ -83,6 +88,7 @@ def bench_fmu(fmu: Path, state_bytes: bytes, tau: np.ndarray, blocks: int) -> fl
                 client.do_step(t + k * 1e-3, 1e-3)
                 client.get_outputs()
             total += time.perf_counter() - t0
+        client.free_state(saved)
     return total / (blocks * BLOCK) * 1e6
 
 
@@ -101,7 +107,7 @@ def main() -> None:
     print(f"plain ExoPlant step + outputs: {plain:7.1f} us   ratio {plain / bare:.2f} "
           f"(target <= 1.3)")
     if args.fmu.exists():
-        fmu = bench_fmu(args.fmu, plant.save_state().to_bytes(), tau, args.blocks)
+        fmu = bench_fmu(args.fmu, tau, args.blocks)
         print(f"FMU round trip via fmpy      : {fmu:7.1f} us   ratio {fmu / bare:.2f} "
               f"(target <= 1.6)")
     else:

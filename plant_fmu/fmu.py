@@ -23,9 +23,10 @@ a reference held in a Python container would not do, because the collector sees 
 from __future__ import annotations
 
 import ctypes
+import functools
 import json
-from contextlib import contextmanager
-from typing import Any, Iterator
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
@@ -39,6 +40,22 @@ from plant_fmu.plant import ExoPlant
 from plant_fmu.state import PlantState
 
 __all__ = ["ExoPlantSlave", "MODEL_NAME"]
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _guarded(method: _F) -> _F:
+    """Route any exception of an FMI entry point through ``ExoPlantSlave._on_error``."""
+
+    @functools.wraps(method)
+    def wrapper(self: ExoPlantSlave, *args: Any) -> Any:
+        try:
+            return method(self, *args)
+        except BaseException as exc:
+            self._on_error(exc)
+            raise
+
+    return wrapper  # type: ignore[return-value]
 
 MODEL_NAME = "ExoPlant"
 """FMI model name and model identifier (``ExoPlant.fmu``, ``binaries/*/ExoPlant.so``)."""
@@ -63,6 +80,9 @@ _VR_BOOL = _N_REAL
 _VR_INT = _VR_BOOL + _N_BOOL
 _VR_STR = _VR_INT + 1
 _PARAM_SLICE = slice(_VR_PARAM, _VR_PARAM + len(REAL_PARAMETERS))
+_OUTPUT_VRS = list(range(N_REAL_OUTPUTS))
+_INPUT_VRS = list(range(_VR_TAU, _VR_PARAM))
+_BOOL_VRS = list(range(_VR_BOOL, _VR_BOOL + _N_BOOL))
 
 
 class ExoPlantSlave(Fmi2Slave):
@@ -120,16 +140,11 @@ class ExoPlantSlave(Fmi2Slave):
         return String(v.name, getter=lambda: self._str[k],
                       setter=lambda x: self.set_string([vr], [x]), **kw)
 
-    @contextmanager
-    def _guard(self) -> Iterator[None]:
-        """Log any exception with a category, balance pythonfmu's references, re-raise."""
-        try:
-            yield
-        except BaseException as exc:
-            self.log(f"{type(exc).__name__}: {exc}", Fmi2Status.error, "logStatusError")
-            _balance_decref(self, type(self), self.log_queue)  # dropped twice by pythonfmu
-            self._plant = None
-            raise
+    def _on_error(self, exc: BaseException) -> None:
+        """Log ``exc`` with a category and balance pythonfmu's references (caller re-raises)."""
+        self.log(f"{type(exc).__name__}: {exc}", Fmi2Status.error, "logStatusError")
+        _balance_decref(self, type(self), self.log_queue)  # dropped twice by pythonfmu
+        self._plant = None
 
     # ------------------------------------------------------------------ plant
     def _ensure_plant(self) -> ExoPlant:
@@ -158,96 +173,104 @@ class ExoPlantSlave(Fmi2Slave):
         self._bool[:] = self._plant.output_flags()
 
     # ------------------------------------------------------------------ FMI calls
+    @_guarded
     def enter_initialization_mode(self) -> None:
-        with self._guard():
-            self._initialized = False
+        self._initialized = False
 
+    @_guarded
     def exit_initialization_mode(self) -> None:
-        with self._guard():
-            self._ensure_plant()
-            self._initialized = True
+        self._ensure_plant()
+        self._initialized = True
 
+    @_guarded
     def do_step(self, current_time: float, step_size: float) -> bool:
-        with self._guard():
-            plant = self._plant
-            if plant is None or not self._initialized:
-                raise RuntimeError("fmi2DoStep before fmi2ExitInitializationMode")
-            if abs(current_time - plant.time) > 1e-9 * max(1.0, abs(current_time)):
-                raise RuntimeError(f"fmi2DoStep at t = {current_time!r} s but the plant is at "
-                                   f"t = {plant.time!r} s")
-            if self._inputs_dirty:
-                plant.set_torques(self._real[_VR_TAU:_VR_FEXT])
-                plant.set_external_force(self._real[_VR_FEXT:_VR_PARAM])
-                self._inputs_dirty = False
-            plant.advance(step_size)
-            self._real[:N_REAL_OUTPUTS] = plant.output_vector()
-            self._bool[:] = plant.output_flags()
-            return True
+        plant = self._plant
+        if plant is None or not self._initialized:
+            raise RuntimeError("fmi2DoStep before fmi2ExitInitializationMode")
+        if abs(current_time - plant.time) > 1e-9 * max(1.0, abs(current_time)):
+            raise RuntimeError(f"fmi2DoStep at t = {current_time!r} s but the plant is at "
+                               f"t = {plant.time!r} s")
+        if self._inputs_dirty:
+            plant.set_torques(self._real[_VR_TAU:_VR_FEXT])
+            plant.set_external_force(self._real[_VR_FEXT:_VR_PARAM])
+            self._inputs_dirty = False
+        plant.advance(step_size)
+        self._real[:N_REAL_OUTPUTS] = plant.output_vector()
+        self._bool[:] = plant.output_flags()
+        return True
 
+    @_guarded
     def get_real(self, vrs: list[int]) -> list[float]:
-        with self._guard():
-            if not self._initialized and self._plant is None and vrs and min(vrs) < _VR_TAU:
-                self._ensure_plant()  # outputs asked for in Initialization Mode
-            if vrs and (min(vrs) < 0 or max(vrs) >= _N_REAL):
-                raise TypeError(f"value references {vrs} include a non-Real variable")
-            return self._real[vrs].tolist()
+        if not self._initialized and self._plant is None and vrs and min(vrs) < _VR_TAU:
+            self._ensure_plant()  # outputs asked for in Initialization Mode
+        if vrs == _OUTPUT_VRS:  # the common request: all real outputs
+            return self._real[:N_REAL_OUTPUTS].tolist()
+        if vrs and (min(vrs) < 0 or max(vrs) >= _N_REAL):
+            raise TypeError(f"value references {vrs} include a non-Real variable")
+        return self._real[vrs].tolist()
 
+    @_guarded
     def set_real(self, vrs: list[int], values: list[float]) -> None:
-        with self._guard():
-            if not vrs:
-                return
-            lo, hi = min(vrs), max(vrs)
-            if lo < _VR_TAU or hi >= _N_REAL:
-                bad = next(v for v in vrs if v < _VR_TAU or v >= _N_REAL)
-                raise TypeError(f"variable {self._name(bad)} is not a settable Real")
-            if hi >= _VR_PARAM:
-                self._check_tunable(next(v for v in vrs if v >= _VR_PARAM))
-                self._params_dirty = True
-            self._real[vrs] = values
+        if vrs == _INPUT_VRS:  # the common request: all inputs
+            self._real[_VR_TAU:_VR_PARAM] = values
             self._inputs_dirty = True
+            return
+        if not vrs:
+            return
+        lo, hi = min(vrs), max(vrs)
+        if lo < _VR_TAU or hi >= _N_REAL:
+            bad = next(v for v in vrs if v < _VR_TAU or v >= _N_REAL)
+            raise TypeError(f"variable {self._name(bad)} is not a settable Real")
+        if hi >= _VR_PARAM:
+            self._check_tunable(next(v for v in vrs if v >= _VR_PARAM))
+            self._params_dirty = True
+        self._real[vrs] = values
+        self._inputs_dirty = True
 
+    @_guarded
     def get_boolean(self, vrs: list[int]) -> list[bool]:
-        with self._guard():
-            if not self._initialized and self._plant is None:
-                self._ensure_plant()
-            if vrs and (min(vrs) < _VR_BOOL or max(vrs) >= _VR_INT):
-                raise TypeError(f"value references {vrs} include a non-Boolean variable")
-            return [bool(b) for b in self._bool[[v - _VR_BOOL for v in vrs]]]
+        if not self._initialized and self._plant is None:
+            self._ensure_plant()
+        if vrs == _BOOL_VRS:
+            return self._bool.tolist()
+        if vrs and (min(vrs) < _VR_BOOL or max(vrs) >= _VR_INT):
+            raise TypeError(f"value references {vrs} include a non-Boolean variable")
+        return [bool(b) for b in self._bool[[v - _VR_BOOL for v in vrs]]]
 
+    @_guarded
     def set_boolean(self, vrs: list[int], values: list[bool]) -> None:
-        with self._guard():
-            if vrs:
-                raise TypeError(f"variable {self._name(vrs[0])} is an output, not settable")
+        if vrs:
+            raise TypeError(f"variable {self._name(vrs[0])} is an output, not settable")
 
+    @_guarded
     def get_integer(self, vrs: list[int]) -> list[int]:
-        with self._guard():
-            if any(v != _VR_INT for v in vrs):
-                raise TypeError(f"value references {vrs} include a non-Integer variable")
-            return [self._int[0] for _ in vrs]
+        if any(v != _VR_INT for v in vrs):
+            raise TypeError(f"value references {vrs} include a non-Integer variable")
+        return [self._int[0] for _ in vrs]
 
+    @_guarded
     def set_integer(self, vrs: list[int], values: list[int]) -> None:
-        with self._guard():
-            for v, x in zip(vrs, values):
-                if v != _VR_INT:
-                    raise TypeError(f"variable {self._name(v)} is not an Integer")
-                self._check_tunable(v)
-                self._int[0] = int(x)
-                self._params_dirty = True
+        for v, x in zip(vrs, values):
+            if v != _VR_INT:
+                raise TypeError(f"variable {self._name(v)} is not an Integer")
+            self._check_tunable(v)
+            self._int[0] = int(x)
+            self._params_dirty = True
 
+    @_guarded
     def get_string(self, vrs: list[int]) -> list[str]:
-        with self._guard():
-            if any(not _VR_STR <= v < _VR_STR + 2 for v in vrs):
-                raise TypeError(f"value references {vrs} include a non-String variable")
-            return [self._str[v - _VR_STR] for v in vrs]
+        if any(not _VR_STR <= v < _VR_STR + 2 for v in vrs):
+            raise TypeError(f"value references {vrs} include a non-String variable")
+        return [self._str[v - _VR_STR] for v in vrs]
 
+    @_guarded
     def set_string(self, vrs: list[int], values: list[str]) -> None:
-        with self._guard():
-            for v, x in zip(vrs, values):
-                if not _VR_STR <= v < _VR_STR + 2:
-                    raise TypeError(f"variable {self._name(v)} is not a String")
-                self._check_tunable(v)
-                self._str[v - _VR_STR] = str(x)
-                self._params_dirty = True
+        for v, x in zip(vrs, values):
+            if not _VR_STR <= v < _VR_STR + 2:
+                raise TypeError(f"variable {self._name(v)} is not a String")
+            self._check_tunable(v)
+            self._str[v - _VR_STR] = str(x)
+            self._params_dirty = True
 
     def _check_tunable(self, vr: int) -> None:
         if self._initialized:
@@ -259,36 +282,36 @@ class ExoPlantSlave(Fmi2Slave):
         return VARIABLES[vr].name if 0 <= vr < len(VARIABLES) else f"<vr {vr}>"
 
     # ------------------------------------------------------------------ FMU state
+    @_guarded
     def _get_fmu_state(self) -> dict[str, Any]:
-        with self._guard():
-            plant = self._plant
-            return {"real": self._real.tolist(), "bool": self._bool.tolist(),
-                    "int": list(self._int), "str": list(self._str),
-                    "initialized": self._initialized, "params_dirty": self._params_dirty,
-                    "plant": None if plant is None or self._params_dirty
-                    else plant.save_state().to_bytes().decode("utf-8")}
+        plant = self._plant
+        return {"real": self._real.tolist(), "bool": self._bool.tolist(),
+                "int": list(self._int), "str": list(self._str),
+                "initialized": self._initialized, "params_dirty": self._params_dirty,
+                "plant": None if plant is None or self._params_dirty
+                else plant.save_state().to_bytes().decode("utf-8")}
 
+    @_guarded
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
-        with self._guard():
-            if "error" in state:
-                raise ValueError(state["error"])
-            same_model = (self._plant is not None and not self._params_dirty
-                          and state["real"][_PARAM_SLICE] == self._real[_PARAM_SLICE].tolist()
-                          and state["int"] == self._int and state["str"] == self._str)
-            self._real[:] = state["real"]
-            self._bool[:] = state["bool"]
-            self._int[:] = state["int"]
-            self._str[:] = state["str"]
-            self._initialized = bool(state["initialized"])
-            if state["plant"] is not None:
-                if not same_model:
-                    self._params_dirty = True
-                    self._ensure_plant()
-                assert self._plant is not None
-                self._plant.restore_state(PlantState.from_bytes(state["plant"].encode("utf-8")))
-                self._copy_outputs()
-            self._params_dirty = bool(state["params_dirty"]) or state["plant"] is None
-            self._inputs_dirty = True
+        if "error" in state:
+            raise ValueError(state["error"])
+        same_model = (self._plant is not None and not self._params_dirty
+                      and state["real"][_PARAM_SLICE] == self._real[_PARAM_SLICE].tolist()
+                      and state["int"] == self._int and state["str"] == self._str)
+        self._real[:] = state["real"]
+        self._bool[:] = state["bool"]
+        self._int[:] = state["int"]
+        self._str[:] = state["str"]
+        self._initialized = bool(state["initialized"])
+        if state["plant"] is not None:
+            if not same_model:
+                self._params_dirty = True
+                self._ensure_plant()
+            assert self._plant is not None
+            self._plant.restore_state(PlantState.from_bytes(state["plant"].encode("utf-8")))
+            self._copy_outputs()
+        self._params_dirty = bool(state["params_dirty"]) or state["plant"] is None
+        self._inputs_dirty = True
 
     @staticmethod
     def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:

@@ -92,7 +92,17 @@ class FmuPlantClient:
         self._vr_out = [self._vr[n] for n in names[:N_REAL_OUTPUTS]]
         self._vr_bool = [self._vr[n] for n in ("contact_right", "contact_left", "fallen")]
         self._vr_in = [self._vr[n] for n in indexed("tau", N_JOINTS) + indexed("F_ext", 3)]
-        self._u = np.zeros(N_JOINTS + 3)
+        from fmpy.fmi2 import fmi2Boolean, fmi2Real, fmi2ValueReference
+
+        # preallocated ctypes buffers: values move in one FMI call per type
+        self._c_vr_out = (fmi2ValueReference * N_REAL_OUTPUTS)(*self._vr_out)
+        self._c_vr_bool = (fmi2ValueReference * 3)(*self._vr_bool)
+        self._c_vr_in = (fmi2ValueReference * (N_JOINTS + 3))(*self._vr_in)
+        self._c_y = (fmi2Real * N_REAL_OUTPUTS)()
+        self._c_u = (fmi2Real * (N_JOINTS + 3))()
+        self._c_flags = (fmi2Boolean * 3)()
+        self._y = np.ctypeslib.as_array(self._c_y)
+        self._u = np.ctypeslib.as_array(self._c_u)
 
         def _logger(component: object, instance: bytes, status: int, category: bytes | None,
                     message: bytes) -> None:
@@ -150,18 +160,21 @@ class FmuPlantClient:
         """Set ``tau[1..10]`` [N·m] and ``F_ext[1..3]`` [N] in one fmi2SetReal."""
         self._u[:N_JOINTS] = tau
         self._u[N_JOINTS:] = f_ext
-        self._call("fmi2SetReal", self._fmu.setReal, self._vr_in, self._u.tolist())
+        self._call("fmi2SetReal", self._fmu.fmi2SetReal, self._fmu.component, self._c_vr_in,
+                   N_JOINTS + 3, self._c_u)
 
     def do_step(self, t: float, h: float) -> None:
         """fmi2DoStep from ``t`` [s] over ``h`` [s]."""
-        self._call("fmi2DoStep", self._fmu.doStep, t, h)
+        self._call("fmi2DoStep", self._fmu.fmi2DoStep, self._fmu.component, t, h, 1)
         self.time = t + h
 
     def get_outputs(self) -> tuple[NDArray[np.float64], list[bool]]:
         """The 62 real outputs (REAL_OUTPUTS order) and the 3 flags, one call per type."""
-        y = np.array(self._call("fmi2GetReal", self._fmu.getReal, self._vr_out))
-        flags = self._call("fmi2GetBoolean", self._fmu.getBoolean, self._vr_bool)
-        return y, [bool(b) for b in flags]
+        self._call("fmi2GetReal", self._fmu.fmi2GetReal, self._fmu.component, self._c_vr_out,
+                   N_REAL_OUTPUTS, self._c_y)
+        self._call("fmi2GetBoolean", self._fmu.fmi2GetBoolean, self._fmu.component,
+                   self._c_vr_bool, 3, self._c_flags)
+        return self._y.copy(), [bool(b) for b in self._c_flags]
 
     def get_real(self, names: list[str]) -> list[float]:
         """Real values by FMI name."""
