@@ -61,7 +61,7 @@ def _meta(task: RunTask) -> dict[str, Any]:
 def failed_row(task: RunTask, status: str, error: str) -> dict[str, Any]:
     """The row of a run that produced no summary (``failed`` or ``crashed``)."""
     return {**_meta(task), "status": status, "error": error.splitlines()[0] if error else "",
-            "run_wall_s": None, "summary": {}}
+            "run_wall_s": None, "run_cpu_s": None, "summary": {}}
 
 
 def run_document(task: RunTask, out_dir: str | Path) -> dict[str, Any]:
@@ -110,12 +110,14 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``run_id, index, grid, draw, seed, values, status, error, run_wall_s`` [s] (the
-        whole task: load, build, run) and ``summary`` (the run's summary, strict JSON).
+        ``run_id, index, grid, draw, seed, values, status, error``, ``run_wall_s`` and
+        ``run_cpu_s`` [s] (wall-clock and CPU time of the whole task: load, build, run; their
+        ratio shows how much of a core the run got) and ``summary`` (the run's summary, strict JSON).
     """
     from ..scenario import run_scenario, scenario_from_mapping, write_outputs
 
     t0 = time.perf_counter()
+    c0 = time.process_time()
     doc = run_document(task, out_dir)
     try:
         scenario = scenario_from_mapping(doc, base_dir=Path(task.base_dir))
@@ -126,6 +128,7 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
     except Exception as exc:  # a run that raises is a row, not a lost sweep
         row = failed_row(task, "failed", f"{type(exc).__name__}: {exc}")
         row["run_wall_s"] = time.perf_counter() - t0
+        row["run_cpu_s"] = time.process_time() - c0
         return row
     status = str(summary.get("status", sr.result.status))
     error = ""
@@ -133,5 +136,6 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
         err = sr.result.error
         error = f"{type(err).__name__}: {err}" if err is not None else sr.result.reason
     row = {**_meta(task), "status": status, "error": error.splitlines()[0] if error else "",
-           "run_wall_s": time.perf_counter() - t0, "summary": summary}
+           "run_wall_s": time.perf_counter() - t0, "run_cpu_s": time.process_time() - c0,
+           "summary": summary}
     return json_safe(row)
