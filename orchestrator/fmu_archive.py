@@ -36,16 +36,16 @@ from fmpy.model_description import ModelDescription
 from lxml import etree
 
 __all__ = [
-    "FMUArchiveError",
-    "ArchiveLimits",
     "DEFAULT_LIMITS",
-    "MAX_TOTAL_SIZE",
-    "MAX_ENTRIES",
     "MAX_COMPRESSION_RATIO",
-    "RATIO_CHECK_MIN_SIZE",
+    "MAX_ENTRIES",
     "MAX_MODEL_DESCRIPTION_SIZE",
-    "extract_fmu",
+    "MAX_TOTAL_SIZE",
+    "RATIO_CHECK_MIN_SIZE",
+    "ArchiveLimits",
+    "FMUArchiveError",
     "binary_entry_name",
+    "extract_fmu",
 ]
 
 MAX_TOTAL_SIZE: int = 2 * 1024**3
@@ -201,15 +201,14 @@ def _check_entries(path: str, infos: list[zipfile.ZipInfo], archive_size: int,
                    limits: ArchiveLimits) -> None:
     """Raise :class:`FMUArchiveError` listing every unsafe entry, before anything is written."""
     if len(infos) > limits.max_entries:
-        raise FMUArchiveError(path, [(None, f"{len(infos)} entries > limit {limits.max_entries}"
-                                            " (zip bomb?)")])
+        problem = f"{len(infos)} entries > limit {limits.max_entries} (zip bomb?)"
+        raise FMUArchiveError(path, [(None, problem)])
     total = sum(info.file_size for info in infos)
     if total > limits.max_total_size:
         biggest = max(infos, key=lambda info: info.file_size)
-        raise FMUArchiveError(path, [(biggest.filename,
-                                      f"declared unpacked size {total} bytes in total > limit "
-                                      f"{limits.max_total_size} (zip bomb?); largest entry "
-                                      f"{biggest.file_size} bytes")])
+        problem = (f"declared unpacked size {total} bytes in total > limit "
+                   f"{limits.max_total_size} (zip bomb?); largest entry {biggest.file_size} bytes")
+        raise FMUArchiveError(path, [(biggest.filename, problem)])
     problems: list[tuple[str | None, str]] = []
     seen: dict[str, str] = {}
     files: set[str] = set()
@@ -221,11 +220,10 @@ def _check_entries(path: str, infos: list[zipfile.ZipInfo], archive_size: int,
         seen[key] = info.filename
         if not _is_dir(info):
             files.add(key)
-    for key in seen:
-        parents = PurePosixPath(key).parents
-        for parent in list(parents)[:-1]:
+    for key, name in seen.items():
+        for parent in list(PurePosixPath(key).parents)[:-1]:
             if str(parent) in files:
-                problems.append((seen[key], f"parent {str(parent)!r} is a file, not a directory"))
+                problems.append((name, f"parent {str(parent)!r} is a file, not a directory"))
                 break
     problems += _overlap_problems(infos, archive_size)
     if problems:
@@ -244,8 +242,8 @@ def _overlap_problems(infos: list[zipfile.ZipInfo],
         limit = nxt.header_offset if nxt is not None else archive_size
         if end > limit:
             other = f"entry {nxt.filename!r}" if nxt is not None else "the end of the archive"
-            problems.append((info.filename, f"data overlaps {other} (overlapping-entry zip bomb "
-                                            "or truncated archive)"))
+            problem = f"data overlaps {other} (overlapping-entry zip bomb or truncated archive)"
+            problems.append((info.filename, problem))
     return problems
 
 
@@ -360,8 +358,8 @@ def _verify_tree(path: str, dest: Path, infos: list[zipfile.ZipInfo]) -> None:
             st = os.lstat(full)
             if stat.S_ISLNK(st.st_mode) or os.path.commonpath([root, os.path.realpath(full)]) \
                     != root:
-                raise FMUArchiveError(path, [(rel, "extracted path is a link or outside "
-                                                   "the extraction directory")])
+                problem = "extracted path is a link or outside the extraction directory"
+                raise FMUArchiveError(path, [(rel, problem)])
             if stat.S_ISREG(st.st_mode):
                 got_files.add(rel)
     if got_files != want_files:
@@ -436,7 +434,7 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
     except FMUArchiveError:
         _empty(dest)
         raise
-    except Exception as exc:  # fmpy raises bare Exception / ValidationError / lxml errors
+    except Exception as exc:  # noqa: BLE001 - fmpy raises bare Exception, ValidationError …
         _empty(dest)
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise FMUArchiveError(path, [(_XML, f"rejected by fmpy: {first}")]) from None

@@ -9,8 +9,8 @@ hang (hypothesis ``deadline``).
 
 from __future__ import annotations
 
-import dataclasses
 import contextlib
+import dataclasses
 import datetime
 import math
 import signal
@@ -115,7 +115,7 @@ def check_gait(cfg: GaitConfig) -> None:
     for name in ("steps", "stair_count"):
         value = getattr(cfg, name)
         assert isinstance(value, int) and not isinstance(value, bool) and value >= 0
-    for name, f in GAIT_FIELDS.items():
+    for name in GAIT_FIELDS:
         value = getattr(cfg, name)
         if name in ("steps", "stair_count", "terrain") or value is None:
             continue

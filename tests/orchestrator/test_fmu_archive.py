@@ -147,7 +147,7 @@ def test_extracted_fmu_runs(real_fmu: Path, box: Path) -> None:
     code = ("import fmpy, sys; r = fmpy.simulate_fmu(sys.argv[1], stop_time=0.01, "
             "output_interval=0.01, start_values={'u': 1.25}); print('Y', r['y'][-1], flush=True)")
     run = subprocess.run([sys.executable, "-c", code, str(box)], capture_output=True, text=True,
-                         timeout=120)
+                         timeout=120, check=False)
     assert "Y 2.5" in run.stdout, run.stderr  # exit status ignored: pythonfmu's exit crash
 
 
@@ -179,7 +179,7 @@ def test_symlink_entry_and_write_through_it(real_fmu: Path, box: Path, tmp_path:
     fmu = variant(real_fmu, tmp_path / "link.fmu",
                   extra=[(link, str(tmp_path).encode()), ("resources/link/evil.txt", b"x")])
     err = rejected(fmu, box, tmp_path)
-    found = dict((p, e) for e, p in err.problems)
+    found = {p: e for e, p in err.problems}
     assert err.entry == "resources/link" and "symbolic link" in err.problem
     assert found["parent 'resources/link' is a file, not a directory"] == "resources/link/evil.txt"
     assert not (tmp_path / "evil.txt").exists()
