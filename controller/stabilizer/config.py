@@ -40,6 +40,17 @@ class StabilizerConfig:
         Bound on each ankle reference offset [rad].
     cop_margin : float
         The CoP target is kept this far inside the sole [m].
+    T_level : float
+        Time constant with which an unloaded (swing) foot's ankle offsets level its sole,
+        from the measured pelvis attitude and joint angles [s]; 0 disables levelling (the
+        offsets then relax with ``T_ankle``).
+    T_pelvis : float
+        Time constant of the pelvis levelling through the stance hips [s]; 0 disables it.
+    landing_depth : float
+        The landing foot's reference goes this far below the ground around touchdown and
+        through the following double support, so that it takes the load [m].
+    T_landing : float
+        Duration of the ramps into and out of the landing depth [s].
     f_min : float
         Vertical foot force below which a foot is not regulated [N].
     T_vel : float
@@ -56,6 +67,10 @@ class StabilizerConfig:
     T_ankle: float = 0.3  # [s]
     max_ankle_offset: float = 0.25  # [rad]
     cop_margin: float = 0.02  # [m]
+    T_level: float = 0.05  # [s]
+    T_pelvis: float = 0.1  # [s]
+    landing_depth: float = 0.0  # [m]
+    T_landing: float = 0.05  # [s]
     f_min: float = 50.0  # [N]
     T_vel: float = 0.02  # [s]
 
@@ -76,7 +91,8 @@ class StabilizerConfig:
             object.__setattr__(self, f.name, float(v))
             if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset") and v <= 0:
                 raise ConfigError(key, f"must be > 0, got {v}")
-            if f.name in ("K1", "K2", "k_ankle", "cop_margin", "f_min") and v < 0:
+            if f.name in ("K1", "K2", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
+                          "landing_depth", "T_landing") and v < 0:
                 raise ConfigError(key, f"must be >= 0, got {v}")
 
     @classmethod

@@ -60,15 +60,21 @@ class ComEstimator:
         self._local = np.array([off + np.asarray(s.com) for _, off, s in self._parts])
         self._m = np.array([s.mass for _, _, s in self._parts])
         self._m_total = float(self._m.sum())
+        self.R_left_model = np.eye(3)
+        self.R_feet = (np.eye(3), np.eye(3))
+        """World rotations of the right and left foot from the last :meth:`estimate`."""
 
     def shape(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
         """Model CoM, left ankle and pelvis rotation with the right foot flat at the origin.
+
+        Also keeps the left foot's rotation in :attr:`R_left_model` (for the foot tilt).
 
         Returns
         -------
         com : (3,) ndarray [m], ankle_left : (3,) ndarray [m], R_pelvis : (3, 3) ndarray
         """
         T = body_frames_from_right_foot(self.params, q)
+        self.R_left_model = T[10, :3, :3].copy()
         Tf = T[self._frames]
         pts = Tf[:, :3, 3] + np.einsum("nij,nj->ni", Tf[:, :3, :3], self._local)
         com = (self._m[:, None] * pts).sum(axis=0) / self._m_total
@@ -93,6 +99,7 @@ class ComEstimator:
         """
         com, a_left, R_model = self.shape(q)
         R = rpy_matrix(*pelvis_rpy) @ R_model.T  # model (right foot flat) -> world
+        self.R_feet = (R, R @ self.R_left_model)  # world rotations of the right, left foot
         w_r, w_l = max(weights[0], 0.0), max(weights[1], 0.0)
         if w_r + w_l <= 0.0:
             w_r = w_l = 1.0

@@ -114,6 +114,35 @@ def zmp_reference(plan: GaitPlan, params: ExoParams, config: StabilizerConfig
     return np.column_stack([np.interp(t, kt, kp[:, 0]), np.interp(t, kt, kp[:, 1])])
 
 
+def landing_offsets(plan: GaitPlan, config: StabilizerConfig) -> NDArray[np.float64]:
+    """Vertical ankle-reference offsets (N, 2) [m], right and left, for the landing depth.
+
+    For every touchdown (end of a single-support run) the landing foot's offset ramps
+    (smoothstep, ``T_landing``) from 0 to ``-landing_depth`` up to the planned touchdown,
+    holds it through the following double support and ramps back to 0 after it.
+    """
+    t = plan.t
+    out = np.zeros((t.size, 2))
+    d, T = config.landing_depth, config.T_landing
+    if d <= 0.0:
+        return out
+
+    def ramp(x: NDArray[np.float64]) -> NDArray[np.float64]:
+        x = np.clip(x, 0.0, 1.0)
+        return x * x * (3.0 - 2.0 * x)
+
+    runs = _segments(plan.phase)
+    for n, (ph, a, b) in enumerate(runs):
+        if ph == 0:
+            continue
+        swing = 1 if ph == 1 else 0  # right stance -> the left foot lands
+        t_land = float(t[b])
+        t_off = float(t[runs[n + 1][2]]) if n + 1 < len(runs) else float(t[-1])
+        w = ramp((t - (t_land - T)) / T) * (1.0 - ramp((t - t_off) / T))
+        out[:, swing] = np.minimum(out[:, swing], -d * w)
+    return out
+
+
 def walking_reference(plan: GaitPlan, params: ExoParams,
                       config: StabilizerConfig) -> WalkingReference:
     """Build the walking reference from ``plan`` (see the module docstring).
@@ -132,7 +161,10 @@ def walking_reference(plan: GaitPlan, params: ExoParams,
     WalkingReference
     """
     dt = float(plan.t[1] - plan.t[0])
-    a_r, a_l = plan.ankle_right, plan.ankle_left
+    dz = landing_offsets(plan, config)
+    a_r, a_l = plan.ankle_right.copy(), plan.ankle_left.copy()
+    a_r[:, 2] += dz[:, 0]
+    a_l[:, 2] += dz[:, 1]
     m = segment_masses(params)
     half = np.array([0.0, 0.5 * params.l_1, 0.0])
 
@@ -142,7 +174,7 @@ def walking_reference(plan: GaitPlan, params: ExoParams,
         segs = segment_coms(params, q, hip, a_r, a_l)
         return q, segs, (m[:, None] * segs).sum(axis=1) / m.sum()
 
-    ground = np.minimum(a_r[:, 2], a_l[:, 2]) - params.l_fh
+    ground = np.minimum(plan.ankle_right[:, 2], plan.ankle_left[:, 2]) - params.l_fh
     z_c = float(np.median(plan.com[:, 2] - ground))
     zmp = zmp_reference(plan, params, config)
     c_des = preview_com(zmp, dt, z_c, config.preview_horizon, c0=plan.com[0, :2])

@@ -7,7 +7,10 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 
    .. math:: p = p_{ref} + K_1 (c - c_{ref}) + K_2 (\\dot c - \\dot c_{ref})
 
-3. Each loaded foot's CoP target is ``p`` clipped to its sole (``cop_margin`` inside).
+3. Each loaded foot's CoP target is its sole centre moved by the correction
+   ``p - p_ref``, clipped to its sole (``cop_margin`` inside). In single support this is
+   ``p`` clipped to the stance sole; in double support each foot keeps its own share (a
+   rear foot is not driven onto its toe by a target that lies on the front foot).
 4. Each loaded foot's ankle yields (admittance) so that its measured CoP follows the target:
 
    .. math:: \\dot\\theta = k\\,F_z\\,(\\mathrm{cop} - p_{foot}) - \\theta / T
@@ -15,8 +18,11 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    for ankle pitch (x) and roll (y). An increase of any of the four ankle angles (D-H signs)
    moves that foot's CoP towards -x (pitch) or -y (roll), measured on the plant; unloaded
    feet only relax their offsets.
-5. Joint references out: the walking reference plus the ankle offsets (``dq_ref`` plus
-   their rates), other joints unchanged.
+5. An unloaded (swing) foot's ankle offsets level its sole instead (its tilt from the
+   measured pelvis attitude and ``q`` through the nominal FK), ``T_level``.
+6. The loaded legs' hip offsets keep the pelvis level (IMU roll and pitch), ``T_pelvis``.
+7. Joint references out: the walking reference plus the offsets (``dq_ref`` plus their
+   rates); knees unchanged.
 """
 
 from __future__ import annotations
@@ -31,11 +37,23 @@ from plant_fmu.params import ExoParams
 
 __all__ = ["Stabilizer", "ANKLE_JOINTS"]
 
-ANKLE_SIGN = np.array([[1.0, -1.0], [1.0, -1.0]])
+ANKLE_SIGN = np.array([[1.0, -1.0], [-1.0, 1.0]])
 """Sign of the CoP shift per ankle-angle increase, per foot (pitch, roll): +1 = towards -x/-y."""
+
+LEVEL_SIGN = np.array([1.0, -1.0])
+"""Offset rate sign per foot that reduces its measured (pitch, roll) tilt (nominal FK:
+right-foot (roll, pitch) = -(q1, q2), left-foot (roll, pitch) = (q10, q9) for a level pelvis)."""
 
 ANKLE_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((2, 1), (9, 10))
 """(pitch, roll) joint numbers of the right and the left ankle (Table 1)."""
+
+HIP_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((4, 5), (7, 6))
+"""(pitch, roll) joint numbers of the right and the left hip (Table 1)."""
+
+HIP_SIGN = np.array([-1.0, 1.0])
+"""Hip-offset rate sign per stance leg that reduces the pelvis (pitch, roll) tilt (nominal
+FK: with the right foot fixed +q4/+q5 pitch/roll the pelvis up, with the left foot fixed
++q7/+q6 pitch/roll it down)."""
 
 
 class Stabilizer:
@@ -64,11 +82,14 @@ class Stabilizer:
         self._box = (-params.l_fb + m, params.l_ff - m, -0.5 * params.foot_width + m,
                      0.5 * params.foot_width - m)
         self._idx = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS])
+        self._c_off = 0.5 * (params.l_ff - params.l_fb)
+        self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
         self.reset()
 
     def reset(self) -> None:
         """Zero the ankle offsets and the CoM-rate filter."""
         self.offset = np.zeros((2, 2))  # [foot, (pitch, roll)] [rad]
+        self.hip_offset = np.zeros((2, 2))  # [leg, (pitch, roll)] [rad]
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
@@ -115,13 +136,36 @@ class Stabilizer:
         for f in (0, 1):
             if F_z[f] > cfg.f_min:
                 a = ankles[f]
-                target = np.array([a[0] + np.clip(p[0] - a[0], x0, x1),
-                                   a[1] + np.clip(p[1] - a[1], y0, y1)])
+                # the foot's own share: its sole centre moved by the ZMP-target correction
+                want = np.array([a[0] + self._c_off, a[1]]) + (p - r.zmp[k])
+                target = np.array([a[0] + np.clip(want[0] - a[0], x0, x1),
+                                   a[1] + np.clip(want[1] - a[1], y0, y1)])
                 rate[f] = ANKLE_SIGN[f] * cfg.k_ankle * F_z[f] * (np.asarray(cop[f]) - target)
-            rate[f] -= self.offset[f] / cfg.T_ankle
+                rate[f] -= self.offset[f] / cfg.T_ankle
+            elif cfg.T_level > 0.0:  # unloaded: keep the sole parallel to the ground
+                R = self._est.R_feet[f]
+                tilt = np.array([np.arcsin(-np.clip(R[2, 0], -1.0, 1.0)),
+                                 np.arctan2(R[2, 1], R[2, 2])])  # (pitch, roll) [rad]
+                rate[f] = LEVEL_SIGN[f] * tilt / cfg.T_level
+            else:
+                rate[f] -= self.offset[f] / cfg.T_ankle
         new = np.clip(self.offset + dt * rate, -cfg.max_ankle_offset, cfg.max_ankle_offset)
         rate = (new - self.offset) / dt
         self.offset = new
         q_ref[self._idx.ravel()] += new.ravel()
         dq_ref[self._idx.ravel()] += rate.ravel()
+        # pelvis levelling through the stance hip(s)
+        h_rate = np.zeros((2, 2))
+        tilt = np.array([pelvis_rpy[1], pelvis_rpy[0]])  # (pitch, roll) [rad]
+        for f in (0, 1):
+            if cfg.T_pelvis > 0.0 and F_z[f] > cfg.f_min:
+                h_rate[f] = HIP_SIGN[f] * tilt / cfg.T_pelvis
+            else:
+                h_rate[f] = -self.hip_offset[f] / cfg.T_ankle
+        new_h = np.clip(self.hip_offset + dt * h_rate, -cfg.max_ankle_offset,
+                        cfg.max_ankle_offset)
+        h_rate = (new_h - self.hip_offset) / dt
+        self.hip_offset = new_h
+        q_ref[self._hip_idx.ravel()] += new_h.ravel()
+        dq_ref[self._hip_idx.ravel()] += h_rate.ravel()
         return q_ref, dq_ref, ddq_ref

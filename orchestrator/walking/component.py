@@ -23,7 +23,8 @@ class StabilizerBlock(PythonComponent):
     Inputs: the plant outputs :data:`MEASURED` (same names). Outputs: ``q_ref[i]`` [rad],
     ``dq_ref[i]`` [rad/s], ``ddq_ref[i]`` [rad/s²] for the controller, and for recording
     ``com_est[1..3]`` [m] (estimated CoM), ``zmp_target[1..2]`` [m] and
-    ``ankle_offset[1..4]`` [rad] (right pitch, right roll, left pitch, left roll).
+    ``ankle_offset[1..4]``, ``hip_offset[1..4]`` [rad] (right pitch, right roll, left
+    pitch, left roll).
     The reference sample is ``round(t / dt_ref)`` of the walking reference's grid.
     """
 
@@ -31,7 +32,8 @@ class StabilizerBlock(PythonComponent):
         super().__init__(name, inputs=list(MEASURED),
                          outputs=joint_names("q_ref", 10) + joint_names("dq_ref", 10)
                          + joint_names("ddq_ref", 10) + joint_names("com_est", 3)
-                         + joint_names("zmp_target", 2) + joint_names("ankle_offset", 4))
+                         + joint_names("zmp_target", 2) + joint_names("ankle_offset", 4)
+                         + joint_names("hip_offset", 4))
         self.stabilizer = stabilizer
         t = stabilizer.ref.t
         self._t0 = float(t[0])
@@ -51,3 +53,4 @@ class StabilizerBlock(PythonComponent):
         o[30:33] = s.com
         o[33:35] = s.zmp_target
         o[35:39] = s.offset.ravel()
+        o[39:43] = s.hip_offset.ravel()
