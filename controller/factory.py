@@ -7,6 +7,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from controller._checks import joint_tuple
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
 from controller.nominal import alpha_from_model
@@ -82,11 +83,13 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         tau_max = per_joint("tau_max", value("tau_max"), n)
     else:
         tau_max = np.asarray((params if params is not None else ExoParams()).tau_max)
+    alpha = np.asarray(joint_tuple("alpha", tuple(alpha), n, lower=0.0, strict=True))
     Kp, Ki, Kd = ipid_gains(lam)
     gains = {"Kp": Kp, "Ki": Ki, "Kd": Kd}
     if kind == "pid":
         m_bar = 1.0 / alpha  # [kg·m²] same nominal inertia as the model-free laws
-        gains = {k: v * m_bar for k, v in gains.items()}
+        with np.errstate(over="ignore"):  # an overflowing gain is refused by the config
+            gains = {k: v * m_bar for k, v in gains.items()}
     for key in ("Kp", "Ki", "Kd"):
         if key in ov:
             gains[key] = per_joint(key, ov[key], n)

@@ -15,9 +15,16 @@ whole body and :math:`M_{ii}` is far larger, so the swing value bounds the minim
 
 For joint ``i`` this module sums, over the massive segments distal to it,
 :math:`a^T I_c a + m\\,\\lVert (c - p) - ((c - p)\\cdot a)\\,a\\rVert^2` (axis ``a`` through
-``p``, segment CoM ``c``, inertia :math:`I_c` about the CoM in world axes), takes the
-minimum over a deterministic sample of postures inside the joint limits, and adds the
-armature. Axes and positions come from the D-H chain of :mod:`plant_fmu.kinematics`.
+``p``, segment CoM ``c``, inertia :math:`I_c` about the CoM in world axes)
+(:func:`swing_inertia`); :func:`swing_mass_matrix` builds the whole swing-leg
+:math:`M(q)` from Jacobians, with the armature added the way the plant adds it. Minima are
+taken over a deterministic grid of postures inside the joint limits. Axes and positions
+come from the D-H chain of :mod:`plant_fmu.kinematics`.
+
+Coupling: decoupled TDE on the coupled legs is stable for
+:math:`\\kappa = \\max_q \\lambda_{max}(M(q)^{-1}\\bar M) < 2` (:func:`tde_coupling_number`),
+which the per-joint rule alone does not guarantee; :func:`alpha_from_model` therefore
+sizes α on the effective inertia :math:`\\min_q 1/(M(q)^{-1})_{ii}`.
 """
 
 from __future__ import annotations
@@ -130,17 +137,19 @@ def min_joint_inertia(params: ExoParams, *, n_grid: int = 9) -> NDArray[np.float
     :math:`M_{ii}` of a swinging joint depends only on the joints between it and its foot
     (right leg: ``q1..q4``; left leg: ``q7..q10``), so the minimum is taken over a full grid
     of ``n_grid`` equally spaced values (limits included) of those four joints per leg
-    (``n_grid**4`` postures, deterministic), and the armature is added.
+    (``n_grid**4`` postures, deterministic). The armature enters as the plant builds it
+    (:func:`swing_mass_matrix`, ``armature="link"``).
 
     Returns
     -------
     M_min : (10,) ndarray [kg·m²]
     """
-    q = _posture_grid(params, n_grid)
-    return swing_inertia(params, q).min(axis=0) + np.asarray(params.armature)
+    M = swing_mass_matrix(params, _posture_grid(params, n_grid))
+    return np.diagonal(M, axis1=1, axis2=2).min(axis=0)
 
 
-def swing_mass_matrix(params: ExoParams, q: NDArray[np.float64]) -> NDArray[np.float64]:
+def swing_mass_matrix(params: ExoParams, q: NDArray[np.float64], *,
+                      armature: str = "link") -> NDArray[np.float64]:
     """Joint-space inertia of both swinging legs with the pelvis fixed, armature included.
 
     :math:`M = \\sum_b m_b J_{v,b}^T J_{v,b} + J_{\\omega,b}^T I_b J_{\\omega,b}` over the
@@ -151,11 +160,19 @@ def swing_mass_matrix(params: ExoParams, q: NDArray[np.float64]) -> NDArray[np.f
     ----------
     params : ExoParams
     q : (N, 10) ndarray [rad]
+    armature : {"link", "diagonal"}
+        How ``ExoParams.armature`` J_i enters: ``"link"`` as the plant builds it
+        (:mod:`plant_fmu.model`: rotational inertia ``J_i a_i a_iᵀ`` added to the foot-side
+        child body of joint ``i``, which also couples it to the joints between that body and
+        the pelvis, ``M_jk += J_i (a_i·a_j)(a_i·a_k)``), or ``"diagonal"`` (an ideal rotor:
+        ``M_ii += J_i`` only).
 
     Returns
     -------
     M : (N, 10, 10) ndarray [kg·m²]
     """
+    if armature not in ("link", "diagonal"):
+        raise ValueError(f"armature must be 'link' or 'diagonal', got {armature!r}")
     q = np.atleast_2d(np.asarray(q, dtype=float))
     T_dh, bodies = _segment_frames(params, q)
     axes = np.einsum("ij,nkj->nki", R_WORLD_FRAME0, T_dh[:, 1:, :3, 2])  # (N, 10, 3)
@@ -173,7 +190,15 @@ def swing_mass_matrix(params: ExoParams, q: NDArray[np.float64]) -> NDArray[np.f
         I_world = R @ np.diag(seg.inertia) @ np.swapaxes(R, 1, 2)
         block = seg.mass * Jv @ np.swapaxes(Jv, 1, 2) + a @ I_world @ np.swapaxes(a, 1, 2)
         M[:, np.ix_(joints, joints)[0], np.ix_(joints, joints)[1]] += block
-    M[:, np.arange(N_JOINTS), np.arange(N_JOINTS)] += np.asarray(params.armature)
+    J = np.asarray(params.armature)
+    if armature == "diagonal":
+        M[:, np.arange(N_JOINTS), np.arange(N_JOINTS)] += J
+        return M
+    for i in range(N_JOINTS):  # joints from the pelvis to joint i (inclusive) see its child
+        chain = list(range(i, 5)) if i < 5 else list(range(5, i + 1))
+        proj = np.einsum("nj,nkj->nk", axes[:, i], axes[:, chain])  # a_i · a_k
+        M[:, np.ix_(chain, chain)[0], np.ix_(chain, chain)[1]] += (
+            J[i] * proj[:, :, None] * proj[:, None, :])
     return M
 
 
@@ -182,7 +207,7 @@ def min_effective_inertia(params: ExoParams, *, n_grid: int = 9) -> NDArray[np.f
 
     The inertia joint ``i`` feels when the other swing-leg joints are free (articulated
     inertia); it is at most :math:`M_{ii}` and accounts for the coupling between joints.
-    Minimised over the grid of :func:`min_joint_inertia` (armature included).
+    Minimised over the grid of :func:`min_joint_inertia` (armature as the plant builds it).
     """
     M = swing_mass_matrix(params, _posture_grid(params, n_grid))
     return (1.0 / np.diagonal(np.linalg.inv(M), axis1=1, axis2=2)).min(axis=0)
@@ -206,14 +231,14 @@ def tde_coupling_number(params: ExoParams, alpha: ArrayLike, *,
     return float(np.linalg.eigvalsh(B)[:, -1].max())
 
 
-def alpha_from_model(params: ExoParams, *, margin: float = 2.5,
+def alpha_from_model(params: ExoParams, *, margin: float = 3.0,
                      n_grid: int = 9) -> NDArray[np.float64]:
     """α per joint with a stability margin, ``alpha = margin / (2 m_eff)`` [rad/(s²·N·m)].
 
     ``m_eff`` is :func:`min_effective_inertia` (<= ``min M_ii``), so the single-joint
     condition ``alpha > 1/(2 min M_ii)`` holds with the factor ``margin``, and the coupled
     condition :func:`tde_coupling_number` ``< 2`` is met too for the nominal model (the
-    default 2.5 gives κ ≈ 1.45, measured in the tests).
+    default 3.0 gives κ = 1.43, measured in the tests and against DART's mass matrix).
 
     Raises
     ------

@@ -113,7 +113,8 @@ def ipid_gains(bandwidth: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.fl
         :math:`3\\lambda`.
     """
     lam = _positive("bandwidth", bandwidth)
-    return 3.0 * lam ** 2, lam ** 3, 3.0 * lam
+    with np.errstate(over="ignore"):  # an overflowing gain is refused by the config
+        return 3.0 * lam ** 2, lam ** 3, 3.0 * lam
 
 
 def esmc_surface(bandwidth: ArrayLike, E: ArrayLike, eta: ArrayLike,

@@ -73,7 +73,7 @@ def arm_tracking() -> None:
     q2 = np.linspace(-np.pi, np.pi, 361)
     m_eff = np.min([1.0 / np.diag(np.linalg.inv(arm2.mass_matrix(np.array([0.0, a]))))
                     for a in q2], axis=0)
-    alpha = 2.5 / (2.0 * m_eff)
+    alpha = 3.0 / (2.0 * m_eff)
     x0 = np.concatenate(ref(0.0)[:2])
     fig, axes = plt.subplots(2, 2, figsize=(9, 5.5), sharex=True)
     print("2-DOF arm, bandwidth 20 rad/s, alpha =", np.round(alpha, 3))

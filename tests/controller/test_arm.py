@@ -17,11 +17,11 @@ def _ref(t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _alpha() -> np.ndarray:
-    """The default rule on the arm: α = 2.5 / (2 min_q 1/(M⁻¹)_ii) (min over q2)."""
+    """The default rule on the arm: α = 3 / (2 min_q 1/(M⁻¹)_ii) (min over q2)."""
     q2 = np.linspace(-np.pi, np.pi, 361)
     m_eff = np.min([1.0 / np.diag(np.linalg.inv(arm2.mass_matrix(np.array([0.0, a]))))
                     for a in q2], axis=0)
-    return 2.5 / (2.0 * m_eff)
+    return 3.0 / (2.0 * m_eff)
 
 
 @pytest.fixture(scope="module")

@@ -68,7 +68,7 @@ def test_min_inertia_is_left_right_symmetric_and_below_every_sample():
     rng = np.random.default_rng(3)
     lo, hi = np.asarray(P.q_min), np.asarray(P.q_max)
     q = lo + (hi - lo) * rng.random((2000, 10))
-    samples = swing_inertia(P, q) + np.asarray(P.armature)
+    samples = np.diagonal(swing_mass_matrix(P, q), axis1=1, axis2=2)
     assert np.all(samples >= m * (1 - 0.02))  # grid minimum within 2 % of the true minimum
 
 
@@ -77,7 +77,7 @@ def test_swing_mass_matrix_diagonal_equals_parallel_axis_inertia():
     rng = np.random.default_rng(5)
     lo, hi = np.asarray(P.q_min), np.asarray(P.q_max)
     q = lo + (hi - lo) * rng.random((200, 10))
-    M = swing_mass_matrix(P, q)
+    M = swing_mass_matrix(P, q, armature="diagonal")
     np.testing.assert_allclose(M, np.swapaxes(M, 1, 2), atol=1e-14)
     assert np.linalg.eigvalsh(M).min() > 0.0
     diag = np.diagonal(M, axis1=1, axis2=2) - np.asarray(P.armature)
@@ -89,8 +89,8 @@ def test_alpha_from_model_respects_single_joint_and_coupled_conditions():
     """α exceeds margin/(2 min M_ii) on every joint and the coupled κ = λmax(M⁻¹M̄) is < 2."""
     m_eff, m_ii = min_effective_inertia(P), min_joint_inertia(P)
     assert np.all(m_eff <= m_ii * (1 + 1e-12))
-    alpha = alpha_from_model(P, margin=2.5)
-    assert np.all(alpha >= 2.5 / (2.0 * m_ii))
+    alpha = alpha_from_model(P, margin=3.0)
+    assert np.all(alpha >= 3.0 / (2.0 * m_ii))
     kappa = tde_coupling_number(P, alpha)
     assert kappa < 2.0
     # κ scales with M̄ = 1/α, and the single-joint rule alone (M̄ = min M_ii) is not enough
@@ -98,3 +98,24 @@ def test_alpha_from_model_respects_single_joint_and_coupled_conditions():
     assert tde_coupling_number(P, 1.0 / m_ii) > 2.0
     with pytest.raises(ValueError):
         alpha_from_model(P, margin=1.0)
+
+
+def test_swing_mass_matrix_matches_dart_fixed_base_model():
+    """M(q) equals DART's joint-space mass matrix of the fixed-base plant (pelvis welded).
+
+    DART's light hip/ankle links (0.01 kg each, not in ExoParams) are the only difference.
+    """
+    from plant_fmu.model import build_model
+
+    model = build_model(P, base="fixed")
+    sk, idx = model.skeleton, model.dof_index
+    rng = np.random.default_rng(11)
+    lo, hi = np.asarray(P.q_min), np.asarray(P.q_max)
+    q = lo + (hi - lo) * rng.random((20, 10))
+    ours = swing_mass_matrix(P, q)
+    for k in range(len(q)):
+        pos = np.zeros(sk.getNumDofs())
+        pos[idx] = q[k]
+        sk.setPositions(pos)
+        dart_M = sk.getMassMatrix()[np.ix_(idx, idx)]
+        np.testing.assert_allclose(ours[k], dart_M, atol=0.01)  # [kg·m²]
