@@ -126,6 +126,7 @@ class PythonComponent:
             self.inputs[self._index(n, "input")] = float(v)
         self._u_idx = np.zeros(0, dtype=np.intp)
         self._y_idx = np.zeros(0, dtype=np.intp)
+        self._u_all = self._y_all = False
         self.u = np.zeros(0)
         self.y = np.zeros(0)
 
@@ -144,8 +145,11 @@ class PythonComponent:
         """Select the inputs fed by the master and the outputs it reads."""
         self._u_idx = np.array([self._index(n, "input") for n in inputs], dtype=np.intp)
         self._y_idx = np.array([self._index(n, "output") for n in outputs], dtype=np.intp)
-        self.u = self.inputs[self._u_idx].copy()
-        self.y = np.zeros(len(self._y_idx))
+        # when everything is bound in declaration order, share the arrays (no copies)
+        self._u_all = np.array_equal(self._u_idx, np.arange(len(self.input_names)))
+        self._y_all = np.array_equal(self._y_idx, np.arange(len(self.output_names)))
+        self.u = self.inputs if self._u_all else self.inputs[self._u_idx].copy()
+        self.y = self.outputs if self._y_all else np.zeros(len(self._y_idx))
 
     def setup(self, t0: float, t_stop: float | None) -> None:
         """Remember the experiment's start time [s]; override to build state."""
@@ -156,19 +160,22 @@ class PythonComponent:
         """Set start values of inputs (the only start values in-process blocks take)."""
         for n, v in values.items():
             self.inputs[self._index(n, "input")] = float(v)  # type: ignore[arg-type]
-        self.u[:] = self.inputs[self._u_idx]
+        if not self._u_all:
+            self.u[:] = self.inputs[self._u_idx]
 
     def initialize(self) -> None:
         """Reset internal state; override when the block has any."""
 
     def write_inputs(self) -> None:
-        """Copy the bound inputs into :attr:`inputs`."""
-        self.inputs[self._u_idx] = self.u
+        """Copy the bound inputs into :attr:`inputs` (nothing to do when they are shared)."""
+        if not self._u_all:
+            self.inputs[self._u_idx] = self.u
 
     def do_step(self, t: float, h: float) -> bool:
         """Run :meth:`step` and publish the bound outputs; returns its verdict."""
         ok = self.step(t, h)
-        self.y[:] = self.outputs[self._y_idx]
+        if not self._y_all:
+            self.y[:] = self.outputs[self._y_idx]
         return ok is not False
 
     def step(self, t: float, h: float) -> bool | None:

@@ -33,6 +33,7 @@ import numpy as np
 from .component import Component
 from .connections import Connection, check_connections, parse_connection, split_name
 from .errors import ComponentError, ConfigError, ConnectionCheckError, FMIStatusError
+from .interrupt import StopRequest
 from .recording import Recorder, select_names
 from .variables import RECORD_DTYPE
 
@@ -241,7 +242,8 @@ class Master:
         for c in self.components:
             outs = [v.name for v in c.variables.values()
                     if v.causality == "output" and f"{c.name}.{v.name}" in needed]
-            ins = [split_name(d)[1] for d in src_of if split_name(d)[0] == c.name]
+            fed = {split_name(d)[1] for d in src_of if split_name(d)[0] == c.name}
+            ins = [v.name for v in c.variables.values() if v.name in fed]  # declared order
             c.bind(ins, outs)
             inputs_of[c.name] = ins
             self._slices[c.name] = slice(pos, pos + len(outs))
@@ -272,13 +274,16 @@ class Master:
 
     # ------------------------------------------------------------------ run
     def run(self, progress: Callable[[int], None] | None = None,
-            progress_every: int = 1000) -> RunResult:
+            progress_every: int = 1000, stop_request: StopRequest | None = None) -> RunResult:
         """Run the experiment; never raises for failures during the run.
 
         Parameters
         ----------
         progress : callable, optional
             Called with the number of steps done every ``progress_every`` ticks.
+        stop_request : StopRequest, optional
+            Checked once per tick; when ``requested`` the run ends as ``interrupted``
+            (see :mod:`orchestrator.interrupt`).
 
         Returns
         -------
@@ -323,11 +328,16 @@ class Master:
                 V[self._slices[c.name]] = c.y
             for k in range(n + 1):
                 t = t0 + k * h
+                if stop_request is not None and stop_request.requested:
+                    status = "interrupted"
+                    reason = (f"interrupted by {stop_request.signal_name or 'request'} "
+                              f"at t = {t:.6f} s")
+                    break
                 src = V.copy() if jacobi else V
                 for c, g, sl in inproc:
                     current = c
                     if g is not None:
-                        c.u[:] = src[g]
+                        np.take(src, g, out=c.u)
                         c.write_inputs()
                     if not c.do_step(t, h):
                         status, reason = "discarded", f"{c.name} ended the run at t = {t:.6f} s"
@@ -353,12 +363,12 @@ class Master:
                 if jacobi:
                     for c, g, sl in fmus:
                         if g is not None:
-                            c.u[:] = src[g]
+                            np.take(src, g, out=c.u)
                 for c, g, sl in fmus:
                     current = c
                     if g is not None:
                         if not jacobi:
-                            c.u[:] = V[g]
+                            np.take(V, g, out=c.u)
                         c.write_inputs()
                     if not c.do_step(t, h):
                         status = "discarded"

@@ -7,6 +7,7 @@ from collections.abc import Mapping, Sequence
 
 from .errors import ConfigError
 from .fmu_component import FMUComponent
+from .interrupt import StopRequest
 from .master import Master, MasterConfig, RunResult
 
 __all__ = ["default_experiment", "simulate_single_fmu"]
@@ -27,7 +28,8 @@ def default_experiment(fmu: FMUComponent) -> tuple[float, float | None, float | 
 def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None = None,
                         step: float | None = None, start_values: Mapping[str, object] = {},
                         record: Sequence[str] | None = None, algorithm: str = "gauss-seidel",
-                        name: str = "fmu") -> RunResult:
+                        name: str = "fmu", stop_request: StopRequest | None = None
+                        ) -> RunResult:
     """Simulate a single FMU with constant inputs and record its outputs.
 
     Parameters
@@ -45,6 +47,8 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
         numeric outputs.
     name : str
         Instance name; recorded columns are named ``<name>.<variable>``.
+    stop_request : StopRequest, optional
+        Ends the run as ``interrupted`` when set.
 
     Returns
     -------
@@ -76,4 +80,4 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
     except BaseException:
         fmu.free()
         raise
-    return master.run()
+    return master.run(stop_request=stop_request)

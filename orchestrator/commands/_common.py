@@ -1,34 +1,15 @@
-"""Helpers shared by the run-type commands: SIGTERM handling and writing partial results."""
+"""Helpers shared by the run-type commands: writing (partial) results, re-raising failures."""
 
 from __future__ import annotations
 
-import contextlib
 import json
-import signal
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 from ..master import RunResult
 from ..recording import write_csv
 
-__all__ = ["raise_for_result", "sigterm_as_interrupt", "write_run_outputs"]
-
-
-@contextlib.contextmanager
-def sigterm_as_interrupt() -> Iterator[None]:
-    """Within the block, SIGTERM raises KeyboardInterrupt (the run ends as ``interrupted``)."""
-    def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-    try:
-        previous = signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not in the main thread
-        yield
-        return
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+__all__ = ["raise_for_result", "write_run_outputs"]
 
 
 def write_run_outputs(out: Path, result: RunResult, summary: dict[str, Any]) -> None:

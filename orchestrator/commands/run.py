@@ -7,7 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ._common import raise_for_result, sigterm_as_interrupt
+from ..interrupt import deferred_interrupts
+from ._common import raise_for_result
 
 __all__ = ["add_scenario_options", "register", "run", "scenario_overrides"]
 
@@ -91,8 +92,8 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.config, scenario_overrides(args))
     bar, update = _progress_bar("exocosim run")
     try:
-        with sigterm_as_interrupt():
-            sr = run_scenario(scenario, progress=update)
+        with deferred_interrupts() as stop:
+            sr = run_scenario(scenario, progress=update, stop_request=stop)
     finally:
         if bar is not None:
             bar.close()

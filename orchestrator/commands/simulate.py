@@ -8,7 +8,8 @@ from pathlib import Path
 
 from ..errors import ConfigError
 from ..single_fmu import simulate_single_fmu
-from ._common import raise_for_result, sigterm_as_interrupt, write_run_outputs
+from ..interrupt import deferred_interrupts
+from ._common import raise_for_result, write_run_outputs
 
 __all__ = ["register", "run"]
 
@@ -51,10 +52,10 @@ def run(args: argparse.Namespace) -> int:
             raise ConfigError(key, f"must be finite, got {v!r}")
     if args.step is not None and args.step <= 0:
         raise ConfigError("step", f"must be > 0 s, got {args.step!r}")
-    with sigterm_as_interrupt():
+    with deferred_interrupts() as stop:
         result = simulate_single_fmu(args.fmu, stop_time=args.stop, step=args.step,
                                      start_values=dict(args.start), record=args.record,
-                                     algorithm=args.algorithm)
+                                     algorithm=args.algorithm, stop_request=stop)
     summary = {"status": result.status, "reason": result.reason, "fmu": str(args.fmu),
                "comm_step_s": result.comm_step,
                "n_comm_steps": result.n_steps, "sim_time_s": result.end_time,

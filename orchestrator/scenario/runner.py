@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ..interrupt import StopRequest
 from ..master import RunResult
 from ..recording import write_csv
 from .build import build_system
@@ -42,8 +43,8 @@ class ScenarioResult:
     params: Any
 
 
-def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | None = None
-                 ) -> ScenarioResult:
+def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | None = None,
+                 stop_request: StopRequest | None = None) -> ScenarioResult:
     """Build the system, run it and summarise; never raises for failures *during* the run.
 
     Parameters
@@ -51,6 +52,8 @@ def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | N
     scenario : Scenario
     progress : callable, optional
         ``progress(done_steps, total_steps)``, called every 100 communication steps.
+    stop_request : StopRequest, optional
+        Ends the run as ``interrupted`` when set (see :mod:`orchestrator.interrupt`).
 
     Raises
     ------
@@ -66,7 +69,7 @@ def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | N
     total = built.config.n_steps
     cb = None if progress is None else (lambda k: progress(k, total))
     wall0 = time.perf_counter()
-    result = master.run(progress=cb, progress_every=100)
+    result = master.run(progress=cb, progress_every=100, stop_request=stop_request)
     wall = time.perf_counter() - wall0
     summary = summarize(scenario=scenario, result=result, plan=built.plan,
                         params=built.params, wall_time=wall)

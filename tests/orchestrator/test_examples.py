@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -13,7 +14,9 @@ from orchestrator.cli import main
 from orchestrator.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-EXAMPLES = sorted((ROOT / "examples").rglob("*.toml"))
+SWEEP_KEYS = {"base", "grid", "random", "plot"}  # sweep specs live there too (tests/sweep)
+EXAMPLES = sorted(p for p in (ROOT / "examples").rglob("*.toml")
+                  if not SWEEP_KEYS & set(tomllib.loads(p.read_text())))
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])

@@ -193,3 +193,24 @@ def test_non_finite_output_is_an_error():
 
     res = Master([Nan()], [], config=MasterConfig(step=0.1, stop_time=1.0)).run()
     assert res.status == "error" and "src.z is not finite" in res.reason
+
+
+def test_stop_request_ends_run_as_interrupted_at_next_tick():
+    """A StopRequest set during the run ends it at the next tick with status interrupted."""
+    from orchestrator.interrupt import StopRequest
+
+    request = StopRequest()
+
+    class Requester(PythonComponent):
+        def __init__(self) -> None:
+            super().__init__("req", inputs=[], outputs=["t"])
+
+        def step(self, t: float, h: float) -> None:
+            self.outputs[0] = t
+            if t >= 0.5:
+                request.requested = True
+
+    res = Master([Requester()], [], config=MasterConfig(step=0.1, stop_time=2.0)).run(
+        stop_request=request)
+    assert res.status == "interrupted" and res.end_time == pytest.approx(0.5)
+    assert "t = 0.600000 s" in res.reason
