@@ -7,8 +7,8 @@ import math
 from pathlib import Path
 
 from ..errors import ConfigError
-from ..single_fmu import simulate_single_fmu
 from ..interrupt import deferred_interrupts
+from ..single_fmu import simulate_single_fmu
 from ._common import raise_for_result, write_run_outputs
 
 __all__ = ["register", "run"]
