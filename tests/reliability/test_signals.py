@@ -1,0 +1,47 @@
+"""SIGINT / SIGTERM in the middle of an exoskeleton run (real ExoPlant.fmu, CLI subprocess):
+exit 130, ``status = interrupted``, the rows so far on the exact grid, the FMU freed."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from orchestrator.recording import read_csv
+
+from .conftest import cli_env
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_mid_run_keeps_partial_results(plant_fmu_path, tmp_path, sig):
+    """A signal 3 s after the FMU is extracted, in a 60 s fixed-base run: exit 130, one line, status interrupted,
+    rows t_k = k·h up to the interruption, summary time = last row, no FMU directory left."""
+    out, tmp = tmp_path / "out", tmp_path / "tmp"
+    toml = tmp_path / "exo.toml"
+    toml.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nbase = "fixed"\n'
+                    "[master]\nstop_time = 60.0\n[output]\nfigures = false\n")
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", "--config",
+                             str(toml), "--out", str(out)], cwd=tmp_path, env=cli_env(tmp),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120.0
+    while not list(tmp.glob("exocosim-fmu-*")) and time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()[1]
+        time.sleep(0.05)
+    time.sleep(3.0)  # the FMU is loaded: set-up takes ~1 s, then the 60 s loop
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and err.strip() == "exocosim: interrupted"
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted" and "interrupted" in s["reason"]
+    rec = read_csv(out / "results.csv")
+    k = np.arange(len(rec))
+    assert 1 <= len(rec) < 60_001
+    np.testing.assert_array_equal(rec["time"], k * 1e-3)  # [s] exact grid, no gap
+    assert s["sim_time_s"] == rec["time"][-1]
+    assert list(tmp.glob("exocosim-fmu-*")) == []  # freed
