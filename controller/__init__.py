@@ -22,19 +22,19 @@ from controller.tde_ipid import TDEiPIDController
 from controller.tde_ipidesmc import TDEiPIDESMCController, sat
 
 __all__ = [
-    "JointController",
-    "PIDConfig",
-    "TDEiPIDConfig",
-    "TDEiPIDESMCConfig",
-    "PIDController",
-    "TDEiPIDController",
-    "TDEiPIDESMCController",
-    "sat",
     "KINDS",
     "OVERRIDE_KEYS",
+    "JointController",
+    "PIDConfig",
+    "PIDController",
+    "TDEiPIDConfig",
+    "TDEiPIDController",
+    "TDEiPIDESMCConfig",
+    "TDEiPIDESMCController",
+    "alpha_from_model",
     "make_config",
     "make_controller",
     "min_joint_inertia",
-    "alpha_from_model",
+    "sat",
     "swing_inertia",
 ]

@@ -12,7 +12,7 @@ from controller._checks import check_joint_array
 from controller.config import PIDConfig
 from controller.errors import ControllerError
 
-__all__ = ["LawBase", "Inputs"]
+__all__ = ["Inputs", "LawBase"]
 
 _DT_RTOL = 1e-6  # relative tolerance on the sample spacing t_k - t_{k-1} = dt
 
@@ -20,7 +20,7 @@ _DT_RTOL = 1e-6  # relative tolerance on the sample spacing t_k - t_{k-1} = dt
 class Inputs:
     """Validated inputs of one sample, as ``(n,)`` float arrays in SI units."""
 
-    __slots__ = ("t", "y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
+    __slots__ = ("ddy", "ddy_ref", "dy", "dy_ref", "t", "y", "y_ref")
 
     def __init__(self, t: float, y: NDArray[np.float64], dy: NDArray[np.float64],
                  ddy: NDArray[np.float64], y_ref: NDArray[np.float64],

@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from controller.errors import ConfigError, ControllerError
 
-__all__ = ["joint_tuple", "positive_number", "check_joint_array"]
+__all__ = ["check_joint_array", "joint_tuple", "positive_number"]
 
 
 def joint_tuple(key: str, value: object, n: int | None, *, lower: float = 0.0,

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from controller._checks import joint_tuple, positive_number
 from controller.errors import ConfigError
 
-__all__ = ["PIDConfig", "TDEiPIDConfig", "TDEiPIDESMCConfig", "ControllerConfig"]
+__all__ = ["ControllerConfig", "PIDConfig", "TDEiPIDConfig", "TDEiPIDESMCConfig"]
 
 
 @dataclass(frozen=True, kw_only=True)

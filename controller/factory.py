@@ -18,7 +18,7 @@ from controller.tde_ipidesmc import TDEiPIDESMCController
 from controller.tuning import esmc_surface, ipid_gains, load_tuning, per_joint, section_value
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["KINDS", "OVERRIDE_KEYS", "make_controller", "make_config"]
+__all__ = ["KINDS", "OVERRIDE_KEYS", "make_config", "make_controller"]
 
 KINDS: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
 """Names accepted by :func:`make_controller` (``controller.type`` in a scenario)."""
@@ -51,9 +51,8 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
     if isinstance(n_joints, bool) or not isinstance(n_joints, int) or n_joints < 1:
         raise ConfigError("controller.n_joints", f"must be a whole number >= 1, got {n_joints!r}")
     ov = dict(overrides or {})
-    if "type" in ov:
-        if ov.pop("type") != kind:
-            raise ConfigError("controller.type", "overrides name a different controller type")
+    if "type" in ov and ov.pop("type") != kind:
+        raise ConfigError("controller.type", "overrides name a different controller type")
     unknown = sorted(set(ov) - set(OVERRIDE_KEYS))
     if unknown:
         raise ConfigError(f"controller.{unknown[0]}", "unknown parameter; known: "

@@ -35,8 +35,15 @@ from numpy.typing import ArrayLike, NDArray
 from plant_fmu.kinematics import R_WORLD_FRAME0, chain_transforms
 from plant_fmu.params import N_JOINTS, ExoParams, Segment
 
-__all__ = ["DISTAL_SEGMENTS", "swing_inertia", "swing_mass_matrix", "min_joint_inertia",
-           "min_effective_inertia", "tde_coupling_number", "alpha_from_model"]
+__all__ = [
+    "DISTAL_SEGMENTS",
+    "alpha_from_model",
+    "min_effective_inertia",
+    "min_joint_inertia",
+    "swing_inertia",
+    "swing_mass_matrix",
+    "tde_coupling_number",
+]
 
 # Each massive leg segment's body frame from the D-H chain: (frame giving its origin,
 # frame giving its rotation). The right-leg D-H frame i turns with theta_i, i.e. with the

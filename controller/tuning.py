@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from controller.errors import ConfigError
 
-__all__ = ["TUNING_FILE", "load_tuning", "ipid_gains", "esmc_surface", "per_joint"]
+__all__ = ["TUNING_FILE", "esmc_surface", "ipid_gains", "load_tuning", "per_joint"]
 
 TUNING_FILE = "tuning.toml"
 """Name of the packaged default-tuning file (in the :mod:`controller` package)."""

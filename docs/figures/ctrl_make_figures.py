@@ -15,16 +15,22 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from controller import (KINDS, TDEiPIDConfig, TDEiPIDController, TDEiPIDESMCConfig,  # noqa: E402
-                        TDEiPIDESMCController, make_controller)
-from tests.controller import arm2  # noqa: E402
-from tests.controller.sampled import simulate  # noqa: E402
+from controller import (
+    KINDS,
+    TDEiPIDConfig,
+    TDEiPIDController,
+    TDEiPIDESMCConfig,
+    TDEiPIDESMCController,
+    make_controller,
+)
+from tests.controller import arm2
+from tests.controller.sampled import simulate
 
 OUT = ROOT / "docs" / "figures"
 

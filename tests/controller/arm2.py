@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["M1", "M2", "L1", "L2", "mass_matrix", "rhs", "min_diagonal_inertia"]
+__all__ = ["L1", "L2", "M1", "M2", "mass_matrix", "min_diagonal_inertia", "rhs"]
 
 M1, M2 = 2.0, 1.5  # [kg]
 L1, L2 = 0.5, 0.4  # [m]

@@ -62,8 +62,8 @@ def simulate(ctrl: object, rhs: Rhs, x0: NDArray[np.float64], ref: Ref, *, dt: f
                        ("u", u)):
             rows[key].append(np.array(v, dtype=float))
         rows["ex"].append(np.atleast_1d(probe(ctrl)) if probe else np.zeros(0))
-        sol = solve_ivp(lambda tt, xx: rhs(tt, xx, u), (t, t + dt), x, method="DOP853",
-                        rtol=rtol, atol=atol)
+        sol = solve_ivp(rhs, (t, t + dt), x, method="DOP853", args=(u,), rtol=rtol,
+                        atol=atol)
         x = sol.y[:, -1]
         u_prev = u
     return Trace(ts, *(np.array(rows[k]) for k in ("y", "dy", "ddy", "yr", "dyr", "u", "ex")))

@@ -10,15 +10,21 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import controller
-from controller import (KINDS, PIDConfig, TDEiPIDESMCConfig, make_config, make_controller,
-                        min_joint_inertia)
+from controller import (
+    KINDS,
+    PIDConfig,
+    TDEiPIDESMCConfig,
+    make_config,
+    make_controller,
+    min_joint_inertia,
+)
 from controller.errors import ConfigError
 from controller.tuning import load_tuning
 from plant_fmu.params import ExoParams
 
-TWO = dict(dt=1e-3, Kp=(1.0, 2.0), Ki=(0.0, 0.0), Kd=(1.0, 1.0), tau_max=(10.0, np.inf))
-ESMC2 = dict(TWO, alpha=(1.0, 1.0), c=(5.0, 5.0), E=(1.0, 1.0), eta=(1.0, 1.0),
-             delta=(0.1, 0.1))
+TWO = {"dt": 1e-3, "Kp": (1.0, 2.0), "Ki": (0.0, 0.0), "Kd": (1.0, 1.0), "tau_max": (10.0, np.inf)}
+ESMC2 = {**TWO, "alpha": (1.0, 1.0), "c": (5.0, 5.0), "E": (1.0, 1.0), "eta": (1.0, 1.0),
+         "delta": (0.1, 0.1)}
 
 
 @pytest.mark.parametrize("key, value, named", [

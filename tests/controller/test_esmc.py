@@ -5,8 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from controller import TDEiPIDConfig, TDEiPIDController, TDEiPIDESMCConfig, \
-    TDEiPIDESMCController, sat
+from controller import (
+    TDEiPIDConfig,
+    TDEiPIDController,
+    TDEiPIDESMCConfig,
+    TDEiPIDESMCController,
+    sat,
+)
 from tests.controller.sampled import simulate
 
 ALPHA0 = 2.0  # [rad/(s²·N·m)]

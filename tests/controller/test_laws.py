@@ -8,8 +8,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from controller import (KINDS, JointController, PIDController, TDEiPIDConfig,
-                        TDEiPIDController, make_controller)
+from controller import (
+    KINDS,
+    JointController,
+    PIDController,
+    TDEiPIDConfig,
+    TDEiPIDController,
+    make_controller,
+)
 from controller.errors import ControllerError
 
 N = 3

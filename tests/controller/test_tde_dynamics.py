@@ -44,7 +44,7 @@ def _run(kind: str, dt: float, t_end: float = 0.5):
     else:
         ctrl = TDEiPIDController(TDEiPIDConfig(dt=dt, Kp=(KP,), Ki=(KI,), Kd=(KD,),
                                                tau_max=(np.inf,), alpha=(ALPHA0,)))
-    tr = simulate(ctrl, _ulm, x0, _ref, dt=dt, n_steps=int(round(t_end / dt)) + 1)
+    tr = simulate(ctrl, _ulm, x0, _ref, dt=dt, n_steps=round(t_end / dt) + 1)
     e_design = _designed_error(tr.t, -0.1, 0.6)
     return np.max(np.abs(tr.e[:, 0] - e_design))
 
@@ -72,7 +72,7 @@ def _pendulum(t: float, x: np.ndarray, u: np.ndarray) -> np.ndarray:
 def _pendulum_peak_torque(m_bar: float, n_steps: int = 400) -> tuple[float, float]:
     ctrl = TDEiPIDController(TDEiPIDConfig(dt=1e-3, Kp=(400.0,), Ki=(0.0,), Kd=(40.0,),
                                            tau_max=(np.inf,), alpha=(1.0 / m_bar,)))
-    ref = lambda t: (np.array([0.2 * np.sin(3 * t)]), np.array([0.6 * np.cos(3 * t)]),  # noqa: E731
+    ref = lambda t: (np.array([0.2 * np.sin(3 * t)]), np.array([0.6 * np.cos(3 * t)]),
                      np.array([-1.8 * np.sin(3 * t)]))
     tr = simulate(ctrl, _pendulum, np.array([0.0, 0.0]), ref, dt=1e-3, n_steps=n_steps,
                   rtol=1e-9, atol=1e-11)
