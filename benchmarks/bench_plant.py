@@ -1,15 +1,23 @@
 """Benchmark of the plant: bare DART step vs plain-class step vs FMU round trip via fmpy.
 
-Standing floating-base case at 1 ms. The torque is the joint PD torque of a settled stance,
-held constant; every variant runs blocks of ``BLOCK`` steps from the same restored state so
-that all see the same contacts. Prints µs per step and the ratios to the bare step.
+Standing floating-base case at 1 ms. The torque is the joint PD torque of a settled stance
+(1 s under Kp 1e4, Kd 100), held constant; every timed block runs ``BLOCK`` steps from the
+same saved state, so all variants see the same 8 contacts. The three variants are timed in
+interleaved rounds (bare, plain, FMU, bare, …) so that load from other processes hits them
+alike; the figures are the fastest block of each (and the median in brackets).
 
-Run: ``python benchmarks/bench_plant.py [--fmu dist/ExoPlant.fmu] [--blocks N]``.
+- bare: ``skeleton.setCommands(tau); world.step()``
+- plain: ``ExoPlant.set_torques(tau); advance(1e-3); output_vector(); output_flags()``
+- FMU: fmpy ``fmi2SetReal`` (13 inputs), ``fmi2DoStep``, ``fmi2GetReal`` (62 outputs),
+  ``fmi2GetBoolean`` (3 flags): one call per type (:class:`plant_fmu.fmu_client.FmuPlantClient`)
+
+Run: ``python benchmarks/bench_plant.py [--fmu dist/ExoPlant.fmu] [--rounds N]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 from pathlib import Path
 
@@ -34,84 +42,91 @@ def settled_plant() -> tuple[ExoPlant, np.ndarray]:
     return plant, tau
 
 
-def bench_bare(plant: ExoPlant, tau: np.ndarray, blocks: int) -> float:
-    state = plant.save_state()
+def block_bare(plant: ExoPlant, state: object, tau: np.ndarray) -> float:
+    """Seconds for BLOCK bare DART steps."""
+    plant.restore_state(state)  # type: ignore[arg-type]
     world, skel = plant.model.world, plant.model.skeleton
     cmd = np.zeros(skel.getNumDofs())
     cmd[plant.model.dof_index] = tau
-    total = 0.0
-    for _ in range(blocks):
-        plant.restore_state(state)
-        t0 = time.perf_counter()
-        for _ in range(BLOCK):
-            skel.setCommands(cmd)
-            world.step()
-        total += time.perf_counter() - t0
-    plant.restore_state(state)
-    return total / (blocks * BLOCK) * 1e6
+    t0 = time.perf_counter()
+    for _ in range(BLOCK):
+        skel.setCommands(cmd)
+        world.step()
+    return time.perf_counter() - t0
 
 
-def bench_plain(plant: ExoPlant, tau: np.ndarray, blocks: int) -> float:
+def block_plain(plant: ExoPlant, state: object, tau: np.ndarray) -> float:
+    """Seconds for BLOCK plain-class steps with all outputs read."""
+    plant.restore_state(state)  # type: ignore[arg-type]
+    t0 = time.perf_counter()
+    for _ in range(BLOCK):
+        plant.set_torques(tau)
+        plant.advance(1e-3)
+        plant.output_vector()
+        plant.output_flags()
+    return time.perf_counter() - t0
+
+
+def block_fmu(client: object, saved: object, tau: np.ndarray) -> float:
+    """Seconds for BLOCK FMU round trips."""
+    client.set_state(saved)  # type: ignore[attr-defined]
+    t = client.time  # type: ignore[attr-defined]
+    t0 = time.perf_counter()
+    for k in range(BLOCK):
+        client.set_inputs(tau)  # type: ignore[attr-defined]
+        client.do_step(t + k * 1e-3, 1e-3)  # type: ignore[attr-defined]
+        client.get_outputs()  # type: ignore[attr-defined]
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", type=Path, default=Path("dist/ExoPlant.fmu"))
+    parser.add_argument("--rounds", type=int, default=10)
+    args = parser.parse_args()
+    plant, tau = settled_plant()
     state = plant.save_state()
-    total = 0.0
-    for _ in range(blocks):
-        plant.restore_state(state)
-        t0 = time.perf_counter()
-        for _ in range(BLOCK):
-            plant.set_torques(tau)
-            plant.advance(1e-3)
-            plant.output_vector()
-            plant.output_flags()
-        total += time.perf_counter() - t0
-    plant.restore_state(state)
-    return total / (blocks * BLOCK) * 1e6
+    n_contacts = len(plant.model.world.getLastCollisionResult().getContacts())
+    times: dict[str, list[float]] = {"bare": [], "plain": [], "fmu": []}
+    client = saved = None
+    if args.fmu.exists():
+        from plant_fmu.fmu_client import FmuPlantClient
 
-
-def bench_fmu(fmu: Path, tau: np.ndarray, blocks: int) -> float:
-    from plant_fmu.fmu_client import FmuPlantClient
-
-    total = 0.0
-    with FmuPlantClient(fmu) as client:
-        q0 = np.array(ExoPlant().params.q0)
+        client = FmuPlantClient(args.fmu, logging_on=False)
+        q0 = np.array(plant.params.q0)
         y, _ = client.get_outputs()
         for k in range(1000):  # the same settling as settled_plant()
             client.set_inputs(KP * (q0 - y[0:10]) - KD * y[10:20])
             client.do_step(k * 1e-3, 1e-3)
             y, _ = client.get_outputs()
         saved = client.get_state()
-        for _ in range(blocks):
-            client.set_state(saved)
-            t = client.time
-            t0 = time.perf_counter()
-            for k in range(BLOCK):
-                client.set_inputs(tau)
-                client.do_step(t + k * 1e-3, 1e-3)
-                client.get_outputs()
-            total += time.perf_counter() - t0
-        client.free_state(saved)
-    return total / (blocks * BLOCK) * 1e6
+    try:
+        for _ in range(args.rounds):
+            times["bare"].append(block_bare(plant, state, tau))
+            times["plain"].append(block_plain(plant, state, tau))
+            if client is not None:
+                times["fmu"].append(block_fmu(client, saved, tau))
+    finally:
+        if client is not None:
+            client.free_state(saved)
+            client.close()
 
+    def us(v: list[float], f=min) -> float:  # noqa: ANN001
+        return f(v) / BLOCK * 1e6
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--fmu", type=Path, default=Path("dist/ExoPlant.fmu"))
-    parser.add_argument("--blocks", type=int, default=10)
-    args = parser.parse_args()
-    plant, tau = settled_plant()
-    n_contacts = len(plant.model.world.getLastCollisionResult().getContacts())
-    bare = bench_bare(plant, tau, args.blocks)
-    plain = bench_plain(plant, tau, args.blocks)
+    bare = us(times["bare"])
     print(f"standing, floating base, dt = 1 ms, {n_contacts} contacts, "
-          f"{args.blocks} x {BLOCK} steps per variant")
-    print(f"bare world.step()            : {bare:7.1f} us")
-    print(f"plain ExoPlant step + outputs: {plain:7.1f} us   ratio {plain / bare:.2f} "
-          f"(target <= 1.3)")
-    if args.fmu.exists():
-        fmu = bench_fmu(args.fmu, tau, args.blocks)
-        print(f"FMU round trip via fmpy      : {fmu:7.1f} us   ratio {fmu / bare:.2f} "
-              f"(target <= 1.6)")
-    else:
-        print(f"FMU round trip: skipped, {args.fmu} not built (bash build_fmu.sh)")
+          f"{args.rounds} interleaved rounds of {BLOCK} steps; fastest block [median]")
+    print(f"bare world.step()            : {bare:7.1f} us [{us(times['bare'], statistics.median):6.1f}]")
+    for key, label, target in (("plain", "plain ExoPlant step + outputs", 1.3),
+                               ("fmu", "FMU round trip via fmpy     ", 1.6)):
+        if not times[key]:
+            print(f"{label}: skipped, {args.fmu} not built (bash build_fmu.sh)")
+            continue
+        v = us(times[key])
+        med = us(times[key], statistics.median) / us(times["bare"], statistics.median)
+        print(f"{label}: {v:7.1f} us [{us(times[key], statistics.median):6.1f}]   "
+              f"ratio {v / bare:.2f} [{med:.2f}] (target <= {target})")
 
 
 if __name__ == "__main__":
