@@ -205,6 +205,11 @@ class GaitConfig:
     def from_mapping(cls, mapping: Mapping[str, Any], where: str = "gait") -> GaitConfig:
         """Build a config from a mapping (e.g. a TOML table), validating every key.
 
+        Keys not given take the terrain's defaults: the dataclass defaults on flat ground,
+        plus the ``[stairs]`` table of ``default_gait.toml`` when ``terrain = "stairs"``
+        (so ``{"terrain": "stairs"}`` is the default stair plan; ``GaitConfig(terrain=
+        "stairs")`` alone is not).
+
         Raises
         ------
         ConfigError
@@ -221,8 +226,14 @@ class GaitConfig:
             if not leaf.isprintable():  # keep the message on one line
                 err.args = (f"{where}.{leaf!r}: unknown key",)
             raise err
+        merged = dict(mapping)
+        terrain = merged.get("terrain", "flat")
+        if isinstance(terrain, str) and terrain in TERRAINS:
+            from controller.gait.defaults import terrain_overrides
+
+            merged = {**terrain_overrides(terrain), **merged}
         try:
-            return cls(**dict(mapping))
+            return cls(**merged)
         except ConfigError as exc:
             if where != "gait" and exc.key.startswith("gait."):
                 raise ConfigError(where + exc.key[4:], str(exc).split(": ", 1)[-1]) from None
@@ -244,6 +255,8 @@ def load_gait_config(path: str | Path, table: str = "gait") -> GaitConfig:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(str(path), f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(str(path), "not valid TOML: nested too deeply") from None
     mapping = data.get(table, data) if isinstance(data.get(table), dict) else data
     try:
         return GaitConfig.from_mapping(mapping, where=table)

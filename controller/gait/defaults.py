@@ -16,7 +16,7 @@ from typing import Any
 from controller.errors import ConfigError
 from controller.gait.config import TERRAINS, GaitConfig
 
-__all__ = ["DEFAULTS_FILE", "default_config"]
+__all__ = ["DEFAULTS_FILE", "default_config", "terrain_overrides"]
 
 DEFAULTS_FILE = Path(__file__).with_name("default_gait.toml")
 """The data file with the per-terrain overrides."""
@@ -27,6 +27,12 @@ def _tables() -> dict[str, Any]:
     return tomllib.loads(DEFAULTS_FILE.read_text(encoding="utf-8"))
 
 
+def terrain_overrides(terrain: str) -> dict[str, Any]:
+    """Keys that ``terrain`` changes from the dataclass defaults (empty for flat ground)."""
+    table = _tables().get(terrain, {})
+    return dict(table) if isinstance(table, dict) else {}
+
+
 def default_config(terrain: str = "flat", **overrides: Any) -> GaitConfig:
     """The default plan's configuration for ``terrain`` (``"flat"`` or ``"stairs"``).
 
@@ -35,7 +41,4 @@ def default_config(terrain: str = "flat", **overrides: Any) -> GaitConfig:
     if terrain not in TERRAINS:
         raise ConfigError("gait.terrain", f"must be one of {', '.join(TERRAINS)}, "
                           f"got {terrain!r}")
-    mapping: dict[str, Any] = dict(_tables().get(terrain, {}))
-    mapping["terrain"] = terrain
-    mapping.update(overrides)
-    return GaitConfig.from_mapping(mapping)
+    return GaitConfig.from_mapping({**overrides, "terrain": terrain})

@@ -5,7 +5,8 @@ The paper maximises the GA fitness ``C_max - J``; we minimise ``J`` itself with
 seeded, with an optional map-like ``workers`` (e.g. ``dask.distributed.Client.map``
 wrapped to return a list, or ``multiprocessing.Pool.map``). Samples for J are taken every
 ``config.dt_opt``. A penalty keeps the planned ZMP at least ``min_margin`` inside the
-support polygon: the objective is ``J + penalty · Σ max(0, min_margin - margin)²``
+support polygon and the joints inside ``ExoParams.q_min/q_max``: the objective is
+``J + penalty · (Σ max(0, min_margin - margin)² + Σ_joints excess² / 3)`` [m², rad²]
 (``penalty = 0`` gives the paper's pure J).
 
 The evaluator :class:`GaitCost` precomputes everything that does not depend on the four
@@ -68,7 +69,7 @@ class GaitCost:
     """
 
     def __init__(self, config: GaitConfig, params: ExoParams, *, penalty: float = 1e4,
-                 min_margin: float = 0.01, names: Sequence[str] = PARAM_NAMES) -> None:
+                 min_margin: float = 0.02, names: Sequence[str] = PARAM_NAMES) -> None:
         self.config, self.params, self.names = config, params, tuple(names)
         self.penalty, self.min_margin = penalty, min_margin
         self.timeline = build_timeline(config, params)
@@ -78,6 +79,7 @@ class GaitCost:
         self.ankles3 = (ankle_trajectory(config, params, self.timeline, "right", self.t3),
                         ankle_trajectory(config, params, self.timeline, "left", self.t3))
         self.edges = polygon_edges(self.support.polygons, self.support.polygon_index)
+        self.q_min, self.q_max = np.array(params.q_min), np.array(params.q_max)
         self.weights = cost_weights(params.foot_width, params.foot_length)
 
     def evaluate(self, x: ArrayLike) -> tuple[float, float, float]:
@@ -85,9 +87,10 @@ class GaitCost:
         try:
             cfg = self.config.replace(**{n: float(v) for n, v in zip(self.names, x)})
             knots = hip_knots(cfg, self.timeline, cfg.x_sd, cfg.x_ed, cfg.y_sd, cfg.y_ed)
-            coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3)[2]
+            _, q, coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3)
         except (PlanningError, ConfigError):
             return np.inf, -np.inf, 1e12
+        over = np.maximum(0.0, q - self.q_max) + np.maximum(0.0, self.q_min - q)
         zmp, margin = zmp_and_margin(self.params, self.support, tuple(np.split(coms, 3)),
                                      H_DIFF, self.edges)
         w = self.support.walking
@@ -95,7 +98,8 @@ class GaitCost:
                           *self.weights)
         J = J_s + J_d
         short = np.maximum(0.0, self.min_margin - margin)
-        return J, float(margin.min()), J + self.penalty * float(np.sum(short * short))
+        excess = float(np.sum(short * short)) + float(np.sum(over * over)) / 3.0
+        return J, float(margin.min()), J + self.penalty * excess
 
     def __call__(self, x: ArrayLike) -> float:
         """Penalised objective for ``x`` (what the optimiser minimises)."""

@@ -42,6 +42,8 @@ def _file_table(path: Path) -> dict[str, Any]:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(str(path), f"not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(str(path), "not valid TOML: nested too deeply") from None
     table = data.get("gait", {})
     if not isinstance(table, dict):
         raise ConfigError(f"{path}: gait", "must be a table")

@@ -55,3 +55,11 @@ def test_default_configs_per_terrain():
     s = default_config("stairs", steps=2)
     assert s.terrain == "stairs" and s.steps == 2 and s.stair_count == 4
     assert s.stair_rise == pytest.approx(0.10)
+
+
+def test_from_mapping_fills_terrain_defaults():
+    """A mapping that only says terrain = "stairs" gets the stair defaults; given keys win."""
+    assert GaitConfig.from_mapping({"terrain": "stairs"}) == default_config("stairs")
+    c = GaitConfig.from_mapping({"terrain": "stairs", "T_c": 1.0})
+    assert c.T_c == 1.0 and c.T_d == default_config("stairs").T_d
+    assert GaitConfig.from_mapping({}) == GaitConfig()

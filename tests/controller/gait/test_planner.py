@@ -137,3 +137,12 @@ def test_ik_matches_plan_q(flat):
     half = np.array([0.0, 0.5 * P.l_1, 0.0])
     q = leg_ik(P, flat.hip - half, flat.hip + half, flat.ankle_right, flat.ankle_left)
     assert np.allclose(q, flat.q, atol=1e-12)
+
+
+@pytest.mark.parametrize("steps", [0, 1, 3])
+def test_any_number_of_steps_keeps_the_margin(steps):
+    """Short plans (0, 1, 3 full steps) also keep the ZMP ≥ 1 cm inside the support polygon
+    and have steps + 2 swings."""
+    plan = plan_gait(default_config("flat", steps=steps, dt=0.002))
+    assert plan.n_steps == steps + 2
+    assert plan.min_zmp_margin >= 0.01
