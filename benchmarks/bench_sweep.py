@@ -32,8 +32,9 @@ from typing import Any
 
 
 def _warm() -> bool:
-    import controller.factory  # noqa: F401
     import fmpy  # noqa: F401
+
+    import controller.factory  # noqa: F401
     import orchestrator.scenario  # noqa: F401
     return True
 
@@ -56,8 +57,13 @@ def main() -> None:
     args = ap.parse_args()
 
     from orchestrator.scenario.build import ensure_exo_fmu
-    from orchestrator.sweep import (dask_client, execute_run, plan_runs,
-                                    sweep_spec_from_mapping, validate_runs)
+    from orchestrator.sweep import (
+        dask_client,
+        execute_run,
+        plan_runs,
+        sweep_spec_from_mapping,
+        validate_runs,
+    )
 
     ensure_exo_fmu()
     spec = sweep_spec_from_mapping({

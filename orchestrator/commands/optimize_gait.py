@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import argparse
 import time
-import tomllib
 from pathlib import Path
 from typing import Any
 
-__all__ = ["register", "optimize_gait_command"]
+__all__ = ["optimize_gait_command", "register"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -44,10 +43,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _document(path: Path | None) -> tuple[dict[str, Any], str]:
-    from ..sweep.spec import SweepSpec
     from ..sweep.plan import base_document
+    from ..sweep.spec import SweepSpec
     if path is None:
-        return {}, str(Path(".").resolve())
+        return {}, str(Path.cwd())
     return base_document(SweepSpec(base=path)), str(path.parent.resolve())
 
 

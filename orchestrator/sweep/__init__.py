@@ -17,8 +17,23 @@ from .spec import SweepSpec, load_sweep_spec, sweep_spec_from_mapping
 from .table import flatten_summary, read_sweep_csv, write_sweep_csv
 from .worker import execute_run
 
-__all__ = ["dask_client", "default_workers", "Distribution", "parse_distribution",
-           "SchedulerUnreachableError", "SweepOutcome", "run_sweep", "RunTask", "plan_runs",
-           "run_id_of", "validate_runs", "SweepSpec", "load_sweep_spec",
-           "sweep_spec_from_mapping", "flatten_summary", "read_sweep_csv", "write_sweep_csv",
-           "execute_run"]
+__all__ = [
+           "Distribution",
+           "RunTask",
+           "SchedulerUnreachableError",
+           "SweepOutcome",
+           "SweepSpec",
+           "dask_client",
+           "default_workers",
+           "execute_run",
+           "flatten_summary",
+           "load_sweep_spec",
+           "parse_distribution",
+           "plan_runs",
+           "read_sweep_csv",
+           "run_id_of",
+           "run_sweep",
+           "sweep_spec_from_mapping",
+           "validate_runs",
+           "write_sweep_csv",
+]

@@ -18,7 +18,7 @@ from typing import Any
 
 from .errors import SchedulerUnreachableError
 
-__all__ = ["dask_client", "DASK_CONFIG", "default_workers", "total_threads"]
+__all__ = ["DASK_CONFIG", "dask_client", "default_workers", "total_threads"]
 
 DASK_CONFIG: dict[str, Any] = {
     "distributed.scheduler.allowed-failures": 0,
@@ -63,7 +63,8 @@ def dask_client(*, workers: int | None = None, scheduler: str | None = None,
     if scheduler is not None:
         try:
             client = Client(scheduler, timeout=f"{connect_timeout}s")
-        except Exception as exc:  # OSError, TimeoutError, ValueError for a bad address
+        # OSError, TimeoutError, ValueError for a bad address
+        except Exception as exc:  # noqa: BLE001
             reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             raise SchedulerUnreachableError(scheduler, connect_timeout, reason) from None
         try:
@@ -93,5 +94,6 @@ def total_threads(client: Any) -> int:
     """Worker threads currently connected to ``client``'s scheduler [-] (at least 1)."""
     try:
         return max(1, sum(client.nthreads().values()))
-    except Exception:  # scheduler busy removing a dead worker: keep going with one slot
+    # scheduler busy removing a dead worker: keep going with one slot
+    except Exception:  # noqa: BLE001
         return 1

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterable
 from typing import Any
 
@@ -52,7 +53,7 @@ class DaskMap:
         f = self._scattered(func)
         n = len(items) if not self.chunked else min(len(items), total_threads(self.client))
         bounds = [round(i * len(items) / n) for i in range(n + 1)]
-        chunks = [items[a:b] for a, b in zip(bounds[:-1], bounds[1:])]
+        chunks = [items[a:b] for a, b in itertools.pairwise(bounds)]
         futures = self.client.map(_apply_chunk, [f] * len(chunks), chunks, pure=False)
         out: list[Any] = []
         for part in self.client.gather(futures):

@@ -28,7 +28,7 @@ import numpy as np
 
 from controller.errors import ConfigError
 
-__all__ = ["Distribution", "KINDS", "is_distribution", "parse_distribution", "draw_column"]
+__all__ = ["KINDS", "Distribution", "draw_column", "is_distribution", "parse_distribution"]
 
 KINDS: tuple[str, ...] = ("uniform", "normal", "integers", "choice")
 _OPTIONAL = ("min", "max")
@@ -81,9 +81,8 @@ class Distribution:
         a, b = (_real(key, x) for x in self.args)
         if self.kind == "uniform" and not a < b:
             raise ConfigError(key, f"uniform bounds need low < high, got [{a:g}, {b:g}]")
-        if self.kind == "integers":
-            if a != int(a) or b != int(b) or not a <= b:
-                raise ConfigError(key, f"integers bounds need whole low <= high, got "
+        if self.kind == "integers" and (a != int(a) or b != int(b) or not a <= b):
+            raise ConfigError(key, f"integers bounds need whole low <= high, got "
                                        f"[{a:g}, {b:g}]")
         if self.kind == "normal":
             if not b > 0.0:

@@ -20,7 +20,7 @@ from .plan import RunTask
 from .table import write_sweep_csv
 from .worker import execute_run, failed_row, prepare_run_dir, run_dir_of, store_row
 
-__all__ = ["SweepOutcome", "run_sweep", "finished_row"]
+__all__ = ["SweepOutcome", "finished_row", "run_sweep"]
 
 
 @dataclass(kw_only=True)
@@ -145,7 +145,8 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
         task = inflight.pop(fut.key)
         try:
             row = fut.result()
-        except Exception as exc:  # KilledWorker (crash) or a transport error
+        # KilledWorker (crash) or a transport error
+        except Exception as exc:  # noqa: BLE001
             status = "crashed" if "KilledWorker" in type(exc).__name__ else "failed"
             row = failed_row(task, status, _error_line(exc))
         fut.release()

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["PhysicsFitness", "E0_RAD", "M0_M"]
+__all__ = ["E0_RAD", "M0_M", "PhysicsFitness"]
 
 E0_RAD = 0.01
 """Error scale e0 [rad]."""
@@ -69,7 +69,8 @@ class PhysicsFitness:
         out["figures"] = False
         try:
             s = run_scenario(scenario_from_mapping(doc, base_dir=Path(self.base_dir))).summary
-        except Exception as exc:  # an infeasible candidate is a bad fitness, not a crash
+        # an infeasible candidate is a bad fitness, not a crash
+        except Exception as exc:  # noqa: BLE001
             return {"fitness": 3.0, "status": "failed", "error": f"{type(exc).__name__}: {exc}"}
         t_end = float(s.get("sim_time_s") or 0.0)
         if s.get("fallen") or s.get("status") != "completed":

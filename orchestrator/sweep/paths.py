@@ -6,7 +6,7 @@ import copy
 from collections.abc import Iterator, Mapping
 from typing import Any
 
-__all__ = ["split_path", "set_path", "get_path", "flatten_leaves", "deep_copy"]
+__all__ = ["deep_copy", "flatten_leaves", "get_path", "set_path", "split_path"]
 
 
 def split_path(path: str) -> tuple[str, ...]:

@@ -27,8 +27,15 @@ from .errors import spec_error
 from .paths import get_path, set_path
 from .spec import SweepSpec
 
-__all__ = ["RunTask", "plan_runs", "run_id_of", "validate_runs", "base_document",
-           "NOISE_SEED_PATH", "PATH_KEYS"]
+__all__ = [
+    "NOISE_SEED_PATH",
+    "PATH_KEYS",
+    "RunTask",
+    "base_document",
+    "plan_runs",
+    "run_id_of",
+    "validate_runs",
+]
 
 NOISE_SEED_PATH = "disturbance.seed"
 """With ``[random]`` draws, draw ``j`` also gets its own measurement-noise seed here (unless
@@ -197,7 +204,8 @@ def _settable_variables(fmu: Path) -> Mapping[str, str]:
         raise FileNotFoundError(f"plant FMU {str(fmu)!r} does not exist")
     try:
         md = read_model_description(str(fmu))
-    except Exception as exc:  # fmpy raises bare exceptions for bad archives
+    # fmpy raises bare exceptions for bad archives
+    except Exception as exc:  # noqa: BLE001
         raise OSError(f"{fmu}: not a readable FMU ({exc})") from None
     return {v.name: v.causality for v in md.modelVariables
             if v.causality in ("parameter", "input")}

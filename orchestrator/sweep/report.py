@@ -17,7 +17,7 @@ import numpy as np
 
 from .spec import SweepSpec
 
-__all__ = ["GroupStats", "aggregate", "plot_axes", "write_sweep_report", "markdown_table"]
+__all__ = ["GroupStats", "aggregate", "markdown_table", "plot_axes", "write_sweep_report"]
 
 _NUMERIC = (int, float)
 

@@ -41,7 +41,7 @@ from .distributions import Distribution, parse_distribution
 from .errors import spec_error
 from .paths import flatten_leaves, split_path
 
-__all__ = ["SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping", "TOP_KEYS"]
+__all__ = ["TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"]
 
 TOP_KEYS: tuple[str, ...] = ("base", "results", "set", "grid", "random", "plot")
 _RANGE_KEYS = {"start", "stop", "num"}

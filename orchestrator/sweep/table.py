@@ -18,8 +18,13 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-__all__ = ["flatten_summary", "row_columns", "write_sweep_csv", "read_sweep_csv",
-           "FIXED_COLUMNS"]
+__all__ = [
+    "FIXED_COLUMNS",
+    "flatten_summary",
+    "read_sweep_csv",
+    "row_columns",
+    "write_sweep_csv",
+]
 
 FIXED_COLUMNS: tuple[str, ...] = ("run_id", "index", "grid", "draw", "seed")
 

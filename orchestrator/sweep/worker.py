@@ -23,8 +23,16 @@ from typing import Any
 from .plan import RunTask
 from .tomlwrite import dumps_toml
 
-__all__ = ["execute_run", "run_dir_of", "run_document", "prepare_run_dir", "store_row",
-           "failed_row", "json_safe", "write_json"]
+__all__ = [
+    "execute_run",
+    "failed_row",
+    "json_safe",
+    "prepare_run_dir",
+    "run_dir_of",
+    "run_document",
+    "store_row",
+    "write_json",
+]
 
 
 def run_dir_of(out_dir: str | Path, run_id: str) -> Path:
@@ -125,7 +133,8 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
         summary = sr.summary
         if task.results == "all":
             write_outputs(sr, run_dir_of(out_dir, task.run_id))
-    except Exception as exc:  # a run that raises is a row, not a lost sweep
+    # a run that raises is a row, not a lost sweep
+    except Exception as exc:  # noqa: BLE001
         row = failed_row(task, "failed", f"{type(exc).__name__}: {exc}")
         row["run_wall_s"] = time.perf_counter() - t0
         row["run_cpu_s"] = time.process_time() - c0

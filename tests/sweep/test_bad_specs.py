@@ -39,8 +39,8 @@ def _sweep(tmp_path: Path, body: str, *extra: str) -> tuple[int, str, Path]:
      ["random.plant.parameters.b", "exactly one of"]),
     ('[random]\ncount = 0\n"plant.parameters.b" = { uniform = [0.0, 1.0] }\n',
      ["random.count", ">= 1"]),
-    ('[grid]\n"plant.parameters.mgl" = [1.0]\n[random]\ncount = 2\n'
-     '"plant.parameters.mgl" = { uniform = [0.0, 1.0] }\n', ["plant.parameters.mgl", "twice"]),
+    (('[grid]\n"plant.parameters.mgl" = [1.0]\n[random]\ncount = 2\n'
+      '"plant.parameters.mgl" = { uniform = [0.0, 1.0] }\n'), ["plant.parameters.mgl", "twice"]),
     ('[grid]\n"master.step" = [0.001, -0.001]\n', ["master.step", "> 0"]),
     ('[grid]\n"plant..mgl" = [1.0]\n', ["plant..mgl", "dotted path"]),
     ('colour = "red"\n', ["colour", "unknown key"]),

@@ -6,8 +6,6 @@ import json
 import math
 from pathlib import Path
 
-import pytest
-
 from orchestrator.cli import main
 from orchestrator.scenario import run_scenario, scenario_from_mapping
 from orchestrator.sweep import (

@@ -46,10 +46,10 @@ class SweepJoint(Fmi2Slave):
     def do_step(self, current_time, step_size):
         if 0.0 <= self.fail_at <= current_time:
             raise RuntimeError(f"SweepJoint failed on purpose at t = {current_time}")
-        if 0.0 <= self.crash_at <= current_time:
-            if self.crash_flag and os.path.exists(self.crash_flag):
-                os.remove(self.crash_flag)
-                os._exit(3)
+        if 0.0 <= self.crash_at <= current_time and self.crash_flag \
+                and os.path.exists(self.crash_flag):
+            os.remove(self.crash_flag)
+            os._exit(3)
         n_sub = max(1, math.ceil(step_size / 1e-4 - 1e-9))
         dt = step_size / n_sub
         dq_start = self.dq
