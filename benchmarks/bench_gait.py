@@ -14,11 +14,11 @@ import time
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from controller.gait import default_config, plan_gait  # noqa: E402
-from controller.gait.optimize import GaitCost  # noqa: E402
-from plant_fmu.params import ExoParams  # noqa: E402
+from controller.gait import default_config, plan_gait
+from controller.gait.optimize import GaitCost
+from plant_fmu.params import ExoParams
 
 TARGET_J_PER_S = 200.0
 

@@ -24,7 +24,7 @@ from typing import Any
 
 from controller.errors import ConfigError
 
-__all__ = ["GaitConfig", "TERRAINS", "MAX_COUNT", "load_gait_config"]
+__all__ = ["MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config"]
 
 TERRAINS: tuple[str, ...] = ("flat", "stairs")
 """Terrains the planner knows."""

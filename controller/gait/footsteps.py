@@ -36,7 +36,7 @@ from controller.errors import PlanningError
 from controller.gait.config import GaitConfig
 from plant_fmu.params import ExoParams
 
-__all__ = ["TOE_GAP", "Swing", "Timeline", "terrain_height", "build_timeline", "sole_clearance"]
+__all__ = ["TOE_GAP", "Swing", "Timeline", "build_timeline", "sole_clearance", "terrain_height"]
 
 TOE_GAP = 0.02
 """Minimum distance between a ground footprint's toe and the first riser [m]."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from controller.gait.planner import GaitPlan
 
-__all__ = ["csv_columns", "write_plan_csv", "plan_summary", "write_summary"]
+__all__ = ["csv_columns", "plan_summary", "write_plan_csv", "write_summary"]
 
 
 def csv_columns() -> list[str]:

@@ -40,10 +40,10 @@ from plant_fmu.params import ExoParams
 
 __all__ = [
     "SEGMENT_ORDER",
+    "knee_positions",
     "leg_ik",
     "segment_coms",
     "segment_masses",
-    "knee_positions",
 ]
 
 SEGMENT_ORDER: tuple[str, ...] = ("pelvis", "right_thigh", "right_shank", "right_foot",

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 from scipy.optimize import differential_evolution
 
 from controller.errors import ConfigError, PlanningError
@@ -38,8 +38,14 @@ from controller.gait.trajectories import ankle_trajectory, hip_knots
 from controller.gait.zmp import cost_J, cost_weights, polygon_edges
 from plant_fmu.params import ExoParams
 
-__all__ = ["PARAM_NAMES", "DEFAULT_BOUNDS", "PAPER_OPTIMUM", "GaitCost", "OptimumResult",
-           "optimize_gait"]
+__all__ = [
+    "DEFAULT_BOUNDS",
+    "PAPER_OPTIMUM",
+    "PARAM_NAMES",
+    "GaitCost",
+    "OptimumResult",
+    "optimize_gait",
+]
 
 PARAM_NAMES: tuple[str, ...] = ("x_sd", "x_ed", "y_sd", "y_ed")
 """Optimised parameters, in the order of the vector ``x``."""

@@ -54,8 +54,15 @@ from controller.gait.zmp import (
 )
 from plant_fmu.params import ExoParams
 
-__all__ = ["H_DIFF", "Footstep", "GaitPlan", "plan_gait", "sample_times", "Support",
-           "support_of"]
+__all__ = [
+    "H_DIFF",
+    "Footstep",
+    "GaitPlan",
+    "Support",
+    "plan_gait",
+    "sample_times",
+    "support_of",
+]
 
 H_DIFF = 1e-4
 """Time step of the central differences for dq, ddq and the segment accelerations [s]."""
@@ -129,7 +136,7 @@ class GaitPlan:
 
 def sample_times(t_end: float, dt: float) -> NDArray[np.float64]:
     """Sample grid ``k·dt``, ``k = 0 .. round(t_end/dt)`` [s]."""
-    return np.arange(int(round(t_end / dt)) + 1) * dt
+    return np.arange(round(t_end / dt) + 1) * dt
 
 
 def support_of(config: GaitConfig, params: ExoParams, timeline: Timeline,

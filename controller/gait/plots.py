@@ -13,13 +13,13 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from controller.gait.footsteps import terrain_height  # noqa: E402
-from controller.gait.kinematics import knee_positions  # noqa: E402
-from controller.gait.planner import GaitPlan  # noqa: E402
-from plant_fmu.params import ExoParams  # noqa: E402
+from controller.gait.footsteps import terrain_height
+from controller.gait.kinematics import knee_positions
+from controller.gait.planner import GaitPlan
+from plant_fmu.params import ExoParams
 
 __all__ = ["plot_ankles", "plot_hip", "plot_stick_and_zmp", "write_figures"]
 

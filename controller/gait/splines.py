@@ -19,11 +19,11 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import BSpline, CubicSpline, make_interp_spline
 
 __all__ = [
-    "clamped_cubic",
-    "rest_to_rest",
-    "held",
-    "ankle_via_points_toe_heel",
     "ankle_via_points_rigid",
+    "ankle_via_points_toe_heel",
+    "clamped_cubic",
+    "held",
+    "rest_to_rest",
 ]
 
 Spline = Callable[..., NDArray[np.float64]]

@@ -40,7 +40,7 @@ from controller.gait.footsteps import Swing, Timeline, terrain_height
 from controller.gait.splines import held, rest_to_rest
 from plant_fmu.params import ExoParams
 
-__all__ = ["CLIMB_TAU", "CLIMB_X", "CLIMB_TAU_Z", "HipKnots", "hip_knots", "ankle_trajectory", "hip_trajectory", "swing_knots"]
+__all__ = ["CLIMB_TAU", "CLIMB_TAU_Z", "CLIMB_X", "HipKnots", "ankle_trajectory", "hip_knots", "hip_trajectory", "swing_knots"]
 
 
 CLIMB_TAU: tuple[float, float] = (0.35, 0.65)

@@ -12,14 +12,14 @@ from scipy.spatial import ConvexHull
 
 __all__ = [
     "GRAVITY",
-    "multimass_zmp",
-    "foot_rectangle",
-    "support_polygon",
-    "signed_margin",
-    "polygon_edges",
-    "signed_margin_edges",
-    "cost_weights",
     "cost_J",
+    "cost_weights",
+    "foot_rectangle",
+    "multimass_zmp",
+    "polygon_edges",
+    "signed_margin",
+    "signed_margin_edges",
+    "support_polygon",
 ]
 
 GRAVITY = 9.81

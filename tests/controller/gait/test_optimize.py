@@ -11,7 +11,7 @@ from plant_fmu.params import ExoParams
 P = ExoParams()
 # a short plan on a coarse J grid, from a deliberately poor starting point
 CFG = GaitConfig(steps=1, dt_opt=0.02, x_sd=0.08, x_ed=0.25, y_sd=0.01, y_ed=0.08)
-KW = dict(maxiter=4, popsize=5, penalty=0.0)
+KW = {"maxiter": 4, "popsize": 5, "penalty": 0.0}
 
 
 def test_optimizer_lowers_J_from_its_start():
@@ -24,7 +24,7 @@ def test_optimizer_lowers_J_from_its_start():
 
 def test_unreachable_parameters_cost_infinity():
     """Parameters whose hip path leaves an ankle out of reach get J = inf (never chosen)."""
-    J, m, obj = GaitCost(CFG, P).evaluate([0.05, 0.28, 0.0, 0.09])
+    J, _, obj = GaitCost(CFG, P).evaluate([0.05, 0.28, 0.0, 0.09])
     assert J == np.inf and obj == 1e12
 
 

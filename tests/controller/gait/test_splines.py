@@ -43,7 +43,7 @@ def test_clamped_cubic_meets_via_points_and_end_velocities():
 
 def test_toe_heel_via_points_reduce_to_rigid_for_zero_angles():
     """Eq. (9)-(10) with q_s = q_e = 0 give the rigid-sole knots of Eq. (19)."""
-    kw = dict(T_c=0.8, T_d=0.16, T_o=0.48, D_s=0.6, L=0.3, H=0.12, l_fh=0.068)
+    kw = {"T_c": 0.8, "T_d": 0.16, "T_o": 0.48, "D_s": 0.6, "L": 0.3, "H": 0.12, "l_fh": 0.068}
     a = ankle_via_points_toe_heel(3, l_ff=0.17, l_fb=0.07, q_s=0.0, q_e=0.0, **kw)
     b = ankle_via_points_rigid(3, **kw)
     for u, v in zip(a, b):
@@ -74,14 +74,14 @@ def test_ankles_are_c2_at_every_knot():
             if s.side == side:
                 tx, _, tz, _ = swing_knots(CFG, P, s)
                 knots += list(tx) + list(tz)
-        f = lambda t, nu: ankle_trajectory(CFG, P, TL, side, t, nu)  # noqa: E731
+        f = lambda t, nu, side=side: ankle_trajectory(CFG, P, TL, side, t, nu)
         for nu, tol in ((0, 1e-6), (1, 1e-5), (2, 1e-3)):
             assert _jumps(f, knots, nu) < tol, (side, nu)
 
 
 def test_hip_is_c2_at_every_knot_and_meets_its_via_points():
     """Hip x, y, z are C² at every via-point (Eq. 12-14) and pass through them."""
-    f = lambda t, nu: hip_trajectory(KNOTS, t, nu)  # noqa: E731
+    f = lambda t, nu: hip_trajectory(KNOTS, t, nu)
     all_knots = np.concatenate([KNOTS.t_x, KNOTS.t_y])
     for nu, tol in ((0, 1e-6), (1, 1e-5), (2, 1e-3)):
         assert _jumps(f, all_knots, nu) < tol
