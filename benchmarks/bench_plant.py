@@ -111,7 +111,7 @@ def main() -> None:
             client.free_state(saved)
             client.close()
 
-    def us(v: list[float], f=min) -> float:  # noqa: ANN001
+    def us(v: list[float], f=min) -> float:
         return f(v) / BLOCK * 1e6
 
     bare = us(times["bare"])

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from plant_fmu.model_description import complete_model_description
 
-__all__ = ["SLAVE_MODULE", "REQUIREMENTS", "build_fmu", "main"]
+__all__ = ["REQUIREMENTS", "SLAVE_MODULE", "build_fmu", "main"]
 
 SLAVE_MODULE = "exocosim_exoplant_slave"
 """Module name of the slave script inside the FMU."""

@@ -14,28 +14,19 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
-from numpy.typing import NDArray
-
 __all__ = ["SOLE_TOL", "FootLoads", "foot_loads"]
 
 SOLE_TOL = 0.01
 """Margin around a sole box when testing whether a contact point is on it [m]."""
 
-FootLoads = tuple[float, float, NDArray[np.float64] | None, NDArray[np.float64] | None,
-                  NDArray[np.float64] | None]
+FootLoads = tuple[float, float, tuple[float, float] | None, tuple[float, float] | None,
+                  tuple[float, float] | None]
 """``(F_z_right [N], F_z_left [N], cop_right, cop_left, zmp)``; a CoP is None when unloaded."""
 
 
-def _in_box(P: NDArray[np.float64], T: NDArray[np.float64], centre: NDArray[np.float64],
-            half: NDArray[np.float64]) -> NDArray[np.bool_]:
-    local = (P - T[:3, 3]) @ T[:3, :3] - centre
-    return (np.abs(local) <= half + SOLE_TOL).all(axis=1)
-
-
-def foot_loads(contacts: Sequence[object], sign: float, T_right: NDArray[np.float64],
-               T_left: NDArray[np.float64], sole_centre: NDArray[np.float64],
-               sole_half: NDArray[np.float64], touching: tuple[bool, bool],
+def foot_loads(contacts: Sequence[object], sign: float, T_right: list[list[float]],
+               T_left: list[list[float]], sole_centre: tuple[float, float, float],
+               sole_half: tuple[float, float, float], touching: tuple[bool, bool],
                other_body: bool) -> FootLoads:
     """Vertical loads and CoPs of the two feet and the overall ZMP.
 
@@ -45,9 +36,9 @@ def foot_loads(contacts: Sequence[object], sign: float, T_right: NDArray[np.floa
         The last step's contacts (non-empty).
     sign : float
         +1 if ``contact.force`` acts on the exoskeleton, -1 if on the terrain.
-    T_right, T_left : (4, 4) ndarray
+    T_right, T_left : (4, 4) nested lists
         World poses of the foot bodies (origin at the ankle) [m].
-    sole_centre, sole_half : (3,) ndarray [m]
+    sole_centre, sole_half : 3 floats [m]
         Centre and half-size of the sole box in the foot frame.
     touching : (bool, bool)
         Whether the right / left foot is in collision with the terrain.
@@ -57,37 +48,53 @@ def foot_loads(contacts: Sequence[object], sign: float, T_right: NDArray[np.floa
     Returns
     -------
     FootLoads
+        CoPs as ``(x, y)`` tuples of floats [m].
     """
-    pts = [c.point.tolist() for c in contacts]  # type: ignore[attr-defined]
-    fz = [sign * c.force[2] for c in contacts]  # type: ignore[attr-defined]
-    ftot = sum(fz)
-    zmp = _cop(pts, fz, ftot)
+    # one pass over DART's contacts: x, y of the point and the vertical force on the body
+    data = [(p[0], p[1], sign * f[2]) for p, f in ((c.point.tolist(), c.force.tolist())
+                                                    for c in contacts)]  # type: ignore
+    zmp = _cop(data)
     if not other_body and touching[0] != touching[1]:
-        if ftot <= 0.0:
-            return 0.0, 0.0, None, None, zmp
+        if zmp is None:
+            return 0.0, 0.0, None, None, None
+        ftot = sum(d[2] for d in data)
         return (ftot, 0.0, zmp, None, zmp) if touching[0] else (0.0, ftot, None, zmp, zmp)
     if other_body:
-        P = np.array(pts)
-        on_r = _in_box(P, T_right, sole_centre, sole_half)
-        on_l = _in_box(P, T_left, sole_centre, sole_half) & ~on_r
-        sel_r, sel_l = on_r.tolist(), on_l.tolist()
+        on_r = [_on_sole(x, y, T_right, sole_centre, sole_half) for x, y, _ in data]
+        on_l = [not r and _on_sole(x, y, T_left, sole_centre, sole_half)
+                for (x, y, _), r in zip(data, on_r)]
     else:
-        xr, yr = (T_right[:2, :3] @ sole_centre + T_right[:2, 3]).tolist()
-        xl, yl = (T_left[:2, :3] @ sole_centre + T_left[:2, 3]).tolist()
-        sel_r = [(p[0] - xr) ** 2 + (p[1] - yr) ** 2 <= (p[0] - xl) ** 2 + (p[1] - yl) ** 2
-                 for p in pts]
-        sel_l = [not r for r in sel_r]
-    pr = [p for p, r in zip(pts, sel_r) if r]
-    fr = [f for f, r in zip(fz, sel_r) if r]
-    pl = [p for p, r in zip(pts, sel_l) if r]
-    fl = [f for f, r in zip(fz, sel_l) if r]
-    fz_r, fz_l = sum(fr), sum(fl)
-    return fz_r, fz_l, _cop(pr, fr, fz_r), _cop(pl, fl, fz_l), zmp
+        xr, yr = _sole_xy(T_right, sole_centre)
+        xl, yl = _sole_xy(T_left, sole_centre)
+        on_r = [(x - xr) ** 2 + (y - yr) ** 2 <= (x - xl) ** 2 + (y - yl) ** 2
+                for x, y, _ in data]
+        on_l = [not r for r in on_r]
+    right = [d for d, r in zip(data, on_r) if r]
+    left = [d for d, lft in zip(data, on_l) if lft]
+    return (sum(d[2] for d in right), sum(d[2] for d in left), _cop(right), _cop(left), zmp)
 
 
-def _cop(pts: list[list[float]], fz: list[float], ftot: float) -> NDArray[np.float64] | None:
-    """Σ p f / Σ f over the points (x, y) [m], or None when ``ftot <= 0``."""
+def _sole_xy(T: list[list[float]], c: tuple[float, float, float]) -> tuple[float, float]:
+    """World x, y of the sole centre ``c`` (foot frame) [m]."""
+    return (T[0][0] * c[0] + T[0][1] * c[1] + T[0][2] * c[2] + T[0][3],
+            T[1][0] * c[0] + T[1][1] * c[1] + T[1][2] * c[2] + T[1][3])
+
+
+def _on_sole(x: float, y: float, T: list[list[float]], c: tuple[float, float, float],
+             half: tuple[float, float, float]) -> bool:
+    """Whether the ground point (x, y) [m] lies within the sole's footprint (± SOLE_TOL).
+
+    The point is expressed in the foot's horizontal axes (x, y columns of its rotation).
+    """
+    dx, dy = x - T[0][3], y - T[1][3]
+    u = dx * T[0][0] + dy * T[1][0] - c[0]
+    v = dx * T[0][1] + dy * T[1][1] - c[1]
+    return abs(u) <= half[0] + SOLE_TOL and abs(v) <= half[1] + SOLE_TOL
+
+
+def _cop(data: list[tuple[float, float, float]]) -> tuple[float, float] | None:
+    """Σ p f / Σ f over (x, y, f_z) samples [m], or None when Σ f <= 0."""
+    ftot = sum(d[2] for d in data)
     if ftot <= 0.0:
         return None
-    return np.array((sum(p[0] * f for p, f in zip(pts, fz)) / ftot,
-                     sum(p[1] * f for p, f in zip(pts, fz)) / ftot))
+    return (sum(d[0] * d[2] for d in data) / ftot, sum(d[1] * d[2] for d in data) / ftot)

@@ -39,7 +39,7 @@ from plant_fmu.params import N_JOINTS, ExoParams
 from plant_fmu.plant import ExoPlant
 from plant_fmu.state import PlantState
 
-__all__ = ["ExoPlantSlave", "MODEL_NAME"]
+__all__ = ["MODEL_NAME", "ExoPlantSlave"]
 
 _F = TypeVar("_F", bound=Callable[..., Any])
 

@@ -80,8 +80,12 @@ class FmuPlantClient:
     def __init__(self, fmu: str | Path, parameters: Mapping[str, object] | None = None, *,
                  instance_name: str = "plant", logging_on: bool = True) -> None:
         from fmpy import extract, read_model_description
-        from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions,
-                               fmi2CallbackLoggerTYPE)
+        from fmpy.fmi2 import (
+            FMU2Slave,
+            defaultCallbacks,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+        )
 
         self.log: list[LogRecord] = []
         self._tmp = Path(tempfile.mkdtemp(prefix="exoplant_fmu_"))
@@ -137,7 +141,7 @@ class FmuPlantClient:
             self.close()
             raise
 
-    def _call(self, name: str, func, *args, **kwargs):  # noqa: ANN001, ANN202
+    def _call(self, name: str, func, *args, **kwargs):
         try:
             return func(*args, **kwargs)
         except Exception as exc:  # fmpy raises FMICallException

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from plant_fmu.outputs import BOOL_OUTPUTS, REAL_OUTPUTS
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["Variable", "VARIABLES", "REAL_PARAMETERS", "by_name", "indexed"]
+__all__ = ["REAL_PARAMETERS", "VARIABLES", "Variable", "by_name", "indexed"]
 
 
 @dataclass(frozen=True)

@@ -39,15 +39,15 @@ from plant_fmu.kinematics import R_WORLD_FRAME0, chain_transforms
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = [
-    "GRAVITY",
-    "LINK_MASS",
-    "LANDING_LENGTH",
     "BASES",
+    "GRAVITY",
+    "LANDING_LENGTH",
+    "LINK_MASS",
     "TERRAINS",
-    "TerrainSpec",
     "ExoModel",
-    "joint_axes_world",
+    "TerrainSpec",
     "build_model",
+    "joint_axes_world",
 ]
 
 GRAVITY = 9.81

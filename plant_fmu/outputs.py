@@ -15,9 +15,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
-    "REAL_OUTPUTS",
     "BOOL_OUTPUTS",
     "N_REAL_OUTPUTS",
+    "REAL_OUTPUTS",
     "REAL_SLICES",
     "PlantOutputs",
     "real_output_names",

@@ -34,12 +34,12 @@ from plant_fmu.params import N_JOINTS, ExoParams
 from plant_fmu.state import PlantState
 
 __all__ = [
-    "ExoPlant",
-    "FIXED_BASE_CLEARANCE",
-    "MIN_DART_STEP",
     "CONTACT_FORCE_MIN",
     "FALL_HEIGHT",
+    "FIXED_BASE_CLEARANCE",
+    "MIN_DART_STEP",
     "VELOCITY_LIMIT",
+    "ExoPlant",
 ]
 
 FIXED_BASE_CLEARANCE = 0.10
@@ -55,10 +55,12 @@ VELOCITY_LIMIT = 200.0
 
 
 
-def _rpy(T: NDArray[np.float64]) -> tuple[float, float, float]:
-    """Roll, pitch, yaw [rad] of the rotation ``R = Rz(yaw) Ry(pitch) Rx(roll)`` in ``T``."""
-    (r00, _, _, _), (r10, _, _, _), (r20, r21, r22, _), _ = T.tolist()
-    return (math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20))), math.atan2(r10, r00))
+def _pose(T: list[list[float]]) -> list[float]:
+    """``[x, y, z, roll, pitch, yaw]`` [m, rad] of a 4×4 pose (nested lists),
+    ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+    (r00, _, _, x), (r10, _, _, y), (r20, r21, r22, z), _ = T
+    return [x, y, z, math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20))),
+            math.atan2(r10, r00)]
 
 
 class ExoPlant:
@@ -116,6 +118,9 @@ class ExoPlant:
         p = self.params
         self._sole_c = np.array([(p.l_ff - p.l_fb) / 2.0, 0.0, -p.l_fh / 2.0])
         self._sole_h = np.array([p.foot_length / 2.0, p.foot_width / 2.0, p.l_fh / 2.0])
+        self._sole_c3 = tuple(self._sole_c.tolist())
+        self._sole_h3 = tuple(self._sole_h.tolist())
+        self._pelvis_pose: list[list[float]] | None = None  # cached when welded
         self._idx30 = np.concatenate([self._idx + k * self._cmd.size for k in range(3)])
         self._limb_contact = False
         self._t = 0.0
@@ -182,6 +187,9 @@ class ExoPlant:
             s.setPositions(pos)
         else:
             base_joint.setTransformFromParentBodyNode(iso)
+        self._pelvis_pose = None
+        if self.base == "fixed":
+            self._pelvis_pose = self._pelvis.getTransform().matrix().tolist()
         s.resetVelocities()
         s.resetAccelerations()
         s.resetCommands()
@@ -304,10 +312,11 @@ class ExoPlant:
     # ------------------------------------------------------------------ outputs
     def _update_outputs(self, *, with_contacts: bool) -> None:
         s = self._skel
-        Tp = self._pelvis.getTransform().matrix()
-        Tr = self._feet[0].getTransform().matrix()
-        Tl = self._feet[1].getTransform().matrix()
-        com = s.getCOM()
+        Tp = self._pelvis_pose if self._pelvis_pose is not None \
+            else self._pelvis.getTransform().matrix().tolist()
+        Tr = self._feet[0].getTransform().matrix().tolist()
+        Tl = self._feet[1].getTransform().matrix().tolist()
+        com = s.getCOM().tolist()
         fz_r = fz_l = 0.0
         cop_r = cop_l = zmp = None
         if with_contacts:
@@ -316,20 +325,23 @@ class ExoPlant:
             if cs:
                 touching = (res.inCollision(self._feet[0]), res.inCollision(self._feet[1]))
                 fz_r, fz_l, cop_r, cop_l, zmp = foot_loads(
-                    cs, self._sign(cs[0]), Tr, Tl, self._sole_c, self._sole_h, touching,
+                    cs, self._sign(cs[0]), Tr, Tl, self._sole_c3, self._sole_h3, touching,
                     self._limb_contact)
-        pva = np.concatenate((s.getPositions(), s.getVelocities(), s.getAccelerations()))
-        self._y[:] = np.concatenate((
-            pva[self._idx30], Tp[:3, 3], _rpy(Tp), self._pelvis.getLinearVelocity(), com,
-            (fz_r, fz_l), Tr[:2, 3] if cop_r is None else cop_r,
-            Tl[:2, 3] if cop_l is None else cop_l, com[:2] if zmp is None else zmp,
-            Tr[:3, 3], Tl[:3, 3], _rpy(Tr), _rpy(Tl)))
+        pp, pr, pl = _pose(Tp), _pose(Tr), _pose(Tl)
+        y = self._y
+        y[:30] = np.concatenate((s.getPositions(), s.getVelocities(),
+                                 s.getAccelerations()))[self._idx30]
+        y[30:] = (pp + self._pelvis.getLinearVelocity().tolist() + com + [fz_r, fz_l]
+                  + list(pr[:2] if cop_r is None else cop_r)
+                  + list(pl[:2] if cop_l is None else cop_l)
+                  + list(com[:2] if zmp is None else zmp)
+                  + pr[:3] + pl[:3] + pr[3:] + pl[3:])
         f = self._flags
         f[0] = fz_r > CONTACT_FORCE_MIN
         f[1] = fz_l > CONTACT_FORCE_MIN
         if not f[2]:
             f[2] = self._limb_contact or \
-                Tp[2, 3] - self.model.terrain.height_at(Tp[0, 3]) < FALL_HEIGHT
+                pp[2] - self.model.terrain.height_at(pp[0]) < FALL_HEIGHT
 
     def _sign(self, contact: dart.collision.Contact) -> float:
         """+1 if ``contact.force`` acts on the exoskeleton, -1 if on the terrain (cached)."""

@@ -10,10 +10,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from plant_fmu.plant import ExoPlant  # noqa: E402
+from plant_fmu.plant import ExoPlant
 
 
 def main() -> None:

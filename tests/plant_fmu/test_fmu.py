@@ -197,9 +197,8 @@ def test_bad_parameter_fails_initialisation_naming_it(plant_fmu_path, params, na
 
 def test_fixed_parameter_cannot_change_after_initialisation(plant_fmu_path):
     """Setting body_mass after initialisation is refused with a message naming it."""
-    with FmuPlantClient(plant_fmu_path) as c:
-        with pytest.raises(FmuCallError, match="body_mass"):
-            c.set_parameters({"body_mass": 80.0})
+    with FmuPlantClient(plant_fmu_path) as c, pytest.raises(FmuCallError, match="body_mass"):
+        c.set_parameters({"body_mass": 80.0})
 
 
 _EXIT_SCRIPT = textwrap.dedent("""

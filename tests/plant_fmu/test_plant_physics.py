@@ -19,7 +19,7 @@ def standing_run():
 
 def test_standing_stays_up(standing_run):
     """Held by a joint PD for 5 s the floating base neither falls nor sinks (< 5 mm)."""
-    plant, samples = standing_run
+    _, samples = standing_run
     z0 = samples[0][1][32]
     for t, y, flags in samples:
         assert not flags[2], f"fallen at t = {t}"
@@ -41,7 +41,7 @@ def test_standing_vertical_force_is_weight(standing_run):
 def test_standing_cop_is_com_projection(standing_run):
     """At the end of 5 s standing still, the measured CoP/ZMP equals the CoM projection
     within 1 mm."""
-    plant, samples = standing_run
+    plant, _ = standing_run
     o = plant.outputs()
     np.testing.assert_allclose(o.zmp, o.com[:2], atol=1e-3)
     # the overall CoP is the force-weighted mean of the per-foot CoPs
