@@ -21,6 +21,9 @@ class StabilizerConfig:
     ----------
     enabled : bool
         ``False``: the joint references pass through unchanged (pure joint tracking).
+    replan_com : bool
+        ``True``: replace the plan's hip path by the preview-control one (see
+        :mod:`controller.stabilizer.reference`); ``False``: keep the planner's hip path.
     preview_horizon : float
         Preview-control horizon of the CoM path [s].
     zmp_inset_y : float
@@ -58,17 +61,18 @@ class StabilizerConfig:
     """
 
     enabled: bool = True
+    replan_com: bool = True
     preview_horizon: float = 1.6  # [s]
     zmp_inset_y: float = 0.0  # [m]
     com_iterations: int = 3
-    K1: float = 0.5  # [-]
-    K2: float = 0.1  # [s]
-    k_ankle: float = 0.001  # [rad/(s·N·m)]
+    K1: float = 1.0  # [-]
+    K2: float = 0.3  # [s]
+    k_ankle: float = 0.005  # [rad/(s·N·m)]
     T_ankle: float = 0.3  # [s]
     max_ankle_offset: float = 0.25  # [rad]
     cop_margin: float = 0.02  # [m]
     T_level: float = 0.05  # [s]
-    T_pelvis: float = 0.1  # [s]
+    T_pelvis: float = 0.0  # [s]
     landing_depth: float = 0.0  # [m]
     T_landing: float = 0.05  # [s]
     f_min: float = 50.0  # [N]
@@ -78,7 +82,7 @@ class StabilizerConfig:
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             key = f"stabilizer.{f.name}"
-            if f.name == "enabled":
+            if f.name in ("enabled", "replan_com"):
                 if not isinstance(v, bool):
                     raise ConfigError(key, f"must be true or false, got {v!r}")
                 continue

@@ -178,12 +178,15 @@ def walking_reference(plan: GaitPlan, params: ExoParams,
     z_c = float(np.median(plan.com[:, 2] - ground))
     zmp = zmp_reference(plan, params, config)
     c_des = preview_com(zmp, dt, z_c, config.preview_horizon, c0=plan.com[0, :2])
+    if not config.replan_com:
+        zmp = plan.zmp.copy()
     hip = plan.hip.copy()
-    q, segs, com = com_of(hip)
-    hip[:, :2] += c_des - com[:, :2] + (plan.com[0, :2] - c_des[0])  # start where the plan starts
-    for _ in range(config.com_iterations):
+    if config.replan_com:
         q, segs, com = com_of(hip)
         hip[:, :2] += c_des - com[:, :2]
+        for _ in range(config.com_iterations):
+            q, segs, com = com_of(hip)
+            hip[:, :2] += c_des - com[:, :2]
     q, segs, com = com_of(hip)
     dq = np.gradient(q, dt, axis=0, edge_order=2)
     ddq = np.gradient(dq, dt, axis=0, edge_order=2)

@@ -1,20 +1,22 @@
 """The ``stabilizer`` scenario extension: walking reference, stabiliser block, walking tuning.
 
 Registered in :data:`orchestrator.scenario.extensions.EXTENSION_MODULES`. With a planned
-gait (``[gait]``) and ``[stabilizer] enabled = true`` (the default) its ``build`` hook
+gait (``[gait]``) its ``build`` hook gives the controller the walking tuning of
+``controller/walking.toml`` (the same procedure for all three laws; the scenario's own
+``[controller]`` values still override it), and on the floating base with
+``[stabilizer] enabled = true`` (the default) it also
 
 1. builds the :class:`~controller.stabilizer.reference.WalkingReference` from the plan and
    puts it into the ``reference`` block (so ``reference.q_ref`` is what is tracked, and the
    plant starts in its first posture),
 2. inserts :class:`~.component.StabilizerBlock` ``stabilizer`` between ``reference`` and
    ``controller`` (Gauss–Seidel: it reads the plant outputs at ``t_k``),
-3. gives the controller the walking tuning of ``controller/walking.toml`` (the same
-   procedure for all three laws) under the scenario's own ``[controller]`` values.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -42,14 +44,20 @@ def build(ctx: BuildContext) -> None:
     """Wire the stabiliser into the standard system (see the module docstring)."""
     sc = ctx.scenario
     cfg = sc.extras.get("stabilizer") if sc.extras else None
-    if ctx.plan is None or ctx.params is None or cfg is None or not cfg.enabled:
+    if ctx.plan is None or ctx.params is None or cfg is None:
         return
     sys_ = ctx.system
+    block = sys_.component("controller")
+    h = float(ctx.reference[0][1] - ctx.reference[0][0])
+    ov = dict(walking_overrides(sc.controller.type))
+    ov.update(dict(sc.controller.overrides or {}))
+    block.law = make_controller(sc.controller.type, dt=h, overrides=ov, params=ctx.params)
+    if not cfg.enabled or sc.plant.base != "floating":
+        return
     ref = walking_reference(ctx.plan, ctx.params, cfg)
     t_grid = ctx.reference[0]
     _, q, dq, ddq = on_grid((ref.t, ref.q, ref.dq, ref.ddq), t_grid)
     old = sys_.component("reference")
-    h = float(t_grid[1] - t_grid[0]) if len(t_grid) > 1 else float(ref.t[1] - ref.t[0])
     new_ref = ReferenceSource("reference", t0=float(t_grid[0]), h=h, q=q, dq=dq, ddq=ddq)
     sys_.components[sys_.names().index("reference")] = new_ref
     old.free()
@@ -65,10 +73,6 @@ def build(ctx: BuildContext) -> None:
         sys_.reroute(f"controller.y_ref[{i}]", f"stabilizer.q_ref[{i}]")
         sys_.reroute(f"controller.dy_ref[{i}]", f"stabilizer.dq_ref[{i}]")
         sys_.reroute(f"controller.ddy_ref[{i}]", f"stabilizer.ddq_ref[{i}]")
-    block = sys_.component("controller")
-    ov = dict(walking_overrides(sc.controller.type))
-    ov.update(dict(sc.controller.overrides or {}))
-    block.law = make_controller(sc.controller.type, dt=h, overrides=ov, params=ctx.params)
     if sys_.record is not None:
         sys_.record += ["stabilizer.*"]
 
@@ -92,6 +96,9 @@ def postprocess(ctx: PostContext) -> None:
         return
     from ..plots import walking_figures
     walking_figures(ctx.records, ctx.params, ctx.plan, ctx.out_dir)
+    if getattr(ctx.scenario.output, "animate", False):
+        from ..animate import write_gif
+        write_gif(ctx.records, ctx.params, ctx.plan, Path(ctx.out_dir) / "walk.gif")
 
 
 EXTENSION = register_extension(Extension(name="stabilizer", parse=parse, build=build,
