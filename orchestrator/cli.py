@@ -22,6 +22,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "simulate",
     "run",
     "sweep",
+    "compare",
     "optimize_gait",
     "plan",
 )
