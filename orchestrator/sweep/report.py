@@ -2,7 +2,8 @@
 
 Defaults: ``x`` = the first numeric grid quantity (e.g. payload), ``group`` = the first
 non-numeric grid quantity (e.g. ``controller.type``); ``[plot] x/group`` in the spec
-override them. Writes ``DIR/sweep_table.md`` (Markdown) and ``DIR/sweep_plot.png``.
+override them. Writes ``DIR/sweep_table.md`` (Markdown: per (group, x), then per group over
+all x) and ``DIR/sweep_plot.png``.
 """
 
 from __future__ import annotations
@@ -124,7 +125,7 @@ def markdown_table(stats: Sequence[GroupStats], x: str | None, group: str | None
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for s in stats:
         lines.append("| " + " | ".join([
-            str(s.group), str(s.x), str(s.n), str(s.n_summary), str(s.n_fallen),
+            str(s.group), "all" if x is None else str(s.x), str(s.n), str(s.n_summary), str(s.n_fallen),
             _fmt(s.fall_rate, ".2f"), _fmt(math.degrees(s.rms_error_mean), ".3f"),
             _fmt(math.degrees(s.rms_error_std), ".3f"), _fmt(math.degrees(s.max_error), ".2f"),
             _fmt(s.peak_torque, ".1f"), _fmt(s.steps_mean, ".1f")]) + " |")
@@ -138,7 +139,10 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     stats = aggregate(rows, x, group)
     out_dir = Path(out_dir)
     table = out_dir / "sweep_table.md"
-    table.write_text(markdown_table(stats, x, group), encoding="utf-8")
+    text = markdown_table(stats, x, group)
+    if x is not None and group is not None:  # totals per group over every x
+        text += "\n" + markdown_table(aggregate(rows, None, group), None, group)
+    table.write_text(text, encoding="utf-8")
     written = [table]
     if x is None or not any(s.n_summary for s in stats):
         return written

@@ -1,0 +1,48 @@
+"""Aggregation of sweep rows: fall rate, error statistics and totals, computed by hand."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from orchestrator.sweep.report import aggregate, markdown_table
+from orchestrator.sweep.table import flatten_summary
+
+
+def _row(ctrl: str, m: float, rms: list[float], fallen: bool, peak: float) -> dict:
+    return {"values": {"controller.type": ctrl, "plant.parameters.payload_mass": m},
+            "status": "fallen" if fallen else "completed",
+            "summary": {"rms_error_rad": rms, "max_error_rad": [2 * r for r in rms],
+                        "peak_torque_Nm": [peak, peak / 2], "fallen": fallen,
+                        "steps_completed": 2 if fallen else 4}}
+
+
+def test_aggregate_by_group_and_x_matches_hand_computation():
+    """Fall rate = fallen/with-summary, mean/std of per-run mean RMS, max of max error; a
+    crashed row counts as a run without summary."""
+    rows = [_row("pid", 0.0, [0.01, 0.03], False, 10.0),
+            _row("pid", 0.0, [0.05, 0.07], True, 30.0),
+            {"values": {"controller.type": "pid", "plant.parameters.payload_mass": 0.0},
+             "status": "crashed", "summary": {}},
+            _row("pid", 10.0, [0.02, 0.02], False, 5.0)]
+    stats = aggregate(rows, "plant.parameters.payload_mass", "controller.type")
+    assert [(s.group, s.x) for s in stats] == [("pid", 0.0), ("pid", 10.0)]
+    s0 = stats[0]
+    assert (s0.n, s0.n_summary, s0.n_fallen) == (3, 2, 1)
+    assert s0.fall_rate == 0.5
+    assert s0.rms_error_mean == pytest.approx(0.04) and s0.rms_error_std == pytest.approx(0.02)
+    assert s0.max_error == pytest.approx(0.14) and s0.peak_torque == 30.0
+    assert s0.steps_mean == 3.0
+    total = aggregate(rows, None, "controller.type")
+    assert len(total) == 1 and total[0].n == 4 and total[0].fall_rate == pytest.approx(1 / 3)
+    text = markdown_table(stats, "plant.parameters.payload_mass", "controller.type")
+    assert f"| {math.degrees(0.04):.3f} |" in text and "| 0.50 |" in text
+
+
+def test_flatten_summary_lists_are_one_based_and_status_is_left_out():
+    """Lists over joints become key[1]..key[n]; tables key.sub; status is not a metric."""
+    flat = flatten_summary({"status": "completed", "rms_error_rad": [0.1, 0.2],
+                            "extra": {"a": 1}, "fallen": False})
+    assert flat == {"rms_error_rad[1]": 0.1, "rms_error_rad[2]": 0.2, "extra.a": 1,
+                    "fallen": False}
