@@ -28,7 +28,10 @@ def number(key: str, value: Any, *, lower: float | None = None, strict: bool = F
         return None
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConfigError(key, f"must be a number, got {value!r}")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:
+        raise ConfigError(key, f"must be finite, got {value!r}") from None
     if not math.isfinite(v):
         raise ConfigError(key, f"must be finite, got {value!r}")
     if lower is not None and (v <= lower if strict else v < lower):

@@ -10,6 +10,7 @@ directory, ``output.dir`` against the working directory. TOML is read only here.
 
 from __future__ import annotations
 
+import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -79,6 +80,11 @@ class PlantSection:
             pattern = chk.string(f"plant.{key}", getattr(self, key))
             if "{i}" not in pattern:
                 raise ConfigError(f"plant.{key}", f"pattern {pattern!r} lacks '{{i}}'")
+            try:
+                pattern.format(i=1)
+            except (KeyError, IndexError, ValueError, AttributeError):
+                raise ConfigError(f"plant.{key}", f"pattern {pattern!r}: only '{{i}}' may "
+                                                  "appear in braces") from None
         chk.choice("plant.base", self.base, BASES)
         chk.choice("plant.terrain", self.terrain, TERRAINS)
         params = chk.table("plant.parameters", self.parameters)
@@ -166,8 +172,8 @@ class DisturbanceSection:
     def __post_init__(self) -> None:
         chk.number("disturbance.push_force", self.push_force, lower=0.0)
         d = chk.vector("disturbance.push_direction", self.push_direction, 3)
-        norm = sum(x * x for x in d) ** 0.5
-        if norm == 0.0:
+        norm = math.hypot(*d)
+        if norm == 0.0 or not math.isfinite(norm):
             raise ConfigError("disturbance.push_direction", "must not be the zero vector")
         object.__setattr__(self, "push_direction", tuple(x / norm for x in d))
         chk.number("disturbance.push_time", self.push_time, lower=0.0)
@@ -225,7 +231,10 @@ class Scenario:
 
 def _path(key: str, value: Any, base: Path) -> Path:
     text = chk.string(key, value)
-    p = Path(text).expanduser()
+    try:
+        p = Path(text).expanduser()
+    except RuntimeError:  # "~user" without such a user
+        raise ConfigError(key, f"cannot expand the home directory in {text!r}") from None
     return p if p.is_absolute() else base / p
 
 
@@ -300,8 +309,11 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
     m = dict(sec["master"])
     chk.reject_unknown("master", m, ("step", "stop_time", "algorithm"))
     master = MasterSection(**m)
-    make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
-                overrides=controller.overrides)  # validates the overrides now
+    try:  # validates the overrides now
+        make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
+                    overrides=controller.overrides)
+    except (OverflowError, TypeError) as exc:
+        raise ConfigError("controller", f"bad parameter value: {exc}") from None
     d = dict(sec["disturbance"])
     chk.reject_unknown("disturbance", d, ("push_force", "push_direction", "push_time",
                                           "push_duration", "noise_q", "noise_ddq", "seed"))
@@ -353,8 +365,9 @@ def load_scenario(path: str | Path | None = None,
             raise ConfigError("scenario", f"{source}: not a UTF-8 text file") from None
         try:
             data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            err = ConfigError("scenario", f"malformed TOML: {exc}")
+        except (tomllib.TOMLDecodeError, RecursionError) as exc:
+            why = exc if isinstance(exc, tomllib.TOMLDecodeError) else "nested too deeply"
+            err = ConfigError("scenario", f"malformed TOML: {why}")
             err.args = (f"{source}: {err}",)
             raise err from None
         base = source.parent
