@@ -214,3 +214,13 @@ def test_stop_request_ends_run_as_interrupted_at_next_tick():
         stop_request=request)
     assert res.status == "interrupted" and res.end_time == pytest.approx(0.5)
     assert "t = 0.600000 s" in res.reason
+
+
+def test_record_every_thins_rows_keeping_first_and_last():
+    """record_every = 3 over 10 steps keeps ticks 0, 3, 6, 9 and the last tick 10."""
+    clock = Clock()
+    res = Master([clock], [], config=MasterConfig(step=0.1, stop_time=1.0, record_every=3)
+                 ).run()
+    np.testing.assert_allclose(res.records["time"], [0.0, 0.3, 0.6, 0.9, 1.0], atol=1e-15)
+    np.testing.assert_array_equal(res.records["clock.t"], res.records["time"])
+    assert len(clock.seen) == 11  # every tick is still computed

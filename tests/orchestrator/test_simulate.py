@@ -82,3 +82,17 @@ def test_cli_simulate_bad_options_one_line_error(test_fmus, tmp_path, capsys, ar
     assert status == 1
     assert needle in err and len(err.strip().splitlines()) == 1
     assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("command", ["simulate", "run"])
+def test_help_lists_the_options(command, capsys):
+    """`exocosim COMMAND --help` exits 0 and documents the issue's options."""
+    with pytest.raises(SystemExit) as info:
+        main([command, "--help"])
+    assert info.value.code == 0
+    text = capsys.readouterr().out
+    wanted = {"simulate": ["--stop", "--step", "--start", "--out"],
+              "run": ["--config", "--controller", "--terrain", "--base", "--steps", "--step",
+                      "--animate", "--out"]}[command]
+    for opt in wanted:
+        assert opt in text
