@@ -4,7 +4,9 @@ Standing floating-base case at 1 ms. The torque is the joint PD torque of a sett
 (1 s under Kp 1e4, Kd 100), held constant; every timed block runs ``BLOCK`` steps from the
 same saved state, so all variants see the same 8 contacts. The three variants are timed in
 interleaved rounds (bare, plain, FMU, bare, …) so that load from other processes hits them
-alike; the figures are the fastest block of each (and the median in brackets).
+alike. Printed: the fastest block of each by wall-clock time and by this thread's CPU time
+(``time.thread_time``, which excludes time the process waited for a core on a shared
+machine), and the ratios to the bare step.
 
 - bare: ``skeleton.setCommands(tau); world.step()``
 - plain: ``ExoPlant.set_torques(tau); advance(1e-3); output_vector(); output_flags()``
@@ -17,7 +19,6 @@ Run: ``python benchmarks/bench_plant.py [--fmu dist/ExoPlant.fmu] [--rounds N]``
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 from pathlib import Path
 
@@ -43,40 +44,40 @@ def settled_plant() -> tuple[ExoPlant, np.ndarray]:
 
 
 def block_bare(plant: ExoPlant, state: object, tau: np.ndarray) -> float:
-    """Seconds for BLOCK bare DART steps."""
+    """(wall, CPU) seconds for BLOCK bare DART steps."""
     plant.restore_state(state)  # type: ignore[arg-type]
     world, skel = plant.model.world, plant.model.skeleton
     cmd = np.zeros(skel.getNumDofs())
     cmd[plant.model.dof_index] = tau
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for _ in range(BLOCK):
         skel.setCommands(cmd)
         world.step()
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.thread_time() - c0
 
 
 def block_plain(plant: ExoPlant, state: object, tau: np.ndarray) -> float:
-    """Seconds for BLOCK plain-class steps with all outputs read."""
+    """(wall, CPU) seconds for BLOCK plain-class steps with all outputs read."""
     plant.restore_state(state)  # type: ignore[arg-type]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for _ in range(BLOCK):
         plant.set_torques(tau)
         plant.advance(1e-3)
         plant.output_vector()
         plant.output_flags()
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.thread_time() - c0
 
 
 def block_fmu(client: object, saved: object, tau: np.ndarray) -> float:
-    """Seconds for BLOCK FMU round trips."""
+    """(wall, CPU) seconds for BLOCK FMU round trips."""
     client.set_state(saved)  # type: ignore[attr-defined]
     t = client.time  # type: ignore[attr-defined]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for k in range(BLOCK):
         client.set_inputs(tau)  # type: ignore[attr-defined]
         client.do_step(t + k * 1e-3, 1e-3)  # type: ignore[attr-defined]
         client.get_outputs()  # type: ignore[attr-defined]
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.thread_time() - c0
 
 
 def main() -> None:
@@ -87,7 +88,7 @@ def main() -> None:
     plant, tau = settled_plant()
     state = plant.save_state()
     n_contacts = len(plant.model.world.getLastCollisionResult().getContacts())
-    times: dict[str, list[float]] = {"bare": [], "plain": [], "fmu": []}
+    times: dict[str, list[tuple[float, float]]] = {"bare": [], "plain": [], "fmu": []}
     client = saved = None
     if args.fmu.exists():
         from plant_fmu.fmu_client import FmuPlantClient
@@ -111,23 +112,21 @@ def main() -> None:
             client.free_state(saved)
             client.close()
 
-    def us(v: list[float], f=min) -> float:
-        return f(v) / BLOCK * 1e6
+    def us(key: str, which: int) -> float:
+        return min(t[which] for t in times[key]) / BLOCK * 1e6
 
-    bare = us(times["bare"])
     print(f"standing, floating base, dt = 1 ms, {n_contacts} contacts, "
-          f"{args.rounds} interleaved rounds of {BLOCK} steps; fastest block [median]")
-    print(f"bare world.step()            : {bare:7.1f} us [{us(times['bare'], statistics.median):6.1f}]")
+          f"{args.rounds} interleaved rounds of {BLOCK} steps; fastest block, wall | CPU")
+    bare_w, bare_c = us("bare", 0), us("bare", 1)
+    print(f"bare world.step()            : {bare_w:7.1f} us | {bare_c:7.1f} us")
     for key, label, target in (("plain", "plain ExoPlant step + outputs", 1.3),
                                ("fmu", "FMU round trip via fmpy     ", 1.6)):
         if not times[key]:
             print(f"{label}: skipped, {args.fmu} not built (bash build_fmu.sh)")
             continue
-        v = us(times[key])
-        med = us(times[key], statistics.median) / us(times["bare"], statistics.median)
-        print(f"{label}: {v:7.1f} us [{us(times[key], statistics.median):6.1f}]   "
-              f"ratio {v / bare:.2f} [{med:.2f}] (target <= {target})")
-
+        w, c = us(key, 0), us(key, 1)
+        print(f"{label}: {w:7.1f} us | {c:7.1f} us   ratio {w / bare_w:.2f} | "
+              f"{c / bare_c:.2f} (target <= {target})")
 
 if __name__ == "__main__":
     main()

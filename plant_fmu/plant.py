@@ -290,8 +290,9 @@ class ExoPlant:
             self._pelvis.setExtForce(self._f_ext, self._zero3, False, True)
         self._world.step()
         v = s.getVelocities()
-        vmax = np.abs(v).max()
-        if not vmax < VELOCITY_LIMIT:
+        vl = v.tolist()  # plain floats: cheaper than numpy for 16 values
+        if not (math.isfinite(sum(vl)) and max(vl) < VELOCITY_LIMIT
+                and min(vl) > -VELOCITY_LIMIT):
             self._diverged(v)
         res = self._world.getLastCollisionResult()
         self._limb_contact = False
