@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 from plant_fmu.contacts import foot_loads
 from plant_fmu.errors import DivergenceError, ParameterError
 from plant_fmu.model import GRAVITY, ExoModel, TerrainSpec, build_model
-from plant_fmu.outputs import N_REAL_OUTPUTS, PlantOutputs
+from plant_fmu.outputs import N_REAL_OUTPUTS, REAL_SLICES, PlantOutputs
 from plant_fmu.params import N_JOINTS, ExoParams
 from plant_fmu.state import PlantState
 
@@ -53,6 +53,10 @@ FALL_HEIGHT = 0.45
 VELOCITY_LIMIT = 200.0
 """Generalised velocity beyond which the state counts as diverged [rad/s] or [m/s]."""
 
+
+
+_S = REAL_SLICES
+_I_FZR, _I_FZL = _S["F_z_right"].start, _S["F_z_left"].start
 
 
 def _pose(T: list[list[float]]) -> list[float]:
@@ -200,7 +204,7 @@ class ExoPlant:
         self._world.setTime(0.0)
         self._flags[:] = False
         self._limb_contact = False
-        self._update_outputs(with_contacts=False)
+        self._update_outputs(contacts="none")
 
     def _placement(self, x: float, y: float) -> NDArray[np.float64]:
         """Pelvis world pose (4, 4) for the current joint angles (see module docstring)."""
@@ -281,7 +285,7 @@ class ExoPlant:
             self._skel.integratePositions(r)
         self._t = t_end
         self._world.setTime(t_end)
-        self._update_outputs(with_contacts=k > 0 or r >= MIN_DART_STEP)
+        self._update_outputs(contacts="step" if k > 0 or r >= MIN_DART_STEP else "keep")
 
     def _dart_step(self) -> None:
         s = self._skel
@@ -311,7 +315,10 @@ class ExoPlant:
                               f"velocity (limit {VELOCITY_LIMIT})")
 
     # ------------------------------------------------------------------ outputs
-    def _update_outputs(self, *, with_contacts: bool) -> None:
+    def _update_outputs(self, *, contacts: str) -> None:
+        """Fill the output vector; ``contacts``: ``"step"`` read the last DART step's
+        contacts, ``"keep"`` keep the previous contact outputs (no DART step was made),
+        ``"none"`` report unloaded feet (after reset)."""
         s = self._skel
         Tp = self._pelvis_pose if self._pelvis_pose is not None \
             else self._pelvis.getTransform().matrix().tolist()
@@ -320,7 +327,12 @@ class ExoPlant:
         com = s.getCOM().tolist()
         fz_r = fz_l = 0.0
         cop_r = cop_l = zmp = None
-        if with_contacts:
+        if contacts == "keep":
+            y = self._y
+            fz_r, fz_l = float(y[_I_FZR]), float(y[_I_FZL])
+            cop_r, cop_l, zmp = (y[_S["cop_right"]].tolist(), y[_S["cop_left"]].tolist(),
+                                 y[_S["zmp"]].tolist())
+        elif contacts == "step":
             res = self._world.getLastCollisionResult()
             cs = res.getContacts()
             if cs:

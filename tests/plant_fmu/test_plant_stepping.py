@@ -74,6 +74,18 @@ def test_sliver_step_moves_time_and_positions_consistently():
     assert not plant.output_flags()[2]
 
 
+def test_zero_and_sliver_steps_keep_the_contact_outputs():
+    """advance(0) changes nothing; a 1e-14 s sliver keeps the last step's contact forces."""
+    plant = _settled()
+    before = plant.output_vector().copy()
+    plant.advance(0.0)
+    np.testing.assert_array_equal(plant.output_vector(), before)
+    plant.advance(1e-14)
+    after = plant.output_vector()
+    np.testing.assert_array_equal(after[42:50], before[42:50])  # F_z, CoPs, ZMP
+    assert after[42] + after[43] > 0.9 * plant.total_mass * plant.gravity
+
+
 def test_save_restore_continuation_is_bit_identical():
     """Saving, running 300 steps, restoring and running them again gives identical outputs."""
     plant = _settled()
