@@ -1,7 +1,8 @@
 """Connections ``"comp.var" -> "comp.var"`` and their check against the components.
 
-A connection moves an output of one component to an input of another once per tick. All
-problems (unknown component or variable, wrong causality, mismatched or non-numeric type,
+A connection moves an output of one component to an input of another once per tick.
+Types must match (Integer and Enumeration count as one), except that Integer and Boolean
+outputs may feed Real inputs (0/1 for Booleans). All problems (unknown component or variable, wrong causality, mismatched or non-numeric type,
 an input fed twice) are collected and raised together in one
 :class:`~orchestrator.errors.ConnectionCheckError`.
 """
@@ -86,6 +87,12 @@ def type_family(var_type: str) -> str:
     return "Integer" if var_type == "Enumeration" else var_type
 
 
+def connectable(src_type: str, dst_type: str) -> bool:
+    """Same family, or a lossless widening of Integer/Boolean into Real."""
+    return (type_family(src_type) == type_family(dst_type)
+            or (dst_type == "Real" and src_type in ("Integer", "Enumeration", "Boolean")))
+
+
 def resolve_variable(components: Mapping[str, Component], qualified: str,
                      problems: list[str]) -> Variable | None:
     """Look up ``comp.var``; on failure append a sentence to ``problems`` and return None."""
@@ -141,7 +148,7 @@ def check_connections(components: Mapping[str, Component],
             if var is not None and not var.numeric:
                 problems.append(f"{c}: {side} is of type {var.type}, which cannot be connected")
         if (src is not None and dst is not None and src.numeric and dst.numeric
-                and type_family(src.type) != type_family(dst.type)):
+                and not connectable(src.type, dst.type)):
             problems.append(f"{c}: type mismatch {src.type} -> {dst.type}")
         if c.dst in fed:
             problems.append(f"{c.dst} is fed twice (from {fed[c.dst]} and {c.src})")

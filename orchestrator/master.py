@@ -206,6 +206,8 @@ class Master:
         for s in self.stop_signals:
             if s not in outputs_all:
                 problems.append(f"stop signal {s}: not a numeric output of any component")
+        if record is not None:  # report bad record names together with the rest
+            self._expand(record, outputs_all + [c.dst for c in conns], "record", problems)
         if problems:
             raise ConnectionCheckError(problems)
         self._bind(wanted + list(self.stop_signals), record, problems)

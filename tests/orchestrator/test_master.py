@@ -99,18 +99,36 @@ def test_all_connection_problems_reported_together(test_fmus):
     """Unknown component, unknown variable, wrong causality, type and double feed: one error."""
     osc = FMUComponent("osc", test_fmus["Oscillator"])
     plant = FMUComponent("plant", test_fmus["Integrator"])
+    gain = FMUComponent("gain", test_fmus["Gain"])
     with pytest.raises(ConnectionCheckError) as info:
-        Master([osc, plant], ["nobody.y -> plant.u", "osc.nope -> plant.u",
-                              "plant.u -> osc.s", "osc.count -> plant.u", "osc.s -> plant.u",
-                              "osc.c -> plant.u", "no-arrow"],
-               config=MasterConfig(step=0.1, stop_time=1.0))
+        Master([osc, plant, gain],
+               ["nobody.y -> plant.u", "osc.nope -> plant.u", "plant.u -> osc.s",
+                "osc.s -> gain.mode", "osc.s -> plant.u", "osc.c -> plant.u", "no-arrow"],
+               config=MasterConfig(step=0.1, stop_time=1.0), record=["osc.zz*"])
     text = str(info.value)
     for needle in ("no component named 'nobody'", "has no variable 'nope'",
                    "is a input, not an output", "is a output, not an input",
-                   "type mismatch Integer -> Real", "fed twice", "no '->'"):
+                   "type mismatch Real -> Integer", "fed twice", "no '->'", "'osc.zz*'"):
         assert needle in text, needle
-    assert len(info.value.problems) >= 7 and "\n" not in text
-    osc.free(), plant.free()
+    assert len(info.value.problems) >= 8 and "\n" not in text
+    for c in (osc, plant, gain):
+        c.free()
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_boolean_output_widens_into_real_input(test_fmus, algorithm):
+    """A Boolean output may feed a Real input (as 0/1); FMU→FMU timing follows the order."""
+    osc = FMUComponent("osc", test_fmus["Oscillator"])
+    plant = FMUComponent("plant", test_fmus["Integrator"])
+    res = Master([osc, plant], ["osc.positive -> plant.u"],
+                 config=MasterConfig(step=0.1, stop_time=1.0, algorithm=algorithm),
+                 start_values={"osc": {"omega": 1.0}}).run()
+    assert res.status == "completed", res.reason
+    # positive = [sin(t) > 0] is 0 at t0 and 1 for 0 < t < π. Gauss–Seidel: the integrator
+    # (after osc in the order) sees osc's value at t_{k+1}; Jacobi: the value at t_k.
+    k = np.arange(11)
+    expected = 0.1 * k if algorithm == "gauss-seidel" else 0.1 * np.maximum(k - 1, 0)
+    np.testing.assert_allclose(res.records["plant.x"], expected, atol=1e-12)
 
 
 def test_config_rejects_bad_grid():
