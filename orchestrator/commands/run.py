@@ -33,6 +33,9 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
                         "reference's end)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="output directory (overrides [output] dir, default ./results)")
+    p.add_argument("--record", nargs="+", default=None, metavar="VAR",
+                   help="comp.var names or patterns to record, e.g. 'plant.q[*]' "
+                        "(overrides [output] record; default: every output)")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
 
 
@@ -66,6 +69,8 @@ def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
     put("output", "dir", str(args.out) if args.out is not None else None)
     if getattr(args, "animate", False):
         put("output", "animate", True)
+    if args.record is not None:
+        put("output", "record", list(args.record))
     if args.no_figures:
         put("output", "figures", False)
     return o
