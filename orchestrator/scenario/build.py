@@ -145,7 +145,8 @@ def build_system(scenario: Scenario) -> Built:
         system.start_values["plant"] = _plant_start(scenario, plant, ref_grid, exo)
         if "fallen" in plant.variables and plant.variables["fallen"].causality == "output":
             system.stop_signals["plant.fallen"] = "fallen"
-        system.record = list(scenario.output.record) if scenario.output.record else None
+        system.record = (list(scenario.output.record) + _metric_columns(scenario, plant)
+                         if scenario.output.record else None)
         ctx = BuildContext(scenario=scenario, system=system, plan=plan, params=params,
                            reference=ref_grid)
         for ext in extensions().values():
@@ -156,6 +157,20 @@ def build_system(scenario: Scenario) -> Built:
         raise
     return Built(system=system, config=config, params=params, plan=plan,
                  reference=ref_grid, plant_path=Path(path))
+
+
+def _metric_columns(scenario: Scenario, plant: FMUComponent) -> list[str]:
+    """Columns the summary needs, added to an explicit ``[output] record`` selection."""
+    n, pl = scenario.plant.n_joints, scenario.plant
+    cols = [f"reference.q_ref[{i}]" for i in range(1, n + 1)]
+    cols += [f"controller.u[{i}]" for i in range(1, n + 1)]
+    names = [pl.name("position", i) for i in range(1, n + 1)]
+    names += ["zmp[1]", "zmp[2]", "contact_right", "contact_left", "foot_rpy_right[3]",
+              "foot_rpy_left[3]"] + [f"ankle_{s}[{j}]" for s in ("right", "left")
+                                     for j in (1, 2, 3)]
+    has = plant.variables
+    cols += [f"plant.{v}" for v in names if v in has and has[v].causality == "output"]
+    return cols
 
 
 def _wire_measurements(system: SystemBuilder, scenario: Scenario, n: int) -> None:

@@ -186,7 +186,8 @@ class DisturbanceSection:
 @dataclass(frozen=True, kw_only=True)
 class OutputSection:
     """``[output]``: ``dir`` (results directory), ``record`` (``comp.var`` names or glob
-    patterns; default every output), ``record_every`` (every n-th tick), ``figures``,
+    patterns, plus the columns the summary needs; default every output), ``record_every``
+    (every n-th tick), ``figures``,
     ``animate`` (GIF, when an extension provides it)."""
 
     dir: Path = Path("results")

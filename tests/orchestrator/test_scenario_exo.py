@@ -95,4 +95,5 @@ def test_push_reaches_the_plant(exo_fmu, tmp_path):
     np.testing.assert_array_equal(rec["plant.F_ext[1]"], np.where(on, 50.0, 0.0))
     names = rec.dtype.names
     assert {"push.F[1]", "push.F[2]", "push.F[3]", "plant.F_ext[1]"} <= set(names)
-    assert "plant.q[1]" not in names  # only what [output] record selects (+ extensions')
+    assert "plant.dq[1]" not in names  # what [output] record selects, + summary columns
+    assert "plant.q[1]" in names and "controller.u[1]" in names
