@@ -65,7 +65,8 @@ def ensure_exo_fmu() -> Path:
     path = exo_fmu_path()
     if path.is_file():
         return path
-    proc = subprocess.run([sys.executable, "-m", "plant_fmu.build"], cwd=path.parents[1],
+    proc = subprocess.run([sys.executable, "-m", "plant_fmu.build", "--dest", str(path.parent)],
+                          cwd=path.parents[1],
                           capture_output=True, text=True, env=dict(os.environ), check=False)
     if proc.returncode != 0 or not path.is_file():
         last = (proc.stderr or proc.stdout or "").strip().splitlines()

@@ -97,3 +97,16 @@ def test_push_reaches_the_plant(exo_fmu, tmp_path):
     assert {"push.F[1]", "push.F[2]", "push.F[3]", "plant.F_ext[1]"} <= set(names)
     assert "plant.dq[1]" not in names  # what [output] record selects, + summary columns
     assert "plant.q[1]" in names and "controller.u[1]" in names
+
+
+def test_missing_exo_fmu_is_built_then_reused(tmp_path, monkeypatch):
+    """`exocosim run` builds dist/ExoPlant.fmu when it is missing and reuses it afterwards."""
+    import orchestrator.scenario.build as build
+    target = tmp_path / "dist" / "ExoPlant.fmu"
+    monkeypatch.setattr(build, "exo_fmu_path", lambda: target)
+    path = build.ensure_exo_fmu()
+    assert path == target and target.is_file()
+    import fmpy
+    assert fmpy.read_model_description(str(target)).coSimulation.modelIdentifier
+    stamp = target.stat().st_mtime_ns
+    assert build.ensure_exo_fmu() == target and target.stat().st_mtime_ns == stamp
