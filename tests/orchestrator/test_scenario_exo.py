@@ -101,7 +101,7 @@ def test_push_reaches_the_plant(exo_fmu, tmp_path):
 
 def test_missing_exo_fmu_is_built_then_reused(tmp_path, monkeypatch):
     """`exocosim run` builds dist/ExoPlant.fmu when it is missing and reuses it afterwards."""
-    import orchestrator.scenario.build as build
+    from orchestrator.scenario import build
     target = tmp_path / "dist" / "ExoPlant.fmu"
     monkeypatch.setattr(build, "exo_fmu_path", lambda: target)
     path = build.ensure_exo_fmu()
