@@ -244,3 +244,45 @@ def test_processes_using_the_fmu_exit_cleanly(plant_fmu_path, tmp_path, mode):
                            capture_output=True, text=True, cwd=tmp_path)
         assert r.returncode == 0, r.stderr[-2000:]
         assert "resources" in r.stdout.strip().splitlines()[-1]
+
+
+def test_outputs_in_initialization_mode_and_stairs_parameters(plant_fmu_path):
+    """Outputs read in Initialization Mode equal the plain class's reset outputs for the same
+    (stairs, start_x) parameters; the ankle sits l_fh above the second step."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(plant_fmu_path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(plant_fmu_path)),
+                    modelIdentifier="ExoPlant", instanceName="init")
+    fmu.instantiate()
+    try:
+        fmu.setupExperiment(startTime=0.0)
+        fmu.setString([vr["terrain"]], ["stairs"])
+        fmu.setInteger([vr["stair_count"]], [3])
+        fmu.setReal([vr["stair_rise"], vr["stair_run"], vr["start_x"]], [0.12, 0.35, 0.975])
+        fmu.enterInitializationMode()
+        y = np.array(fmu.getReal([vr[v.name] for v in VARIABLES[:62]]))
+        fmu.exitInitializationMode()
+        fmu.terminate()
+    finally:
+        fmu.freeInstance()
+    plant = ExoPlant(terrain="stairs", stair_count=3, stair_rise=0.12, stair_run=0.35)
+    plant.reset(position=(0.975, 0.0))
+    np.testing.assert_array_equal(y, plant.output_vector())
+    assert y[52] == pytest.approx(0.24 + plant.params.l_fh, abs=1e-12)  # ankle_right z
+
+
+def test_external_force_input_reaches_the_pelvis(plant_fmu_path):
+    """F_ext[3] = -150 N through the FMU raises the standing vertical force by 150 N (1 %)."""
+    totals = []
+    for push in (0.0, -150.0):
+        with FmuPlantClient(plant_fmu_path) as c:
+            y, _ = c.get_outputs()
+            for k in range(800):
+                c.set_inputs(_pd(y), (0.0, 0.0, push))
+                c.do_step(k * 1e-3, 1e-3)
+                y, _ = c.get_outputs()
+            totals.append(y[42] + y[43])
+    assert totals[0] - totals[1] == pytest.approx(-150.0, rel=0.01)
