@@ -178,3 +178,20 @@ def test_bad_inputs_are_rejected():
     q[7] = 5.0
     with pytest.raises(ParameterError, match=r"q0\[8\]"):
         plant.reset(q)
+
+
+def test_rates_are_consistent_with_the_states():
+    """ddq = Δdq/dt exactly over a DART step (semi-implicit Euler), and dq and pelvis_vel
+    match the finite differences of q and pelvis_pos to O(dt)."""
+    plant = ExoPlant(ExoParams(), base="floating")
+    q0 = np.array(plant.params.q0)
+    hold(plant, q0, 0.05)
+    plant.set_torques(np.full(10, 15.0))  # a kick, so that rates are not ~0
+    plant.advance(1e-3)
+    a = plant.outputs()
+    plant.advance(1e-3)
+    b = plant.outputs()
+    np.testing.assert_allclose(b.ddq, (b.dq - a.dq) / 1e-3, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose((b.q - a.q) / 1e-3, b.dq, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose((b.pelvis_pos - a.pelvis_pos) / 1e-3, b.pelvis_vel,
+                               rtol=0.05, atol=2e-3)
