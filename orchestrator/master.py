@@ -114,11 +114,12 @@ class RunResult:
     stop_signal : str or None
         The stop signal (``plant.fallen``) that fired, if any.
     n_steps : int
-        Communication steps completed [-].
+        Ticks evaluated after t0, i.e. the run reached ``t0 + n_steps·h`` [-].
     end_time : float
-        Time of the last recorded tick [s].
+        ``t0 + n_steps·h``, the last tick evaluated (and, with ``record_every = 1`` or when
+        a stop signal fired, recorded) [s].
     wall_time : float
-        Wall-clock time of the loop [s].
+        Wall-clock time of the run: set-up, loop and shutdown [s].
     comm_step : float
         Communication step h [s].
     error : BaseException or None
@@ -313,7 +314,7 @@ class Master:
             rec_idx = slice(None)  # recording everything, in order: no gather needed
         t0, h = cfg.start_time, cfg.step
         status, reason, signal, err = "completed", "", None, None
-        k, t, current = 0, t0, None
+        k, t, current, last_k = 0, t0, None, -1
         started = []
         wall0 = _time.perf_counter()
         try:
@@ -354,6 +355,7 @@ class Master:
                         break
                 if k % every == 0 or k == n or signal is not None:
                     rec.append(t, V[rec_idx])
+                last_k = k
                 if signal is not None:
                     break
                 if not math.isfinite(V.sum()) and not np.isfinite(V).all():
@@ -404,8 +406,8 @@ class Master:
             reason = str(err)
         wall = _time.perf_counter() - wall0
         records = rec.to_array()
-        end = float(records["time"][-1]) if len(records) else t0
-        steps = round((end - t0) / h) if len(records) else 0
+        end = cfg.time(max(last_k, 0))
+        steps = max(last_k, 0)
         return RunResult(records=records, status=status, reason=reason, stop_signal=signal,
                          n_steps=steps, end_time=end, wall_time=wall, comm_step=h,
                          error=err)
