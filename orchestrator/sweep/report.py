@@ -43,6 +43,9 @@ class GroupStats:
         Largest joint torque over the runs [N·m].
     steps_mean : float
         Mean steps completed [-] (nan where not reported).
+    fall_time_mean : float
+        Mean fall time of the fallen runs [s] (nan without falls). RMS errors of fallen
+        runs cover only the time up to the fall.
     """
 
     group: Any
@@ -56,6 +59,7 @@ class GroupStats:
     max_error: float
     peak_torque: float
     steps_mean: float
+    fall_time_mean: float
 
 
 def plot_axes(spec: SweepSpec) -> tuple[str | None, str | None]:
@@ -103,13 +107,15 @@ def aggregate(rows: Sequence[Mapping[str, Any]], x: str | None,
         pk = _finite([max(_finite(s.get("peak_torque_Nm") or []), default=math.nan)
                       for s in sums])
         steps = _finite([s.get("steps_completed") for s in sums])
+        t_fall = _finite([s.get("fall_time_s") for s in sums if s.get("fallen") is True])
         stats.append(GroupStats(
             group=keys[k][0], x=keys[k][1], n=len(rs), n_summary=len(sums), n_fallen=fallen,
             fall_rate=fallen / len(sums) if sums else math.nan,
             rms_error_mean=float(np.mean(rms)) if rms else math.nan,
             rms_error_std=float(np.std(rms)) if rms else math.nan,
             max_error=max(mx) if mx else math.nan, peak_torque=max(pk) if pk else math.nan,
-            steps_mean=float(np.mean(steps)) if steps else math.nan))
+            steps_mean=float(np.mean(steps)) if steps else math.nan,
+            fall_time_mean=float(np.mean(t_fall)) if t_fall else math.nan))
     return stats
 
 
@@ -121,14 +127,15 @@ def markdown_table(stats: Sequence[GroupStats], x: str | None, group: str | None
     """A Markdown table of ``stats`` (errors in degrees at this edge)."""
     head = [group or "group", x or "x", "runs", "with summary", "fell", "fall rate",
             "mean RMS error [deg]", "± std [deg]", "max error [deg]", "peak torque [N·m]",
-            "mean steps"]
+            "mean steps", "mean fall time [s]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for s in stats:
         lines.append("| " + " | ".join([
             str(s.group), "all" if x is None else str(s.x), str(s.n), str(s.n_summary), str(s.n_fallen),
             _fmt(s.fall_rate, ".2f"), _fmt(math.degrees(s.rms_error_mean), ".3f"),
             _fmt(math.degrees(s.rms_error_std), ".3f"), _fmt(math.degrees(s.max_error), ".2f"),
-            _fmt(s.peak_torque, ".1f"), _fmt(s.steps_mean, ".1f")]) + " |")
+            _fmt(s.peak_torque, ".1f"), _fmt(s.steps_mean, ".1f"),
+            _fmt(s.fall_time_mean, ".2f")]) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -136,6 +143,7 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
                        out_dir: Path) -> list[Path]:
     """Write ``sweep_table.md`` and (with a numeric x) ``sweep_plot.png``; returns the paths."""
     x, group = plot_axes(spec)
+    rows = sorted(rows, key=lambda r: r.get("index", 0))
     stats = aggregate(rows, x, group)
     out_dir = Path(out_dir)
     table = out_dir / "sweep_table.md"
@@ -161,7 +169,10 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
         ax2.plot(xs, [s.fall_rate for s in ss], marker="o", label=label)
     ax1.set_xlabel(x)
     ax1.set_ylabel("mean RMS joint error [deg]")
-    ax1.set_yscale("log")
+    means = [s.rms_error_mean for s in stats if math.isfinite(s.rms_error_mean)
+             and s.rms_error_mean > 0]
+    if means and max(means) / min(means) > 20.0:
+        ax1.set_yscale("log")
     ax2.set_xlabel(x)
     ax2.set_ylabel("fall rate [-]")
     ax2.set_ylim(-0.05, 1.05)

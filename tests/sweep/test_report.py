@@ -15,7 +15,8 @@ def _row(ctrl: str, m: float, rms: list[float], fallen: bool, peak: float) -> di
             "status": "fallen" if fallen else "completed",
             "summary": {"rms_error_rad": rms, "max_error_rad": [2 * r for r in rms],
                         "peak_torque_Nm": [peak, peak / 2], "fallen": fallen,
-                        "steps_completed": 2 if fallen else 4}}
+                        "steps_completed": 2 if fallen else 4,
+                        "fall_time_s": 1.5 if fallen else None}}
 
 
 def test_aggregate_by_group_and_x_matches_hand_computation():
@@ -33,7 +34,8 @@ def test_aggregate_by_group_and_x_matches_hand_computation():
     assert s0.fall_rate == 0.5
     assert s0.rms_error_mean == pytest.approx(0.04) and s0.rms_error_std == pytest.approx(0.02)
     assert s0.max_error == pytest.approx(0.14) and s0.peak_torque == 30.0
-    assert s0.steps_mean == 3.0
+    assert s0.steps_mean == 3.0 and s0.fall_time_mean == 1.5
+    assert math.isnan(stats[1].fall_time_mean)
     total = aggregate(rows, None, "controller.type")
     assert len(total) == 1 and total[0].n == 4 and total[0].fall_rate == pytest.approx(1 / 3)
     text = markdown_table(stats, "plant.parameters.payload_mass", "controller.type")
