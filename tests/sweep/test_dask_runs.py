@@ -187,4 +187,6 @@ def test_cli_sweep_on_an_existing_scheduler(sweep_fmu, tmp_path, client, capsys)
     assert [r["status"] for r in rows] == ["completed"] * 4
     assert (out / "sweep_plot.png").stat().st_size > 1000
     table = (out / "sweep_table.md").read_text()
-    assert table.count("| pid |") == 2 and table.count("| tde-ipid |") == 2
+    # 2 payload rows + 1 total row per controller
+    assert table.count("| pid |") == 3 and table.count("| tde-ipid |") == 3
+    assert table.count("| all |") == 2
