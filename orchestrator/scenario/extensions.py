@@ -16,7 +16,9 @@ the extensions were registered:
 ``summarize(ctx: PostContext) -> mapping``
     Extra or refined ``summary.json`` keys (merged over the standard ones).
 ``postprocess(ctx: PostContext) -> None``
-    Writes figures or other files into ``ctx.out_dir`` after the results are written.
+    Writes figures or other files into ``ctx.out_dir`` after the results are written (only
+    when ``[output] figures`` is true); ``ctx.scenario.output.animate`` is true for
+    ``exocosim run --animate`` (no built-in hook draws an animation).
 """
 
 from __future__ import annotations
