@@ -126,6 +126,10 @@ class ExoPlant:
         self._sole_h3 = tuple(self._sole_h.tolist())
         self._pelvis_pose: list[list[float]] | None = None  # cached when welded
         self._idx30 = np.concatenate([self._idx + k * self._cmd.size for k in range(3)])
+        self._n_base = m.n_base
+        nb = m.n_base
+        self._cmd_slices = self._idx.tolist() == list(range(nb + 4, nb - 1, -1)) + list(
+            range(nb + 5, nb + 10))
         self._limb_contact = False
         self._t = 0.0
         self.reset()
@@ -238,10 +242,15 @@ class ExoPlant:
         t = np.asarray(tau, dtype=float)
         if t.shape != (N_JOINTS,):
             raise ValueError(f"tau must have shape ({N_JOINTS},), got {t.shape}")
-        if not np.isfinite(t).all():
+        if not math.isfinite(float(t.sum())):
             j = int(np.flatnonzero(~np.isfinite(t))[0]) + 1
             raise ValueError(f"tau[{j}] = {t[j - 1]!r} at t = {self._t:.6f} s is not finite")
-        self._cmd[self._idx] = t
+        if self._cmd_slices:
+            nb = self._n_base
+            self._cmd[nb:nb + 5] = t[4::-1]  # DART order: joints 5..1, then 6..10
+            self._cmd[nb + 5:nb + 10] = t[5:]
+        else:
+            self._cmd[self._idx] = t
 
     def set_external_force(self, f: ArrayLike) -> None:
         """Set a world-frame force on the pelvis origin, held until changed [N], shape (3,)."""
@@ -342,9 +351,12 @@ class ExoPlant:
                     self._limb_contact)
         pp, pr, pl = _pose(Tp), _pose(Tr), _pose(Tl)
         y = self._y
-        y[:30] = np.concatenate((s.getPositions(), s.getVelocities(),
-                                 s.getAccelerations()))[self._idx30]
-        y[30:] = (pp + self._pelvis.getLinearVelocity().tolist() + com + [fz_r, fz_l]
+        vel = s.getVelocities()
+        y[:30] = np.concatenate((s.getPositions(), vel, s.getAccelerations()))[self._idx30]
+        # FreeJoint velocities 3:6 are the pelvis origin's world velocity (dartpy 6.20; a
+        # test checks this against BodyNode.getLinearVelocity)
+        v_pelvis = vel[3:6].tolist() if self._n_base else [0.0, 0.0, 0.0]
+        y[30:] = (pp + v_pelvis + com + [fz_r, fz_l]
                   + list(pr[:2] if cop_r is None else cop_r)
                   + list(pl[:2] if cop_l is None else cop_l)
                   + list(com[:2] if zmp is None else zmp)

@@ -195,3 +195,17 @@ def test_rates_are_consistent_with_the_states():
     np.testing.assert_allclose((b.q - a.q) / 1e-3, b.dq, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose((b.pelvis_pos - a.pelvis_pos) / 1e-3, b.pelvis_vel,
                                rtol=0.05, atol=2e-3)
+
+
+@pytest.mark.parametrize("base", ["floating", "fixed"])
+def test_fast_paths_match_dart_queries(base):
+    """The torque slices land on the right DART DOFs and pelvis_vel equals
+    BodyNode.getLinearVelocity to rounding (the plant's shortcuts are exact)."""
+    plant = ExoPlant(base=base)
+    tau = np.arange(1.0, 11.0)
+    plant.set_torques(tau)
+    np.testing.assert_array_equal(plant._cmd[plant.model.dof_index], tau)
+    plant.advance(0.02)
+    np.testing.assert_allclose(plant.outputs().pelvis_vel,
+                               plant.model.bodies["pelvis"].getLinearVelocity(),
+                               rtol=1e-12, atol=1e-15)
