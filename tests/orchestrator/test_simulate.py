@@ -96,3 +96,25 @@ def test_help_lists_the_options(command, capsys):
                       "--animate", "--out"]}[command]
     for opt in wanted:
         assert opt in text
+
+
+def test_fmu_is_extracted_privately_and_removed(test_fmus, tmp_path, monkeypatch):
+    """The FMU is unpacked into a private (0700) temporary directory, removed afterwards,
+    also when the run fails."""
+    import os
+    import stat
+    import tempfile
+
+    from orchestrator.fmu_component import FMUComponent
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    comp = FMUComponent("x", test_fmus["Integrator"])
+    mode = stat.S_IMODE(os.stat(comp._dir).st_mode)
+    assert mode & 0o077 == 0 and os.path.isdir(comp._dir)
+    comp.free()
+    assert not os.path.exists(comp._dir)
+    for start in ({"u": 1.0}, {"u": 1.0, "fail_at": 0.2}):
+        res = simulate_single_fmu(test_fmus["Integrator"], stop_time=0.5, step=0.1,
+                                  start_values=start)
+        assert res.status == ("completed" if "fail_at" not in start else "error")
+    assert not list(tmp_path.glob("exocosim-fmu-*"))
