@@ -78,3 +78,64 @@ def assert_one_line_failure(run: CliRun, status: int = 1) -> str:
     assert len(err.splitlines()) == 1, err
     assert run.leftover_fmu_dirs() == [], "an FMU was not freed"
     return err
+
+
+_ERROR_AT_XML = """<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="ErrorAt"
+  guid="{8c4e810f-3df3-4a00-8276-176fa3c9f000}" variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="ErrorAt" canHandleVariableCommunicationStepSize="true"/>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="tau[1]" valueReference="0" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="tau[2]" valueReference="1" causality="input" variability="continuous"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="q[1]" valueReference="2" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="q[2]" valueReference="3" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="dq[1]" valueReference="4" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="dq[2]" valueReference="5" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="ddq[1]" valueReference="6" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="ddq[2]" valueReference="7" causality="output" variability="continuous"><Real/></ScalarVariable>
+    <ScalarVariable name="error_at" valueReference="8" causality="parameter" variability="fixed" initial="exact"><Real start="-1"/></ScalarVariable>
+    <ScalarVariable name="marker" valueReference="0" causality="parameter" variability="fixed" initial="exact"><String start=""/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3" dependencies=""/><Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/><Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/><Unknown index="8" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3" dependencies=""/><Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/><Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/><Unknown index="8" dependencies=""/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
+"""
+
+
+@pytest.fixture(scope="session")
+def error_at_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """``ErrorAt.fmu``: ``fmus/error_at.c`` compiled with the system C compiler (a pythonfmu
+    slave cannot return fmi2Error); skipped only when no C compiler is installed."""
+    import shutil
+    import sysconfig
+    import zipfile
+
+    import fmpy
+
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        pytest.skip("no C compiler: the fmi2Error FMU cannot be built")
+    if not sysconfig.get_platform().startswith("linux-x86_64"):
+        pytest.skip("the fmi2Error FMU is built for linux64 only")
+    dest = tmp_path_factory.mktemp("error_at_fmu")
+    so = dest / "ErrorAt.so"
+    headers = Path(fmpy.__file__).parent / "c-code"
+    subprocess.run([cc, "-shared", "-fPIC", "-O1", "-I", str(headers), "-o", str(so),
+                    str(FMU_SCRIPTS / "error_at.c")], check=True, capture_output=True)
+    fmu = dest / "ErrorAt.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.writestr("modelDescription.xml", _ERROR_AT_XML)
+        z.write(so, "binaries/linux64/ErrorAt.so")
+    return fmu

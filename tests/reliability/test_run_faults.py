@@ -117,3 +117,17 @@ def test_non_finite_torque_input_is_refused_by_the_plant(plant_fmu_path, tmp_pat
     assert run.summary["status"] == "error" and "tau[3]" in run.summary["reason"]
     rec = run.records
     assert len(rec) == 1 and rec["time"][0] == 0.0
+
+
+def test_fmi2error_from_a_c_fmu_frees_without_terminate(error_at_fmu, tmp_path):
+    """A C FMU whose doStep returns fmi2Error at t = 0.3 s: exit 1, one line, status error,
+    rows to 0.3 s; the master then calls fmi2FreeInstance but not fmi2Terminate (FMI 2.0:
+    after fmi2Error only fmi2FreeInstance, fmi2Reset or fmi2SetFMUstate are allowed)."""
+    run, marker = _faulty_run(tmp_path, error_at_fmu, "error_at")
+    err = assert_one_line_failure(run)
+    assert "plant: fmi2DoStep returned fmi2Error at t = 0.300000 s" in err
+    s = run.summary
+    assert s["status"] == "error" and "fmi2Error" in s["reason"]
+    rec = run.records
+    assert rec["time"][-1] == 0.3 and len(rec) == 301
+    assert marker.read_text().splitlines() == ["initialized", "error 0.300000", "free"]
