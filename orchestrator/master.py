@@ -399,6 +399,12 @@ class Master:
                 wrapped.__cause__ = exc
                 exc = wrapped
             status, reason, err = "error", str(exc), exc
+            if stop_request is not None and stop_request.requested:
+                # a repeated signal ended a call that never returned (a hung Python FMU
+                # turns the KeyboardInterrupt into fmi2Fatal): still an interruption
+                status = "interrupted"
+                reason = (f"interrupted by {stop_request.signal_name or 'request'} "
+                          f"at t = {t:.6f} s ({exc})")
         finally:
             self._shutdown(started, status)
         if err is None and self._shutdown_error is not None:
