@@ -10,6 +10,7 @@ whose ``currentCommunicationPoint`` t satisfies ``t >= value`` (to 1e-9 s):
 * ``error_at``: ``do_step`` raises → ``fmi2Error``;
 * ``discard_at``: ``do_step`` returns False → ``fmi2Discard``;
 * ``nan_at``: the step completes but ``q[1]`` becomes NaN (the controller must refuse it);
+* ``hang_at``: ``do_step`` never returns (sleeps in Python until interrupted);
 * ``huge_at``: the step completes with ``q[1] = 1e308`` rad and ``dq[1] = -1e308`` rad/s,
   finite values whose control law overflows to a non-finite torque.
 
@@ -22,6 +23,7 @@ same ownerless-reference balance as the plant FMU keeps the host from crashing a
 
 import ctypes
 import math
+import time
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
 
@@ -45,6 +47,7 @@ class Faulty(Fmi2Slave):
         self.discard_at = -1.0  # [s]
         self.nan_at = -1.0  # [s]
         self.huge_at = -1.0  # [s]
+        self.hang_at = -1.0  # [s]
         self.marker = ""
         self.tau = [0.0, 0.0]
         self.q = [0.0, 0.0]
@@ -55,7 +58,7 @@ class Faulty(Fmi2Slave):
             self._reg(f"tau[{i + 1}]", "tau", i, Fmi2Causality.input)
             for name in ("q", "dq", "ddq"):
                 self._reg(f"{name}[{i + 1}]", name, i, Fmi2Causality.output)
-        for name in ("error_at", "discard_at", "nan_at", "huge_at"):
+        for name in ("error_at", "discard_at", "nan_at", "huge_at", "hang_at"):
             self.register_variable(Real(name, causality=Fmi2Causality.parameter,
                                         variability=Fmi2Variability.fixed))
         self.register_variable(String("marker", causality=Fmi2Causality.parameter,
@@ -79,14 +82,25 @@ class Faulty(Fmi2Slave):
     def _due(at, t):
         return at >= 0.0 and t >= at - 1e-9
 
+    def _balance(self):
+        for obj in (self, type(self), self.log_queue):  # pythonfmu drops these twice
+            _incref(obj)
+
     def do_step(self, current_time, step_size):
         t = current_time
         if self._due(self.error_at, t):
             self._note(f"step {t!r} error")
-            _incref(self)
-            _incref(type(self))
-            _incref(self.log_queue)
+            self._balance()
             raise RuntimeError(f"Faulty: fmi2Error on purpose at t = {t:.6f} s")
+        if self._due(self.hang_at, t):
+            self._note(f"step {t!r} hang")
+            try:
+                while True:
+                    time.sleep(0.01)
+            except BaseException:
+                self._note("hang interrupted")
+                self._balance()
+                raise
         if self._due(self.discard_at, t):
             if not self._noted:
                 self._note(f"step {t!r} discard")
