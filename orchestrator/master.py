@@ -297,7 +297,8 @@ class Master:
         cfg = self.config
         n = cfg.n_steps
         every = cfg.record_every
-        rec = Recorder(self.record_names, self._rec_dtypes, n // every + 2)
+        rec = Recorder(self.record_names, self._rec_dtypes, n // every + 2,
+                       t0=cfg.start_time, h=cfg.step)
         V = np.zeros(self._n_values)
         jacobi = cfg.algorithm == "jacobi"
         def gather(c: Component) -> np.ndarray | None:
@@ -354,7 +355,7 @@ class Master:
                         reason = f"{r} ({s} became {V[i]:g}) at t = {t:.6f} s"
                         break
                 if k % every == 0 or k == n or signal is not None:
-                    rec.append(t, V[rec_idx])
+                    rec.append(k, V[rec_idx])
                 last_k = k
                 if signal is not None:
                     break

@@ -67,6 +67,9 @@ def _wildcard(pattern: str) -> re.Pattern[str]:
 class Recorder:
     """Preallocated row buffer of ``float64`` values, one row per recorded tick.
 
+    Rows are stored by tick index ``k``; the ``time`` column is formed at the end as
+    ``t0 + k·h``, the same expression the master steps with.
+
     Parameters
     ----------
     names : sequence of str
@@ -75,19 +78,23 @@ class Recorder:
         Column dtypes in the final structured array (float64, int64 or int8).
     capacity : int
         Largest number of rows.
+    t0, h : float
+        Start time and communication step [s].
     """
 
-    def __init__(self, names: Sequence[str], dtypes: Sequence[np.dtype], capacity: int) -> None:
+    def __init__(self, names: Sequence[str], dtypes: Sequence[np.dtype], capacity: int,
+                 *, t0: float = 0.0, h: float = 1.0) -> None:
         self.names = list(names)
         self.dtypes = list(dtypes)
-        self._buf = np.empty((max(capacity, 1), 1 + len(self.names)))
+        self._buf = np.empty((max(capacity, 1), len(self.names)))
+        self._ticks: list[int] = []
+        self.t0, self.h = t0, h
         self.n_rows = 0
 
-    def append(self, t: float, values: np.ndarray) -> None:
-        """Store one row: time [s] and the column values (same order as ``names``)."""
-        row = self._buf[self.n_rows]
-        row[0] = t
-        row[1:] = values
+    def append(self, k: int, values: np.ndarray) -> None:
+        """Store the row of tick ``k``: the column values (same order as ``names``)."""
+        self._buf[self.n_rows] = values
+        self._ticks.append(k)
         self.n_rows += 1
 
     def to_array(self) -> np.ndarray:
@@ -95,8 +102,8 @@ class Recorder:
         dtype = np.dtype([("time", np.float64)] + list(zip(self.names, self.dtypes)))
         out = np.empty(self.n_rows, dtype=dtype)
         data = self._buf[: self.n_rows]
-        out["time"] = data[:, 0]
-        for j, (n, dt) in enumerate(zip(self.names, self.dtypes), start=1):
+        out["time"] = [self.t0 + k * self.h for k in self._ticks]
+        for j, (n, dt) in enumerate(zip(self.names, self.dtypes)):
             out[n] = data[:, j] if dt.kind == "f" else np.rint(data[:, j]).astype(dt)
         return out
 
