@@ -88,6 +88,9 @@ class GaitConfig:
     stair_hip_lead : float
         Where the hip height sits at mid double support on stairs, between the rear
         foot's ground (0) and the stance foot's (1) [-].
+    stair_foot_pitch : float
+        Toe-down pitch of the swing foot at the first z via-point of a stair swing [rad]
+        (the spline peaks at about 1.5 times it; 0: flat swing foot).
     t_rest : float
         Quiet standing before the start and after the stop [s].
     T_start : float
@@ -123,6 +126,7 @@ class GaitConfig:
     stair_start: float = 0.80  # [m]
     stair_H: float = 0.05  # [m]
     stair_hip_lead: float = 0.5  # [-]
+    stair_foot_pitch: float = 0.0  # [rad]
     t_rest: float = 0.5  # [s]
     T_start: float = 0.8  # [s]
     T_stop: float = 0.8  # [s]

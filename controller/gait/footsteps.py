@@ -162,13 +162,15 @@ def build_timeline(config: GaitConfig, params: ExoParams) -> Timeline:
 
 
 def sole_clearance(config: GaitConfig, params: ExoParams, ankle: ArrayLike,
-                   n_points: int = 25) -> NDArray[np.float64]:
+                   n_points: int = 25, pitch: ArrayLike | None = None) -> NDArray[np.float64]:
     """Height of a flat sole above the terrain, minimum along the sole, per sample [m].
 
     Parameters
     ----------
     ankle : (N, 3) array_like [m]
         Ankle positions of one foot.
+    pitch : (N,) array_like [rad], optional
+        Toe-down foot pitch (the leg's small roll is neglected here).
 
     Returns
     -------
@@ -177,5 +179,9 @@ def sole_clearance(config: GaitConfig, params: ExoParams, ankle: ArrayLike,
         if the sole would be inside a stair.
     """
     a = np.asarray(ankle, dtype=float)
-    xs = a[:, 0, None] + np.linspace(-params.l_fb, params.l_ff, n_points)[None, :]
-    return (a[:, 2, None] - params.l_fh - terrain_height(config, xs)).min(axis=1)
+    phi = np.zeros(a.shape[0]) if pitch is None else np.asarray(pitch, dtype=float)
+    u = np.linspace(-params.l_fb, params.l_ff, n_points)[None, :]
+    c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
+    xs = a[:, 0, None] + c * u - s * params.l_fh
+    zs = a[:, 2, None] - s * u - c * params.l_fh
+    return (zs - terrain_height(config, xs)).min(axis=1)

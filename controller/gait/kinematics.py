@@ -70,7 +70,8 @@ def _two_link(fwd: NDArray[np.float64], rho: NDArray[np.float64], l_a: float, l_
 
 def leg_ik(params: ExoParams, hip_right: ArrayLike, hip_left: ArrayLike,
            ankle_right: ArrayLike, ankle_left: ArrayLike,
-           t: ArrayLike | None = None) -> NDArray[np.float64]:
+           t: ArrayLike | None = None, pitch_right: ArrayLike | None = None,
+           pitch_left: ArrayLike | None = None) -> NDArray[np.float64]:
     """Joint angles of both legs for a level pelvis and flat feet (Eq. 2-3).
 
     Parameters
@@ -81,6 +82,10 @@ def leg_ik(params: ExoParams, hip_right: ArrayLike, hip_left: ArrayLike,
         World positions of the hip joints and ankle joints.
     t : (...) array_like [s], optional
         Sample times, only used to name the time of an unreachable target.
+    pitch_right, pitch_left : (...) array_like [rad], optional
+        Toe-down pitch of a (swing) foot in its leg's plane; the foot's rotation is then
+        ``R_x(ψ) R_y(φ) R_x(-ψ)`` (ψ the leg's roll) and Eq. (2) becomes
+        ``q4 = -q2 - q3 - φ_r``, ``q9 = -q7 - q8 + φ_l``. Default 0 (flat feet).
 
     Returns
     -------
@@ -109,10 +114,12 @@ def leg_ik(params: ExoParams, hip_right: ArrayLike, hip_left: ArrayLike,
     c8 = _two_link(e[..., 0], rho_l, l2, l3, "left", tt)
     q8 = np.arccos(c8)
     q7 = -np.arctan2(e[..., 0], rho_l) - np.arctan2(l3 * np.sin(q8), l2 + l3 * np.cos(q8))
-    q[..., 0], q[..., 1], q[..., 2] = q1, q2, q3
+    phi_r = 0.0 if pitch_right is None else np.asarray(pitch_right, dtype=float)
+    phi_l = 0.0 if pitch_left is None else np.asarray(pitch_left, dtype=float)
+    q[..., 0], q[..., 1], q[..., 2] = q1, q2 - phi_r, q3
     q[..., 3], q[..., 4] = -q2 - q3, -q1
     q[..., 5], q[..., 6], q[..., 7] = q6, q7, q8
-    q[..., 8], q[..., 9] = -q7 - q8, -q6
+    q[..., 8], q[..., 9] = -q7 - q8 + phi_l, -q6
     return q
 
 
@@ -130,10 +137,31 @@ def _leg_angles(q: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
     """Body rotations ``R_x(roll) R_y(pitch)`` of the legs' segments from ``q``.
 
     Returns right roll, right shank pitch, right thigh pitch, left roll, left shank pitch,
-    left thigh pitch [rad] (right: ``R_y`` of ``q2``, ``q2+q3``; left: ``q7+q8``, ``q7``).
+    left thigh pitch [rad] (right: ``-q3-q4``, ``-q4`` (= ``q2``, ``q2+q3`` for a flat foot);
+    left: ``q7+q8``, ``q7``), with a level pelvis.
     """
-    return (q[..., 0], q[..., 1], q[..., 1] + q[..., 2],
+    return (q[..., 0], -q[..., 2] - q[..., 3], -q[..., 3],
             q[..., 5], q[..., 6] + q[..., 7], q[..., 6])
+
+
+def foot_pitches(q: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Toe-down pitch of the right and left foot in their legs' planes [rad] (level pelvis):
+    ``φ_r = -(q2 + q3 + q4)``, ``φ_l = q7 + q8 + q9`` (0 when Eq. 2 holds)."""
+    q = np.asarray(q, dtype=float)
+    return -(q[..., 1] + q[..., 2] + q[..., 3]), q[..., 6] + q[..., 7] + q[..., 8]
+
+
+def _foot_vec(psi: NDArray[np.float64], phi: NDArray[np.float64],
+              v: tuple[float, float, float]) -> NDArray[np.float64]:
+    """``R_x(psi) R_y(phi) R_x(-psi) v`` (a foot pitched in its leg's plane), (..., 3)."""
+    c, s = np.cos(psi), np.sin(psi)
+    w = np.stack([np.full_like(psi, v[0]), c * v[1] + s * v[2], -s * v[1] + c * v[2]],
+                 axis=-1)
+    cb, sb = np.cos(phi), np.sin(phi)
+    u = np.stack([cb * w[..., 0] + sb * w[..., 2], w[..., 1], -sb * w[..., 0] + cb * w[..., 2]],
+                 axis=-1)
+    return np.stack([u[..., 0], c * u[..., 1] - s * u[..., 2], s * u[..., 1] + c * u[..., 2]],
+                    axis=-1)
 
 
 def knee_positions(params: ExoParams, q: ArrayLike, ankle_right: ArrayLike,
@@ -156,7 +184,8 @@ def segment_coms(params: ExoParams, q: ArrayLike, hip_mid: ArrayLike,
     """World CoM positions of the seven segments (the multi-mass ZMP's masses).
 
     Segment CoM offsets are :class:`plant_fmu.params.Segment` ``com`` in body frames
-    (world-aligned at the zero posture); the pelvis is level and the feet are flat.
+    (world-aligned at the zero posture); the pelvis is level; a foot may be pitched in its
+    leg's plane (see :func:`leg_ik`, :func:`foot_pitches`).
 
     Parameters
     ----------
@@ -185,8 +214,9 @@ def segment_coms(params: ExoParams, q: ArrayLike, hip_mid: ArrayLike,
     out[..., 0, :] = hip_mid + np.asarray(pel.com)
     out[..., 1, :] = hip_r + _rot_xy(phi_r, b_tr, th_r.com)
     out[..., 2, :] = knee_r + _rot_xy(phi_r, b_sr, sh_r.com)
-    out[..., 3, :] = a_r + np.asarray(ft_r.com)
+    phi_fr, phi_fl = foot_pitches(q)
+    out[..., 3, :] = a_r + _foot_vec(phi_r, phi_fr, ft_r.com)
     out[..., 4, :] = hip_l + _rot_xy(phi_l, b_tl, th_l.com)
     out[..., 5, :] = knee_l + _rot_xy(phi_l, b_sl, sh_l.com)
-    out[..., 6, :] = a_l + np.asarray(ft_l.com)
+    out[..., 6, :] = a_l + _foot_vec(phi_l, phi_fl, ft_l.com)
     return out

@@ -34,7 +34,7 @@ from controller.gait.planner import (
     support_of,
     zmp_and_margin,
 )
-from controller.gait.trajectories import ankle_trajectory, hip_knots
+from controller.gait.trajectories import ankle_trajectory, foot_pitch, hip_knots
 from controller.gait.zmp import cost_J, cost_weights, polygon_edges
 from plant_fmu.params import ExoParams
 
@@ -84,6 +84,8 @@ class GaitCost:
         self.t3 = np.concatenate([self.t - H_DIFF, self.t, self.t + H_DIFF])
         self.ankles3 = (ankle_trajectory(config, params, self.timeline, "right", self.t3),
                         ankle_trajectory(config, params, self.timeline, "left", self.t3))
+        self.pitches3 = (foot_pitch(config, self.timeline, "right", self.t3),
+                         foot_pitch(config, self.timeline, "left", self.t3))
         self.edges = polygon_edges(self.support.polygons, self.support.polygon_index)
         self.q_min, self.q_max = np.array(params.q_min), np.array(params.q_max)
         self.weights = cost_weights(params.foot_width, params.foot_length)
@@ -93,7 +95,8 @@ class GaitCost:
         try:
             cfg = self.config.replace(**{n: float(v) for n, v in zip(self.names, x)})
             knots = hip_knots(cfg, self.timeline, cfg.x_sd, cfg.x_ed, cfg.y_sd, cfg.y_ed)
-            _, q, coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3)
+            _, q, coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3,
+                                         self.pitches3)
         except (PlanningError, ConfigError):
             return np.inf, -np.inf, 1e12
         over = np.maximum(0.0, q - self.q_max) + np.maximum(0.0, self.q_min - q)

@@ -42,7 +42,13 @@ from numpy.typing import NDArray
 from controller.gait.config import GaitConfig
 from controller.gait.footsteps import Timeline, build_timeline
 from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
-from controller.gait.trajectories import HipKnots, ankle_trajectory, hip_knots, hip_trajectory
+from controller.gait.trajectories import (
+    HipKnots,
+    ankle_trajectory,
+    foot_pitch,
+    hip_knots,
+    hip_trajectory,
+)
 from controller.gait.zmp import (
     cost_J,
     cost_weights,
@@ -180,12 +186,16 @@ def support_of(config: GaitConfig, params: ExoParams, timeline: Timeline,
 
 def kinematic_state(config: GaitConfig, params: ExoParams, knots: HipKnots,
                     ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
-                    t: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
-    """``(hip, q, coms)`` at times ``t`` for given ankle positions (N, 3) each [m, rad]."""
+                    t: NDArray[np.float64],
+                    pitches: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+                    ) -> tuple[NDArray[np.float64], ...]:
+    """``(hip, q, coms)`` at times ``t`` for given ankle positions (N, 3) each [m] and
+    optional toe-down foot pitches (N,) each [rad]."""
     hip = hip_trajectory(knots, t)
     half = np.array([0.0, 0.5 * params.l_1, 0.0])
     a_r, a_l = ankles
-    q = leg_ik(params, hip - half, hip + half, a_r, a_l, t=t)
+    p_r, p_l = (None, None) if pitches is None else pitches
+    q = leg_ik(params, hip - half, hip + half, a_r, a_l, t=t, pitch_right=p_r, pitch_left=p_l)
     return hip, q, segment_coms(params, q, hip, a_r, a_l)
 
 
@@ -236,7 +246,9 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
         tt = t + off
         ank = (ankle_trajectory(config, params, timeline, "right", tt),
                ankle_trajectory(config, params, timeline, "left", tt))
-        states.append((ank, kinematic_state(config, params, knots, ank, tt)))
+        pitch = (foot_pitch(config, timeline, "right", tt),
+                 foot_pitch(config, timeline, "left", tt))
+        states.append((ank, kinematic_state(config, params, knots, ank, tt, pitch)))
     (a_r, a_l), (hip, q, com0) = states[1]
     qm, qp = states[0][1][1], states[2][1][1]
     support = support_of(config, params, timeline, t)

@@ -109,6 +109,42 @@ def ankle_trajectory(config: GaitConfig, params: ExoParams, timeline: Timeline, 
     return out
 
 
+CLIMB_PITCH_END = 0.9
+"""Fraction of a stair swing's time at which the foot is flat again [-]."""
+
+FLAT_SWING_PITCH = 0.1
+"""Largest toe-down pitch of a swing over flat ground when ``stair_foot_pitch`` is set [rad]."""
+
+
+def foot_pitch(config: GaitConfig, timeline: Timeline, side: str, t: ArrayLike
+               ) -> NDArray[np.float64]:
+    """Toe-down pitch of one foot [rad], (N,): 0 on the ground; with ``stair_foot_pitch``
+    non-zero a stair swing's pitch passes it at ``CLIMB_TAU_Z[0]`` of the swing (peaking at
+    about 1.5 times it shortly after) and returns
+    to 0 at :data:`CLIMB_PITCH_END` (a flat-ground swing to at most
+    :data:`FLAT_SWING_PITCH`, at its apex, back to 0 at touchdown); rest-to-rest splines.
+    This keeps the ankle pitch inside its limits while the lifted foot is still behind
+    the body (used on stairs)."""
+    t = np.asarray(t, dtype=float)
+    out = np.zeros(t.shape)
+    if config.stair_foot_pitch == 0.0:
+        return out
+    for s in timeline.swings:
+        if s.side != side:
+            continue
+        sw = s.t_land - s.t_lift
+        if s.g_to == s.g_from:  # over flat ground the toe is only H - l_fh up: less, later
+            amp = min(config.stair_foot_pitch, FLAT_SWING_PITCH)
+            tk = np.array([s.t_lift, s.t_apex, s.t_land])
+        else:  # flat again shortly before the sole reaches the tread
+            amp = config.stair_foot_pitch
+            tk = s.t_lift + np.array([0.0, CLIMB_TAU_Z[0], CLIMB_PITCH_END]) * sw
+        sp = rest_to_rest(tk, np.array([0.0, amp, 0.0]))
+        m = (t > tk[0]) & (t < tk[-1])
+        out[m] = sp(t[m])
+    return out
+
+
 @dataclass(frozen=True)
 class HipKnots:
     """Hip via-points of the whole plan (times [s], values [m]); x and y depend on

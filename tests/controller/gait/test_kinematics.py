@@ -78,3 +78,45 @@ def test_unreachable_target_names_time_leg_and_distance():
     a_r, a_l = np.array([[0, -0.11, 0.05]]), np.array([[0, 0.11, 0.5]])
     with pytest.raises(PlanningError, match=r"t = 1\.2500 s: right ankle unreachable.*0\.09"):
         leg_ik(P, hip_r, hip_l, a_r, a_l, t=np.array([1.25]))
+
+
+def _rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def _ry(b):
+    c, s = np.cos(b), np.sin(b)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def test_pitched_feet_ik_and_coms_match_dh_chain():
+    """With toe-down foot pitches φ (q4 = -q2-q3-φ_r, q9 = -q7-q8+φ_l) the D-H chain, turned
+    so that the right foot has the rotation R_x(q1) R_y(φ_r) R_x(-q1), has a level pelvis,
+    leg_ik recovers q, foot_pitches recovers φ, and the segment CoMs match."""
+    from controller.gait.kinematics import foot_pitches
+
+    q = _random_level_postures(30, seed=5)
+    rng = np.random.default_rng(6)
+    phi_r, phi_l = rng.uniform(-0.5, 0.5, 30), rng.uniform(-0.5, 0.5, 30)
+    q[:, 3] -= phi_r
+    q[:, 8] += phi_l
+    T = body_frames_from_right_foot(P, q)
+    for k in range(30):
+        R0 = _rx(q[k, 0]) @ _ry(phi_r[k]) @ _rx(-q[k, 0])
+        pts = (R0 @ T[k, :, :3, 3].T).T
+        rots = R0 @ T[k, :, :3, :3]
+        assert np.allclose(rots[5], np.eye(3), atol=1e-12)  # pelvis level
+        hip_mid = 0.5 * (pts[4] + pts[7])
+        qk = leg_ik(P, pts[4], pts[7], pts[0], pts[9], pitch_right=phi_r[k],
+                    pitch_left=phi_l[k])
+        assert np.allclose(qk, q[k], atol=1e-10)
+        assert np.allclose(foot_pitches(q[k]), (phi_r[k], phi_l[k]), atol=1e-12)
+        c = segment_coms(P, q[k], hip_mid, pts[0], pts[9])
+        rot_origin = {"pelvis": (5, None), "right_thigh": (3, 4), "right_shank": (2, 3),
+                      "right_foot": (0, 0), "left_thigh": (7, 7), "left_shank": (8, 8),
+                      "left_foot": (10, 10)}
+        for i, seg in enumerate(P.segments()):
+            ir, io = rot_origin[seg.name]
+            origin = hip_mid if io is None else pts[io]
+            assert np.allclose(c[i], origin + rots[ir] @ np.array(seg.com), atol=1e-12), seg.name

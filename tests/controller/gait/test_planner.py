@@ -7,11 +7,21 @@ import pytest
 
 from controller.gait import default_config, plan_gait
 from controller.gait.footsteps import sole_clearance
-from controller.gait.kinematics import leg_ik
+from controller.gait.kinematics import foot_pitches, leg_ik
 from plant_fmu.kinematics import body_frames_from_right_foot
 from plant_fmu.params import ExoParams
 
 P = ExoParams()
+
+
+def _rx(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def _ry(b: float) -> np.ndarray:
+    c, s = np.cos(b), np.sin(b)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
 @pytest.fixture(scope="module")
@@ -41,16 +51,17 @@ def test_default_flat_plan_has_start_10_steps_and_stop(flat):
     assert xs[-1] == xs[-2] == pytest.approx(11 * 0.30)
 
 
-def test_flat_plan_joint_angles_inside_model_limits(flat):
-    """All 10 joint angles of the default flat plan stay inside ExoParams' q_min / q_max."""
-    assert np.all(flat.q >= np.array(P.q_min)) and np.all(flat.q <= np.array(P.q_max))
+@pytest.mark.parametrize("name", ["flat", "stairs"])
+def test_joint_angles_inside_model_limits(name, request):
+    """All 10 joint angles of the default plan stay inside ExoParams' q_min / q_max (on
+    stairs thanks to the toe-down swing-foot pitch)."""
+    plan = request.getfixturevalue(name)
+    assert np.all(plan.q >= np.array(P.q_min)) and np.all(plan.q <= np.array(P.q_max))
 
 
-def test_stairs_knees_and_hips_inside_limits_and_bent(stairs):
-    """On stairs the knee and hip joints stay inside their limits (the ankle pitch of a
-    flat swing foot does not: see the gait README section)."""
-    for j in (2, 3, 4, 5, 6, 7):
-        assert P.q_min[j] <= stairs.q[:, j].min() and stairs.q[:, j].max() <= P.q_max[j]
+def test_flat_plan_feet_stay_flat(flat):
+    """On flat ground (stair_foot_pitch = 0) Eq. (2) holds: both feet stay flat."""
+    assert np.abs(np.array(foot_pitches(flat.q))).max() < 1e-12
 
 
 @pytest.mark.parametrize("name", ["flat", "stairs"])
@@ -67,11 +78,13 @@ def test_q_reproduces_planned_ankles_through_dh_chain(name, request):
     plan = request.getfixturevalue(name)
     k = np.arange(0, plan.t.shape[0], 97)
     T = body_frames_from_right_foot(P, plan.q[k])
-    a_r = plan.ankle_right[k]
-    assert np.allclose(T[:, 9, :3, 3] + a_r, plan.ankle_left[k], atol=1e-10)
-    hip_mid = 0.5 * (T[:, 4, :3, 3] + T[:, 7, :3, 3]) + a_r
-    assert np.allclose(hip_mid, plan.hip[k], atol=1e-10)
-    assert np.allclose(T[:, 5, :3, :3], np.eye(3), atol=1e-10)
+    # the right foot's own rotation (toe-down pitch φ_r in its leg's plane, 0 when flat)
+    psi, phi = plan.q[k, 0], foot_pitches(plan.q[k])[0]
+    R0 = np.array([_rx(a) @ _ry(b) @ _rx(-a) for a, b in zip(psi, phi)])
+    pos = np.einsum("kij,knj->kni", R0, T[:, :, :3, 3]) + plan.ankle_right[k][:, None, :]
+    assert np.allclose(pos[:, 9], plan.ankle_left[k], atol=1e-10)
+    assert np.allclose(0.5 * (pos[:, 4] + pos[:, 7]), plan.hip[k], atol=1e-10)
+    assert np.allclose(R0 @ T[:, 5, :3, :3], np.eye(3), atol=1e-10)
 
 
 def test_dq_ddq_are_derivatives_of_q(flat):
@@ -102,20 +115,23 @@ def test_phases_match_feet(flat):
 
 
 def test_stairs_soles_never_enter_the_stairs_and_clear_the_edges(stairs):
-    """On stairs no sole point is ever below the terrain (to 20 µm), and a sole over a stair
-    edge clears it by at least 1.5 cm (1.8 cm measured with the default stair_H = 5 cm)."""
+    """On stairs no sole point is ever below the terrain (to 20 µm), and a sole (pitched
+    toe-down in a stair swing) passing over a stair edge clears it by at least 1.5 cm."""
     cfg = stairs.config
-    for a in (stairs.ankle_right, stairs.ankle_left):
-        assert sole_clearance(cfg, P, a).min() > -2e-5  # quintic undershoot ~9 µm
-        edges = cfg.stair_start + cfg.stair_run * np.arange(cfg.stair_count)
-        heights = cfg.stair_rise * np.arange(1, cfg.stair_count + 1)
+    u = np.linspace(-P.l_fb, P.l_ff, 60)[None, :]
+    edges = cfg.stair_start + cfg.stair_run * np.arange(cfg.stair_count)
+    heights = cfg.stair_rise * np.arange(1, cfg.stair_count + 1)
+    for a, phi in zip((stairs.ankle_right, stairs.ankle_left), foot_pitches(stairs.q)):
+        assert sole_clearance(cfg, P, a, pitch=phi).min() > -2e-5  # quintic undershoot ~9 µm
+        c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
+        xs = a[:, 0, None] + c * u - s * P.l_fh
+        zs = a[:, 2, None] - s * u - c * P.l_fh
         for x_e, h in zip(edges, heights):
-            over = (a[:, 0] - P.l_fb < x_e) & (a[:, 0] + P.l_ff > x_e)
-            airborne = a[:, 2] - P.l_fh > h - 1e-9
-            sel = over & ~np.isclose(a[:, 2] - P.l_fh, h)
-            assert np.all(airborne[sel]), x_e
-            clearance = a[sel, 2] - P.l_fh - h
-            assert clearance.min() >= 0.015, (x_e, clearance.min())
+            over = (xs[:, 0] < x_e) & (xs[:, -1] > x_e)
+            resting = np.isclose(zs[:, 0], h, atol=1e-6) & np.isclose(zs[:, -1], h, atol=1e-6)
+            k = np.flatnonzero(over & ~resting)
+            z_at_edge = np.array([np.interp(x_e, xs[i], zs[i]) for i in k])
+            assert (z_at_edge - h).min() >= 0.015, (x_e, (z_at_edge - h).min())
 
 
 def test_stairs_footprints_on_treads(stairs):

@@ -119,3 +119,24 @@ def test_swing_via_points_follow_eq19():
     a = ankle_trajectory(CFG, P, TL, s.side, t)
     assert np.allclose(a[:, 0], [s.x_from, s.x_from + CFG.L_apex, s.x_from + 2 * CFG.D_s])
     assert np.allclose(a[:, 2], [P.l_fh, CFG.H, P.l_fh])
+
+
+def test_stair_foot_pitch_is_c2_and_zero_on_the_ground():
+    """The stair swing-foot pitch is 0 whenever the foot is down, passes stair_foot_pitch at
+    its via-point, and has no jump in value, rate or acceleration at its knots."""
+    from controller.gait import default_config
+    from controller.gait.trajectories import CLIMB_TAU_Z, foot_pitch
+
+    cfg = default_config("stairs")
+    tl = build_timeline(cfg, P)
+    t = np.arange(0.0, tl.t_end, 1e-3)
+    for side in ("left", "right"):
+        phi = foot_pitch(cfg, tl, side, t)
+        down = ankle_trajectory(cfg, P, tl, side, t, 1)[:, 2] == 0.0
+        down &= np.all(ankle_trajectory(cfg, P, tl, side, t, 1) == 0.0, axis=1)
+        assert np.all(phi[down] == 0.0)
+        climbs = [sw for sw in tl.swings if sw.side == side and sw.g_to != sw.g_from]
+        t_via = np.array([sw.t_lift + CLIMB_TAU_Z[0] * (sw.t_land - sw.t_lift) for sw in climbs])
+        assert np.allclose(foot_pitch(cfg, tl, side, t_via), cfg.stair_foot_pitch)
+        d2 = np.diff(phi, 2) / 1e-6  # second difference ≈ acceleration [rad/s²]
+        assert np.abs(np.diff(d2)).max() < 0.5  # no acceleration step between samples
