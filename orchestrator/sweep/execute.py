@@ -126,7 +126,10 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
         write_sweep_csv(outcome.csv_path, list(rows.values()), all_varied)
 
     flush()
+    for task in pending:  # run.json / run.toml of every run before the first starts
+        prepare_run_dir(task, out_dir)
     tag = uuid.uuid4().hex[:8]
+    out_abs = str(out_dir.resolve())
     inflight: dict[str, RunTask] = {}
     queue = as_completed()
 
@@ -134,8 +137,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
         slots = total_threads(client)
         while pending and len(inflight) < slots:
             task = pending.pop(0)
-            prepare_run_dir(task, out_dir)
-            fut = client.submit(execute_run, task, str(out_dir.resolve()), pure=False,
+            fut = client.submit(execute_run, task, out_abs, pure=False,
                                 key=f"exocosim-run-{task.run_id}-{tag}", retries=0)
             inflight[fut.key] = task
             queue.add(fut)
@@ -150,12 +152,12 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
             status = "crashed" if "KilledWorker" in type(exc).__name__ else "failed"
             row = failed_row(task, status, _error_line(exc))
         fut.release()
+        submit()  # keep the worker busy first, then record
         store_row(row, out_dir)
         rows[task.index] = row
         outcome.ran.append(task.run_id)
         flush()
         if on_row is not None:
             on_row(row, False)
-        submit()
     outcome.rows = [rows[i] for i in sorted(rows)]
     return outcome
