@@ -43,19 +43,21 @@ def main() -> None:
     rng = np.random.default_rng(0)
     xs = x + rng.normal(0.0, 0.002, (200, 4))
     cost(x)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     for xi in xs:
         cost(xi)
     per_j = (time.perf_counter() - t0) / len(xs)
+    per_j_cpu = (time.process_time() - c0) / len(xs)
     t_setup = _best_of(lambda: GaitCost(cfg, params), 3)
     print(f"plan_gait (start + 10 steps + stop, {plan.t.shape[0]} samples at 1 kHz, "
           f"{plan.n_steps} swings): {1e3 * t_plan:.1f} ms per plan "
           f"({1e6 * t_plan / plan.t.shape[0]:.1f} µs per sample)")
     print(f"GaitCost setup: {1e3 * t_setup:.1f} ms; J on {cost.t.shape[0]} samples "
           f"(dt_opt = {1e3 * cfg.dt_opt:.0f} ms): {1e3 * per_j:.2f} ms per evaluation, "
-          f"{1.0 / per_j:.0f} evaluations/s")
+          f"{1.0 / per_j:.0f} evaluations/s wall, {1.0 / per_j_cpu:.0f}/s of CPU time "
+          f"(the difference is other load on the machine)")
     print(f"ratio to the target of {TARGET_J_PER_S:.0f} J evaluations/s: "
-          f"{1.0 / per_j / TARGET_J_PER_S:.2f}")
+          f"{1.0 / per_j / TARGET_J_PER_S:.2f} wall, {1.0 / per_j_cpu / TARGET_J_PER_S:.2f} CPU")
 
 
 if __name__ == "__main__":

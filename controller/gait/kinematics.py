@@ -124,13 +124,22 @@ def leg_ik(params: ExoParams, hip_right: ArrayLike, hip_left: ArrayLike,
 
 
 def _rot_xy(phi: NDArray[np.float64], beta: NDArray[np.float64],
-            v: tuple[float, float, float]) -> NDArray[np.float64]:
-    """``R_x(phi) R_y(beta) v`` for a constant body vector ``v``, vectorised → (..., 3)."""
-    cb, sb, cp, sp = np.cos(beta), np.sin(beta), np.cos(phi), np.sin(phi)
+            v: tuple[float, float, float],
+            cs_phi: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+            ) -> NDArray[np.float64]:
+    """``R_x(phi) R_y(beta) v`` for a constant body vector ``v``, vectorised → (..., 3).
+
+    ``cs_phi`` may pass ``(cos phi, sin phi)`` precomputed.
+    """
+    cb, sb = np.cos(beta), np.sin(beta)
+    cp, sp = (np.cos(phi), np.sin(phi)) if cs_phi is None else cs_phi
     ux = cb * v[0] + sb * v[2]
-    uy = np.full_like(beta, v[1])
     uz = -sb * v[0] + cb * v[2]
-    return np.stack([ux, cp * uy - sp * uz, sp * uy + cp * uz], axis=-1)
+    out = np.empty(np.shape(beta) + (3,))
+    out[..., 0] = ux
+    out[..., 1] = cp * v[1] - sp * uz
+    out[..., 2] = sp * v[1] + cp * uz
+    return out
 
 
 def _leg_angles(q: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
@@ -208,15 +217,20 @@ def segment_coms(params: ExoParams, q: ArrayLike, hip_mid: ArrayLike,
     half = np.array([0.0, 0.5 * params.l_1, 0.0])
     hip_r, hip_l = hip_mid - half, hip_mid + half
     phi_r, b_sr, b_tr, phi_l, b_sl, b_tl = _leg_angles(q)
-    knee_r, knee_l = knee_positions(params, q, a_r, hip_l)
+    cs_r, cs_l = (np.cos(phi_r), np.sin(phi_r)), (np.cos(phi_l), np.sin(phi_l))
+    knee_r = a_r + _rot_xy(phi_r, b_sr, (0.0, 0.0, params.l_3), cs_r)
+    knee_l = hip_l + _rot_xy(phi_l, b_tl, (0.0, 0.0, -params.l_2), cs_l)
     pel, th_r, sh_r, ft_r, th_l, sh_l, ft_l = params.segments()
     out = np.empty(q.shape[:-1] + (7, 3))
     out[..., 0, :] = hip_mid + np.asarray(pel.com)
-    out[..., 1, :] = hip_r + _rot_xy(phi_r, b_tr, th_r.com)
-    out[..., 2, :] = knee_r + _rot_xy(phi_r, b_sr, sh_r.com)
-    phi_fr, phi_fl = foot_pitches(q)
-    out[..., 3, :] = a_r + _foot_vec(phi_r, phi_fr, ft_r.com)
-    out[..., 4, :] = hip_l + _rot_xy(phi_l, b_tl, th_l.com)
-    out[..., 5, :] = knee_l + _rot_xy(phi_l, b_sl, sh_l.com)
-    out[..., 6, :] = a_l + _foot_vec(phi_l, phi_fl, ft_l.com)
+    out[..., 1, :] = hip_r + _rot_xy(phi_r, b_tr, th_r.com, cs_r)
+    out[..., 2, :] = knee_r + _rot_xy(phi_r, b_sr, sh_r.com, cs_r)
+    out[..., 4, :] = hip_l + _rot_xy(phi_l, b_tl, th_l.com, cs_l)
+    out[..., 5, :] = knee_l + _rot_xy(phi_l, b_sl, sh_l.com, cs_l)
+    for k, a, phi, pitch, foot in ((3, a_r, phi_r, foot_pitches(q)[0], ft_r),
+                                   (6, a_l, phi_l, foot_pitches(q)[1], ft_l)):
+        if np.any(pitch != 0.0):
+            out[..., k, :] = a + _foot_vec(phi, pitch, foot.com)
+        else:
+            out[..., k, :] = a + np.asarray(foot.com)
     return out
