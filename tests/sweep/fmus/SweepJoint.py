@@ -4,8 +4,8 @@ I·q̈ = τ − b·q̇ − mgl·sin(q), semi-implicit Euler on exact sub-steps o
 ``ddq[1]`` is the mean acceleration over the last communication step.
 ``fail_at`` [s] ≥ 0: doStep raises (fmi2Error) from then on.
 ``crash_at`` [s] ≥ 0: doStep ends the whole host process with ``os._exit(3)`` (a real crash
-of the Dask worker), but only if the file ``crash_flag`` exists (it is removed first, so
-the crash happens once and a rerun completes).
+of the Dask worker), but only if it can remove the file ``crash_flag`` (atomic, so exactly
+one run crashes per flag file and a rerun completes).
 """
 
 import math
@@ -46,10 +46,13 @@ class SweepJoint(Fmi2Slave):
     def do_step(self, current_time, step_size):
         if 0.0 <= self.fail_at <= current_time:
             raise RuntimeError(f"SweepJoint failed on purpose at t = {current_time}")
-        if 0.0 <= self.crash_at <= current_time and self.crash_flag \
-                and os.path.exists(self.crash_flag):
-            os.remove(self.crash_flag)
-            os._exit(3)
+        if 0.0 <= self.crash_at <= current_time and self.crash_flag:
+            try:
+                os.remove(self.crash_flag)  # atomic: one process wins the flag
+            except FileNotFoundError:
+                pass
+            else:
+                os._exit(3)
         n_sub = max(1, math.ceil(step_size / 1e-4 - 1e-9))
         dt = step_size / n_sub
         dq_start = self.dq
