@@ -27,9 +27,12 @@ from controller import KINDS, OVERRIDE_KEYS, make_config
 from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
 from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
+from controller.stabilizer.config import StabilizerConfig
 from orchestrator.master import ALGORITHMS
 from orchestrator.scenario import load_scenario, scenario_from_mapping
 from orchestrator.scenario.config import BASES, SECTIONS
+from orchestrator.sweep import sweep_spec_from_mapping
+from orchestrator.sweep.distributions import draw_column
 
 FUZZ = settings(max_examples=200, deadline=5000, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -405,3 +408,77 @@ def test_scenario_toml_garbage(text: str) -> None:
             check_scenario(sc)
         except ConfigError as err:
             assert str(err).startswith(str(path)) and "\n" not in str(err).strip()
+
+
+STAB_DEFAULTS = {f.name: f.default for f in dataclasses.fields(StabilizerConfig)}
+
+
+@FUZZ
+@example(table={"K1": 10**400})
+@example(table={"bad\nkey": 1.0})
+@given(table=st.fixed_dictionaries(
+    {}, optional={k: mostly(near(v) if not isinstance(v, bool) else st.booleans(), WILD)
+                  for k, v in STAB_DEFAULTS.items()}))
+def test_stabilizer_from_mapping(table: dict[str, Any]) -> None:
+    """StabilizerConfig.from_mapping (the [stabilizer] section): a config or a ConfigError."""
+    try:
+        with bounded():
+            cfg = StabilizerConfig.from_mapping(table)
+    except ConfigError as err:
+        assert err.key.startswith("stabilizer") and "\n" not in str(err).strip()
+    else:
+        for name, default in STAB_DEFAULTS.items():
+            value = getattr(cfg, name)
+            assert type(value) is type(default) or (type(default) is float
+                                                    and type(value) is float), name
+            assert not isinstance(value, float) or math.isfinite(value), name
+
+
+SWEEP_PATHS = st.one_of(st.sampled_from(["gait.steps", "plant.parameters.payload_mass",
+                                         "controller.type", "disturbance.push_force",
+                                         "master.step", "a..b", ".x", "x", "a.b."]),
+                        st.text(max_size=10))
+GRID_VALUES = st.one_of(
+    st.lists(SCALARS, min_size=0, max_size=4),
+    st.fixed_dictionaries({"start": st.one_of(near(0.0), HUGE), "stop": near(1.0),
+                           "num": st.one_of(st.integers(-1, 6), st.just(10**12))}),
+    WILD)
+DISTRIBUTIONS = st.one_of(
+    st.builds(lambda kind, a, b: {kind: [a, b]},
+              st.sampled_from(["uniform", "normal", "integers", "choice", "beta"]),
+              st.one_of(near(1.0), HUGE, st.just(-1e308)), st.one_of(near(5.0), st.just(1e300))),
+    st.fixed_dictionaries({"normal": st.lists(near(1.0), max_size=3)},
+                          optional={"min": near(0.0), "max": near(2.0)}),
+    WILD)
+SPECS = st.fixed_dictionaries({}, optional={
+    "base": mostly(st.just("missing.toml"), PATHS),
+    "results": st.sampled_from(["summary", "all", "none"]),
+    "set": st.dictionaries(SWEEP_PATHS, WILD, max_size=2),
+    "grid": st.dictionaries(SWEEP_PATHS, GRID_VALUES, max_size=2),
+    "random": st.tuples(st.dictionaries(SWEEP_PATHS, DISTRIBUTIONS, max_size=2),
+                        st.fixed_dictionaries({}, optional={
+                            "count": st.one_of(st.integers(-1, 5), HUGE),
+                            "seed": st.one_of(st.integers(-1, 5), HUGE)})).map(
+        lambda parts: {**parts[0], **parts[1]}),
+    "plot": st.dictionaries(st.sampled_from(["x", "group", "y"]), SWEEP_PATHS, max_size=2),
+})
+
+
+@settings(FUZZ, max_examples=150)
+@example(spec={"grid": {"gait.steps": {"start": 0.0, "stop": 1.0, "num": 10**12}}})
+@example(spec={"grid": {"gait.steps": {"start": 10**400, "stop": 1.0, "num": 2}}})
+@example(spec={"base": "~nosuchuser/s.toml"})
+@example(spec={"random": {"count": 2, "gait.steps": {"integers": [0, 1e300]}}})
+@given(spec=SPECS)
+def test_sweep_spec_from_mapping(spec: dict[str, Any]) -> None:
+    """sweep_spec_from_mapping on random specs: a drawable spec or a ConfigError, quickly."""
+    with tempfile.TemporaryDirectory() as work:
+        try:
+            with bounded():
+                sweep = sweep_spec_from_mapping(spec, base_dir=Path(work))
+                draws = [draw_column(d, sweep.seed, 3) for d in sweep.random]
+        except ConfigError as err:
+            assert "\n" not in str(err).strip()
+        else:
+            assert sweep.n_runs >= 1 and sweep.count >= 1
+            assert all(len(column) == 3 for column in draws)
