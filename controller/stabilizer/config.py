@@ -54,6 +54,13 @@ class StabilizerConfig:
         through the following double support, so that it takes the load [m].
     T_landing : float
         Duration of the ramps into and out of the landing depth [s].
+    reanchor : bool
+        Move the footprints (and the hip) to where the feet actually landed, measured by
+        the nominal FK; keeps double support free of internal forces from landing errors.
+    T_reanchor : float
+        Time constant with which a swinging foot's shift follows the stance foot's [s].
+    max_reanchor : float
+        Bound on each footprint shift per axis [m].
     f_min : float
         Vertical foot force below which a foot is not regulated [N].
     T_vel : float
@@ -61,7 +68,7 @@ class StabilizerConfig:
     """
 
     enabled: bool = True
-    replan_com: bool = True
+    replan_com: bool = False
     preview_horizon: float = 1.6  # [s]
     zmp_inset_y: float = 0.0  # [m]
     com_iterations: int = 3
@@ -75,6 +82,9 @@ class StabilizerConfig:
     T_pelvis: float = 0.0  # [s]
     landing_depth: float = 0.0  # [m]
     T_landing: float = 0.05  # [s]
+    reanchor: bool = True
+    T_reanchor: float = 0.2  # [s]
+    max_reanchor: float = 0.15  # [m]
     f_min: float = 50.0  # [N]
     T_vel: float = 0.02  # [s]
 
@@ -82,7 +92,7 @@ class StabilizerConfig:
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
             key = f"stabilizer.{f.name}"
-            if f.name in ("enabled", "replan_com"):
+            if f.name in ("enabled", "replan_com", "reanchor"):
                 if not isinstance(v, bool):
                     raise ConfigError(key, f"must be true or false, got {v!r}")
                 continue
@@ -93,7 +103,8 @@ class StabilizerConfig:
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise ConfigError(key, f"must be a finite number, got {v!r}")
             object.__setattr__(self, f.name, float(v))
-            if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset") and v <= 0:
+            if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset",
+                          "T_reanchor", "max_reanchor") and v <= 0:
                 raise ConfigError(key, f"must be > 0, got {v}")
             if f.name in ("K1", "K2", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
                           "landing_depth", "T_landing") and v < 0:

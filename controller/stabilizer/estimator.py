@@ -63,6 +63,8 @@ class ComEstimator:
         self.R_left_model = np.eye(3)
         self.R_feet = (np.eye(3), np.eye(3))
         """World rotations of the right and left foot from the last :meth:`estimate`."""
+        self.feet_vector = np.zeros(3)
+        """Left ankle minus right ankle in world axes [m] from the last :meth:`estimate`."""
 
     def shape(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
         """Model CoM, left ankle and pelvis rotation with the right foot flat at the origin.
@@ -100,6 +102,7 @@ class ComEstimator:
         com, a_left, R_model = self.shape(q)
         R = rpy_matrix(*pelvis_rpy) @ R_model.T  # model (right foot flat) -> world
         self.R_feet = (R, R @ self.R_left_model)  # world rotations of the right, left foot
+        self.feet_vector = R @ a_left  # left ankle minus right ankle, world axes [m]
         w_r, w_l = max(weights[0], 0.0), max(weights[1], 0.0)
         if w_r + w_l <= 0.0:
             w_r = w_l = 1.0

@@ -83,6 +83,7 @@ class Stabilizer:
                      0.5 * params.foot_width - m)
         self._idx = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS])
         self._c_off = 0.5 * (params.l_ff - params.l_fb)
+        self._half = np.array([0.0, 0.5 * params.l_1, 0.0])
         self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
         self.reset()
 
@@ -90,6 +91,9 @@ class Stabilizer:
         """Zero the ankle offsets and the CoM-rate filter."""
         self.offset = np.zeros((2, 2))  # [foot, (pitch, roll)] [rad]
         self.hip_offset = np.zeros((2, 2))  # [leg, (pitch, roll)] [rad]
+        self.foot_shift = np.zeros((2, 2))  # [foot, (x, y)] re-anchored footprints [m]
+        self.hip_shift = np.zeros(2)  # [m]
+        self._loaded = np.array([True, True])
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
@@ -121,14 +125,21 @@ class Stabilizer:
         if not self.config.enabled:
             return q_ref, dq_ref, ddq_ref
         cfg, dt = self.config, self.dt
-        ankles = (self._ankles[0][k], self._ankles[1][k])
+        plan_ankles = (self._ankles[0][k], self._ankles[1][k])
+        sh = self.foot_shift
+        ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
         c = self._est.estimate(q, pelvis_rpy, ankles, F_z)
+        if cfg.reanchor:
+            q_ref = self._reanchor(k, F_z, ankles, q_ref)
+            ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
+                      plan_ankles[1] + np.append(sh[1], 0.0))
         if self._c_last is not None:
             a = dt / (cfg.T_vel + dt)
             self.dcom += a * ((c - self._c_last) / dt - self.dcom)
         self._c_last = c
         self.com = c
-        p = (r.zmp[k] + cfg.K1 * (c[:2] - r.com[k, :2])
+        zmp_ref = r.zmp[k] + self.hip_shift
+        p = (zmp_ref + cfg.K1 * (c[:2] - r.com[k, :2] - self.hip_shift)
              + cfg.K2 * (self.dcom[:2] - r.dcom[k, :2]))
         self.zmp_target = p
         x0, x1, y0, y1 = self._box
@@ -137,7 +148,7 @@ class Stabilizer:
             if F_z[f] > cfg.f_min:
                 a = ankles[f]
                 # the foot's own share: its sole centre moved by the ZMP-target correction
-                want = np.array([a[0] + self._c_off, a[1]]) + (p - r.zmp[k])
+                want = np.array([a[0] + self._c_off, a[1]]) + (p - zmp_ref)
                 target = np.array([a[0] + np.clip(want[0] - a[0], x0, x1),
                                    a[1] + np.clip(want[1] - a[1], y0, y1)])
                 rate[f] = ANKLE_SIGN[f] * cfg.k_ankle * F_z[f] * (np.asarray(cop[f]) - target)
@@ -169,3 +180,46 @@ class Stabilizer:
         q_ref[self._hip_idx.ravel()] += new_h.ravel()
         dq_ref[self._hip_idx.ravel()] += h_rate.ravel()
         return q_ref, dq_ref, ddq_ref
+
+    def _reanchor(self, k: int, F_z: tuple[float, float],
+                  ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
+                  q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Move the footprints to where the feet landed; shift the joint reference to match.
+
+        At a touchdown (a foot's load rises above ``f_min`` while the other foot is loaded)
+        the landing foot's shift takes the difference between the measured foot-to-foot
+        vector (nominal FK with the pelvis attitude, :attr:`ComEstimator.feet_vector`) and
+        the referenced one. A swinging foot's shift relaxes towards the stance foot's
+        (``T_reanchor``), so the next step keeps its planned length; the hip follows the
+        feet, weighted by where the ZMP reference lies between them. The joint reference
+        gets the difference of the leg IK (Eq. 2-3) with and without the shifts.
+        """
+        from controller.gait.kinematics import leg_ik
+        cfg, dt, r = self.config, self.dt, self.ref
+        sh = self.foot_shift
+        loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
+        for f in (0, 1):
+            if loaded[f] and not self._loaded[f] and loaded[1 - f]:
+                err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2]
+                sh[f] += err if f == 1 else -err
+        swing = ~r.plan.stance_flags[k]
+        for f in (0, 1):
+            if swing[f] and not loaded[f]:
+                sh[f] += (sh[1 - f] - sh[f]) * dt / cfg.T_reanchor
+        np.clip(sh, -cfg.max_reanchor, cfg.max_reanchor, out=sh)
+        self._loaded = loaded
+        c_r = r.plan.ankle_right[k, :2]
+        c_l = r.plan.ankle_left[k, :2]
+        d = c_l - c_r
+        w = float(np.clip(np.dot(r.zmp[k] - c_r, d) / max(float(np.dot(d, d)), 1e-12),
+                          0.0, 1.0))
+        self.hip_shift = (1.0 - w) * sh[0] + w * sh[1]
+        if not np.any(sh):
+            return q_ref
+        hip = r.hip[k]
+        a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
+        hs = np.append(self.hip_shift, 0.0)
+        q0 = leg_ik(self.params, hip - self._half, hip + self._half, a_r, a_l)
+        q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
+                    a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
+        return q_ref + (q1 - q0)
