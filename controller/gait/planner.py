@@ -16,6 +16,9 @@ attribute          shape      meaning [unit]
 ``com, dcom``      (N, 3)     whole-body CoM [m] and its velocity [m/s]
 ``zmp``            (N, 2)     planned multi-mass ZMP, Eq. (7)-(8) [m]
 ``margin``         (N,)       signed ZMP distance to the support polygon's edge [m]
+``foot_pitch``     (N, 2)     toe-down pitch of the right / left foot in its leg's plane
+                              [rad] (0 on flat ground; pass to ``leg_ik`` as
+                              ``pitch_right`` / ``pitch_left`` when re-solving the IK)
 ``phase``          (N,)       0 double support / standing, 1 right stance (left swing),
                               2 left stance (right swing)
 ``stance_flags``   (N, 2)     bool, foot on the ground: column 0 right, 1 left
@@ -115,6 +118,7 @@ class GaitPlan:
     dcom: NDArray[np.float64]
     zmp: NDArray[np.float64]
     margin: NDArray[np.float64]
+    foot_pitch: NDArray[np.float64]
     phase: NDArray[np.int64]
     stance_flags: NDArray[np.bool_]
     polygon_index: NDArray[np.int64]
@@ -248,8 +252,8 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
                ankle_trajectory(config, params, timeline, "left", tt))
         pitch = (foot_pitch(config, timeline, "right", tt),
                  foot_pitch(config, timeline, "left", tt))
-        states.append((ank, kinematic_state(config, params, knots, ank, tt, pitch)))
-    (a_r, a_l), (hip, q, com0) = states[1]
+        states.append((ank, kinematic_state(config, params, knots, ank, tt, pitch), pitch))
+    (a_r, a_l), (hip, q, com0), _ = states[1]
     qm, qp = states[0][1][1], states[2][1][1]
     support = support_of(config, params, timeline, t)
     zmp, margin = zmp_and_margin(params, support, tuple(s[1][2] for s in states), H_DIFF)
@@ -269,6 +273,7 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
         config=config, t=t, q=q, dq=(qp - qm) / (2 * H_DIFF),
         ddq=(qp - 2.0 * q + qm) / (H_DIFF * H_DIFF), ankle_right=a_r, ankle_left=a_l,
         hip=hip, com=com, dcom=(comp - comm) / (2 * H_DIFF), zmp=zmp, margin=margin,
+        foot_pitch=np.stack(states[1][2], axis=-1),
         phase=support.phase, stance_flags=support.stance_flags,
         polygon_index=support.polygon_index, polygons=support.polygons,
         footsteps=tuple(steps), n_steps=len(timeline.swings), J=J_s + J_d, J_s=J_s, J_d=J_d)

@@ -162,3 +162,12 @@ def test_any_number_of_steps_keeps_the_margin(steps):
     plan = plan_gait(default_config("flat", steps=steps, dt=0.002))
     assert plan.n_steps == steps + 2
     assert plan.min_zmp_margin >= 0.01
+
+
+@pytest.mark.parametrize("name", ["flat", "stairs"])
+def test_foot_pitch_attribute_matches_q(name, request):
+    """plan.foot_pitch equals the pitches encoded in q (foot_pitches), 0 on flat ground."""
+    plan = request.getfixturevalue(name)
+    assert np.allclose(plan.foot_pitch, np.stack(foot_pitches(plan.q), axis=-1), atol=1e-12)
+    if name == "flat":
+        assert np.all(plan.foot_pitch == 0.0)
