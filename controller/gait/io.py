@@ -3,7 +3,7 @@
 CSV columns (SI units, header names carry them):
 ``t_s``, ``ankle_right_{x,y,z}_m``, ``ankle_left_{x,y,z}_m``, ``hip_{x,y,z}_m``,
 ``com_{x,y,z}_m``, ``q{i}_rad``, ``dq{i}_rad_s``, ``ddq{i}_rad_s2`` (i = 1..10, Table 1),
-``zmp_{x,y}_m``, ``margin_m``, ``phase`` (0 double support, 1 right stance, 2 left stance),
+``zmp_{x,y}_m``, ``margin_m``, ``foot_pitch_{right,left}_rad`` (toe-down, stairs), ``phase`` (0 double support, 1 right stance, 2 left stance),
 ``stance_right``, ``stance_left`` (0/1).
 """
 
@@ -28,7 +28,8 @@ def csv_columns() -> list[str]:
     cols += [f"q{i}_rad" for i in range(1, 11)]
     cols += [f"dq{i}_rad_s" for i in range(1, 11)]
     cols += [f"ddq{i}_rad_s2" for i in range(1, 11)]
-    cols += ["zmp_x_m", "zmp_y_m", "margin_m", "phase", "stance_right", "stance_left"]
+    cols += ["zmp_x_m", "zmp_y_m", "margin_m", "foot_pitch_right_rad", "foot_pitch_left_rad",
+             "phase", "stance_right", "stance_left"]
     return cols
 
 
@@ -36,7 +37,8 @@ def write_plan_csv(plan: GaitPlan, path: str | Path) -> Path:
     """Write every sample of ``plan`` to ``path`` (CSV with a header row)."""
     path = Path(path)
     data = np.column_stack([plan.t, plan.ankle_right, plan.ankle_left, plan.hip, plan.com,
-                            plan.q, plan.dq, plan.ddq, plan.zmp, plan.margin, plan.phase,
+                            plan.q, plan.dq, plan.ddq, plan.zmp, plan.margin, plan.foot_pitch,
+                            plan.phase,
                             plan.stance_flags.astype(int)])
     fmt = ["%.4f"] + ["%.7f"] * (data.shape[1] - 4) + ["%d", "%d", "%d"]
     np.savetxt(path, data, delimiter=",", header=",".join(csv_columns()), comments="",
