@@ -28,7 +28,9 @@ def register(subparsers: Any) -> None:
                               "figures", description=__doc__.splitlines()[0])
     p.add_argument("--config", type=Path, help="TOML file with a [gait] table")
     p.add_argument("--terrain", choices=("flat", "stairs"), help="terrain (default flat)")
-    p.add_argument("--steps", type=int, help=f"full walking steps (default {DEFAULT_STEPS})")
+    p.add_argument("--steps", type=int,
+                   help=f"full walking steps on flat ground (default {DEFAULT_STEPS}); "
+                        "on stairs the footprints follow the stairs")
     p.add_argument("--optimize", action="store_true",
                    help="optimise x_sd, x_ed, y_sd, y_ed by differential evolution first")
     p.add_argument("--seed", type=int, default=0, help="optimiser seed (default 0)")
