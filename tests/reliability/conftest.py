@@ -66,7 +66,7 @@ def run_cli(args: list[str], work: Path, *, timeout: float = 300.0, **env: str) 
     tmp = work / "tmp"
     proc = subprocess.run([sys.executable, "-m", "orchestrator.cli", *args, "--out", str(out)],
                           cwd=work, env=cli_env(tmp, **env), capture_output=True, text=True,
-                          timeout=timeout)
+                          timeout=timeout, check=False)
     return CliRun(proc.returncode, proc.stdout, proc.stderr, out, tmp)
 
 

@@ -21,7 +21,7 @@ import time
 from collections import Counter
 from pathlib import Path
 
-__all__ = ["rss_bytes", "long_run", "instance_cycles"]
+__all__ = ["instance_cycles", "long_run", "rss_bytes"]
 
 
 def rss_bytes() -> int:
@@ -41,7 +41,7 @@ def long_run(fmu: str, steps: int, out: str) -> dict:
                                     "output": {"dir": out, "figures": False}})
     checkpoints: list[tuple[float, int, int]] = []  # (t [s], done steps, RSS [bytes])
     h = scenario.master.step
-    every = int(round(10.0 / h))
+    every = round(10.0 / h)
 
     def progress(done: int, total: int) -> None:
         if done % every == 0:

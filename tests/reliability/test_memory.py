@@ -21,7 +21,7 @@ LONG_STEPS = 145  # the planned walk then lasts 120.04 s (0.8 s per step + start
 def _probe(tmp_path, *args: str) -> dict:
     r = subprocess.run([sys.executable, "-m", "tests.reliability.memory_probe", *args],
                        cwd=REPO, env=cli_env(tmp_path / "tmp"), capture_output=True,
-                       text=True, timeout=900)
+                       text=True, timeout=900, check=False)
     assert r.returncode == 0, r.stderr[-3000:]
     return json.loads(r.stdout.strip().splitlines()[-1])
 
@@ -36,7 +36,7 @@ def test_120_s_run_grows_only_by_the_recorded_rows(plant_fmu_path, tmp_path):
     assert d["sim_time_s"] >= 120.0 and d["rows"] == round(d["sim_time_s"] / 1e-3) + 1
     cps = d["checkpoints"]
     assert len(cps) == 12  # every 10 s of simulated time
-    (t0, k0, r0), (t1, k1, r1) = cps[0], cps[-1]
+    (_, k0, r0), (_, k1, r1) = cps[0], cps[-1]
     recorded = (k1 - k0) * d["row_bytes"]  # [bytes] rows written between the checkpoints
     excess = (r1 - r0) - recorded
     assert excess < 8 * MB, f"RSS grew {(r1 - r0) / MB:.1f} MB, rows {recorded / MB:.1f} MB"
