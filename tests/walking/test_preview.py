@@ -39,7 +39,7 @@ def test_preview_com_settles_on_a_held_reference():
 def reference():
     params = ExoParams()
     plan = plan_gait(GaitConfig(), params)
-    return plan, walking_reference(plan, params, StabilizerConfig())
+    return plan, walking_reference(plan, params, StabilizerConfig(replan_com=True))
 
 
 def test_walking_reference_zmp_is_inside_the_support_polygon(reference):
