@@ -16,6 +16,7 @@ from __future__ import annotations
 import ctypes
 import os
 import shutil
+import sys
 import tempfile
 from collections import deque
 from collections.abc import Mapping, Sequence
@@ -282,6 +283,10 @@ class FMUComponent:
             if fmu is not None and os.environ.get("EXOCOSIM_KEEP_FMU_LIBRARY") != "1":
                 fmu.freeLibrary()
             shutil.rmtree(self._dir, ignore_errors=True)
+            # pythonfmu puts resources/ first on sys.path at every instantiation, never
+            # removing it: drop import paths into the deleted files
+            resources = os.path.join(self._dir, "resources")
+            sys.path[:] = [p for p in sys.path if p != resources]
 
 
 def _as_int(value: object) -> int:
