@@ -52,18 +52,20 @@ def cycles(plant_fmu_path, tmp_path_factory) -> dict:
 
 def test_fmu_lifecycles_free_every_plant(cycles):
     """After 100 lifecycles (extract, load, instantiate, 10 steps, terminate, free, unload) no
-    slave instance nor ExoPlant is alive, and RSS grows by < 0.3 MB per lifecycle."""
+    slave instance nor ExoPlant is alive, no import path points into a deleted FMU, and RSS
+    grows by < 0.3 MB per lifecycle."""
     assert cycles["alive"] == {"ExoPlantSlave": 0, "ExoPlant": 0}
+    assert cycles["stale_sys_path"] == 0
     rss = cycles["rss"]
     per_cycle = (rss[-1] - rss[WARM_UP - 1]) / (N_CYCLES - WARM_UP)
     assert per_cycle < 0.3 * MB, f"{per_cycle / MB:.3f} MB per lifecycle"
 
 
 @pytest.mark.xfail(strict=True, reason="pythonfmu 0.7 re-executes the slave module at every "
-                   "fmi2Instantiate and never releases the old class (+ one sys.path entry "
-                   "per instance): ~0.1-0.2 MB per lifecycle; see docs/readme/85-reliability.md")
+                   "fmi2Instantiate and never releases the old class: ~0.1-0.2 MB per "
+                   "lifecycle; see docs/readme/85-reliability.md")
 def test_fmu_lifecycles_grow_memory_by_a_few_mb_at_most(cycles):
     """100 plant FMU lifecycles in one process grow RSS by less than 5 MB after warm-up."""
     rss = cycles["rss"]
     assert rss[-1] - rss[WARM_UP - 1] < 5 * MB, f"{(rss[-1] - rss[WARM_UP - 1]) / MB:.1f} MB"
-    assert cycles["slave_classes"] <= 2 and cycles["stale_sys_path"] == 0
+    assert cycles["slave_classes"] <= 2
