@@ -52,6 +52,14 @@ def comparison_table(summaries: dict[str, dict[str, Any]], joints: int = 5) -> s
         lines.append(f"| {name} | {s.get('status')} | {s.get('steps_completed')} | "
                      f"{_num(s.get('fall_time_s'), '.3f')} | "
                      + " | ".join(_deg(v) for v in rms[:joints]) + " |")
+    if any(s.get("tracking_rms_error_rad") for s in summaries.values()):
+        lines += ["", "Error against the stabiliser's output (what the controller tracked):",
+                  "", "| controller | " + " | ".join(
+                      f"RMS e{i} [deg]" for i in range(1, joints + 1)) + " |",
+                  "|---|" + "---|" * joints]
+        for name, s in summaries.items():
+            tr = s.get("tracking_rms_error_rad") or [None] * joints
+            lines.append(f"| {name} | " + " | ".join(_deg(v) for v in tr[:joints]) + " |")
     lines += ["", "| controller | " + " | ".join(
         f"max e{i} [deg]" for i in range(1, joints + 1)) + " |", "|---|" + "---|" * joints]
     for name, s in summaries.items():

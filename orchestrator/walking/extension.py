@@ -78,7 +78,10 @@ def build(ctx: BuildContext) -> None:
 
 
 def summarize(ctx: PostContext) -> Mapping[str, Any]:
-    """CoM-estimate error against the plant's true CoM (validation only) [m]."""
+    """Walking extras: CoM-estimate error against the plant's true CoM (validation only)
+    [m], and the joint tracking error against what the controller was asked to track
+    (the stabiliser's output, which adds the balance offsets to ``reference.q_ref``) [rad].
+    """
     rec = ctx.records
     names = rec.dtype.names or ()
     if "stabilizer.com_est[1]" not in names or "plant.com[1]" not in names or len(rec) == 0:
@@ -86,8 +89,15 @@ def summarize(ctx: PostContext) -> Mapping[str, Any]:
     est = np.column_stack([rec[f"stabilizer.com_est[{i}]"] for i in (1, 2, 3)])
     true = np.column_stack([rec[f"plant.com[{i}]"] for i in (1, 2, 3)])
     err = np.linalg.norm(est - true, axis=1)
-    return {"com_estimate_rms_error_m": float(np.sqrt(np.mean(err ** 2))),
-            "com_estimate_max_error_m": float(err.max())}
+    out: dict[str, Any] = {"com_estimate_rms_error_m": float(np.sqrt(np.mean(err ** 2))),
+                           "com_estimate_max_error_m": float(err.max())}
+    if all(f"stabilizer.q_ref[{i}]" in names and f"plant.q[{i}]" in names
+           for i in range(1, 11)):
+        e = np.column_stack([rec[f"stabilizer.q_ref[{i}]"] - rec[f"plant.q[{i}]"]
+                             for i in range(1, 11)])
+        out["tracking_rms_error_rad"] = [float(v) for v in np.sqrt(np.mean(e ** 2, axis=0))]
+        out["tracking_max_error_rad"] = [float(v) for v in np.max(np.abs(e), axis=0)]
+    return out
 
 
 def postprocess(ctx: PostContext) -> None:
