@@ -111,17 +111,24 @@ class Recorder:
 def write_csv(path: str | os.PathLike[str], records: np.ndarray) -> Path:
     """Write a structured array as CSV with a header line; returns the path.
 
-    Reals use ``repr`` (exact round trip), integer fields plain integers.
+    Reals use ``repr`` (exact round trip), integer fields plain integers. The rows go to
+    ``<path>.part`` first, which then replaces ``path``: an interrupted write never leaves
+    a truncated file under the final name.
     """
     path = Path(path)
     names = list(records.dtype.names or ())
     is_float = [records.dtype[n].kind == "f" for n in names]
     cols = [records[n].tolist() for n in names]
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        fh.write(",".join(_quote(n) for n in names) + "\n")
-        fmt = [repr if f else str for f in is_float]
-        fh.writelines(",".join([f(v) for f, v in zip(fmt, row)]) + "\n"
-                      for row in zip(*cols))
+    part = path.with_name(path.name + ".part")
+    try:
+        with open(part, "w", newline="", encoding="utf-8") as fh:
+            fh.write(",".join(_quote(n) for n in names) + "\n")
+            fmt = [repr if f else str for f in is_float]
+            fh.writelines(",".join([f(v) for f, v in zip(fmt, row)]) + "\n"
+                          for row in zip(*cols))
+        os.replace(part, path)
+    finally:
+        part.unlink(missing_ok=True)
     return path
 
 

@@ -96,17 +96,19 @@ def run(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(args.config, scenario_overrides(args))
     bar, update = _progress_bar("exocosim run")
-    try:
-        with deferred_interrupts() as stop:
+    with deferred_interrupts() as stop:
+        try:
             sr = run_scenario(scenario, progress=update, stop_request=stop)
-    finally:
-        if bar is not None:
-            bar.close()
-    out = write_outputs(sr)
+        finally:
+            if bar is not None:
+                bar.close()
+        out = write_outputs(sr)  # a signal now waits until the files are complete
     s = sr.summary
     print(f"{s['status']}: {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
           f"({s['n_comm_steps']} steps) -> {out}")
     if s["status"] == "fallen":
         raise RuntimeError(sr.result.reason)
     raise_for_result(sr.result)
+    if stop.requested:  # the signal came while the outputs were being written
+        raise KeyboardInterrupt
     return 0

@@ -56,10 +56,12 @@ def run(args: argparse.Namespace) -> int:
         result = simulate_single_fmu(args.fmu, stop_time=args.stop, step=args.step,
                                      start_values=dict(args.start), record=args.record,
                                      algorithm=args.algorithm, stop_request=stop)
-    summary = {"status": result.status, "reason": result.reason, "fmu": str(args.fmu),
-               "comm_step_s": result.comm_step,
-               "n_comm_steps": result.n_steps, "sim_time_s": result.end_time,
-               "wall_time_s": result.wall_time}
-    write_run_outputs(args.out, result, summary)
+        summary = {"status": result.status, "reason": result.reason, "fmu": str(args.fmu),
+                   "comm_step_s": result.comm_step,
+                   "n_comm_steps": result.n_steps, "sim_time_s": result.end_time,
+                   "wall_time_s": result.wall_time}
+        write_run_outputs(args.out, result, summary)  # a signal waits for complete files
     raise_for_result(result)
+    if stop.requested:  # the signal came while the outputs were being written
+        raise KeyboardInterrupt
     return 0
