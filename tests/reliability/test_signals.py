@@ -45,3 +45,30 @@ def test_signal_mid_run_keeps_partial_results(plant_fmu_path, tmp_path, sig):
     np.testing.assert_array_equal(rec["time"], k * 1e-3)  # [s] exact grid, no gap
     assert s["sim_time_s"] == rec["time"][-1]
     assert list(tmp.glob("exocosim-fmu-*")) == []  # freed
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_while_writing_keeps_complete_files(plant_fmu_path, tmp_path, sig):
+    """A signal while results.csv of a completed 20 s run is being written: the writing
+    finishes (all 20 001 rows, summary completed, no .part file left), then exit 130."""
+    out, tmp = tmp_path / "out", tmp_path / "tmp"
+    toml = tmp_path / "exo.toml"
+    toml.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nbase = "fixed"\n'
+                    "[master]\nstop_time = 20.0\n[output]\nfigures = false\n")
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", "--config",
+                             str(toml), "--out", str(out)], cwd=tmp_path, env=cli_env(tmp),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    part = out / "results.csv.part"
+    deadline = time.monotonic() + 300.0
+    while not part.exists():
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.002)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert err.strip() == "exocosim: interrupted"
+    assert not part.exists()
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "completed"
+    rec = read_csv(out / "results.csv")
+    np.testing.assert_array_equal(rec["time"], np.arange(20_001) * 1e-3)
