@@ -131,3 +131,13 @@ def test_fmi2error_from_a_c_fmu_frees_without_terminate(error_at_fmu, tmp_path):
     rec = run.records
     assert rec["time"][-1] == 0.3 and len(rec) == 301
     assert marker.read_text().splitlines() == ["initialized", "error 0.300000", "free"]
+
+
+def test_invalid_plant_parameter_fails_initialisation_naming_it(plant_fmu_path, tmp_path):
+    """body_mass = -1 passes to the FMU, which refuses it in fmi2ExitInitializationMode:
+    exit 1, one line naming body_mass, status error, a header-only results.csv."""
+    run = _simulate_plant(tmp_path, plant_fmu_path, ["body_mass=-1"])
+    err = assert_one_line_failure(run)
+    assert "fmi2ExitInitializationMode" in err and "body_mass = -1.0: must be > 0" in err
+    assert run.summary["status"] == "error" and run.summary["n_comm_steps"] == 0
+    assert (run.out / "results.csv").read_text().count("\n") == 1  # the header
