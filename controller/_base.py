@@ -75,7 +75,7 @@ class LawBase:
         bad = np.flatnonzero(~np.isfinite(u))
         if bad.size:  # only reachable through overflow of huge but finite inputs
             j = int(bad[0])
-            raise ControllerError(f"torque u[{j + 1}] = {u[j]!r} is not finite",
+            raise ControllerError(f"torque u[{j + 1}] = {float(u[j])!r} is not finite",
                                   time=inp.t, joint=j + 1)
         self._t_last = inp.t
         self.u_last = u

@@ -116,6 +116,6 @@ def check_joint_array(name: str, value: object, n: int, t: float,
         bad = np.flatnonzero(~np.isfinite(arr))
         if bad.size:
             j = int(bad[0])
-            raise ControllerError(f"{name}[{j + 1}] = {arr[j]!r} is not finite",
+            raise ControllerError(f"{name}[{j + 1}] = {float(arr[j])!r} is not finite",
                                   time=t, joint=j + 1)
     return arr
