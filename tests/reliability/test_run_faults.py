@@ -46,9 +46,10 @@ def fault_free(faulty_fmu, tmp_path_factory) -> CliRun:
                   "Faulty: fmi2Error on purpose"], 0.3, False),
     ("discard_at", ["plant: fmi2DoStep returned fmi2Discard at t = 0.300000 s"], 0.3, True),
     # NaN output at t = 0.301 s: the controller refuses it before the row is recorded
-    ("nan_at", ["controller at t = 0.301000 s", "y[1]", "not finite"], 0.3, True),
+    ("nan_at", ["controller at t = 0.301000 s", "y[1] = nan is not finite"], 0.3, True),
     # finite but huge outputs: the control law overflows to a non-finite torque
-    ("huge_at", ["controller at t = 0.301000 s", "torque u[1]", "not finite"], 0.3, True),
+    ("huge_at", ["controller at t = 0.301000 s", "torque u[1] = nan is not finite"], 0.3,
+     True),
 ], ids=["fmi2Error", "fmi2Discard", "controller-raises", "non-finite-torque"])
 def test_fault_stops_run_with_partial_results(faulty_fmu, fault_free, tmp_path, parameter,
                                               needles, last_row, terminated):
@@ -113,7 +114,7 @@ def test_non_finite_torque_input_is_refused_by_the_plant(plant_fmu_path, tmp_pat
     """A NaN torque given to ExoPlant: the first doStep fails naming tau[3]; row t = 0 kept."""
     run = _simulate_plant(tmp_path, plant_fmu_path, ["tau[3]=nan"])
     err = assert_one_line_failure(run)
-    assert "tau[3]" in err and "not finite" in err
+    assert "tau[3] = nan at t = 0.000000 s is not finite" in err
     assert run.summary["status"] == "error" and "tau[3]" in run.summary["reason"]
     rec = run.records
     assert len(rec) == 1 and rec["time"][0] == 0.0
