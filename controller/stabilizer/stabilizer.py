@@ -84,6 +84,11 @@ class Stabilizer:
         self._idx = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS])
         self._c_off = 0.5 * (params.l_ff - params.l_fb)
         self._half = np.array([0.0, 0.5 * params.l_1, 0.0])
+        from controller.gait.kinematics import leg_ik
+        # the leg IK of the unshifted reference, once for all samples (re-anchoring adds
+        # the difference to the shifted IK, so planned foot pitch etc. are kept)
+        self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
+                            plan.ankle_right, plan.ankle_left)
         self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
         self.reset()
 
@@ -189,8 +194,9 @@ class Stabilizer:
         At a touchdown (a foot's load rises above ``f_min`` while the other foot is loaded)
         the landing foot's shift takes the difference between the measured foot-to-foot
         vector (nominal FK with the pelvis attitude, :attr:`ComEstimator.feet_vector`) and
-        the referenced one. A swinging foot's shift relaxes towards the stance foot's
-        (``T_reanchor``), so the next step keeps its planned length; the hip follows the
+        the referenced one. A swinging foot's shift relaxes (``T_reanchor``) towards the
+        stance foot's on flat ground, so the next step keeps its planned length, and
+        towards zero on stairs, whose treads are fixed in the world; the hip follows the
         feet, weighted by where the ZMP reference lies between them. The joint reference
         gets the difference of the leg IK (Eq. 2-3) with and without the shifts.
         """
@@ -203,9 +209,13 @@ class Stabilizer:
                 err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2]
                 sh[f] += err if f == 1 else -err
         swing = ~r.plan.stance_flags[k]
+        stairs = r.plan.config.terrain == "stairs"
         for f in (0, 1):
             if swing[f] and not loaded[f]:
-                sh[f] += (sh[1 - f] - sh[f]) * dt / cfg.T_reanchor
+                # flat: keep the step length from the stance foot; stairs: the treads are
+                # fixed in the world, so the swing foot goes back to its planned footprint
+                target = np.zeros(2) if stairs else sh[1 - f]
+                sh[f] += (target - sh[f]) * dt / cfg.T_reanchor
         np.clip(sh, -cfg.max_reanchor, cfg.max_reanchor, out=sh)
         self._loaded = loaded
         c_r = r.plan.ankle_right[k, :2]
@@ -219,7 +229,6 @@ class Stabilizer:
         hip = r.hip[k]
         a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
         hs = np.append(self.hip_shift, 0.0)
-        q0 = leg_ik(self.params, hip - self._half, hip + self._half, a_r, a_l)
         q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
                     a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
-        return q_ref + (q1 - q0)
+        return q_ref + (q1 - self._q_ik[k])
