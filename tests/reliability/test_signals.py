@@ -38,7 +38,7 @@ def test_signal_mid_run_keeps_partial_results(plant_fmu_path, tmp_path, sig):
     assert proc.returncode == 130, err
     assert "Traceback" not in err and err.strip() == "exocosim: interrupted"
     s = json.loads((out / "summary.json").read_text())
-    assert s["status"] == "interrupted" and "interrupted" in s["reason"]
+    assert s["status"] == "interrupted" and f"interrupted by {sig.name}" in s["reason"]
     rec = read_csv(out / "results.csv")
     k = np.arange(len(rec))
     assert 1 <= len(rec) < 60_001
@@ -72,3 +72,29 @@ def test_signal_while_writing_keeps_complete_files(plant_fmu_path, tmp_path, sig
     assert s["status"] == "completed"
     rec = read_csv(out / "results.csv")
     np.testing.assert_array_equal(rec["time"], np.arange(20_001) * 1e-3)
+
+
+def test_sigterm_mid_simulate_keeps_partial_results(plant_fmu_path, tmp_path):
+    """SIGTERM 2 s into a 600 s ``exocosim simulate ExoPlant.fmu``: exit 130, status
+    interrupted, rows on the exact grid up to the signal, FMU freed."""
+    out, tmp = tmp_path / "out", tmp_path / "tmp"
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "simulate",
+                             str(plant_fmu_path), "--stop", "600", "--step", "0.001",
+                             "--record", "q[*]", "--out", str(out)], cwd=tmp_path,
+                            env=cli_env(tmp), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    deadline = time.monotonic() + 120.0
+    while not list(tmp.glob("exocosim-fmu-*")) and time.monotonic() < deadline:
+        assert proc.poll() is None, proc.communicate()[1]
+        time.sleep(0.05)
+    time.sleep(2.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert err.strip() == "exocosim: interrupted"
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "interrupted" and "SIGTERM" in s["reason"]
+    rec = read_csv(out / "results.csv")
+    assert 1 < len(rec) < 600_001
+    np.testing.assert_array_equal(rec["time"], np.arange(len(rec)) * 1e-3)
+    assert list(tmp.glob("exocosim-fmu-*")) == []
