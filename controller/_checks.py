@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 
 from controller.errors import ConfigError, ControllerError
 
-__all__ = ["check_joint_array", "joint_tuple", "positive_number"]
+__all__ = ["as_float", "check_joint_array", "joint_tuple", "positive_number"]
 
 
 def joint_tuple(key: str, value: object, n: int | None, *, lower: float = 0.0,
@@ -53,7 +53,7 @@ def joint_tuple(key: str, value: object, n: int | None, *, lower: float = 0.0,
     for j, v in enumerate(value, start=1):
         if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
             raise ConfigError(f"controller.{key}[{j}]", f"must be a number, got {v!r}")
-        f = float(v)
+        f = as_float(f"controller.{key}[{j}]", v)
         if math.isnan(f) or (math.isinf(f) and not (allow_inf and f > 0)):
             raise ConfigError(f"controller.{key}[{j}]", f"must be finite, got {f!r}")
         if f < lower or (strict and f <= lower):
@@ -68,6 +68,14 @@ def joint_tuple(key: str, value: object, n: int | None, *, lower: float = 0.0,
     return tuple(out)
 
 
+def as_float(key: str, value: object) -> float:
+    """Return a number as a float; an int too large for a float is a ConfigError on ``key``."""
+    try:
+        return float(value)  # type: ignore[arg-type]
+    except OverflowError:
+        raise ConfigError(key, f"number too large, got {value!r}") from None
+
+
 def positive_number(key: str, value: object) -> float:
     """Return ``value`` as a float after checking it is a finite number > 0.
 
@@ -78,7 +86,7 @@ def positive_number(key: str, value: object) -> float:
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ConfigError(f"controller.{key}", f"must be a number, got {value!r}")
-    f = float(value)
+    f = as_float(f"controller.{key}", value)
     if not math.isfinite(f) or f <= 0.0:
         raise ConfigError(f"controller.{key}", f"must be a finite number > 0, got {f!r}")
     return f

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from controller._checks import as_float
 from controller.errors import ConfigError
 
 __all__ = ["TUNING_FILE", "esmc_surface", "ipid_gains", "load_tuning", "per_joint"]
@@ -79,7 +80,7 @@ def per_joint(key: str, value: object, n: int) -> NDArray[np.float64]:
     if isinstance(value, bool):
         raise ConfigError(f"controller.{key}", f"must be a number, got {value!r}")
     if isinstance(value, (int, float, np.integer, np.floating)):
-        return np.full(n, float(value))
+        return np.full(n, as_float(f"controller.{key}", value))
     if isinstance(value, (list, tuple, np.ndarray)):
         if len(value) != n:
             raise ConfigError(f"controller.{key}", f"must be a scalar or have {n} entries "
@@ -88,7 +89,7 @@ def per_joint(key: str, value: object, n: int) -> NDArray[np.float64]:
         for j, v in enumerate(value, start=1):
             if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
                 raise ConfigError(f"controller.{key}[{j}]", f"must be a number, got {v!r}")
-            out[j - 1] = float(v)
+            out[j - 1] = as_float(f"controller.{key}[{j}]", v)
         return out
     raise ConfigError(f"controller.{key}", f"must be a number or a list of numbers, "
                                            f"got {value!r}")

@@ -39,12 +39,15 @@ def number(key: str, value: Any, *, lower: float | None = None, strict: bool = F
     return v
 
 
-def integer(key: str, value: Any, *, lower: int | None = None) -> int:
-    """A whole number (``>= lower``)."""
+def integer(key: str, value: Any, *, lower: int | None = None,
+            upper: int | None = None) -> int:
+    """A whole number (``lower <= value <= upper``)."""
     if isinstance(value, bool) or not isinstance(value, int):
         raise ConfigError(key, f"must be a whole number, got {value!r}")
     if lower is not None and value < lower:
         raise ConfigError(key, f"must be >= {lower}, got {value!r}")
+    if upper is not None and value > upper:
+        raise ConfigError(key, f"must be <= {upper}, got {value!r}")
     return int(value)
 
 

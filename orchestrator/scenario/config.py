@@ -40,6 +40,8 @@ __all__ = [
 
 BASES = ("floating", "fixed")
 TERRAINS = ("flat", "stairs")
+MAX_JOINTS = 1000
+"""Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
 
 
@@ -75,7 +77,7 @@ class PlantSection:
     terrain: str = "flat"
 
     def __post_init__(self) -> None:
-        chk.integer("plant.n_joints", self.n_joints, lower=1)
+        chk.integer("plant.n_joints", self.n_joints, lower=1, upper=MAX_JOINTS)
         for key in ("position", "velocity", "acceleration", "torque"):
             pattern = chk.string(f"plant.{key}", getattr(self, key))
             if "{i}" not in pattern:
