@@ -2,8 +2,8 @@
 
 One procedure for PID, TDE-iPID and TDE-iPIDESMC (see the comments in the TOML file): the
 same nominal inertia ``Mbar`` (α = 1/Mbar) sized against the coupled TDE stability
-condition, the same error-dynamics polynomial :math:`(p+\\lambda)^2(p+\\lambda_i)`, PID
-gains = Mbar × the error-dynamics gains.
+condition, the same error-dynamics polynomial :math:`(p+\\lambda)(p+\\mu)(p+\\lambda_i)`,
+PID gains = Mbar × the error-dynamics gains, ESMC poles μ and λ inside its boundary layer.
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from typing import Any
 import numpy as np
 
 from controller.errors import ConfigError
-from controller.tuning import esmc_surface
 
 __all__ = ["WALKING_TOML", "load_walking_tuning", "walking_overrides", "error_gains"]
 
@@ -37,7 +36,7 @@ def load_walking_tuning() -> dict[str, Any]:
     table = data.get("walking")
     if not isinstance(table, dict):
         raise ConfigError("walking", f"missing [walking] table in {WALKING_TOML}")
-    for key in ("Mbar", "bandwidth", "integral_pole", "s_pole_ratio", "E", "eta"):
+    for key in ("Mbar", "bandwidth", "slow_pole", "integral_pole", "E", "eta"):
         if key not in table:
             raise ConfigError(f"walking.{key}", f"missing in {WALKING_TOML}")
     mbar = np.asarray(table["Mbar"], dtype=float)
@@ -46,9 +45,9 @@ def load_walking_tuning() -> dict[str, Any]:
     return table
 
 
-def error_gains(lam: float, lam_i: float) -> tuple[float, float, float]:
-    """``(Kp, Ki, Kd)`` of :math:`(p+\\lambda)^2(p+\\lambda_i)` [1/s², 1/s³, 1/s]."""
-    return lam * lam + 2.0 * lam * lam_i, lam * lam * lam_i, 2.0 * lam + lam_i
+def error_gains(lam: float, mu: float, lam_i: float) -> tuple[float, float, float]:
+    """``(Kp, Ki, Kd)`` of :math:`(p+\\lambda)(p+\\mu)(p+\\lambda_i)` [1/s², 1/s³, 1/s]."""
+    return lam * mu + lam * lam_i + mu * lam_i, lam * mu * lam_i, lam + mu + lam_i
 
 
 def walking_overrides(kind: str) -> dict[str, Any]:
@@ -67,7 +66,8 @@ def walking_overrides(kind: str) -> dict[str, Any]:
     t = load_walking_tuning()
     mbar = np.asarray(t["Mbar"], dtype=float)
     lam = float(t["bandwidth"])
-    Kp, Ki, Kd = error_gains(lam, float(t["integral_pole"]))
+    mu = float(t["slow_pole"])
+    Kp, Ki, Kd = error_gains(lam, mu, float(t["integral_pole"]))
     n = mbar.size
     ov: dict[str, Any] = {"alpha": list(1.0 / mbar)}
     if kind == "pid":
@@ -77,6 +77,6 @@ def walking_overrides(kind: str) -> dict[str, Any]:
     if kind == "tde-ipidesmc":
         E = np.full(n, float(t["E"]))
         eta = np.full(n, float(t["eta"]))
-        c, delta = esmc_surface(np.full(n, lam), E, eta, np.full(n, float(t["s_pole_ratio"])))
-        ov.update(c=list(c), E=list(E), eta=list(eta), delta=list(delta))
+        # inside the boundary layer (p + c)(p + (E + eta)/delta) e = 0: poles mu, lambda
+        ov.update(c=[mu] * n, E=list(E), eta=list(eta), delta=list((E + eta) / lam))
     return ov
