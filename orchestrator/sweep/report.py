@@ -1,4 +1,5 @@
-"""Aggregate a sweep's rows per (group, x) and plot them: RMS error and fall rate vs x.
+"""Aggregate a sweep's rows per (group, x) and plot them: RMS error, fall rate and steps
+walked vs x.
 
 Defaults: ``x`` = the first numeric grid quantity (e.g. payload), ``group`` = the first
 non-numeric grid quantity (e.g. ``controller.type``); ``[plot] x/group`` in the spec
@@ -157,7 +158,7 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+    fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(14, 4))
     groups = list(dict.fromkeys(repr(s.group) for s in stats))
     for g in groups:
         ss = sorted((s for s in stats if repr(s.group) == g), key=lambda s: s.x)
@@ -167,6 +168,7 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
                      yerr=[math.degrees(s.rms_error_std) for s in ss], marker="o",
                      capsize=3, label=label)
         ax2.plot(xs, [s.fall_rate for s in ss], marker="o", label=label)
+        ax3.plot(xs, [s.steps_mean for s in ss], marker="o", label=label)
     ax1.set_xlabel(x)
     ax1.set_ylabel("mean RMS joint error [deg]")
     means = [s.rms_error_mean for s in stats if math.isfinite(s.rms_error_mean)
@@ -176,7 +178,9 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     ax2.set_xlabel(x)
     ax2.set_ylabel("fall rate [-]")
     ax2.set_ylim(-0.05, 1.05)
-    for ax in (ax1, ax2):
+    ax3.set_xlabel(x)
+    ax3.set_ylabel("mean steps completed [-]")
+    for ax in (ax1, ax2, ax3):
         ax.grid(True, alpha=0.3)
         if group:
             ax.legend(title=group, fontsize=8)
