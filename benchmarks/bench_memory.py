@@ -3,6 +3,7 @@
 Usage::
 
     python benchmarks/bench_memory.py [--steps 145] [--cycles 100] [--fmu dist/ExoPlant.fmu]
+                                      [--plot docs/figures/reliability_memory.png]
 
 Prints (1) RSS every 10 simulated seconds of a fixed-base run tracking the planned walk of
 ``--steps`` steps against the bytes of recorded rows, and the growth beyond them; (2) RSS
@@ -37,6 +38,7 @@ def main() -> int:
     p.add_argument("--fmu", type=Path, default=REPO / "dist" / "ExoPlant.fmu")
     p.add_argument("--steps", type=int, default=145, help="gait steps (145 → 120.04 s)")
     p.add_argument("--cycles", type=int, default=100, help="FMU lifecycles")
+    p.add_argument("--plot", type=Path, default=None, help="write a PNG of both probes")
     a = p.parse_args()
     if not a.fmu.is_file():
         raise SystemExit(f"{a.fmu} does not exist (bash build_fmu.sh)")
@@ -59,7 +61,32 @@ def main() -> int:
           f"{rss[0] / MB:.1f} → {rss[-1] / MB:.1f} MB; after {warm} warm-up: "
           f"{per / MB:.3f} MB per lifecycle; alive {c['alive']}; slave classes "
           f"{c['slave_classes']}; stale sys.path entries {c['stale_sys_path']}")
+    if a.plot is not None:
+        _plot(a.plot, d, c)
+        print(f"figure -> {a.plot}")
     return 0
+
+
+def _plot(path: Path, d: dict, c: dict) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9, 3.4))
+    t = [cp[0] for cp in d["checkpoints"]]
+    rss = [cp[2] / MB for cp in d["checkpoints"]]
+    base = rss[0] - d["checkpoints"][0][1] * d["row_bytes"] / MB
+    rows = [base + cp[1] * d["row_bytes"] / MB for cp in d["checkpoints"]]
+    ax1.plot(t, rss, "o-", label="RSS")
+    ax1.plot(t, rows, "--", label="RSS(10 s) + rows written since")
+    ax1.set(xlabel="simulated time [s]", ylabel="[MB]",
+            title=f"{d['sim_time_s']:.0f} s fixed-base run, {d['row_bytes'] // 8} columns")
+    ax1.legend(fontsize=8)
+    ax2.plot(range(1, len(c["rss"]) + 1), [r / MB for r in c["rss"]], ".-")
+    ax2.set(xlabel="plant FMU lifecycles in one process [-]", ylabel="RSS [MB]",
+            title="instantiate … free, unload")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
 
 
 if __name__ == "__main__":
