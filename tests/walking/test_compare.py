@@ -21,22 +21,41 @@ def test_comparison_table_lists_every_controller_in_degrees():
     assert "1.0 / 2.0" in text
 
 
-@pytest.mark.slow
-def test_compare_fixed_base_model_free_laws_beat_pid(plant_fmu_path, tmp_path):
-    """Pelvis held (rehabilitation frame), the whole default gait, same walking tuning
-    procedure: both TDE laws' RMS errors are ≤ 0.5× PID's on each of joints 1-5
-    (TDE-iPIDESMC is not ≤ TDE-iPID on every joint: measured, not asserted)."""
+def _compare(tmp_path, fmu, *extra: str) -> dict:
     cfg = tmp_path / "c.toml"
-    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\n')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\n')
     out = tmp_path / "cmp"
-    assert main(["compare", "--config", str(cfg), "--base", "fixed",
-                 "--out", str(out)]) == 0
+    assert main(["compare", "--config", str(cfg), "--out", str(out), *extra]) == 0
     data = json.loads((out / "comparison.json").read_text())
     assert list(data) == list(CONTROLLERS)
+    md = (out / "comparison.md").read_text()
+    assert all(f"| {c} |" in md for c in CONTROLLERS)
+    return data
+
+
+@pytest.mark.slow
+def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_path):
+    """Flat ground, floating base, same walking tuning procedure for all three: TDE-iPIDESMC
+    walks the plan and its RMS error on each of joints 1-5 is ≤ 0.5× PID's and ≤ TDE-iPID's
+    (measured: PID, whose gains are Mbar × the error gains, collapses after 2 s)."""
+    data = _compare(tmp_path, plant_fmu_path)
+    esmc = np.asarray(data["tde-ipidesmc"]["rms_error_rad"][:5])
+    assert data["tde-ipidesmc"]["status"] == "completed"
+    assert data["tde-ipidesmc"]["steps_completed"] >= 12
+    assert np.all(esmc <= 0.5 * np.asarray(data["pid"]["rms_error_rad"][:5]))
+    assert np.all(esmc <= np.asarray(data["tde-ipid"]["rms_error_rad"][:5]))
+    assert all(data[c]["peak_torque_Nm"] is not None for c in CONTROLLERS)
+    assert (tmp_path / "cmp" / "compare_tracking.png").is_file()
+    assert (tmp_path / "cmp" / "compare_torque.png").is_file()
+
+
+@pytest.mark.slow
+def test_compare_fixed_base_model_free_laws_beat_pid(plant_fmu_path, tmp_path):
+    """Pelvis held (rehabilitation frame), whole default gait: both TDE laws' RMS errors are
+    ≤ 0.5× PID's on each of joints 1-5 (TDE-iPIDESMC is ~3 % above TDE-iPID here:
+    measured, not asserted)."""
+    data = _compare(tmp_path, plant_fmu_path, "--base", "fixed", "--no-figures")
     pid = np.asarray(data["pid"]["rms_error_rad"][:5])
     for law in ("tde-ipid", "tde-ipidesmc"):
         assert data[law]["status"] == "completed"
         assert np.all(np.asarray(data[law]["rms_error_rad"][:5]) <= 0.5 * pid)
-    md = (out / "comparison.md").read_text()
-    assert all(f"| {c} |" in md for c in CONTROLLERS)
-    assert (out / "compare_tracking.png").is_file() and (out / "compare_torque.png").is_file()

@@ -48,3 +48,20 @@ def test_walking_overrides_follow_one_procedure(kind):
         assert np.allclose(ov[key], scale * np.asarray(ref[key]))
     cfg = make_config(kind, dt=1e-3, overrides=ov)
     assert cfg.n_joints == 10
+
+
+def test_error_gains_have_the_documented_poles():
+    """s³ + Kd s² + Kp s + Ki built by error_gains(λ, μ, λᵢ) has the roots -λ, -μ, -λᵢ."""
+    from controller.stabilizer.tuning import error_gains
+    Kp, Ki, Kd = error_gains(200.0, 10.0, 2.0)
+    roots = np.sort(np.roots([1.0, Kd, Kp, Ki]).real)
+    assert np.allclose(roots, [-200.0, -10.0, -2.0], rtol=1e-9)
+
+
+def test_esmc_layer_has_the_ipid_fast_and_slow_poles():
+    """Inside the ESMC boundary layer (p + c)(p + (E+η)/Δ): c = μ and (E+η)/Δ = λ."""
+    t = load_walking_tuning()
+    ov = walking_overrides("tde-ipidesmc")
+    K = np.asarray(ov["E"]) + np.asarray(ov["eta"])
+    assert np.allclose(ov["c"], t["slow_pole"])
+    assert np.allclose(K / np.asarray(ov["delta"]), t["bandwidth"])
