@@ -5,8 +5,9 @@
   wall time of the master loop divided by the steps it made.
 - plain loop: the same plant class (:class:`plant_fmu.plant.ExoPlant`), controller and
   stabiliser in one Python loop without FMI, over the same reference and number of steps.
-- bare: ``world.step()`` of the same plant with constant torques, the same number of steps
-  from the initial posture (it falls; contacts differ, so this is the lower bound only).
+- bare: ``skeleton.setCommands(tau); world.step()`` on a fresh plant replaying the plain
+  loop's torques from the same initial state (DART is deterministic, so it walks the same
+  trajectory with the same contacts), no outputs read.
 
 Printed: µs per step of each and the ratios (targets: master+FMU ≤ 2.0× bare, ≤ 1.15× the
 plain loop). Each is timed ``--rounds`` times, fastest kept (a shared machine adds noise).
@@ -30,8 +31,9 @@ def master_fmu(stop: float) -> tuple[float, int]:
     return float(sr.summary["wall_time_s"]), int(sr.summary["n_comm_steps"])
 
 
-def plain_loop(stop: float) -> tuple[float, int]:
-    """(seconds, steps) of ExoPlant + controller + stabiliser in one loop."""
+def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
+    """(seconds, steps) of ExoPlant + controller + stabiliser in one loop (appends the
+    applied torques to ``torques`` if given)."""
     from controller.factory import make_controller
     from controller.gait.planner import plan_gait
     from controller.stabilizer.config import StabilizerConfig
@@ -63,22 +65,32 @@ def plain_loop(stop: float) -> tuple[float, int]:
         u = ctrl.step(k * 1e-3, y[sq], y[sdq], y[sddq], qr, dqr, ddqr)
         plant.set_torques(u)
         plant.advance(1e-3)
+        if torques is not None:
+            torques.append(u)
     return time.perf_counter() - t0, k + 1
 
 
-def bare(steps: int) -> tuple[float, int]:
-    """(seconds, steps) of bare world.step() with constant commands."""
+def bare(torques: list) -> tuple[float, int]:
+    """(seconds, steps) of bare world.step() replaying ``torques`` from the same start."""
     from controller.gait.planner import plan_gait
+    from controller.stabilizer.config import StabilizerConfig
+    from controller.stabilizer.reference import walking_reference
     from plant_fmu.plant import ExoPlant
     plant = ExoPlant()
-    plant.reset(plan_gait().q[0])
+    ref = walking_reference(plan_gait(None, plant.params), plant.params, StabilizerConfig())
+    plant.reset(ref.q[0])
     world, skel = plant.model.world, plant.model.skeleton
-    cmd = np.zeros(skel.getNumDofs())
+    idx = plant.model.dof_index
+    cmds = []
+    for u in torques:
+        c = np.zeros(skel.getNumDofs())
+        c[idx] = u
+        cmds.append(c)
     t0 = time.perf_counter()
-    for _ in range(steps):
-        skel.setCommands(cmd)
+    for c in cmds:
+        skel.setCommands(c)
         world.step()
-    return time.perf_counter() - t0, steps
+    return time.perf_counter() - t0, len(cmds)
 
 
 def main() -> None:
@@ -88,13 +100,14 @@ def main() -> None:
     a = ap.parse_args()
     best: dict[str, float] = {}
     for _ in range(a.rounds):
-        for name, fn in (("master+FMU", lambda: master_fmu(a.stop)),
-                         ("plain loop", lambda: plain_loop(a.stop))):
-            s, n = fn()
-            best[name] = min(best.get(name, np.inf), 1e6 * s / n)
-            best.setdefault("_n", n)
-        s, n = bare(int(best["_n"]))
+        s, n = master_fmu(a.stop)
+        best["master+FMU"] = min(best.get("master+FMU", np.inf), 1e6 * s / n)
+        torques: list = []
+        s, n = plain_loop(a.stop, torques)
+        best["plain loop"] = min(best.get("plain loop", np.inf), 1e6 * s / n)
+        s, n = bare(torques)
         best["bare world.step()"] = min(best.get("bare world.step()", np.inf), 1e6 * s / n)
+        best["_n"] = n
     n = int(best.pop("_n"))
     for name, us in best.items():
         print(f"{name:20s} {us:8.1f} µs/step")
