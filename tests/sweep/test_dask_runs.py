@@ -141,7 +141,7 @@ seed = 5
 
 
 def test_shipped_robustness_example_plans_and_its_runs_match_in_process(tmp_path, client):
-    """examples/robustness.toml validates into 3×4×5 runs with common random numbers; three
+    """examples/robustness.toml validates into 3×5×5 runs with common random numbers; three
     of its exoskeleton runs (30 kg payload, shortened to 0.3 s) give on Dask exactly the
     in-process numbers."""
     import dataclasses
@@ -150,7 +150,7 @@ def test_shipped_robustness_example_plans_and_its_runs_match_in_process(tmp_path
     spec = load_sweep_spec(root / "examples" / "robustness.toml")
     tasks = plan_runs(spec)
     validate_runs(spec, tasks)
-    assert len(tasks) == 60 and len({t.run_id for t in tasks}) == 60
+    assert len(tasks) == 75 and len({t.run_id for t in tasks}) == 75
     pushes = {t.values_dict["disturbance.push_force"] for t in tasks if t.draw == 0}
     assert len(pushes) == 1
     short = []
