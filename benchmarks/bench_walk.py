@@ -52,7 +52,7 @@ def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
     ctrl = make_controller("tde-ipidesmc", dt=1e-3, overrides=walking_overrides("tde-ipidesmc"),
                            params=params)
     stab = Stabilizer(ref, params, cfg, 1e-3)
-    n = int(round(stop / 1e-3))
+    n = round(stop / 1e-3)
     sq, srpy, sfr, sfl = S["q"], S["pelvis_rpy"], S["F_z_right"], S["F_z_left"]
     scr, scl, sdq, sddq = S["cop_right"], S["cop_left"], S["dq"], S["ddq"]
     t0 = time.perf_counter()

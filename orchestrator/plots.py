@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["walking_figures", "plot_tracking_overlay", "plot_torque_overlay"]
+__all__ = ["plot_torque_overlay", "plot_tracking_overlay", "walking_figures"]
 
 _JOINTS = (1, 2, 3, 4, 5)
 

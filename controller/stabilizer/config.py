@@ -13,6 +13,12 @@ from controller.errors import ConfigError
 __all__ = ["StabilizerConfig"]
 
 
+def _short(v: object) -> str:
+    """A one-line, bounded repr of a bad value for an error message."""
+    text = repr(v)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 @dataclass(frozen=True, kw_only=True)
 class StabilizerConfig:
     """Parameters of the stabiliser (feed-forward reference + feedback), SI units.
@@ -94,15 +100,21 @@ class StabilizerConfig:
             key = f"stabilizer.{f.name}"
             if f.name in ("enabled", "replan_com", "reanchor"):
                 if not isinstance(v, bool):
-                    raise ConfigError(key, f"must be true or false, got {v!r}")
+                    raise ConfigError(key, f"must be true or false, got {_short(v)}")
                 continue
             if f.name == "com_iterations":
                 if isinstance(v, bool) or not isinstance(v, int) or v < 0:
-                    raise ConfigError(key, f"must be a whole number >= 0, got {v!r}")
+                    raise ConfigError(key, f"must be a whole number >= 0, got {_short(v)}")
                 continue
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ConfigError(key, f"must be a finite number, got {v!r}")
-            object.__setattr__(self, f.name, float(v))
+            try:
+                fv = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) \
+                    else math.nan
+            except OverflowError:
+                fv = math.nan
+            if not math.isfinite(fv):
+                raise ConfigError(key, f"must be a finite number, got {_short(v)}")
+            object.__setattr__(self, f.name, fv)
+            v = fv
             if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset",
                           "T_reanchor", "max_reanchor") and v <= 0:
                 raise ConfigError(key, f"must be > 0, got {v}")
@@ -116,8 +128,9 @@ class StabilizerConfig:
         if not isinstance(mapping, Mapping):
             raise ConfigError("stabilizer", f"must be a table, got {type(mapping).__name__}")
         names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(mapping) - names)
+        unknown = sorted(set(mapping) - names, key=str)
         if unknown:
-            raise ConfigError(f"stabilizer.{unknown[0]}",
+            name = str(unknown[0]).encode("unicode_escape").decode("ascii")
+            raise ConfigError(f"stabilizer.{name}",
                               f"unknown key (known: {', '.join(sorted(names))})")
         return cls(**dict(mapping))

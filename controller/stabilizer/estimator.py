@@ -15,8 +15,12 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from plant_fmu.kinematics import body_frames_from_right_foot
-from plant_fmu.params import ExoParams
+from plant_fmu.kinematics import (
+    R_WORLD_FRAME0,
+    chain_transforms,
+    dh_table,
+)
+from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["ComEstimator", "rpy_matrix"]
 
@@ -60,11 +64,45 @@ class ComEstimator:
         self._local = np.array([off + np.asarray(s.com) for _, off, s in self._parts])
         self._m = np.array([s.mass for _, _, s in self._parts])
         self._m_total = float(self._m.sum())
+        tab = dh_table(params)
+        self._dh = [(float(tab["alpha"][i]), float(tab["a"][i]), float(tab["offset"][i]))
+                    for i in range(N_JOINTS)]
+        T0 = chain_transforms(params, np.zeros(N_JOINTS))
+        C = np.swapaxes(R_WORLD_FRAME0 @ T0[:, :3, :3], -1, -2)  # D-H frame -> body axes
+        self._C = C
+        self._need = frozenset(int(i) for i in self._frames) | {5, 10}
         self.R_left_model = np.eye(3)
         self.R_feet = (np.eye(3), np.eye(3))
         """World rotations of the right and left foot from the last :meth:`estimate`."""
         self.feet_vector = np.zeros(3)
         """Left ankle minus right ankle in world axes [m] from the last :meth:`estimate`."""
+
+    def frames(self, q: NDArray[np.float64]) -> dict[int, NDArray[np.float64]]:
+        """Body transforms of :func:`plant_fmu.kinematics.body_frames_from_right_foot` for
+        one posture, only for the D-H frames this estimator needs (dict frame → (4, 4)).
+
+        The same D-H chain (Eq. 1) evaluated with scalar math for a single ``q`` (the
+        vectorised version costs ~70 µs per call in the 1 ms loop); equal to it to rounding.
+        """
+        out: dict[int, NDArray[np.float64]] = {}
+        need = self._need
+        T = np.eye(4)
+        if 0 in need:
+            out[0] = self._body(T, 0)
+        for i, (al, a, off) in enumerate(self._dh):
+            th = float(q[i]) + off
+            ca, sa, ct, st = math.cos(al), math.sin(al), math.cos(th), math.sin(th)
+            T = T @ np.array(((ct, -st, 0.0, a), (st * ca, ct * ca, -sa, 0.0),
+                              (st * sa, ct * sa, ca, 0.0), (0.0, 0.0, 0.0, 1.0)))
+            if i + 1 in need:
+                out[i + 1] = self._body(T, i + 1)
+        return out
+
+    def _body(self, T: NDArray[np.float64], i: int) -> NDArray[np.float64]:
+        B = np.eye(4)
+        B[:3, :3] = R_WORLD_FRAME0 @ T[:3, :3] @ self._C[i]
+        B[:3, 3] = R_WORLD_FRAME0 @ T[:3, 3]
+        return B
 
     def shape(self, q: NDArray[np.float64]) -> tuple[NDArray[np.float64], ...]:
         """Model CoM, left ankle and pelvis rotation with the right foot flat at the origin.
@@ -75,12 +113,12 @@ class ComEstimator:
         -------
         com : (3,) ndarray [m], ankle_left : (3,) ndarray [m], R_pelvis : (3, 3) ndarray
         """
-        T = body_frames_from_right_foot(self.params, q)
-        self.R_left_model = T[10, :3, :3].copy()
-        Tf = T[self._frames]
+        F = self.frames(q)
+        self.R_left_model = F[10][:3, :3].copy()
+        Tf = np.array([F[int(i)] for i in self._frames])
         pts = Tf[:, :3, 3] + np.einsum("nij,nj->ni", Tf[:, :3, :3], self._local)
         com = (self._m[:, None] * pts).sum(axis=0) / self._m_total
-        return com, T[10, :3, 3].copy(), T[5, :3, :3].copy()
+        return com, F[10][:3, 3].copy(), F[5][:3, :3].copy()
 
     def estimate(self, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
                  ankles: tuple[NDArray[np.float64], NDArray[np.float64]],

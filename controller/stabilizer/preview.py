@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import solve_discrete_are
 
-__all__ = ["preview_gains", "preview_com"]
+__all__ = ["preview_com", "preview_gains"]
 
 GRAVITY = 9.81
 """Gravitational acceleration [m/s²] (the planner's value)."""
@@ -63,7 +63,7 @@ def preview_gains(dt: float, z_c: float, horizon: float, *, q_e: float = 1.0,
     S = float((r + Ba.T @ P @ Ba)[0, 0])
     K = (Ba.T @ P @ Aa / S).ravel()
     K_i, K_x = float(K[0]), K[1:]
-    n = int(round(horizon / dt))
+    n = round(horizon / dt)
     Ac = Aa - Ba @ K[None, :]
     I_t = np.array([1.0, 0.0, 0.0, 0.0])
     X = -Ac.T @ P @ I_t

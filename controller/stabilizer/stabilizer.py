@@ -15,14 +15,16 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 
    .. math:: \\dot\\theta = k\\,F_z\\,(\\mathrm{cop} - p_{foot}) - \\theta / T
 
-   for ankle pitch (x) and roll (y). An increase of any of the four ankle angles (D-H signs)
-   moves that foot's CoP towards -x (pitch) or -y (roll), measured on the plant; unloaded
-   feet only relax their offsets.
+   for ankle pitch (x) and roll (y), with the sign of each ankle measured on the plant
+   (:data:`ANKLE_SIGN`: +q2 moves the right CoP to -x, +q9 the left to +x, +q1 the right
+   to +y, +q10 the left to -y).
 5. An unloaded (swing) foot's ankle offsets level its sole instead (its tilt from the
    measured pelvis attitude and ``q`` through the nominal FK), ``T_level``.
-6. The loaded legs' hip offsets keep the pelvis level (IMU roll and pitch), ``T_pelvis``.
-7. Joint references out: the walking reference plus the offsets (``dq_ref`` plus their
-   rates); knees unchanged.
+6. Optional (``T_pelvis`` > 0): the loaded legs' hip offsets keep the pelvis level.
+7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
+   (:meth:`Stabilizer._reanchor`).
+8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
+   ankle/hip offset rates); ``ddq_ref`` unchanged.
 """
 
 from __future__ import annotations
@@ -35,10 +37,11 @@ from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.reference import WalkingReference
 from plant_fmu.params import ExoParams
 
-__all__ = ["Stabilizer", "ANKLE_JOINTS"]
+__all__ = ["ANKLE_JOINTS", "ANKLE_SIGN", "HIP_JOINTS", "Stabilizer"]
 
 ANKLE_SIGN = np.array([[1.0, -1.0], [-1.0, 1.0]])
-"""Sign of the CoP shift per ankle-angle increase, per foot (pitch, roll): +1 = towards -x/-y."""
+"""Per foot (right, left) and axis (pitch, roll): +1 if increasing that ankle angle moves
+the foot's CoP towards -x / -y, -1 if towards +x / +y (measured on the plant)."""
 
 LEVEL_SIGN = np.array([1.0, -1.0])
 """Offset rate sign per foot that reduces its measured (pitch, roll) tilt (nominal FK:

@@ -17,7 +17,7 @@ import numpy as np
 
 from controller.errors import ConfigError
 
-__all__ = ["WALKING_TOML", "load_walking_tuning", "walking_overrides", "error_gains"]
+__all__ = ["WALKING_TOML", "error_gains", "load_walking_tuning", "walking_overrides"]
 
 WALKING_TOML = Path(__file__).resolve().parents[1] / "walking.toml"
 """Path of the walking tuning file."""

@@ -18,7 +18,7 @@ from typing import Any
 
 from .run import add_scenario_options, scenario_overrides
 
-__all__ = ["register", "compare", "comparison_table", "CONTROLLERS"]
+__all__ = ["CONTROLLERS", "compare", "comparison_table", "register"]
 
 CONTROLLERS: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
 """The laws compared, in table order."""

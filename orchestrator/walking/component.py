@@ -2,14 +2,12 @@
 
 from __future__ import annotations
 
-import numpy as np
-
 from controller.stabilizer.stabilizer import Stabilizer
 
 from ..component import PythonComponent
 from ..scenario.blocks import joint_names
 
-__all__ = ["StabilizerBlock", "MEASURED"]
+__all__ = ["MEASURED", "StabilizerBlock"]
 
 MEASURED: tuple[str, ...] = tuple(
     [f"q[{i}]" for i in range(1, 11)] + [f"pelvis_rpy[{i}]" for i in (1, 2, 3)]
@@ -44,7 +42,7 @@ class StabilizerBlock(PythonComponent):
 
     def step(self, t: float, h: float) -> None:
         x = self.inputs
-        k = int(round((t - self._t0) / self._dt_ref))
+        k = round((t - self._t0) / self._dt_ref)
         s = self.stabilizer
         q_ref, dq_ref, ddq_ref = s.step(k, x[0:10], x[10:13], (x[13], x[14]),
                                         (x[15:17], x[17:19]))

@@ -32,7 +32,7 @@ from ..scenario.extensions import BuildContext, Extension, PostContext, register
 from ..scenario.reference import on_grid
 from .component import MEASURED, StabilizerBlock
 
-__all__ = ["parse", "build", "EXTENSION"]
+__all__ = ["EXTENSION", "build", "parse"]
 
 
 def parse(table: Mapping[str, Any], where: str) -> StabilizerConfig:
