@@ -41,13 +41,15 @@ def plot_tracking_overlay(runs: Mapping[str, np.ndarray], path: Path,
     plt = _plt()
     fig, axes = plt.subplots(len(joints), 2, figsize=(10, 1.7 * len(joints) + 0.6),
                              sharex=True, squeeze=False)
-    for n, (label, rec) in enumerate(runs.items()):
+    longest = max(runs.values(), key=len)  # the reference over the longest run
+    for row, i in zip(axes, joints):
+        row[0].plot(longest["time"], np.degrees(longest[f"reference.q_ref[{i}]"]), "k--",
+                    lw=1, label="reference")
+    for label, rec in runs.items():
         t = rec["time"]
         for row, i in zip(axes, joints):
             q = np.degrees(rec[f"plant.q[{i}]"])
             q_ref = np.degrees(rec[f"reference.q_ref[{i}]"])
-            if n == 0:
-                row[0].plot(t, q_ref, "k--", lw=1, label="reference")
             row[0].plot(t, q, lw=0.8, label=label)
             row[1].plot(t, q_ref - q, lw=0.8, label=label)
             row[0].set_ylabel(f"θ{i} [deg]")
