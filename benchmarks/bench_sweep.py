@@ -10,8 +10,8 @@ thing but have distinct run ids). In one invocation it measures
 
 - the in-process loop: ``execute_run`` called N times (the same work a worker does);
 - ``run_sweep`` on a ``LocalCluster`` with 1 worker and on one with 2 workers (both started
-  and warmed — modules imported in the workers — before any clock starts; start-up time
-  reported separately), alternating ``--repeat`` times, best time kept;
+  and warmed — one run done in every worker process, as in this process — before any clock
+  starts; warm-up time reported separately), alternating ``--repeat`` times, best kept;
 
 and prints runs/minute, the 2-vs-1-worker throughput ratio (target ≥ 1.7 on 2 cores),
 Dask's per-run overhead = (sweep wall time on 1 worker − Σ in-worker run times) / N as a
@@ -31,11 +31,10 @@ from pathlib import Path
 from typing import Any
 
 
-def _warm() -> bool:
-    import fmpy  # noqa: F401
-
-    import controller.factory  # noqa: F401
-    import orchestrator.scenario  # noqa: F401
+def _warm(task: Any, out: str) -> bool:
+    """One run in this worker process: imports, FMU loading, first-call caches."""
+    from orchestrator.sweep import execute_run
+    execute_run(task, out)
     return True
 
 
@@ -84,7 +83,7 @@ def main() -> None:
         with dask_client(workers=1) as c1, dask_client(workers=2) as c2:
             for n, c in ((1, c1), (2, c2)):
                 t0 = time.perf_counter()
-                c.run(_warm)
+                c.run(_warm, tasks[0], str(out / "warm"))
                 ups[n] = time.perf_counter() - t0
             for r in range(args.repeat):
                 for n, c in ((1, c1), (2, c2)):
@@ -103,7 +102,7 @@ def main() -> None:
         share = sum(cpus) / sum(walls)
         print(f"  Dask {n} worker{'s' if n > 1 else ' '}  : {wall:7.2f} s  "
               f"{60 * args.runs / wall:6.1f} runs/min  mean in-worker run "
-              f"{statistics.mean(walls):.3f} s, CPU share per run {share:.2f} "
+              f"{statistics.mean(walls):.3f} s (median {statistics.median(walls):.3f}), CPU share per run {share:.2f} "
               f"(warm-up {ups[n]:.1f} s)")
     w1, walls1, _ = best[1]
     w2 = best[2][0]
