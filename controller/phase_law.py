@@ -27,16 +27,19 @@ class PhaseScheduledLaw:
     ----------
     law : PIDController | TDEiPIDController | TDEiPIDESMCController
     schedule : PhaseAlpha
-        Per-sample nominal inertia; sample ``k = round((t - t0)/dt)``.
+        Per-sample nominal inertia; sample ``k = round((t - t0)/dt_schedule)``.
     mbar_config : (n,) array_like [kg·m²]
         The M̄ the law's configuration was built with (PID: its gains are M̄_config × the
         error-dynamics gains).
     t0 : float
         Time of the schedule's sample 0 [s].
+    dt_schedule : float, optional
+        Sample spacing of the schedule [s] (default: the law's ``dt``).
     """
 
     def __init__(self, law: PIDController | TDEiPIDController | TDEiPIDESMCController,
-                 schedule: PhaseAlpha, mbar_config: ArrayLike, t0: float = 0.0) -> None:
+                 schedule: PhaseAlpha, mbar_config: ArrayLike, t0: float = 0.0,
+                 dt_schedule: float | None = None) -> None:
         if not isinstance(law, (PIDController, TDEiPIDController, TDEiPIDESMCController)):
             raise ConfigError("controller.type", f"no phase schedule for {type(law).__name__}")
         self.law = law
@@ -47,6 +50,9 @@ class PhaseScheduledLaw:
                               f"must be {law.n_joints} positive numbers [kg·m²]")
         self.t0 = float(t0)
         self.dt: float = law.dt
+        self.dt_schedule = float(dt_schedule) if dt_schedule is not None else law.dt
+        if not self.dt_schedule > 0.0:
+            raise ConfigError("phase_alpha.dt_schedule", f"must be > 0, got {dt_schedule!r}")
         self.n_joints: int = law.n_joints
         self.config = law.config
 
@@ -64,7 +70,7 @@ class PhaseScheduledLaw:
     def step(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike, y_ref: ArrayLike,
              dy_ref: ArrayLike, ddy_ref: ArrayLike) -> NDArray[np.float64]:
         """Set this sample's M̄, then the law's torque [N·m] (see the wrapped law)."""
-        k = round((float(t) - self.t0) / self.dt) if np.isfinite(t) else 0
+        k = round((float(t) - self.t0) / self.dt_schedule) if np.isfinite(t) else 0
         self._apply(self.schedule.mbar(k))
         return self.law.step(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
 
