@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import uuid
+from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -94,7 +95,8 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
     out_dir : pathlib.Path
         Results directory ``DIR``.
     varied : sequence of str
-        Varied dotted paths (the CSV's value columns).
+        Varied dotted paths (the CSV's value columns; paths of the tasks' values missing
+        here, like the automatic ``disturbance.seed`` of draws, are appended).
     resume : bool
         Skip runs whose results are already in ``DIR`` (:func:`finished_row`).
     on_row : callable, optional
@@ -110,7 +112,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
     out_dir.mkdir(parents=True, exist_ok=True)
     outcome = SweepOutcome(csv_path=out_dir / "sweep.csv")
     rows: dict[int, dict[str, Any]] = {}
-    pending: list[RunTask] = []
+    pending: deque[RunTask] = deque()
     for task in tasks:
         row = finished_row(task, out_dir) if resume else None
         if row is None:
@@ -136,7 +138,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
     def submit() -> None:
         slots = total_threads(client)
         while pending and len(inflight) < slots:
-            task = pending.pop(0)
+            task = pending.popleft()
             fut = client.submit(execute_run, task, out_abs, pure=False,
                                 key=f"exocosim-run-{task.run_id}-{tag}", retries=0)
             inflight[fut.key] = task
