@@ -30,6 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--resume", action="store_true",
                    help="skip runs whose results are already in DIR (same values)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
+    p.add_argument("--dry-run", action="store_true",
+                   help="validate every run and list them (id and varied values); run none")
     p.set_defaults(func=sweep)
 
 
@@ -55,6 +57,11 @@ def sweep(args: argparse.Namespace) -> int:
     spec = load_sweep_spec(args.spec)
     tasks = plan_runs(spec)
     validate_runs(spec, tasks)
+    if args.dry_run:
+        for t in tasks:
+            print(t.run_id, " ".join(f"{p}={v!r}" for p, v in t.values))
+        print(f"{len(tasks)} runs valid ({spec.n_grid} grid points × {spec.count} draws)")
+        return 0
     bar, update = _progress(len(tasks))
     try:
         with dask_client(workers=args.workers, scheduler=args.scheduler,

@@ -82,3 +82,14 @@ def test_unreachable_scheduler_is_one_line_error_before_any_run(sweep_fmu, tmp_p
     assert status == 1 and len(err.splitlines()) == 1
     assert address in err and "cannot connect" in err
     assert not (out / "runs").exists()
+
+
+def test_dry_run_validates_and_lists_runs_without_running(sweep_fmu, tmp_path, capsys):
+    """--dry-run prints one line per run and the count, and writes no results."""
+    write_base(tmp_path, sweep_fmu)
+    status, _, out = _sweep(tmp_path, '[grid]\n"plant.parameters.mgl" = [1.0, 2.0, 3.0]\n',
+                            "--dry-run")
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert status == 0 and len(lines) == 4
+    assert lines[-1] == "3 runs valid (3 grid points × 1 draws)"
+    assert "plant.parameters.mgl=2.0" in lines[1] and not out.exists()
