@@ -24,7 +24,7 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
    (:meth:`Stabilizer._reanchor`).
 8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
-   ankle/hip offset rates); ``ddq_ref`` unchanged.
+   ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
 
 from __future__ import annotations
@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.errors import PlanningError
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.reference import WalkingReference
@@ -49,6 +50,9 @@ right-foot (roll, pitch) = -(q1, q2), left-foot (roll, pitch) = (q10, q9) for a 
 
 ANKLE_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((2, 1), (9, 10))
 """(pitch, roll) joint numbers of the right and the left ankle (Table 1)."""
+
+MAX_IK_DELTA = 0.2
+"""Bound on the re-anchoring correction of each joint reference [rad]."""
 
 HIP_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((4, 5), (7, 6))
 """(pitch, roll) joint numbers of the right and the left hip (Table 1)."""
@@ -86,6 +90,8 @@ class Stabilizer:
                      0.5 * params.foot_width - m)
         self._idx = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS])
         self._c_off = 0.5 * (params.l_ff - params.l_fb)
+        self._q_lo = np.asarray(params.q_min, dtype=float)
+        self._q_hi = np.asarray(params.q_max, dtype=float)
         self._half = np.array([0.0, 0.5 * params.l_1, 0.0])
         from controller.gait.kinematics import leg_ik
         # the leg IK of the unshifted reference, once for all samples (re-anchoring adds
@@ -102,6 +108,7 @@ class Stabilizer:
         self.foot_shift = np.zeros((2, 2))  # [foot, (x, y)] re-anchored footprints [m]
         self.hip_shift = np.zeros(2)  # [m]
         self._loaded = np.array([True, True])
+        self._ik_delta = np.zeros(10)
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
@@ -187,6 +194,7 @@ class Stabilizer:
         self.hip_offset = new_h
         q_ref[self._hip_idx.ravel()] += new_h.ravel()
         dq_ref[self._hip_idx.ravel()] += h_rate.ravel()
+        np.clip(q_ref, self._q_lo, self._q_hi, out=q_ref)  # never command past a limit
         return q_ref, dq_ref, ddq_ref
 
     def _reanchor(self, k: int, F_z: tuple[float, float],
@@ -232,6 +240,11 @@ class Stabilizer:
         hip = r.hip[k]
         a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
         hs = np.append(self.hip_shift, 0.0)
-        q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
-                    a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
-        return q_ref + (q1 - self._q_ik[k])
+        try:
+            q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
+                        a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
+        except PlanningError:  # a shifted foot out of reach: keep the last correction
+            return q_ref + self._ik_delta
+        # near a stretched knee the IK is steep: bound the correction per joint
+        self._ik_delta = np.clip(q1 - self._q_ik[k], -MAX_IK_DELTA, MAX_IK_DELTA)
+        return q_ref + self._ik_delta
