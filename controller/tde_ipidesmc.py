@@ -5,11 +5,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from controller._base import Inputs, LawBase
-from controller._checks import check_joint_array
+from controller._base import Inputs
 from controller.config import TDEiPIDESMCConfig
-from controller.errors import ControllerError
-from controller.tde import TimeDelayEstimator
+from controller.tde_law import TDELawBase
 
 __all__ = ["TDEiPIDESMCController", "sat"]
 
@@ -32,7 +30,7 @@ def sat(s: ArrayLike, delta: ArrayLike) -> NDArray[np.float64]:
                                  -1.0), 1.0)
 
 
-class TDEiPIDESMCController(LawBase):
+class TDEiPIDESMCController(TDELawBase):
     """TDE-iPID plus equivalent sliding-mode control, in the paper's composed form.
 
     .. math::
@@ -55,51 +53,15 @@ class TDEiPIDESMCController(LawBase):
     config : TDEiPIDESMCConfig
     """
 
-    _uses_ddy = True
-
     def __init__(self, config: TDEiPIDESMCConfig) -> None:
-        self._Kp = np.asarray(config.Kp, dtype=float)
-        self._Ki = np.asarray(config.Ki, dtype=float)
-        self._Kd = np.asarray(config.Kd, dtype=float)
-        self._alpha = np.asarray(config.alpha, dtype=float)
         self._c = np.asarray(config.c, dtype=float)
         self._K = np.asarray(config.K, dtype=float)
         self._delta = np.asarray(config.delta, dtype=float)
-        self._tde = TimeDelayEstimator(self._alpha, config.eps_steps, config.dt,
-                                       config.estimate_ddy)
-        self._uses_ddy = not config.estimate_ddy
         self.s: NDArray[np.float64] = np.zeros(config.n_joints)
         super().__init__(config)
 
-    @property
-    def F_hat(self) -> NDArray[np.float64]:
-        """Last time-delay estimate F̂ [rad/s²] (a copy)."""
-        return self._tde.F_hat.copy()
-
-    def set_alpha(self, alpha: ArrayLike) -> None:
-        """Change α per joint at run time [rad/(s²·N·m)] (e.g. stance vs swing M̄ = 1/α).
-
-        The delay line keeps the applied torques, so the next torque is
-        ``u_{k-1} + (1/α_new)(ÿ_d - ÿ_k + …)``: α only scales the increment and ``u`` has no
-        jump from the switch itself (an unchanged torque when the increment is zero).
-        """
-        a = check_joint_array("alpha", alpha, self.n_joints,
-                              self._t_last if self._t_last is not None else 0.0)
-        if not np.all(a > 0.0):
-            j = int(np.flatnonzero(~(a > 0.0))[0])
-            raise ControllerError(f"alpha[{j + 1}] = {float(a[j])!r} must be > 0",
-                                  time=self._t_last if self._t_last is not None else 0.0,
-                                  joint=j + 1)
-        self._alpha = a.copy()
-        self._tde.alpha = self._alpha
-
-    @property
-    def alpha(self) -> NDArray[np.float64]:
-        """Current α per joint [rad/(s²·N·m)] (a copy)."""
-        return self._alpha.copy()
-
     def _reset_law(self) -> None:
-        self._tde.reset()
+        super()._reset_law()
         self.s = np.zeros(self.n_joints)
 
     def _law(self, inp: Inputs) -> NDArray[np.float64]:
