@@ -23,8 +23,12 @@ __all__ = ["DASK_CONFIG", "dask_client", "default_workers", "total_threads"]
 DASK_CONFIG: dict[str, Any] = {
     "distributed.scheduler.allowed-failures": 0,
     "distributed.scheduler.worker-saturation": 1.0,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.system-monitor.gil.enabled": False,
 }
-"""Dask settings of the embedded cluster: no retry of a task whose worker died."""
+"""Dask settings of the embedded cluster: no retry of a task whose worker died; no
+statistical profiler (it samples the run's Python stack every 10 ms and took ~20 % of a
+run's CPU time here) and no GIL-contention monitor in the workers."""
 
 
 def default_workers() -> int:
