@@ -1,4 +1,4 @@
-"""Per-foot vertical load and centre of pressure from DART's contact list (cheap path).
+"""Per-foot vertical load and centre of pressure from DART's contact list (one pass).
 
 DART reports each contact's point and force (world frame). The vertical forces on the
 exoskeleton give, per foot, ``F_z = Σ f_z`` and ``CoP = Σ p f_z / Σ f_z``, and over all
@@ -8,6 +8,10 @@ Assigning a contact to a foot: when only one foot touches the terrain, every con
 that foot's; when both do and no other body touches, each contact goes to the nearer sole
 centre (soles do not overlap); when another body touches too (a fall), a contact counts for
 a foot only if it lies within its sole box (± :data:`SOLE_TOL`).
+
+The sums are accumulated in one pass over the contacts, in DART's contact order, as plain
+Python floats (each contact's point and force are converted once). dartpy 6.20 binds no
+``BodyNode.getConstraintImpulse``, so a per-foot wrench cannot be read from DART directly.
 """
 
 from __future__ import annotations
@@ -50,28 +54,55 @@ def foot_loads(contacts: Sequence[object], sign: float, T_right: list[list[float
     FootLoads
         CoPs as ``(x, y)`` tuples of floats [m].
     """
-    # one pass over DART's contacts: x, y of the point and the vertical force on the body
-    data = [(p[0], p[1], sign * f[2]) for p, f in ((c.point.tolist(), c.force.tolist())
-                                                    for c in contacts)]  # type: ignore
-    zmp = _cop(data)
+    fa = xa = ya = 0.0  # all contacts: Σ f_z [N], Σ x f_z, Σ y f_z [N·m]
     if not other_body and touching[0] != touching[1]:
-        if zmp is None:
+        for c in contacts:
+            x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
+            f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
+            fa += f
+            xa += x * f
+            ya += y * f
+        if fa <= 0.0:
             return 0.0, 0.0, None, None, None
-        ftot = sum(d[2] for d in data)
-        return (ftot, 0.0, zmp, None, zmp) if touching[0] else (0.0, ftot, None, zmp, zmp)
+        zmp = (xa / fa, ya / fa)
+        return (fa, 0.0, zmp, None, zmp) if touching[0] else (0.0, fa, None, zmp, zmp)
+    fr = xr = yr = fl = xl = yl = 0.0
     if other_body:
-        on_r = [_on_sole(x, y, T_right, sole_centre, sole_half) for x, y, _ in data]
-        on_l = [not r and _on_sole(x, y, T_left, sole_centre, sole_half)
-                for (x, y, _), r in zip(data, on_r)]
+        rr, rl = _sole_frame(T_right, sole_centre), _sole_frame(T_left, sole_centre)
+        hx, hy = sole_half[0] + SOLE_TOL, sole_half[1] + SOLE_TOL
+        for c in contacts:
+            x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
+            f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
+            fa += f
+            xa += x * f
+            ya += y * f
+            if _within(x, y, rr, hx, hy):
+                fr += f
+                xr += x * f
+                yr += y * f
+            elif _within(x, y, rl, hx, hy):
+                fl += f
+                xl += x * f
+                yl += y * f
     else:
-        xr, yr = _sole_xy(T_right, sole_centre)
-        xl, yl = _sole_xy(T_left, sole_centre)
-        on_r = [(x - xr) ** 2 + (y - yr) ** 2 <= (x - xl) ** 2 + (y - yl) ** 2
-                for x, y, _ in data]
-        on_l = [not r for r in on_r]
-    right = [d for d, r in zip(data, on_r) if r]
-    left = [d for d, lft in zip(data, on_l) if lft]
-    return (sum(d[2] for d in right), sum(d[2] for d in left), _cop(right), _cop(left), zmp)
+        cr, cl = _sole_xy(T_right, sole_centre), _sole_xy(T_left, sole_centre)
+        for c in contacts:
+            x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
+            f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
+            fa += f
+            xa += x * f
+            ya += y * f
+            if (x - cr[0]) ** 2 + (y - cr[1]) ** 2 <= (x - cl[0]) ** 2 + (y - cl[1]) ** 2:
+                fr += f
+                xr += x * f
+                yr += y * f
+            else:
+                fl += f
+                xl += x * f
+                yl += y * f
+    return (fr, fl, (xr / fr, yr / fr) if fr > 0.0 else None,
+            (xl / fl, yl / fl) if fl > 0.0 else None,
+            (xa / fa, ya / fa) if fa > 0.0 else None)
 
 
 def _sole_xy(T: list[list[float]], c: tuple[float, float, float]) -> tuple[float, float]:
@@ -80,21 +111,18 @@ def _sole_xy(T: list[list[float]], c: tuple[float, float, float]) -> tuple[float
             T[1][0] * c[0] + T[1][1] * c[1] + T[1][2] * c[2] + T[1][3])
 
 
-def _on_sole(x: float, y: float, T: list[list[float]], c: tuple[float, float, float],
-             half: tuple[float, float, float]) -> bool:
-    """Whether the ground point (x, y) [m] lies within the sole's footprint (± SOLE_TOL).
-
-    The point is expressed in the foot's horizontal axes (x, y columns of its rotation).
-    """
-    dx, dy = x - T[0][3], y - T[1][3]
-    u = dx * T[0][0] + dy * T[1][0] - c[0]
-    v = dx * T[0][1] + dy * T[1][1] - c[1]
-    return abs(u) <= half[0] + SOLE_TOL and abs(v) <= half[1] + SOLE_TOL
+_SoleFrame = tuple[float, float, float, float, float, float, float, float]
 
 
-def _cop(data: list[tuple[float, float, float]]) -> tuple[float, float] | None:
-    """Σ p f / Σ f over (x, y, f_z) samples [m], or None when Σ f <= 0."""
-    ftot = sum(d[2] for d in data)
-    if ftot <= 0.0:
-        return None
-    return (sum(d[0] * d[2] for d in data) / ftot, sum(d[1] * d[2] for d in data) / ftot)
+def _sole_frame(T: list[list[float]], c: tuple[float, float, float]) -> _SoleFrame:
+    """Ankle x, y [m], the foot's x and y axes' world x, y components [1] and the sole
+    centre offset ``c[0], c[1]`` [m], for :func:`_within`."""
+    return (T[0][3], T[1][3], T[0][0], T[1][0], T[0][1], T[1][1], c[0], c[1])
+
+
+def _within(x: float, y: float, s: _SoleFrame, hx: float, hy: float) -> bool:
+    """Whether the ground point (x, y) [m] lies within the sole's footprint ± the margin:
+    the point expressed in the foot's horizontal axes (x, y columns of its rotation)."""
+    dx, dy = x - s[0], y - s[1]
+    return (abs(dx * s[2] + dy * s[3] - s[6]) <= hx
+            and abs(dx * s[4] + dy * s[5] - s[7]) <= hy)

@@ -20,6 +20,7 @@ positions with the current velocities. Time is advanced by exactly ``h``.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 
 import dartpy as dart
@@ -125,12 +126,16 @@ class ExoPlant:
         self._sole_c3 = tuple(self._sole_c.tolist())
         self._sole_h3 = tuple(self._sole_h.tolist())
         self._pelvis_pose: list[list[float]] | None = None  # cached when welded
-        self._idx30 = np.concatenate([self._idx + k * self._cmd.size for k in range(3)])
         self._n_base = m.n_base
         nb = m.n_base
         self._cmd_slices = self._idx.tolist() == list(range(nb + 4, nb - 1, -1)) + list(
             range(nb + 5, nb + 10))
         self._limb_contact = False
+        # joint-order view of a DOF-order list, e.g. q = self._joint_order(pos.tolist())
+        self._joint_order = operator.itemgetter(*self._idx.tolist())
+        self._flat = spec.kind != "stairs"  # terrain height 0 everywhere
+        self._res: dart.collision.CollisionResult | None = None  # last DART step's contacts
+        self._vl: list[float] | None = None  # velocities after the last DART step
         self._t = 0.0
         self.reset()
 
@@ -208,6 +213,7 @@ class ExoPlant:
         self._world.setTime(0.0)
         self._flags[:] = False
         self._limb_contact = False
+        self._res = self._vl = None
         self._update_outputs(contacts="none")
 
     def _placement(self, x: float, y: float) -> NDArray[np.float64]:
@@ -302,12 +308,12 @@ class ExoPlant:
         if self._has_f_ext:
             self._pelvis.setExtForce(self._f_ext, self._zero3, False, True)
         self._world.step()
-        v = s.getVelocities()
-        vl = v.tolist()  # plain floats: cheaper than numpy for 16 values
+        vl = s.getVelocities().tolist()  # plain floats: cheaper than numpy for 16 values
         if not (math.isfinite(sum(vl)) and max(vl) < VELOCITY_LIMIT
                 and min(vl) > -VELOCITY_LIMIT):
-            self._diverged(v)
-        res = self._world.getLastCollisionResult()
+            self._diverged(s.getVelocities())
+        self._vl = vl
+        res = self._res = self._world.getLastCollisionResult()
         self._limb_contact = False
         for b in self._limbs:
             if res.inCollision(b):
@@ -334,15 +340,15 @@ class ExoPlant:
         Tr = self._feet[0].getTransform().matrix().tolist()
         Tl = self._feet[1].getTransform().matrix().tolist()
         com = s.getCOM().tolist()
+        y = self._y
         fz_r = fz_l = 0.0
         cop_r = cop_l = zmp = None
         if contacts == "keep":
-            y = self._y
             fz_r, fz_l = float(y[_I_FZR]), float(y[_I_FZL])
             cop_r, cop_l, zmp = (y[_S["cop_right"]].tolist(), y[_S["cop_left"]].tolist(),
                                  y[_S["zmp"]].tolist())
         elif contacts == "step":
-            res = self._world.getLastCollisionResult()
+            res = self._res if self._res is not None else self._world.getLastCollisionResult()
             cs = res.getContacts()
             if cs:
                 touching = (res.inCollision(self._feet[0]), res.inCollision(self._feet[1]))
@@ -350,23 +356,21 @@ class ExoPlant:
                     cs, self._sign(cs[0]), Tr, Tl, self._sole_c3, self._sole_h3, touching,
                     self._limb_contact)
         pp, pr, pl = _pose(Tp), _pose(Tr), _pose(Tl)
-        y = self._y
-        vel = s.getVelocities()
-        y[:30] = np.concatenate((s.getPositions(), vel, s.getAccelerations()))[self._idx30]
+        vel = self._vl if self._vl is not None else s.getVelocities().tolist()
+        order = self._joint_order
         # FreeJoint velocities 3:6 are the pelvis origin's world velocity (dartpy 6.20; a
         # test checks this against BodyNode.getLinearVelocity)
-        v_pelvis = vel[3:6].tolist() if self._n_base else [0.0, 0.0, 0.0]
-        y[30:] = (pp + v_pelvis + com + [fz_r, fz_l]
-                  + list(pr[:2] if cop_r is None else cop_r)
-                  + list(pl[:2] if cop_l is None else cop_l)
-                  + list(com[:2] if zmp is None else zmp)
-                  + pr[:3] + pl[:3] + pr[3:] + pl[3:])
+        y[:] = [*order(s.getPositions().tolist()), *order(vel),
+                *order(s.getAccelerations().tolist()), *pp,
+                *(vel[3:6] if self._n_base else (0.0, 0.0, 0.0)), *com, fz_r, fz_l,
+                *(pr[:2] if cop_r is None else cop_r), *(pl[:2] if cop_l is None else cop_l),
+                *(com[:2] if zmp is None else zmp), *pr[:3], *pl[:3], *pr[3:], *pl[3:]]
         f = self._flags
         f[0] = fz_r > CONTACT_FORCE_MIN
         f[1] = fz_l > CONTACT_FORCE_MIN
         if not f[2]:
-            f[2] = self._limb_contact or \
-                pp[2] - self.model.terrain.height_at(pp[0]) < FALL_HEIGHT
+            z_ground = 0.0 if self._flat else self.model.terrain.height_at(pp[0])
+            f[2] = self._limb_contact or pp[2] - z_ground < FALL_HEIGHT
 
     def _sign(self, contact: dart.collision.Contact) -> float:
         """+1 if ``contact.force`` acts on the exoskeleton, -1 if on the terrain (cached)."""
@@ -424,5 +428,6 @@ class ExoPlant:
         self._y[:] = state.outputs
         self._flags[:] = state.flags
         self._contact_sign = state.contact_sign
+        self._res = self._vl = None
         self._t = state.time
         self._world.setTime(state.time)
