@@ -6,16 +6,17 @@ from collections.abc import Mapping
 from functools import lru_cache
 
 import numpy as np
+from numpy.typing import NDArray
 
 from controller._checks import joint_tuple
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
-from controller.nominal import alpha_from_model
+from controller.nominal import min_joint_inertia, tde_coupling_number
 from controller.pid import PIDController
 from controller.protocol import JointController
 from controller.tde_ipid import TDEiPIDController
 from controller.tde_ipidesmc import TDEiPIDESMCController
-from controller.tuning import esmc_surface, ipid_gains, load_tuning, per_joint, section_value
+from controller.tuning import error_gains, esmc_surface, load_tuning, per_joint, section_value
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["KINDS", "OVERRIDE_KEYS", "make_config", "make_controller"]
@@ -30,14 +31,48 @@ OVERRIDE_KEYS: tuple[str, ...] = _PROCEDURE_KEYS + _PAPER_KEYS
 """Keys an ``overrides`` mapping may hold (besides ``type``), each a scalar or per-joint list.
 
 Procedure inputs (``bandwidth`` [rad/s], ``alpha_margin`` [-], ``s_pole_ratio`` [-]) re-derive
-the gains; paper-named values replace the derived ones. Keys a law does not use are
+the gains (for 10 joints ``alpha_margin`` m scales the stored Mbar by its sizing margin / m);
+paper-named values replace the derived ones. Keys a law does not use are
 accepted and have no effect (so one ``[controller]`` table serves all three kinds)."""
 
 
 @lru_cache(maxsize=8)
-def _model_alpha(params: ExoParams, margin: float) -> tuple[float, ...]:
-    """α of the nominal model (cached: the posture grid takes ~0.2 s)."""
-    return tuple(alpha_from_model(params, margin=margin))
+def _model_checks(params: ExoParams, mbar: tuple[float, ...]) -> tuple[float, float]:
+    """(min over joints of 2 min M_ii / Mbar_i, κ) of ``mbar`` on the nominal swing model.
+
+    Cached: the posture grid takes ~0.2 s.
+    """
+    ratio = float(np.min(2.0 * min_joint_inertia(params) / np.asarray(mbar)))
+    return ratio, tde_coupling_number(params, 1.0 / np.asarray(mbar))
+
+
+def _exo_mbar(section: dict[str, object], ov: dict[str, object],
+              params: ExoParams | None, where: str) -> NDArray[np.float64]:
+    """Nominal inertia [kg·m²] of the ``[exoskeleton]`` section, scaled by ``alpha_margin``.
+
+    Raises
+    ------
+    ConfigError
+        Bad ``alpha_margin``, or a Mbar that fails the stability checks on ``params``.
+    """
+    mbar = per_joint("Mbar", section_value(section, "Mbar", where), N_JOINTS)
+    if not np.all(mbar > 0.0):
+        raise ConfigError(f"{where}.Mbar", "must be > 0 [kg·m²]")
+    sized = float(per_joint("alpha_margin", section_value(section, "alpha_margin", where),
+                            1)[0])
+    if "alpha_margin" in ov:
+        margin = float(per_joint("alpha_margin", ov["alpha_margin"], 1)[0])
+        if not margin > 1.0:
+            raise ConfigError("controller.alpha_margin", f"must be > 1, got {margin!r}")
+        mbar = mbar * (sized / margin)
+    if params is not None and params != ExoParams():
+        ratio, kappa = _model_checks(params, tuple(mbar))
+        if not (ratio > 1.0 and kappa < 2.0):
+            raise ConfigError("controller.alpha", f"the default Mbar is not TDE-stable on this "
+                                                  f"nominal model (2 min M_ii / Mbar = "
+                                                  f"{ratio:.3g} must be > 1, coupled kappa = "
+                                                  f"{kappa:.3g} must be < 2); give alpha")
+    return mbar
 
 
 def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
@@ -70,25 +105,26 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
 
     n = n_joints
     lam = per_joint("bandwidth", value("bandwidth"), n)
+    r_slow = per_joint("slow_pole_ratio", section_value(section, "slow_pole_ratio", where), n)
+    r_int = per_joint("integral_pole_ratio",
+                      section_value(section, "integral_pole_ratio", where), n)
     if "alpha" in ov or not exo:
         alpha = per_joint("alpha", value("alpha"), n)
+        with np.errstate(divide="ignore"):  # alpha <= 0 is refused below
+            m_bar = 1.0 / alpha  # [kg·m²]
     else:
-        margin = float(per_joint("alpha_margin", value("alpha_margin"), 1)[0])
-        if not margin > 1.0:
-            raise ConfigError("controller.alpha_margin", f"must be > 1, got {margin!r}")
-        alpha = np.asarray(_model_alpha(params if params is not None else ExoParams(),
-                                             margin))
+        m_bar = _exo_mbar(section, ov, params, where)
+        alpha = 1.0 / m_bar
     if "tau_max" in ov or not exo:
         tau_max = per_joint("tau_max", value("tau_max"), n)
     else:
         tau_max = np.asarray((params if params is not None else ExoParams()).tau_max)
     alpha = np.asarray(joint_tuple("alpha", tuple(alpha), n, lower=0.0, strict=True))
-    Kp, Ki, Kd = ipid_gains(lam)
+    Kp, Ki, Kd = error_gains(lam, r_slow, r_int)
     gains = {"Kp": Kp, "Ki": Ki, "Kd": Kd}
-    if kind == "pid":
-        m_bar = 1.0 / alpha  # [kg·m²] same nominal inertia as the model-free laws
+    if kind == "pid":  # same nominal inertia as the model-free laws
         with np.errstate(over="ignore"):  # an overflowing gain is refused by the config
-            gains = {k: v * m_bar for k, v in gains.items()}
+            gains = {k: m_bar * v for k, v in gains.items()}
     for key in ("Kp", "Ki", "Kd"):
         if key in ov:
             gains[key] = per_joint(key, ov[key], n)
@@ -101,7 +137,8 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         return TDEiPIDConfig(**common, **tde)
     E = per_joint("E", value("E"), n)
     eta = per_joint("eta", value("eta"), n)
-    c, delta = esmc_surface(lam, E, eta, per_joint("s_pole_ratio", value("s_pole_ratio"), n))
+    c, delta = esmc_surface(lam, E, eta, per_joint("s_pole_ratio", value("s_pole_ratio"), n),
+                            r_slow)
     if "c" in ov:
         c = per_joint("c", ov["c"], n)
     if "delta" in ov:
@@ -122,15 +159,18 @@ def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
     dt : float
         Sample period [s].
     n_joints : int
-        Number of joints. 10 uses the ``[exoskeleton]`` tuning sized from ``params``
-        (α from :func:`controller.nominal.alpha_from_model`, torque limits from
+        Number of joints. 10 uses the ``[exoskeleton]`` tuning, the one default of every
+        exoskeleton scenario (α = 1/Mbar with the stored Mbar sized on the coupled TDE
+        stability condition, poles (200, 10, 2) rad/s, torque limits from
         ``params.tau_max``); any other number uses the ``[generic]`` tuning.
     overrides : mapping, optional
         Scenario values (:data:`OVERRIDE_KEYS`), each a scalar or a per-joint list.
         For ``pid``, ``Kp``/``Ki``/``Kd`` are torque gains ([N·m/rad], [N·m/(rad·s)],
         [N·m·s/rad]); for the model-free laws, error-dynamics gains ([1/s²], [1/s³], [1/s]).
     params : ExoParams, optional
-        Nominal model for the 10-joint defaults (default ``ExoParams()``).
+        Nominal model for the 10-joint defaults (default ``ExoParams()``): torque limits,
+        and for a model other than ``ExoParams()`` a check that the stored Mbar still meets
+        ``alpha > 1/(2 min M_ii)`` and the coupled κ < 2 on its swing legs.
 
     Returns
     -------
@@ -140,7 +180,8 @@ def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
     ------
     ConfigError
         Unknown kind (key ``controller.type``), unknown override, or a bad value (the key
-        names it, e.g. ``controller.Kp[3]``).
+        names it, e.g. ``controller.Kp[3]``); ``controller.alpha`` when the default Mbar
+        fails the stability checks on ``params``.
     """
     config = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides, params=params)
     if isinstance(config, TDEiPIDESMCConfig):

@@ -1,19 +1,19 @@
 """The default tuning procedure, shared by all three laws (data in ``tuning.toml``).
 
-One closed-loop bandwidth λ [rad/s] per joint sets every gain, and all laws use the same
-nominal inertia :math:`\\bar M = 1/\\alpha`:
+One closed-loop bandwidth λ [rad/s] per joint and two pole ratios set every gain, and all
+laws use the same nominal inertia :math:`\\bar M = 1/\\alpha`:
 
-- TDE-iPID, error dynamics :math:`\\ddot e + K_D\\dot e + K_p e + K_I\\int e = 0` with a
-  triple pole at :math:`-\\lambda`: :math:`K_D = 3\\lambda`, :math:`K_p = 3\\lambda^2`,
-  :math:`K_I = \\lambda^3` (:func:`ipid_gains`).
+- TDE-iPID, error dynamics :math:`\\ddot e + K_D\\dot e + K_p e + K_I\\int e = 0` with
+  the poles :math:`-\\lambda`, :math:`-\\mu = -r_s\\lambda`,
+  :math:`-\\lambda_i = -r_i\\lambda` (``slow_pole_ratio`` r_s, ``integral_pole_ratio``
+  r_i; :func:`error_gains`; r_s = r_i = 1 is the triple pole of :func:`ipid_gains`).
 - PID: the same polynomial on the nominal inertia, gains times :math:`\\bar M`.
-- TDE-iPIDESMC: surface :math:`c = \\lambda`; the boundary layer's linear gain
+- TDE-iPIDESMC: surface :math:`c = \\mu`; the boundary layer's linear gain
   :math:`(E+\\eta)/\\Delta = r\\lambda` (``s_pole_ratio`` r), so inside the layer
-  :math:`(p+\\lambda)(p+r\\lambda)\\,e = 0` (:func:`esmc_surface`).
-- α from the TDE stability condition on the nominal model,
-  ``alpha = alpha_margin / (2 m_eff)`` with ``m_eff`` the smallest effective swing-leg
-  inertia, so that ``alpha > 1/(2 min M_ii)`` and the coupled condition hold
-  (:func:`controller.nominal.alpha_from_model`).
+  :math:`(p+\\mu)(p+r\\lambda)\\,e = 0` (:func:`esmc_surface`).
+- α: for the exoskeleton the stored ``Mbar`` of ``[exoskeleton]``, sized on the coupled
+  TDE stability condition (see ``tuning.toml``); the per-joint condition
+  ``alpha > 1/(2 min M_ii)`` is the (necessary) check. ``[generic]``: ``alpha`` given.
 """
 
 from __future__ import annotations
@@ -30,7 +30,8 @@ from numpy.typing import ArrayLike, NDArray
 from controller._checks import as_float
 from controller.errors import ConfigError
 
-__all__ = ["TUNING_FILE", "esmc_surface", "ipid_gains", "load_tuning", "per_joint"]
+__all__ = ["TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains", "load_tuning", "per_joint",
+           "section_value"]
 
 TUNING_FILE = "tuning.toml"
 """Name of the packaged default-tuning file (in the :mod:`controller` package)."""
@@ -118,8 +119,37 @@ def ipid_gains(bandwidth: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.fl
         return 3.0 * lam ** 2, lam ** 3, 3.0 * lam
 
 
+def error_gains(bandwidth: ArrayLike, slow_pole_ratio: ArrayLike = 1.0,
+                integral_pole_ratio: ArrayLike = 1.0
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Error-dynamics gains of :math:`(p+\\lambda)(p+\\mu)(p+\\lambda_i)`.
+
+    Parameters
+    ----------
+    bandwidth : array_like [rad/s]
+        Fast pole λ per joint (> 0).
+    slow_pole_ratio, integral_pole_ratio : array_like [-]
+        :math:`\\mu/\\lambda` and :math:`\\lambda_i/\\lambda` (> 0; 1 and 1: triple pole).
+
+    Returns
+    -------
+    Kp : ndarray [1/s²]
+        :math:`\\lambda\\mu + \\lambda\\lambda_i + \\mu\\lambda_i`.
+    Ki : ndarray [1/s³]
+        :math:`\\lambda\\mu\\lambda_i`.
+    Kd : ndarray [1/s]
+        :math:`\\lambda + \\mu + \\lambda_i`.
+    """
+    lam = _positive("bandwidth", bandwidth)
+    with np.errstate(over="ignore"):  # an overflowing gain is refused by the config
+        mu = lam * _positive("slow_pole_ratio", slow_pole_ratio)
+        lam_i = lam * _positive("integral_pole_ratio", integral_pole_ratio)
+        return lam * mu + lam * lam_i + mu * lam_i, lam * mu * lam_i, lam + mu + lam_i
+
+
 def esmc_surface(bandwidth: ArrayLike, E: ArrayLike, eta: ArrayLike,
-                 s_pole_ratio: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+                 s_pole_ratio: ArrayLike, slow_pole_ratio: ArrayLike = 1.0
+                 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Sliding surface and boundary layer of the default ESMC tuning.
 
     Parameters
@@ -130,18 +160,21 @@ def esmc_surface(bandwidth: ArrayLike, E: ArrayLike, eta: ArrayLike,
         Estimation-error bound and reaching rate (K = E + η).
     s_pole_ratio : array_like [-]
         Boundary-layer pole in units of λ.
+    slow_pole_ratio : array_like [-]
+        Surface pole μ in units of λ (1: ``c = λ``).
 
     Returns
     -------
     c : ndarray [1/s]
-        :math:`c = \\lambda`.
+        :math:`c = \\mu`.
     delta : ndarray [rad/s]
         :math:`\\Delta = (E + \\eta)/(r\\lambda)`.
     """
     lam = _positive("bandwidth", bandwidth)
     ratio = _positive("s_pole_ratio", s_pole_ratio)
     K = np.asarray(E, dtype=float) + _positive("eta", eta)
-    return lam.copy(), K / (ratio * lam)
+    with np.errstate(over="ignore"):
+        return lam * _positive("slow_pole_ratio", slow_pole_ratio), K / (ratio * lam)
 
 
 def _positive(key: str, value: ArrayLike) -> NDArray[np.float64]:

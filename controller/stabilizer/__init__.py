@@ -12,7 +12,7 @@ Public API
   swing-foot levelling, footprint re-anchoring → joint references.
 - :class:`ComEstimator` — CoM from ``q`` and the pelvis attitude.
 - :func:`preview_com` — cart-table ZMP preview control.
-- :func:`walking_overrides` — the walking tuning of ``controller/walking.toml`` as
+- :func:`walking_overrides` — the default exoskeleton tuning (``controller/tuning.toml``) as
   :func:`controller.make_controller` overrides.
 """
 

@@ -1,82 +1,43 @@
-"""Walking tuning of the joint controllers (``controller/walking.toml``), as overrides.
+"""The default exoskeleton tuning as explicit ``make_controller`` overrides (compatibility).
 
-One procedure for PID, TDE-iPID and TDE-iPIDESMC (see the comments in the TOML file): the
-same nominal inertia ``Mbar`` (α = 1/Mbar) sized against the coupled TDE stability
-condition, the same error-dynamics polynomial :math:`(p+\\lambda)(p+\\mu)(p+\\lambda_i)`,
-PID gains = Mbar × the error-dynamics gains, ESMC poles μ and λ inside its boundary layer.
+The walking tuning that used to live in ``controller/walking.toml`` is now the one default
+of every exoskeleton controller (``controller/tuning.toml`` ``[exoskeleton]``, applied by
+:func:`controller.make_controller` for 10 joints). :func:`walking_overrides` is kept for
+callers that pass the tuning explicitly (e.g. ``benchmarks/bench_walk.py``); it returns the
+default's paper-named values, so passing them changes nothing.
 """
 
 from __future__ import annotations
 
-import tomllib
-from functools import lru_cache
-from pathlib import Path
 from typing import Any
 
-import numpy as np
+from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
+from controller.factory import make_config
 
-from controller.errors import ConfigError
-
-__all__ = ["WALKING_TOML", "error_gains", "load_walking_tuning", "walking_overrides"]
-
-WALKING_TOML = Path(__file__).resolve().parents[1] / "walking.toml"
-"""Path of the walking tuning file."""
+__all__ = ["walking_overrides"]
 
 
-@lru_cache(maxsize=1)
-def load_walking_tuning() -> dict[str, Any]:
-    """The ``[walking]`` table of :data:`WALKING_TOML` (cached).
-
-    Raises
-    ------
-    ConfigError
-        Missing table or keys, or values of the wrong shape (the key names it).
-    """
-    data = tomllib.loads(WALKING_TOML.read_text(encoding="utf-8"))
-    table = data.get("walking")
-    if not isinstance(table, dict):
-        raise ConfigError("walking", f"missing [walking] table in {WALKING_TOML}")
-    for key in ("Mbar", "bandwidth", "slow_pole", "integral_pole", "E", "eta"):
-        if key not in table:
-            raise ConfigError(f"walking.{key}", f"missing in {WALKING_TOML}")
-    mbar = np.asarray(table["Mbar"], dtype=float)
-    if mbar.shape != (10,) or not np.all(mbar > 0):
-        raise ConfigError("walking.Mbar", "must be 10 positive numbers [kg·m²]")
-    return table
-
-
-def error_gains(lam: float, mu: float, lam_i: float) -> tuple[float, float, float]:
-    """``(Kp, Ki, Kd)`` of :math:`(p+\\lambda)(p+\\mu)(p+\\lambda_i)` [1/s², 1/s³, 1/s]."""
-    return lam * mu + lam * lam_i + mu * lam_i, lam * mu * lam_i, lam + mu + lam_i
-
-
-def walking_overrides(kind: str) -> dict[str, Any]:
-    """``make_controller`` overrides of the walking tuning for law ``kind``.
+def walking_overrides(kind: str, *, dt: float = 1e-3) -> dict[str, Any]:
+    """The default 10-joint tuning of law ``kind`` as per-joint overrides.
 
     Parameters
     ----------
     kind : {"pid", "tde-ipid", "tde-ipidesmc"}
+    dt : float
+        Sample period [s] (the tuning itself does not depend on it).
 
     Returns
     -------
     dict
-        ``alpha``, ``Kp``, ``Ki``, ``Kd`` (torque gains for ``pid``) and for ESMC ``c``,
-        ``E``, ``eta``, ``delta`` — per-joint lists.
+        ``Kp``, ``Ki``, ``Kd`` (torque gains [N·m/rad, N·m/(rad·s), N·m·s/rad] for ``pid``,
+        error-dynamics gains [1/s², 1/s³, 1/s] otherwise), for the TDE laws ``alpha``
+        [rad/(s²·N·m)], for ESMC ``c`` [1/s], ``E``, ``eta`` [rad/s²], ``delta`` [rad/s] —
+        per-joint lists equal to :func:`controller.make_config`'s defaults.
     """
-    t = load_walking_tuning()
-    mbar = np.asarray(t["Mbar"], dtype=float)
-    lam = float(t["bandwidth"])
-    mu = float(t["slow_pole"])
-    Kp, Ki, Kd = error_gains(lam, mu, float(t["integral_pole"]))
-    n = mbar.size
-    ov: dict[str, Any] = {"alpha": list(1.0 / mbar)}
-    if kind == "pid":
-        ov.update(Kp=list(mbar * Kp), Ki=list(mbar * Ki), Kd=list(mbar * Kd))
-        return ov
-    ov.update(Kp=[Kp] * n, Ki=[Ki] * n, Kd=[Kd] * n)
-    if kind == "tde-ipidesmc":
-        E = np.full(n, float(t["E"]))
-        eta = np.full(n, float(t["eta"]))
-        # inside the boundary layer (p + c)(p + (E + eta)/delta) e = 0: poles mu, lambda
-        ov.update(c=[mu] * n, E=list(E), eta=list(eta), delta=list((E + eta) / lam))
-    return ov
+    cfg = make_config(kind, dt=dt)
+    keys = ["Kp", "Ki", "Kd"]
+    if isinstance(cfg, TDEiPIDConfig):
+        keys.append("alpha")
+    if isinstance(cfg, TDEiPIDESMCConfig):
+        keys += ["c", "E", "eta", "delta"]
+    return {k: list(getattr(cfg, k)) for k in keys}

@@ -1,10 +1,10 @@
-"""The ``stabilizer`` scenario extension: walking reference, stabiliser block, walking tuning.
+"""The ``stabilizer`` scenario extension: walking reference and stabiliser block.
 
-Registered in :data:`orchestrator.scenario.extensions.EXTENSION_MODULES`. With a planned
-gait (``[gait]``) its ``build`` hook gives the controller the walking tuning of
-``controller/walking.toml`` (the same procedure for all three laws; the scenario's own
-``[controller]`` values still override it), and on the floating base with
-``[stabilizer] enabled = true`` (the default) it also
+Registered in :data:`orchestrator.scenario.extensions.EXTENSION_MODULES`. The controller
+keeps the one default exoskeleton tuning the standard system built it with
+(``controller/tuning.toml`` ``[exoskeleton]`` plus the scenario's ``[controller]``
+overrides, the same for planner and CSV references). With a planned gait (``[gait]``) on
+the floating base with ``[stabilizer] enabled = true`` (the default) its ``build`` hook
 
 1. builds the :class:`~controller.stabilizer.reference.WalkingReference` from the plan and
    puts it into the ``reference`` block (so ``reference.q_ref`` is what is tracked, and the
@@ -21,11 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from controller.factory import make_controller
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.reference import walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
-from controller.stabilizer.tuning import walking_overrides
 
 from ..scenario.blocks import ReferenceSource
 from ..scenario.extensions import BuildContext, Extension, PostContext, register_extension
@@ -46,14 +44,10 @@ def build(ctx: BuildContext) -> None:
     cfg = sc.extras.get("stabilizer") if sc.extras else None
     if ctx.plan is None or ctx.params is None or cfg is None:
         return
-    sys_ = ctx.system
-    block = sys_.component("controller")
-    h = float(ctx.reference[0][1] - ctx.reference[0][0])
-    ov = dict(walking_overrides(sc.controller.type))
-    ov.update(dict(sc.controller.overrides or {}))
-    block.law = make_controller(sc.controller.type, dt=h, overrides=ov, params=ctx.params)
     if not cfg.enabled or sc.plant.base != "floating":
         return
+    sys_ = ctx.system
+    h = float(ctx.reference[0][1] - ctx.reference[0][0])
     ref = walking_reference(ctx.plan, ctx.params, cfg)
     t_grid = ctx.reference[0]
     _, q, dq, ddq = on_grid((ref.t, ref.q, ref.dq, ref.ddq), t_grid)

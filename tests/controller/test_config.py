@@ -18,6 +18,7 @@ from controller import (
     make_controller,
     min_joint_inertia,
 )
+from controller.nominal import tde_coupling_number
 from controller.errors import ConfigError
 from controller.tuning import load_tuning
 from plant_fmu.params import ExoParams
@@ -79,26 +80,41 @@ def test_unknown_override_and_wrong_length_are_named():
 
 
 def test_default_tuning_is_one_procedure_for_all_three_laws():
-    """PID gains = M̄·iPID gains with M̄ = 1/α; iPID poles are a triple pole at -λ; Δ = K/(rλ)."""
+    """PID gains = M̄·iPID gains with M̄ = 1/α; iPID poles -λ, -r_s λ, -r_i λ; c = r_s λ and
+    K/Δ = rλ (ESMC layer poles), from the [exoskeleton] data."""
     tun = load_tuning()["exoskeleton"]
     lam, ratio = tun["bandwidth"], tun["s_pole_ratio"]
+    mu, lam_i = tun["slow_pole_ratio"] * lam, tun["integral_pole_ratio"] * lam
     pid, ipid, esmc = (make_config(k, dt=1e-3) for k in KINDS)
-    m_bar = 1.0 / np.asarray(ipid.alpha)
+    m_bar = np.asarray(tun["Mbar"])
+    np.testing.assert_allclose(1.0 / np.asarray(ipid.alpha), m_bar)
     for key in ("Kp", "Ki", "Kd"):
         np.testing.assert_allclose(getattr(pid, key), m_bar * np.asarray(getattr(ipid, key)))
         np.testing.assert_allclose(getattr(esmc, key), getattr(ipid, key))
-    roots = np.roots([1.0, ipid.Kd[0], ipid.Kp[0], ipid.Ki[0]])
-    np.testing.assert_allclose(roots.real, -lam, rtol=1e-3)
-    np.testing.assert_allclose(esmc.c, lam)
+    roots = np.sort(np.roots([1.0, ipid.Kd[0], ipid.Kp[0], ipid.Ki[0]]).real)
+    np.testing.assert_allclose(roots, [-lam, -mu, -lam_i], rtol=1e-9)
+    np.testing.assert_allclose(esmc.c, mu)
     np.testing.assert_allclose(np.asarray(esmc.K) / np.asarray(esmc.delta), ratio * lam)
     np.testing.assert_allclose(ipid.alpha, esmc.alpha)
     np.testing.assert_allclose(pid.tau_max, ExoParams().tau_max)
 
 
 def test_default_alpha_satisfies_tde_stability_condition():
-    """Default α exceeds 1/(2 min M_ii) of the nominal model on every joint."""
+    """Default α exceeds 1/(2 min M_ii) of the nominal model on every joint, and the
+    coupled number κ of the nominal swing legs is < 2 (here ≤ 1)."""
     cfg = make_config("tde-ipid", dt=1e-3)
     assert np.all(np.asarray(cfg.alpha) > 1.0 / (2.0 * min_joint_inertia(ExoParams())))
+    assert tde_coupling_number(ExoParams(), cfg.alpha) <= 1.0
+
+
+def test_other_nominal_model_is_checked_for_stability():
+    """A nominal model without actuator armature (ankle inertia ~4x smaller than the one Mbar
+    was sized on) is refused (ConfigError naming controller.alpha); a heavier body is
+    accepted."""
+    with pytest.raises(ConfigError) as info:
+        make_config("tde-ipid", dt=1e-3, params=ExoParams(armature=(0.0,) * 10))
+    assert info.value.key == "controller.alpha"
+    assert make_config("tde-ipid", dt=1e-3, params=ExoParams(body_mass=90.0)).n_joints == 10
 
 
 def test_overrides_scalar_broadcast_and_pid_torque_units():
