@@ -16,7 +16,11 @@ class ConfigError(ValueError):
 
     def __init__(self, key: str, message: str) -> None:
         self.key = key
+        self.message = message
         super().__init__(f"{key}: {message}")
+
+    def __reduce__(self) -> tuple[type, tuple[str, str]]:  # picklable (Dask workers)
+        return (type(self), (self.key, self.message))
 
 
 class ControllerError(ArithmeticError):
@@ -33,8 +37,12 @@ class ControllerError(ArithmeticError):
     def __init__(self, message: str, *, time: float, joint: int | None = None) -> None:
         self.time = time
         self.joint = joint
+        self.message = message
         where = f" (joint {joint})" if joint is not None else ""
         super().__init__(f"t = {time:.6f} s{where}: {message}")
+
+    def __reduce__(self) -> tuple:  # picklable (Dask workers)
+        return (_rebuild, (type(self), self.message, {"time": self.time, "joint": self.joint}))
 
 
 class PlanningError(ValueError):
@@ -48,4 +56,13 @@ class PlanningError(ValueError):
 
     def __init__(self, message: str, *, time: float | None = None) -> None:
         self.time = time
+        self.message = message
         super().__init__(message if time is None else f"t = {time:.4f} s: {message}")
+
+    def __reduce__(self) -> tuple:  # picklable (Dask workers)
+        return (_rebuild, (type(self), self.message, {"time": self.time}))
+
+
+def _rebuild(cls: type, message: str, kwargs: dict) -> Exception:
+    """Unpickle an error whose constructor takes keyword-only data."""
+    return cls(message, **kwargs)

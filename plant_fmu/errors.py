@@ -28,6 +28,9 @@ class ParameterError(ValueError):
         self.reason = reason
         super().__init__(f"parameter {name} = {value!r}: {reason}")
 
+    def __reduce__(self) -> tuple:  # picklable (Dask workers)
+        return (type(self), (self.name, self.value, self.reason))
+
 
 class DivergenceError(PlantError):
     """The DART state became non-finite or exploded.
@@ -46,5 +49,9 @@ class DivergenceError(PlantError):
         self.time = time
         self.joint = joint
         self.value = value
+        self.what = what
         where = f"joint {joint}" if joint is not None else "floating base"
         super().__init__(f"plant diverged at t = {time:.6f} s: {what} of {where} = {value!r}")
+
+    def __reduce__(self) -> tuple:  # picklable (Dask workers)
+        return (type(self), (self.time, self.joint, self.value, self.what))
