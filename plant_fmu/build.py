@@ -1,7 +1,8 @@
 """Build ``ExoPlant.fmu`` with pythonfmu from the repo's sources (``python -m plant_fmu.build``).
 
-The FMU carries the slave script (a copy of :mod:`plant_fmu.fmu` named
-:data:`SLAVE_MODULE`, a name unlikely to clash with other FMUs' modules in one process), the
+The FMU carries the slave script (a copy of the thin :mod:`plant_fmu.slave_module`, which
+imports :class:`plant_fmu.fmu.ExoPlantSlave`, named :data:`SLAVE_MODULE`, a name unlikely to
+clash with other FMUs' modules in one process), the
 whole ``plant_fmu`` package as project files and a ``requirements.txt`` naming the Python
 packages the host interpreter must provide. The modelDescription is completed by
 :func:`plant_fmu.model_description.complete_model_description`.
@@ -44,7 +45,7 @@ def build_fmu(dest: str | Path = "dist") -> Path:
     with tempfile.TemporaryDirectory(prefix="exoplant_build_") as tmp:
         work = Path(tmp)
         script = work / f"{SLAVE_MODULE}.py"
-        shutil.copy2(_PACKAGE / "fmu.py", script)
+        shutil.copy2(_PACKAGE / "slave_module.py", script)
         pkg = work / "plant_fmu"
         shutil.copytree(_PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
         req = work / "requirements.txt"

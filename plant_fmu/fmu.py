@@ -17,7 +17,9 @@ it drops its references to the instance, class and log queue and drops them agai
 so the cycle collector or interpreter shutdown frees live objects (heap corruption, crash at
 exit). :func:`_balance_decref` adds the missing count back with ``Py_IncRef`` (an ownerless
 reference, which the collector treats as external: the object is leaked, never freed early);
-a reference held in a Python container would not do, because the collector sees it.
+a reference held in a Python container would not do, because the collector sees it. The
+module dict is balanced by the FMU's slave module, :mod:`plant_fmu.slave_module`, which
+imports this class (so that pythonfmu's per-instance re-execution creates no new class).
 """
 
 from __future__ import annotations
@@ -104,7 +106,6 @@ class ExoPlantSlave(Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        _balance_decref(globals())  # findClass Py_DECREFs this module's borrowed dict
         self.modelName = MODEL_NAME
         self._real = np.array([0.0 if v.start is None else float(v.start) for v in _REALS])
         self._bool = np.zeros(_N_BOOL, dtype=bool)
