@@ -114,6 +114,7 @@ class ExoPlantSlave(Fmi2Slave):
         self._plant: ExoPlant | None = None
         self._params_dirty = True
         self._inputs_dirty = True
+        self._f_ext_held: list[float] | None = None  # F_ext the plant holds [N], if known
         self._initialized = False
         for vr, v in enumerate(VARIABLES):
             self.register_variable(self._make_variable(vr, v))
@@ -165,6 +166,7 @@ class ExoPlantSlave(Fmi2Slave):
             self._plant = plant
             self._params_dirty = False
             self._inputs_dirty = True
+            self._f_ext_held = [0.0, 0.0, 0.0]  # a fresh plant holds no external force
             self._copy_outputs()
         return self._plant
 
@@ -193,7 +195,10 @@ class ExoPlantSlave(Fmi2Slave):
                                f"t = {plant.time!r} s")
         if self._inputs_dirty:
             plant.set_torques(self._real[_VR_TAU:_VR_FEXT])
-            plant.set_external_force(self._real[_VR_FEXT:_VR_PARAM])
+            f_ext = self._real[_VR_FEXT:_VR_PARAM].tolist()
+            if f_ext != self._f_ext_held:  # the common case: F_ext unchanged, still held
+                plant.set_external_force(f_ext)
+                self._f_ext_held = f_ext
             self._inputs_dirty = False
         plant.advance(step_size)
         self._real[:N_REAL_OUTPUTS] = plant.output_vector()
@@ -310,6 +315,7 @@ class ExoPlantSlave(Fmi2Slave):
                 self._ensure_plant()
             assert self._plant is not None
             self._plant.restore_state(PlantState.from_bytes(state["plant"].encode("utf-8")))
+            self._f_ext_held = None  # the restored plant holds the state's F_ext
             self._copy_outputs()
         self._params_dirty = bool(state["params_dirty"]) or state["plant"] is None
         self._inputs_dirty = True

@@ -248,9 +248,12 @@ class ExoPlant:
         t = np.asarray(tau, dtype=float)
         if t.shape != (N_JOINTS,):
             raise ValueError(f"tau must have shape ({N_JOINTS},), got {t.shape}")
-        if not math.isfinite(float(t.sum())):
-            j = int(np.flatnonzero(~np.isfinite(t))[0]) + 1
-            raise ValueError(f"tau[{j}] = {float(t[j - 1])!r} at t = {self._t:.6f} s is not finite")
+        if not math.isfinite(sum(t.tolist())):  # a plain-float sum: cheaper than t.sum()
+            bad = np.flatnonzero(~np.isfinite(t))
+            if bad.size:  # (finite torques whose sum overflows are fine)
+                j = int(bad[0]) + 1
+                raise ValueError(f"tau[{j}] = {float(t[j - 1])!r} at t = {self._t:.6f} s "
+                                 "is not finite")
         if self._cmd_slices:
             nb = self._n_base
             self._cmd[nb:nb + 5] = t[4::-1]  # DART order: joints 5..1, then 6..10
