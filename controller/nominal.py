@@ -23,8 +23,12 @@ come from the D-H chain of :mod:`plant_fmu.kinematics`.
 
 Coupling: decoupled TDE on the coupled legs is stable for
 :math:`\\kappa = \\max_q \\lambda_{max}(M(q)^{-1}\\bar M) < 2` (:func:`tde_coupling_number`),
-which the per-joint rule alone does not guarantee; :func:`alpha_from_model` therefore
-sizes α on the effective inertia :math:`\\min_q 1/(M(q)^{-1})_{ii}`.
+which the per-joint rule alone does not guarantee; :func:`alpha_from_model` sizes α on
+the effective inertia :math:`\\min_q 1/(M(q)^{-1})_{ii}` of this pelvis-fixed swing model.
+That is not enough on the plant either (κ = 7.4 on DART's floating base, 5.6 fixed, for
+margin 3): the default exoskeleton tuning (``controller/tuning.toml`` ``[exoskeleton]``)
+stores a nominal inertia sized on the coupled condition of the floating-base model, and
+uses :func:`min_joint_inertia` and :func:`tde_coupling_number` of this module as checks.
 """
 
 from __future__ import annotations
@@ -244,8 +248,10 @@ def alpha_from_model(params: ExoParams, *, margin: float = 3.0,
 
     ``m_eff`` is :func:`min_effective_inertia` (<= ``min M_ii``), so the single-joint
     condition ``alpha > 1/(2 min M_ii)`` holds with the factor ``margin``, and the coupled
-    condition :func:`tde_coupling_number` ``< 2`` is met too for the nominal model (the
-    default 3.0 gives κ = 1.43, measured in the tests and against DART's mass matrix).
+    condition :func:`tde_coupling_number` ``< 2`` is met too for the nominal swing model
+    (3.0 gives κ = 1.43, measured in the tests and against DART's fixed-base mass matrix
+    with the pelvis as the base of both legs). Not the default: on the assembled plant
+    this α gives κ = 7.4 floating / 5.6 fixed (``tests/walking/test_tuning.py``).
 
     Raises
     ------
