@@ -28,6 +28,9 @@ __all__ = ["FmuCallError", "FmuPlantClient", "FmuState", "LogRecord"]
 LogRecord = tuple[int, str | None, str]
 """(fmi2Status, category or None when the FMU passed NULL, message)."""
 
+_NO_FORCE = (0.0, 0.0, 0.0)
+"""Default ``F_ext`` of :meth:`FmuPlantClient.set_inputs` [N]."""
+
 
 class FmuCallError(RuntimeError):
     """An FMI function of the plant FMU failed.
@@ -129,10 +132,17 @@ class FmuPlantClient:
                               instanceName=instance_name)
         self._instantiated = False
         self.time = 0.0
+        # fmpy's ctypes prototypes of the per-step functions, called without fmpy's Python
+        # dispatch (same library, argument types and status check: > fmi2Warning fails)
+        fns = self._fmu._functions
+        self._fn_set_real, self._fn_do_step = fns["fmi2SetReal"], fns["fmi2DoStep"]
+        self._fn_get_real, self._fn_get_bool = fns["fmi2GetReal"], fns["fmi2GetBoolean"]
+        self._f_ext_zero = True  # the input buffer's F_ext part is (0, 0, 0)
         try:
             self._call("fmi2Instantiate", self._fmu.instantiate, callbacks=self._callbacks,
                        loggingOn=logging_on)
             self._instantiated = True
+            self._comp = self._fmu.component
             self._call("fmi2SetupExperiment", self._fmu.setupExperiment, startTime=0.0)
             self.set_parameters(parameters or {})
             self._call("fmi2EnterInitializationMode", self._fmu.enterInitializationMode)
@@ -160,25 +170,37 @@ class FmuPlantClient:
             else:
                 self._call("fmi2SetReal", self._fmu.setReal, vr, [float(value)])
 
-    def set_inputs(self, tau: ArrayLike, f_ext: ArrayLike = (0.0, 0.0, 0.0)) -> None:
+    def _failed(self, name: str, status: int) -> FmuCallError:
+        from fmpy.fmi1 import FMICallException
+
+        return FmuCallError(name, self.log, FMICallException(function=name, status=status))
+
+    def set_inputs(self, tau: ArrayLike, f_ext: ArrayLike = _NO_FORCE) -> None:
         """Set ``tau[1..10]`` [N·m] and ``F_ext[1..3]`` [N] in one fmi2SetReal."""
         self._u[:N_JOINTS] = tau
-        self._u[N_JOINTS:] = f_ext
-        self._call("fmi2SetReal", self._fmu.fmi2SetReal, self._fmu.component, self._c_vr_in,
-                   N_JOINTS + 3, self._c_u)
+        if f_ext is not _NO_FORCE or not self._f_ext_zero:
+            self._u[N_JOINTS:] = f_ext
+            self._f_ext_zero = f_ext is _NO_FORCE
+        status = self._fn_set_real(self._comp, self._c_vr_in, N_JOINTS + 3, self._c_u)
+        if status > 1:
+            raise self._failed("fmi2SetReal", status)
 
     def do_step(self, t: float, h: float) -> None:
         """fmi2DoStep from ``t`` [s] over ``h`` [s]."""
-        self._call("fmi2DoStep", self._fmu.fmi2DoStep, self._fmu.component, t, h, 1)
+        status = self._fn_do_step(self._comp, t, h, 1)
+        if status > 1:
+            raise self._failed("fmi2DoStep", status)
         self.time = t + h
 
     def get_outputs(self) -> tuple[NDArray[np.float64], list[bool]]:
         """The 62 real outputs (REAL_OUTPUTS order) and the 3 flags, one call per type."""
-        self._call("fmi2GetReal", self._fmu.fmi2GetReal, self._fmu.component, self._c_vr_out,
-                   N_REAL_OUTPUTS, self._c_y)
-        self._call("fmi2GetBoolean", self._fmu.fmi2GetBoolean, self._fmu.component,
-                   self._c_vr_bool, 3, self._c_flags)
-        return self._y.copy(), [bool(b) for b in self._c_flags]
+        status = self._fn_get_real(self._comp, self._c_vr_out, N_REAL_OUTPUTS, self._c_y)
+        if status > 1:
+            raise self._failed("fmi2GetReal", status)
+        status = self._fn_get_bool(self._comp, self._c_vr_bool, 3, self._c_flags)
+        if status > 1:
+            raise self._failed("fmi2GetBoolean", status)
+        return self._y.copy(), [b != 0 for b in self._c_flags]
 
     def get_real(self, names: list[str]) -> list[float]:
         """Real values by FMI name."""
