@@ -25,8 +25,8 @@ Coupling: decoupled TDE on the coupled legs is stable for
 :math:`\\kappa = \\max_q \\lambda_{max}(M(q)^{-1}\\bar M) < 2` (:func:`tde_coupling_number`),
 which the per-joint rule alone does not guarantee; :func:`alpha_from_model` sizes α on
 the effective inertia :math:`\\min_q 1/(M(q)^{-1})_{ii}` of this pelvis-fixed swing model.
-That is not enough on the plant either (κ = 7.4 on DART's floating base, 5.6 fixed, for
-margin 3): the default exoskeleton tuning (``controller/tuning.toml`` ``[exoskeleton]``)
+That is not enough on the floating plant (κ = 2.1 on DART's floating base for margin 3,
+1.43 fixed): the default exoskeleton tuning (``controller/tuning.toml`` ``[exoskeleton]``)
 stores a nominal inertia sized on the coupled condition of the floating-base model, and
 uses :func:`min_joint_inertia` and :func:`tde_coupling_number` of this module as checks.
 """
@@ -251,7 +251,7 @@ def alpha_from_model(params: ExoParams, *, margin: float = 3.0,
     condition :func:`tde_coupling_number` ``< 2`` is met too for the nominal swing model
     (3.0 gives κ = 1.43, measured in the tests and against DART's fixed-base mass matrix
     with the pelvis as the base of both legs). Not the default: on the assembled plant
-    this α gives κ = 7.4 floating / 5.6 fixed (``tests/walking/test_tuning.py``).
+    this α gives κ = 2.1 floating (> 2) / 1.43 fixed (``tests/walking/test_tuning.py``).
 
     Raises
     ------

@@ -47,13 +47,13 @@ def floating() -> list[np.ndarray]:
 def test_default_mbar_meets_the_coupled_condition_on_dart(floating):
     """On postures not used to size it, κ = max eig(Mbar·M⁻¹) of the default Mbar is < 1.1
     floating and fixed (sized to 1, bound 2); the per-joint rule α = 3/(2 m_eff) of the
-    former default exceeds the bound 2."""
+    former default exceeds the bound 2 on the floating base (2.1)."""
     cfg = make_config("tde-ipid", dt=1e-3)
     np.testing.assert_allclose(1.0 / np.asarray(cfg.alpha), MBAR, rtol=1e-12)
     assert _kappa(MBAR, floating) < 1.1
     assert _kappa(MBAR, _dart_samples(60, 7, "fixed")) < 1.1
     per_joint_rule = 1.0 / alpha_from_model(ExoParams(), margin=3.0)
-    assert _kappa(per_joint_rule, floating[:60]) > 2.0
+    assert _kappa(per_joint_rule, floating) > 2.0
 
 
 def test_default_mbar_is_the_documented_rule(floating):
