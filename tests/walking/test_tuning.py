@@ -136,3 +136,20 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
     assert np.all(np.abs(u) < 0.5 * np.asarray(par.tau_max))
     bound = _h_inf(make_config("tde-ipid", dt=1e-3)) * D
     assert np.all(np.sqrt(np.mean(e ** 2, axis=0)) < bound)
+
+
+def test_default_gains_meet_the_stance_routh_condition_on_the_fixed_base():
+    """With J = M_jj of DART's fixed-base plant at q0, Kp/Kd < M̄_j/(J_j·dt) on every joint
+    (TDE on a joint with J ≫ M̄ acts as a PID with I/P = Kp/Kd); the former triple pole at
+    100 rad/s (Kp/Kd = 100 1/s) violates it at the hip roll."""
+    plant = ExoPlant(base="fixed")
+    s = plant._skel  # test-only access to DART's mass matrix
+    idx = plant.model.dof_index
+    pos = s.getPositions()
+    pos[idx] = plant.params.q0
+    s.setPositions(pos)
+    J = np.diag(s.getMassMatrix())[idx]
+    cfg = make_config("tde-ipid", dt=1e-3)
+    limit = MBAR / (J * 1e-3)
+    assert np.all(np.asarray(cfg.Kp) / np.asarray(cfg.Kd) < limit)
+    assert 3.0 * 100.0 ** 2 / (3.0 * 100.0) > limit.min()
