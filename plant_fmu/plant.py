@@ -283,13 +283,16 @@ class ExoPlant:
         if not (h >= 0.0 and math.isfinite(h)):
             raise ValueError(f"step size h = {h!r} s must be finite and >= 0")
         dt = self._dt
-        k = int(math.floor(h / dt + 1e-9))
-        r = h - k * dt
-        if abs(r) <= 1e-9 * dt:
-            r = 0.0
-        elif r < 0.0:
-            k -= 1
+        if h == dt:  # the common case, what the general split below gives for it
+            k, r = 1, 0.0
+        else:
+            k = int(math.floor(h / dt + 1e-9))
             r = h - k * dt
+            if abs(r) <= 1e-9 * dt:
+                r = 0.0
+            elif r < 0.0:
+                k -= 1
+                r = h - k * dt
         t_end = self._t + h
         for _ in range(k):
             self._dart_step()
