@@ -11,7 +11,9 @@ machine), and the ratios to the bare step.
 - bare: ``skeleton.setCommands(tau); world.step()``
 - plain: ``ExoPlant.set_torques(tau); advance(1e-3); output_vector(); output_flags()``
 - FMU: fmpy ``fmi2SetReal`` (13 inputs), ``fmi2DoStep``, ``fmi2GetReal`` (62 outputs),
-  ``fmi2GetBoolean`` (3 flags): one call per type (:class:`plant_fmu.fmu_client.FmuPlantClient`)
+  ``fmi2GetBoolean`` (3 flags): one call per type (:class:`plant_fmu.fmu_client.FmuPlantClient`,
+  which calls fmpy's ctypes prototypes of these four functions directly, with fmpy's status
+  check, and copies the outputs into a new array)
 
 Run: ``python benchmarks/bench_plant.py [--fmu dist/ExoPlant.fmu] [--rounds N]``.
 """
