@@ -171,6 +171,7 @@ class FmuPlantClient:
                 self._call("fmi2SetReal", self._fmu.setReal, vr, [float(value)])
 
     def _failed(self, name: str, status: int) -> FmuCallError:
+        """The error for FMI function ``name`` that returned ``status`` (> fmi2Warning)."""
         from fmpy.fmi1 import FMICallException
 
         return FmuCallError(name, self.log, FMICallException(function=name, status=status))

@@ -87,8 +87,7 @@ def test_run_covers_both_feet_single_support_and_a_fall(contact_run):
 
 
 def test_foot_loads_equal_the_per_contact_reference(contact_run):
-    """F_z, CoP of each foot and the ZMP equal the per-contact sums to 1e-9 (relative to
-    1 kN, and in metres), and unloaded outputs fall back as documented."""
+    """F_z, CoPs and ZMP equal the per-contact sums (1e-9 of 1 kN, 1e-9 m), with the fallbacks."""
     w = 1e3  # [N] force scale (the weight is 0.85 kN)
     for case, (fr, fl, cr, cl, z), y, flags in contact_run:
         assert abs(y[S["F_z_right"]][0] - fr) <= 1e-9 * w, case
