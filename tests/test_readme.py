@@ -1,0 +1,61 @@
+"""The README's commands are real: the Quick start holds two commands, and every concrete
+``exocosim …`` command line in a shell block parses with the real command-line parser."""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from orchestrator.cli import build_parser
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _shell_blocks(text: str) -> list[str]:
+    return re.findall(r"^```(?:bash|sh|console)\n(.*?)^```", text, flags=re.M | re.S)
+
+
+def _command_lines() -> list[str]:
+    lines = []
+    for block in _shell_blocks(README.read_text()):
+        rows = [ln.strip() for ln in block.splitlines()]
+        if any(ln.startswith("$ ") for ln in rows):  # a console transcript: prompts only
+            rows = [ln[2:] for ln in rows if ln.startswith("$ ")]
+        for line in rows:
+            if not line.startswith("exocosim "):
+                continue
+            line = re.sub(r"\s+#.*$", "", line).strip()
+            if any(mark in line for mark in ("[", "…", "...", "|")):
+                continue  # a synopsis, not a concrete command
+            lines.append(line)
+    return lines
+
+
+def test_quick_start_holds_exactly_two_commands():
+    """The first shell block after '## Quick start' has two commands: run the walk, run the tests."""
+    text = README.read_text()
+    after = text.split("## Quick start", 1)[1]
+    block = _shell_blocks(after)[0]
+    commands = [ln for ln in block.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    assert len(commands) == 2
+    assert "exocosim run" in commands[0]
+    assert "pytest" in commands[1]
+
+
+def test_readme_has_command_examples():
+    """The README shows at least one concrete example of every sub-command."""
+    shown = {shlex.split(line)[1] for line in _command_lines()}
+    commands = set(build_parser()._subparsers._group_actions[0].choices)  # noqa: SLF001
+    assert commands <= shown, f"commands without an example: {sorted(commands - shown)}"
+
+
+@pytest.mark.parametrize("line", _command_lines())
+def test_readme_command_parses(line):
+    """Each concrete command line of the README is accepted by the exocosim parser."""
+    try:
+        build_parser().parse_args(shlex.split(line)[1:])
+    except SystemExit as exc:  # argparse's way of rejecting a line
+        pytest.fail(f"README command does not parse ({exc.code}): {line}")
