@@ -5,6 +5,11 @@ from __future__ import annotations
 __all__ = ["ConfigError", "ControllerError", "PlanningError"]
 
 
+def _one_line(text: str) -> str:
+    """Escape line breaks so that an error message stays on one line."""
+    return text.replace("\r", "\\r").replace("\n", "\\n")
+
+
 class ConfigError(ValueError):
     """A configuration value is wrong; the message names the key (and file, if known).
 
@@ -17,7 +22,7 @@ class ConfigError(ValueError):
     def __init__(self, key: str, message: str) -> None:
         self.key = key
         self.message = message
-        super().__init__(f"{key}: {message}")
+        super().__init__(_one_line(f"{key}: {message}"))
 
     def __reduce__(self) -> tuple[type, tuple[str, str]]:  # picklable (Dask workers)
         return (type(self), (self.key, self.message))

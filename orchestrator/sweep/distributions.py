@@ -31,6 +31,7 @@ from controller.errors import ConfigError
 __all__ = ["KINDS", "Distribution", "draw_column", "is_distribution", "parse_distribution"]
 
 KINDS: tuple[str, ...] = ("uniform", "normal", "integers", "choice")
+_MAX_INT = 2 ** 62  # numpy's integer draws are int64
 _OPTIONAL = ("min", "max")
 
 
@@ -39,8 +40,18 @@ def is_distribution(value: Any) -> bool:
     return isinstance(value, Mapping) and len(set(value) & set(KINDS)) == 1
 
 
+def is_finite_number(v: Any) -> bool:
+    """``v`` is an int or float (not a bool) that converts to a finite float."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(v))
+    except OverflowError:  # an int beyond float range
+        return False
+
+
 def _real(key: str, v: Any) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+    if not is_finite_number(v):
         raise ConfigError(key, f"must be a finite number, got {v!r}")
     return float(v)
 
@@ -84,6 +95,9 @@ class Distribution:
         if self.kind == "integers" and (a != int(a) or b != int(b) or not a <= b):
             raise ConfigError(key, f"integers bounds need whole low <= high, got "
                                        f"[{a:g}, {b:g}]")
+        if self.kind == "integers" and max(abs(a), abs(b)) > _MAX_INT:
+            raise ConfigError(key, f"integers bounds must lie within ±2**62, got "
+                                   f"[{a:g}, {b:g}]")
         if self.kind == "normal":
             if not b > 0.0:
                 raise ConfigError(key, f"normal std must be > 0, got {b:g}")

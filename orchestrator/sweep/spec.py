@@ -37,7 +37,7 @@ import numpy as np
 
 from controller.errors import ConfigError
 
-from .distributions import Distribution, parse_distribution
+from .distributions import Distribution, is_finite_number, parse_distribution
 from .errors import spec_error
 from .paths import flatten_leaves, split_path
 
@@ -46,6 +46,8 @@ __all__ = ["TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"
 TOP_KEYS: tuple[str, ...] = ("base", "results", "set", "grid", "random", "plot")
 _RANGE_KEYS = {"start", "stop", "num"}
 _RESULTS = ("summary", "all")
+MAX_RUNS = 100_000
+"""Largest number of runs a spec may ask for (grid points × draws), a guard against typos."""
 
 
 def _is_range(value: Any) -> bool:
@@ -69,10 +71,11 @@ def _grid_values(path: str, value: Any) -> tuple[Any, ...]:
     if _is_range(value):
         start, stop, num = value["start"], value["stop"], value["num"]
         for name, v in (("start", start), ("stop", stop)):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            if not is_finite_number(v):
                 raise ConfigError(key, f"{name} must be a finite number, got {v!r}")
-        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
-            raise ConfigError(key, f"num must be a whole number >= 1, got {num!r}")
+        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_RUNS:
+            raise ConfigError(key, f"num must be a whole number >= 1 and <= {MAX_RUNS}, "
+                                   f"got {num!r}")
         return tuple(float(x) for x in np.linspace(float(start), float(stop), num))
     if isinstance(value, Mapping):
         raise ConfigError(key, f"a grid is a list or {{ start, stop, num }}, got keys "
@@ -174,7 +177,10 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
     if "base" in data:
         if not isinstance(data["base"], str) or not data["base"].strip():
             raise ConfigError("base", f"must be a scenario file name, got {data['base']!r}")
-        base = Path(data["base"]).expanduser()
+        try:
+            base = Path(data["base"]).expanduser()
+        except RuntimeError:  # "~user" with no such user
+            raise ConfigError("base", f"cannot expand {data['base']!r}") from None
         base = base if base.is_absolute() else base_dir / base
         if not base.is_file():
             raise ConfigError("base", f"scenario file {str(base)!r} does not exist")
@@ -198,8 +204,9 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
     if "random" in data:
         count = rnd.pop("count", None)
         seed = rnd.pop("seed", 0)
-        if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-            raise ConfigError("random.count", f"must be a whole number >= 1, got {count!r}")
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_RUNS:
+            raise ConfigError("random.count", f"must be a whole number >= 1 and <= {MAX_RUNS}, "
+                                              f"got {count!r}")
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ConfigError("random.seed", f"must be a whole number >= 0, got {seed!r}")
         for path, value in flatten_leaves(rnd, _is_random_leaf):
@@ -224,6 +231,9 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
         if v not in varied:
             raise ConfigError(f"plot.{k}", f"{v!r} is not a varied quantity "
                                            f"(varied: {', '.join(varied) or 'none'})")
+    n_runs = math.prod(len(v) for _, v in grid) * count
+    if n_runs > MAX_RUNS:
+        raise ConfigError("grid", f"{n_runs} runs asked for, more than {MAX_RUNS}")
     return SweepSpec(base=base, fixed=MappingProxyType(fixed), grid=tuple(grid),
                      random=tuple(dists), count=count, seed=seed, results=results,
                      plot=MappingProxyType(plot), source=source)
