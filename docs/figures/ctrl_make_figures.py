@@ -1,4 +1,4 @@
-"""Make the controller figures of the README's "Joint controllers" section (run from the repo root).
+"""Make the figures of the README's "Joint controllers" section (run from the repo root).
 
     python docs/figures/ctrl_make_figures.py
 
