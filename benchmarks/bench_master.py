@@ -28,8 +28,8 @@ __all__ = ["main"]
 
 
 def _ours(fmu: Path, params: dict[str, object], h: float, warm: int, n: int) -> float:
-    from orchestrator.fmu_component import FMUComponent
-    from orchestrator.master import Master, MasterConfig
+    from orchestrator.cosim.fmu_component import FMUComponent
+    from orchestrator.cosim.master import Master, MasterConfig
     stamps: dict[int, float] = {}
 
     def progress(k: int) -> None:
@@ -130,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-tiny", action="store_true",
                    help="skip the tiny test FMU that isolates the masters' overhead")
     args = p.parse_args(argv)
-    from orchestrator.scenario.build import ensure_exo_fmu
+    from orchestrator.exo.scenario.build import ensure_exo_fmu
     src = args.fmu or ensure_exo_fmu()
     tmp = Path(tempfile.mkdtemp(prefix="bench-master-"))
     try:

@@ -33,13 +33,13 @@ from typing import Any
 
 def _warm(task: Any, out: str) -> bool:
     """One run in this worker process: imports, FMU loading, first-call caches."""
-    from orchestrator.sweep import execute_run
+    from orchestrator.exo.sweep import execute_run
     execute_run(task, out)
     return True
 
 
 def _sweep(client: Any, tasks: list, out: Path, varied: tuple) -> tuple[float, list, list]:
-    from orchestrator.sweep import run_sweep
+    from orchestrator.exo.sweep import run_sweep
     t0 = time.perf_counter()
     outcome = run_sweep(client, tasks, out, varied)
     wall = time.perf_counter() - t0
@@ -55,8 +55,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=2)
     args = ap.parse_args()
 
-    from orchestrator.scenario.build import ensure_exo_fmu
-    from orchestrator.sweep import (
+    from orchestrator.exo.scenario.build import ensure_exo_fmu
+    from orchestrator.exo.sweep import (
         dask_client,
         execute_run,
         plan_runs,

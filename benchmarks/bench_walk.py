@@ -1,6 +1,6 @@
 """Benchmark of the default walking run: µs per communication step, three ways (one run).
 
-- master+FMU: ``orchestrator.scenario.run_scenario`` of the default scenario (flat,
+- master+FMU: ``orchestrator.exo.scenario.run_scenario`` of the default scenario (flat,
   TDE-iPIDESMC, stabiliser, h = 1 ms) through the real FMU (fmpy), recording included;
   wall time of the master loop divided by the steps it made.
 - plain loop: the same plant class (:class:`plant_fmu.plant.ExoPlant`), controller and
@@ -25,7 +25,7 @@ import numpy as np
 
 def master_fmu(stop: float) -> tuple[float, int]:
     """(seconds, steps) of the master loop on the default walking scenario."""
-    from orchestrator.scenario import load_scenario, run_scenario
+    from orchestrator.exo.scenario import load_scenario, run_scenario
     sc = load_scenario(None, {"master": {"stop_time": stop}, "output": {"figures": False}})
     sr = run_scenario(sc)
     return float(sr.summary["wall_time_s"]), int(sr.summary["n_comm_steps"])

@@ -1,4 +1,4 @@
-"""The ``exocosim`` command line: one sub-command per module in :mod:`orchestrator.commands`.
+"""The ``exocosim`` command line: one sub-command per module in :mod:`orchestrator.exo.commands`.
 
 Each command module defines ``register(subparsers) -> None``, which adds its parser and sets
 ``func`` (``func(args) -> int``, the exit status) as the parser default. The library never
@@ -43,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
                         help="show full tracebacks instead of one-line errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMAND_MODULES:
-        importlib.import_module(f"orchestrator.commands.{name}").register(sub)
+        importlib.import_module(f"orchestrator.exo.commands.{name}").register(sub)
     return parser
 
 

@@ -28,11 +28,11 @@ from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
 from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
 from controller.stabilizer.config import StabilizerConfig
-from orchestrator.master import ALGORITHMS
-from orchestrator.scenario import load_scenario, scenario_from_mapping
-from orchestrator.scenario.config import BASES, SECTIONS
-from orchestrator.sweep import sweep_spec_from_mapping
-from orchestrator.sweep.distributions import draw_column
+from orchestrator.cosim.master import ALGORITHMS
+from orchestrator.exo.scenario import load_scenario, scenario_from_mapping
+from orchestrator.exo.scenario.config import BASES, SECTIONS
+from orchestrator.exo.sweep import sweep_spec_from_mapping
+from orchestrator.cosim.sweep.distributions import draw_column
 
 FUZZ = settings(max_examples=200, deadline=5000, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])

@@ -11,7 +11,7 @@ import pytest
 from pythonfmu.builder import FmuBuilder
 
 from orchestrator.cli import main
-from orchestrator.scenario import load_scenario
+from orchestrator.exo.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 SWEEP_KEYS = {"base", "grid", "random", "plot"}  # sweep specs live there too (tests/sweep)

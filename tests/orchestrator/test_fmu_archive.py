@@ -1,4 +1,4 @@
-"""Untrusted FMU archives: :func:`orchestrator.fmu_archive.extract_fmu` (issue 8).
+"""Untrusted FMU archives: :func:`orchestrator.cosim.fmu_archive.extract_fmu` (issue 8).
 
 Every bad archive is a real zip written with :mod:`zipfile` (headers patched by hand where a
 lying size or offset is needed); the good one is a real FMU built by pythonfmu. Each
@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pythonfmu.builder import FmuBuilder
 
-from orchestrator.fmu_archive import (
+from orchestrator.cosim.fmu_archive import (
     MAX_ENTRIES,
     MAX_TOTAL_SIZE,
     ArchiveLimits,
@@ -347,7 +347,7 @@ def test_writer_refuses_escape_without_name_check(real_fmu: Path, box: Path, tmp
                                                   monkeypatch: pytest.MonkeyPatch,
                                                   name: str) -> None:
     """With the up-front entry check switched off, the writer itself still refuses to escape."""
-    import orchestrator.fmu_archive as module
+    import orchestrator.cosim.fmu_archive as module
     monkeypatch.setattr(module, "_check_entries", lambda *args, **kwargs: None)
     name = name.replace("/ABS", str(tmp_path / "box"))
     fmu = variant(real_fmu, tmp_path / "bad.fmu", extra=[(name, b"pwned")])
@@ -358,7 +358,7 @@ def test_writer_refuses_escape_without_name_check(real_fmu: Path, box: Path, tmp
 def test_writer_never_creates_links(real_fmu: Path, box: Path, tmp_path: Path,
                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """With the entry check off, a symlink entry is written as a plain file, never a link."""
-    import orchestrator.fmu_archive as module
+    import orchestrator.cosim.fmu_archive as module
     monkeypatch.setattr(module, "_check_entries", lambda *args, **kwargs: None)
     link = zipfile.ZipInfo("resources/link")
     link.external_attr = (stat.S_IFLNK | 0o777) << 16

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from orchestrator.component import PythonComponent
-from orchestrator.errors import ComponentError, ConfigError, ConnectionCheckError
-from orchestrator.fmu_component import FMUComponent
-from orchestrator.master import Master, MasterConfig
+from orchestrator.cosim.component import PythonComponent
+from orchestrator.cosim.errors import ComponentError, ConfigError, ConnectionCheckError
+from orchestrator.cosim.fmu_component import FMUComponent
+from orchestrator.cosim.master import Master, MasterConfig
 
 A, H, N = 2.0, 0.1, 30  # loop gain [1/s], step [s], steps
 
@@ -215,7 +215,7 @@ def test_non_finite_output_is_an_error():
 
 def test_stop_request_ends_run_as_interrupted_at_next_tick():
     """A StopRequest set during the run ends it at the next tick with status interrupted."""
-    from orchestrator.interrupt import StopRequest
+    from orchestrator.cosim.interrupt import StopRequest
 
     request = StopRequest()
 

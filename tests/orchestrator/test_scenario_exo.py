@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.recording import read_csv
-from orchestrator.scenario import load_scenario, run_scenario
+from orchestrator.cosim.recording import read_csv
+from orchestrator.exo.scenario import load_scenario, run_scenario
 
 
 def _toml(tmp_path, fmu, body: str) -> str:
@@ -101,7 +101,7 @@ def test_push_reaches_the_plant(exo_fmu, tmp_path):
 
 def test_missing_exo_fmu_is_built_then_reused(tmp_path, monkeypatch):
     """`exocosim run` builds dist/ExoPlant.fmu when it is missing and reuses it afterwards."""
-    from orchestrator.scenario import build
+    from orchestrator.exo.scenario import build
     target = tmp_path / "dist" / "ExoPlant.fmu"
     monkeypatch.setattr(build, "exo_fmu_path", lambda: target)
     path = build.ensure_exo_fmu()

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.recording import read_csv
+from orchestrator.cosim.recording import read_csv
 
 from .conftest import write_two_joint_scenario
 

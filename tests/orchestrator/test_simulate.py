@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.recording import read_csv
-from orchestrator.single_fmu import simulate_single_fmu
+from orchestrator.cosim.recording import read_csv
+from orchestrator.cosim.single_fmu import simulate_single_fmu
 
 
 def test_oscillator_without_inputs_matches_analytic_and_fmpy(test_fmus):
@@ -105,7 +105,7 @@ def test_fmu_is_extracted_privately_and_removed(test_fmus, tmp_path, monkeypatch
     import stat
     import tempfile
 
-    from orchestrator.fmu_component import FMUComponent
+    from orchestrator.cosim.fmu_component import FMUComponent
 
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     comp = FMUComponent("x", test_fmus["Integrator"])

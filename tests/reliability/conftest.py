@@ -1,6 +1,6 @@
 """Fixtures of the reliability tests: the faulty test FMU and a CLI runner in a subprocess.
 
-Every CLI run gets a private ``TMPDIR``: :class:`orchestrator.fmu_component.FMUComponent`
+Every CLI run gets a private ``TMPDIR``: :class:`orchestrator.cosim.fmu_component.FMUComponent`
 extracts each FMU into ``$TMPDIR/exocosim-fmu-*`` and removes it in ``free()``, so an empty
 private ``TMPDIR`` after the run shows that every FMU was freed.
 """
@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from pythonfmu.builder import FmuBuilder
 
-from orchestrator.recording import read_csv
+from orchestrator.cosim.recording import read_csv
 
 FMU_SCRIPTS = Path(__file__).parent / "fmus"
 REPO = Path(__file__).resolve().parents[2]

@@ -34,7 +34,7 @@ def rss_bytes() -> int:
 
 def long_run(fmu: str, steps: int, out: str) -> dict:
     """Run the fixed-base walk-tracking scenario; RSS every 10 simulated seconds."""
-    from orchestrator.scenario import load_scenario, run_scenario, write_outputs
+    from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
     scenario = load_scenario(None, {"plant": {"fmu": fmu, "base": "fixed"},
                                     "gait": {"steps": steps},
@@ -63,7 +63,7 @@ def long_run(fmu: str, steps: int, out: str) -> dict:
 
 def instance_cycles(fmu: str, n: int) -> dict:
     """``n`` complete lifecycles of the plant FMU; RSS after each [bytes]."""
-    from orchestrator.single_fmu import simulate_single_fmu
+    from orchestrator.cosim.single_fmu import simulate_single_fmu
 
     rss = []
     wall0 = time.perf_counter()

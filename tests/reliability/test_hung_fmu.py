@@ -11,7 +11,7 @@ import subprocess
 import sys
 import time
 
-from orchestrator.recording import read_csv
+from orchestrator.cosim.recording import read_csv
 from tests.orchestrator.conftest import write_two_joint_scenario
 
 from .conftest import cli_env

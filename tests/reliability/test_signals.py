@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from orchestrator.recording import read_csv
+from orchestrator.cosim.recording import read_csv
 
 from .conftest import cli_env
 

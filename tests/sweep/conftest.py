@@ -49,6 +49,6 @@ stop_time = {stop_time!r}
 @pytest.fixture(scope="module")
 def client() -> Iterator[Any]:
     """A real ``LocalCluster`` with 2 worker processes (1 thread each), as the CLI makes."""
-    from orchestrator.sweep import dask_client
+    from orchestrator.exo.sweep import dask_client
     with dask_client(workers=2) as c:
         yield c

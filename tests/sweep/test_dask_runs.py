@@ -7,8 +7,8 @@ import math
 from pathlib import Path
 
 from orchestrator.cli import main
-from orchestrator.scenario import run_scenario, scenario_from_mapping
-from orchestrator.sweep import (
+from orchestrator.exo.scenario import run_scenario, scenario_from_mapping
+from orchestrator.exo.sweep import (
     load_sweep_spec,
     plan_runs,
     read_sweep_csv,

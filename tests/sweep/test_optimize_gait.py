@@ -8,9 +8,9 @@ import math
 from controller.gait import GaitConfig
 from controller.gait.optimize import optimize_gait
 from orchestrator.cli import main
-from orchestrator.scenario import load_scenario
-from orchestrator.sweep.dask_map import DaskMap
-from orchestrator.sweep.gait_fitness import PhysicsFitness
+from orchestrator.exo.scenario import load_scenario
+from orchestrator.cosim.sweep.dask_map import DaskMap
+from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
 
 
 def test_dask_map_equals_builtin_map_in_order(client):

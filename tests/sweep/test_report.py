@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from orchestrator.sweep.report import aggregate, markdown_table
-from orchestrator.sweep.table import flatten_summary
+from orchestrator.exo.sweep.report import aggregate, markdown_table
+from orchestrator.cosim.sweep.table import flatten_summary
 
 
 def _row(ctrl: str, m: float, rms: list[float], fallen: bool, peak: float) -> dict:

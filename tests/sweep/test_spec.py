@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from controller.errors import ConfigError
-from orchestrator.sweep import plan_runs, sweep_spec_from_mapping
-from orchestrator.sweep.paths import get_path
-from orchestrator.sweep.tomlwrite import dumps_toml
+from orchestrator.exo.sweep import plan_runs, sweep_spec_from_mapping
+from orchestrator.cosim.sweep.paths import get_path
+from orchestrator.cosim.sweep.tomlwrite import dumps_toml
 
 
 def _plan(data: dict) -> list:

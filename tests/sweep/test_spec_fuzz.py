@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from controller.errors import ConfigError
-from orchestrator.sweep import plan_runs, sweep_spec_from_mapping
+from orchestrator.exo.sweep import plan_runs, sweep_spec_from_mapping
 
 _scalar = st.one_of(st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True),
                     st.text(max_size=6))

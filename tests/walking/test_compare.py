@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.commands.compare import CONTROLLERS, comparison_table
+from orchestrator.exo.commands.compare import CONTROLLERS, comparison_table
 
 
 def test_comparison_table_lists_every_controller_in_degrees():

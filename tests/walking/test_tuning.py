@@ -112,7 +112,7 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
     cancel F to better than the motion it asks for). The former per-joint tuning saturated
     here in 18 % of the samples with 14 mrad RMS on the hip roll."""
     from orchestrator.cli import main
-    from orchestrator.recording import read_csv
+    from orchestrator.cosim.recording import read_csv
     par = ExoParams()
     d = np.array([0.05, 0.1, -0.4, 0.3, 0.05, -0.05, -0.3, 0.4, -0.1, -0.05])  # [rad]
     t = np.arange(201) * 0.01

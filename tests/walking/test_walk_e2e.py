@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
-from orchestrator.recording import read_csv
+from orchestrator.cosim.recording import read_csv
 from plant_fmu.params import ExoParams
 
 

@@ -1,0 +1,114 @@
+"""Exceptions of the orchestrator; each carries the data that locates the problem.
+
+Configuration problems use :class:`controller.errors.ConfigError` (re-exported here), so
+there is one ``ConfigError`` in the project.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from controller.errors import ConfigError
+
+__all__ = [
+    "ComponentError",
+    "ConfigError",
+    "ConnectionCheckError",
+    "FMIStatusError",
+    "SimulationError",
+]
+
+_STATUS_LABELS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal",
+                  "fmi2Pending")
+
+
+def status_label(status: int) -> str:
+    """Return the FMI 2.0 name of a status code (``fmi2Error`` …)."""
+    if 0 <= status < len(_STATUS_LABELS):
+        return _STATUS_LABELS[status]
+    return f"illegal status {status}"
+
+
+class ConnectionCheckError(ValueError):
+    """One or more connections or variable names do not match the components.
+
+    All problems found are reported together; the message lists them separated by ``; ``
+    so that the first line names every problem.
+
+    Attributes
+    ----------
+    problems : tuple of str
+        One sentence per problem (unknown component or variable, wrong causality, type).
+    """
+
+    def __init__(self, problems: Sequence[str]) -> None:
+        self.problems = tuple(problems)
+        n = len(self.problems)
+        super().__init__(f"{n} connection problem{'s' if n != 1 else ''}: "
+                         + "; ".join(self.problems))
+
+
+class FMIStatusError(RuntimeError):
+    """An FMI function returned a status other than ``fmi2OK``/``fmi2Warning``.
+
+    Attributes
+    ----------
+    component : str
+        Instance name of the FMU in the master.
+    function : str
+        FMI function name (``fmi2DoStep`` …).
+    status : int
+        FMI status code (2 discard, 3 error, 4 fatal).
+    time : float or None
+        Communication time of the call [s]; ``None`` before the experiment starts.
+    log : tuple of str
+        The FMU's last log messages (most recent last), if it logged any.
+    """
+
+    def __init__(self, component: str, function: str, status: int, time: float | None,
+                 log: Sequence[str] = ()) -> None:
+        self.component = component
+        self.function = function
+        self.status = status
+        self.time = time
+        self.log = tuple(log)
+        when = "" if time is None else f" at t = {time:.6f} s"
+        # the last two error-level messages: pythonfmu logs the slave's own message (naming
+        # the cause), then a generic "Fatal py exception" line
+        severe = [m for m in self.log if m.startswith(("[fmi2Error]", "[fmi2Fatal]"))][-2:]
+        shown = severe or list(self.log[-1:])
+        last = (" (FMU log: " + " | ".join(" | ".join(m.split("\n")) for m in shown) + ")"
+                if shown else "")
+        super().__init__(f"{component}: {function} returned {status_label(status)}{when}{last}")
+
+
+class ComponentError(RuntimeError):
+    """An in-process component failed or an FMU could not be loaded or instantiated.
+
+    Attributes
+    ----------
+    component : str
+        Component name in the master.
+    time : float or None
+        Communication time [s] of the failure, ``None`` outside the loop.
+    """
+
+    def __init__(self, component: str, message: str, *, time: float | None = None) -> None:
+        self.component = component
+        self.time = time
+        when = "" if time is None else f" at t = {time:.6f} s"
+        super().__init__(f"{component}{when}: {message}")
+
+
+class SimulationError(RuntimeError):
+    """A run stopped on an error; carries the partial result.
+
+    Attributes
+    ----------
+    result : object
+        The :class:`orchestrator.cosim.master.RunResult` recorded up to the failure.
+    """
+
+    def __init__(self, message: str, result: object) -> None:
+        self.result = result
+        super().__init__(message)

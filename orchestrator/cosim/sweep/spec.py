@@ -1,0 +1,265 @@
+"""The sweep spec (TOML): a base scenario, fixed overrides, a grid and Monte-Carlo draws.
+
+Example
+-------
+.. code-block:: toml
+
+    base = "scenario.toml"                 # optional; the default scenario otherwise
+    [set]                                  # fixed overrides for every run
+    "gait.steps" = 4
+    [grid]                                 # full factorial, in the order written
+    "plant.parameters.payload_mass" = { start = 0.0, stop = 30.0, num = 4 }
+    "controller.type" = ["pid", "tde-ipid", "tde-ipidesmc"]
+    [random]                               # Monte-Carlo draws, combined with the grid
+    count = 20
+    seed = 1
+    "disturbance.push_force" = { uniform = [0.0, 80.0] }
+
+Keys of ``[set]``, ``[grid]`` and ``[random]`` are dotted paths into the scenario TOML,
+written quoted (``"plant.parameters.payload_mass"``) or as nested tables. The grid is the
+full factorial of its lists (``start/stop/num`` = ``numpy.linspace``, endpoints included),
+the last key varying fastest. Draws combine with the grid by **common random numbers**:
+draw ``j`` is the same at every grid point, so ``count`` draws × ``G`` grid points give
+``G·count`` runs, and two controllers are compared on identical payloads and pushes.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+
+from controller.errors import ConfigError
+
+from orchestrator.cosim.sweep.distributions import Distribution, is_finite_number, parse_distribution
+from orchestrator.cosim.sweep.errors import spec_error
+from orchestrator.cosim.sweep.paths import flatten_leaves, split_path
+
+__all__ = ["TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"]
+
+TOP_KEYS: tuple[str, ...] = ("base", "results", "set", "grid", "random", "plot")
+_RANGE_KEYS = {"start", "stop", "num"}
+_RESULTS = ("summary", "all")
+MAX_RUNS = 100_000
+"""Largest number of runs a spec may ask for (grid points × draws), a guard against typos."""
+
+
+def _is_range(value: Any) -> bool:
+    return isinstance(value, Mapping) and set(value) == _RANGE_KEYS
+
+
+def _is_grid_leaf(value: Any) -> bool:
+    """A grid table of scalars only is a value (a range, checked later), not a sub-path."""
+    return isinstance(value, Mapping) and bool(value) and all(
+        not isinstance(v, (Mapping, list)) for v in value.values())
+
+
+def _is_random_leaf(value: Any) -> bool:
+    """A random table without sub-tables is a distribution, not a sub-path."""
+    return isinstance(value, Mapping) and bool(value) and all(
+        not isinstance(v, Mapping) for v in value.values())
+
+
+def _grid_values(path: str, value: Any) -> tuple[Any, ...]:
+    key = f"grid.{path}"
+    if _is_range(value):
+        start, stop, num = value["start"], value["stop"], value["num"]
+        for name, v in (("start", start), ("stop", stop)):
+            if not is_finite_number(v):
+                raise ConfigError(key, f"{name} must be a finite number, got {v!r}")
+        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_RUNS:
+            raise ConfigError(key, f"num must be a whole number >= 1 and <= {MAX_RUNS}, "
+                                   f"got {num!r}")
+        return tuple(float(x) for x in np.linspace(float(start), float(stop), num))
+    if isinstance(value, Mapping):
+        raise ConfigError(key, f"a grid is a list or {{ start, stop, num }}, got keys "
+                               f"{sorted(value)!r}")
+    if not isinstance(value, list):
+        raise ConfigError(key, f"a grid is a list or {{ start, stop, num }}, got {value!r}")
+    if len(value) == 0:
+        raise ConfigError(key, "empty grid (give at least one value)")
+    return tuple(value)
+
+
+@dataclass(frozen=True, kw_only=True)
+class SweepSpec:
+    """A validated sweep spec (see the module docstring).
+
+    Parameters
+    ----------
+    base : pathlib.Path or None
+        Base scenario TOML (``None`` = the built-in default scenario).
+    fixed : mapping of str to value
+        ``[set]``: dotted path → value applied to every run.
+    grid : tuple of (str, tuple)
+        ``[grid]``: dotted path → values, in file order (last varies fastest).
+    random : tuple of Distribution
+        ``[random]`` distributions.
+    count : int
+        Draws per grid point [-] (1 without ``[random]``: no draws).
+    seed : int
+        Seed of the draws [-].
+    results : {"summary", "all"}
+        What each run writes under ``runs/<id>/`` besides ``run.toml``: ``summary.json``
+        only, or also ``results.csv`` and the figures.
+    plot : mapping
+        ``[plot]`` options: ``x`` (dotted path on the x axis), ``group`` (path whose values
+        get one line each).
+    source : pathlib.Path or None
+        The spec file (named in errors).
+    """
+
+    base: Path | None = None
+    fixed: Mapping[str, Any] = field(default_factory=lambda: MappingProxyType({}))
+    grid: tuple[tuple[str, tuple[Any, ...]], ...] = ()
+    random: tuple[Distribution, ...] = ()
+    count: int = 1
+    seed: int = 0
+    results: str = "summary"
+    plot: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
+    source: Path | None = None
+
+    @property
+    def varied(self) -> tuple[str, ...]:
+        """Dotted paths that change between runs (grid first, then random)."""
+        return tuple(p for p, _ in self.grid) + tuple(d.path for d in self.random)
+
+    @property
+    def n_grid(self) -> int:
+        """Number of grid points [-] (1 for no grid)."""
+        return int(np.prod([len(v) for _, v in self.grid], dtype=np.int64)) if self.grid \
+            else 1
+
+    @property
+    def n_runs(self) -> int:
+        """Total number of runs [-]: grid points × draws."""
+        return self.n_grid * self.count
+
+
+def _check_path(source: object, section: str, path: str) -> None:
+    try:
+        split_path(path)
+    except ValueError as exc:
+        raise spec_error(source, f"{section}.{path}", str(exc)) from None
+
+
+def sweep_spec_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path("."),
+                            source: Path | None = None) -> SweepSpec:
+    """Validate a parsed sweep spec (paths are checked against the scenario later, by
+    :func:`orchestrator.exo.sweep.plan.plan_runs`).
+
+    Raises
+    ------
+    ConfigError
+        Unknown top-level key, a bad path, an empty grid, bad distribution bounds, a path
+        both fixed and varied; the message starts with ``source``.
+    """
+    try:
+        return _build(data, base_dir, source)
+    except ConfigError as exc:
+        if source is not None and not str(exc).startswith(f"{source}:"):
+            raise spec_error(source, exc.key, str(exc).split(": ", 1)[-1]) from None
+        raise
+
+
+def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> SweepSpec:
+    unknown = sorted(set(data) - set(TOP_KEYS))
+    if unknown:
+        raise ConfigError(unknown[0], f"unknown key of a sweep spec (known: "
+                                      f"{', '.join(TOP_KEYS)})")
+    base = None
+    if "base" in data:
+        if not isinstance(data["base"], str) or not data["base"].strip():
+            raise ConfigError("base", f"must be a scenario file name, got {data['base']!r}")
+        try:
+            base = Path(data["base"]).expanduser()
+        except RuntimeError:  # "~user" with no such user
+            raise ConfigError("base", f"cannot expand {data['base']!r}") from None
+        base = base if base.is_absolute() else base_dir / base
+        if not base.is_file():
+            raise ConfigError("base", f"scenario file {str(base)!r} does not exist")
+    results = data.get("results", "summary")
+    if results not in _RESULTS:
+        raise ConfigError("results", f"must be one of {', '.join(_RESULTS)}, got {results!r}")
+    for name in ("set", "grid", "random", "plot"):
+        if name in data and not isinstance(data[name], Mapping):
+            raise ConfigError(name, f"must be a table, got {data[name]!r}")
+    fixed = dict(flatten_leaves(data.get("set", {}), lambda v: False))
+    for path in fixed:
+        _check_path(source, "set", path)
+    grid = []
+    for path, value in flatten_leaves(data.get("grid", {}), _is_grid_leaf):
+        _check_path(source, "grid", path)
+        grid.append((path, _grid_values(path, value)))
+    if "grid" in data and not grid:
+        raise ConfigError("grid", "empty grid table (give at least one varied quantity)")
+    rnd = dict(data.get("random", {}))
+    count, seed, dists = 1, 0, []
+    if "random" in data:
+        count = rnd.pop("count", None)
+        seed = rnd.pop("seed", 0)
+        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_RUNS:
+            raise ConfigError("random.count", f"must be a whole number >= 1 and <= {MAX_RUNS}, "
+                                              f"got {count!r}")
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise ConfigError("random.seed", f"must be a whole number >= 0, got {seed!r}")
+        for path, value in flatten_leaves(rnd, _is_random_leaf):
+            _check_path(source, "random", path)
+            dists.append(parse_distribution(path, value))
+        if not dists:
+            raise ConfigError("random", "no quantity to draw (give e.g. "
+                                        "\"disturbance.push_force\" = { uniform = [0, 80] })")
+    varied = [p for p, _ in grid] + [d.path for d in dists]
+    seen: set[str] = set()
+    for path in varied:
+        if path in seen:
+            raise ConfigError(path, "varied twice (in [grid] and [random])")
+        if path in fixed:
+            raise ConfigError(f"set.{path}", "both fixed in [set] and varied")
+        seen.add(path)
+    plot = dict(data.get("plot", {}))
+    bad = sorted(set(plot) - {"x", "group"})
+    if bad:
+        raise ConfigError(f"plot.{bad[0]}", "unknown key (known: x, group)")
+    for k, v in plot.items():
+        if v not in varied:
+            raise ConfigError(f"plot.{k}", f"{v!r} is not a varied quantity "
+                                           f"(varied: {', '.join(varied) or 'none'})")
+    n_runs = math.prod(len(v) for _, v in grid) * count
+    if n_runs > MAX_RUNS:
+        raise ConfigError("grid", f"{n_runs} runs asked for, more than {MAX_RUNS}")
+    return SweepSpec(base=base, fixed=MappingProxyType(fixed), grid=tuple(grid),
+                     random=tuple(dists), count=count, seed=seed, results=results,
+                     plot=MappingProxyType(plot), source=source)
+
+
+def load_sweep_spec(path: str | Path) -> SweepSpec:
+    """Read and validate a sweep spec TOML file (relative ``base`` = next to the spec).
+
+    Raises
+    ------
+    FileNotFoundError
+        The spec file does not exist.
+    ConfigError
+        Malformed TOML or an invalid spec (the message starts with the file).
+    """
+    source = Path(path)
+    try:
+        text = source.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"sweep spec {str(source)!r} does not exist") from None
+    except UnicodeDecodeError:
+        raise spec_error(source, "spec", "not a UTF-8 text file") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise spec_error(source, "spec", f"malformed TOML: {exc}") from None
+    return sweep_spec_from_mapping(data, base_dir=source.parent, source=source)
+
+

@@ -1,0 +1,114 @@
+"""``exocosim run``: a scenario (plant FMU + reference + controller + extensions)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from orchestrator.cosim.interrupt import deferred_interrupts
+from orchestrator.exo.commands._common import raise_for_result
+
+__all__ = ["add_scenario_options", "register", "run", "scenario_overrides"]
+
+
+def add_scenario_options(p: argparse.ArgumentParser) -> None:
+    """The scenario options shared by ``run`` (and commands built on it, like ``compare``)."""
+    p.add_argument("--config", type=Path, default=None, metavar="FILE.toml",
+                   help="scenario file (default: flat ground, floating base, tde-ipidesmc, "
+                        "planned gait, h = 1 ms)")
+    p.add_argument("--controller", choices=("pid", "tde-ipid", "tde-ipidesmc"), default=None,
+                   help="joint controller (overrides [controller] type)")
+    p.add_argument("--terrain", choices=("flat", "stairs"), default=None,
+                   help="terrain (overrides [plant] terrain)")
+    p.add_argument("--base", choices=("floating", "fixed"), default=None,
+                   help="floating (walks) or fixed pelvis (overrides [plant] base)")
+    p.add_argument("--steps", type=int, default=None, metavar="N",
+                   help="number of walking steps (overrides [gait] steps)")
+    p.add_argument("--step", type=float, default=None, metavar="H",
+                   help="communication step [s] (overrides [master] step)")
+    p.add_argument("--stop", type=float, default=None, metavar="T",
+                   help="stop time [s] (overrides [master] stop_time; default: the "
+                        "reference's end)")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="output directory (overrides [output] dir, default ./results)")
+    p.add_argument("--record", nargs="+", default=None, metavar="VAR",
+                   help="comp.var names or patterns to record, e.g. 'plant.q[*]' "
+                        "(overrides [output] record; default: every output)")
+    p.add_argument("--no-figures", action="store_true", help="write no figures")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``run`` parser."""
+    p = subparsers.add_parser(
+        "run", help="run a scenario: plant FMU + reference + controller",
+        description="Run a co-simulation scenario and write DIR/results.csv, "
+                    "DIR/summary.json and figures. Builds dist/ExoPlant.fmu if it is "
+                    "missing. Exit status 0 only when the run completed.")
+    add_scenario_options(p)
+    p.add_argument("--animate", action="store_true",
+                   help="also write the walking animation (GIF), where available")
+    p.set_defaults(func=run)
+
+
+def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
+    """The ``{section: {key: value}}`` overrides given on the command line."""
+    o: dict[str, dict[str, Any]] = {}
+
+    def put(section: str, key: str, value: Any) -> None:
+        if value is not None:
+            o.setdefault(section, {})[key] = value
+
+    put("controller", "type", args.controller)
+    put("plant", "terrain", args.terrain)
+    put("plant", "base", args.base)
+    put("gait", "steps", args.steps)
+    put("master", "step", args.step)
+    put("master", "stop_time", args.stop)
+    put("output", "dir", str(args.out) if args.out is not None else None)
+    if getattr(args, "animate", False):
+        put("output", "animate", True)
+    if args.record is not None:
+        put("output", "record", list(args.record))
+    if args.no_figures:
+        put("output", "figures", False)
+    return o
+
+
+def _progress_bar(total_hint: str) -> tuple[Any, Any]:
+    if not sys.stderr.isatty():
+        return None, None
+    from tqdm import tqdm
+    bar = tqdm(total=None, unit="step", desc=total_hint, file=sys.stderr, leave=False)
+
+    def update(done: int, total: int) -> None:
+        if bar.total != total:
+            bar.total = total
+        bar.n = done
+        bar.refresh()
+    return bar, update
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the scenario; 0 when completed, else raises after writing what was recorded."""
+    from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
+
+    scenario = load_scenario(args.config, scenario_overrides(args))
+    bar, update = _progress_bar("exocosim run")
+    with deferred_interrupts() as stop:
+        try:
+            sr = run_scenario(scenario, progress=update, stop_request=stop)
+        finally:
+            if bar is not None:
+                bar.close()
+        out = write_outputs(sr)  # a signal now waits until the files are complete
+    s = sr.summary
+    print(f"{s['status']}: {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
+          f"({s['n_comm_steps']} steps) -> {out}")
+    if s["status"] == "fallen":
+        raise RuntimeError(sr.result.reason)
+    raise_for_result(sr.result)
+    if stop.requested:  # the signal came while the outputs were being written
+        raise KeyboardInterrupt
+    return 0

@@ -1,0 +1,67 @@
+"""``exocosim simulate FMU``: one FMU under our master with constant inputs."""
+
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from orchestrator.cosim.errors import ConfigError
+from orchestrator.cosim.interrupt import deferred_interrupts
+from orchestrator.cosim.single_fmu import simulate_single_fmu
+from orchestrator.exo.commands._common import raise_for_result, write_run_outputs
+
+__all__ = ["register", "run"]
+
+
+def _assignment(text: str) -> tuple[str, str]:
+    name, eq, value = text.partition("=")
+    if not eq or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected NAME=VALUE, got {text!r}")
+    return name.strip(), value.strip()
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``simulate`` parser."""
+    p = subparsers.add_parser(
+        "simulate", help="simulate any FMI 2.0 co-simulation FMU with constant inputs",
+        description="Simulate one FMI 2.0 Co-Simulation FMU under exocosim's master with "
+                    "constant inputs; all outputs go to DIR/results.csv, the run's status "
+                    "to DIR/summary.json.")
+    p.add_argument("fmu", metavar="FMU", help="path of the .fmu file")
+    p.add_argument("--stop", type=float, default=None, metavar="T",
+                   help="stop time [s] (default: the FMU's default experiment, else 1 s)")
+    p.add_argument("--step", type=float, default=None, metavar="H",
+                   help="communication step [s] (default: the FMU's, else stop/500)")
+    p.add_argument("--start", type=_assignment, nargs="+", action="extend", default=[],
+                   metavar="NAME=VALUE", help="parameter or start value (inputs stay constant)")
+    p.add_argument("--record", nargs="+", action="extend", default=None, metavar="VAR",
+                   help="variables (names or glob patterns) to record (default: all outputs)")
+    p.add_argument("--algorithm", choices=("gauss-seidel", "jacobi"), default="gauss-seidel",
+                   help="coupling order (irrelevant for one FMU)")
+    p.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
+                   help="output directory (default: ./results)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the command; returns 0 on a completed run, raises otherwise (after writing)."""
+    for key in ("stop", "step"):
+        v = getattr(args, key)
+        if v is not None and not math.isfinite(v):
+            raise ConfigError(key, f"must be finite, got {v!r}")
+    if args.step is not None and args.step <= 0:
+        raise ConfigError("step", f"must be > 0 s, got {args.step!r}")
+    with deferred_interrupts() as stop:
+        result = simulate_single_fmu(args.fmu, stop_time=args.stop, step=args.step,
+                                     start_values=dict(args.start), record=args.record,
+                                     algorithm=args.algorithm, stop_request=stop)
+        summary = {"status": result.status, "reason": result.reason, "fmu": str(args.fmu),
+                   "comm_step_s": result.comm_step,
+                   "n_comm_steps": result.n_steps, "sim_time_s": result.end_time,
+                   "wall_time_s": result.wall_time}
+        write_run_outputs(args.out, result, summary)  # a signal waits for complete files
+    raise_for_result(result)
+    if stop.requested:  # the signal came while the outputs were being written
+        raise KeyboardInterrupt
+    return 0

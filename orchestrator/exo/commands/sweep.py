@@ -1,0 +1,80 @@
+"""``exocosim sweep SPEC.toml``: many scenario runs (grid × Monte-Carlo draws) on Dask."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["register", "sweep"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``sweep`` parser."""
+    p = subparsers.add_parser(
+        "sweep", help="run a parameter sweep / Monte-Carlo study on Dask",
+        description="Run every scenario of a sweep spec (grid × random draws), one full "
+                    "co-simulation per Dask task, on a local cluster (default) or an "
+                    "existing scheduler. Writes DIR/sweep.csv, DIR/runs/<id>/summary.json "
+                    "and plots. All runs are validated before the first one starts.")
+    p.add_argument("spec", type=Path, metavar="SPEC.toml", help="sweep spec file")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="worker processes of the local cluster (default: the core count)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="existing Dask scheduler, e.g. tcp://host:8786 (no local cluster)")
+    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
+                   help="seconds to wait for --scheduler (default 5)")
+    p.add_argument("--out", type=Path, default=Path("sweep"), metavar="DIR",
+                   help="results directory (default ./sweep)")
+    p.add_argument("--resume", action="store_true",
+                   help="skip runs whose results are already in DIR (same values)")
+    p.add_argument("--no-plots", action="store_true", help="write no plots")
+    p.add_argument("--dry-run", action="store_true",
+                   help="validate every run and list them (id and varied values); run none")
+    p.set_defaults(func=sweep)
+
+
+def _progress(total: int) -> tuple[Any, Any]:
+    if not sys.stderr.isatty():
+        return None, None
+    from tqdm import tqdm
+    bar = tqdm(total=total, unit="run", desc="exocosim sweep", file=sys.stderr)
+
+    def update(row: dict[str, Any], skipped: bool) -> None:
+        bar.update(1)
+        bar.set_postfix_str(f"{row['run_id']} {'resumed' if skipped else row['status']}")
+    return bar, update
+
+
+def sweep(args: argparse.Namespace) -> int:
+    """Validate all runs, then run them; 0 when every run produced a summary."""
+    from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
+    from orchestrator.exo.sweep.report import write_sweep_report
+
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    spec = load_sweep_spec(args.spec)
+    tasks = plan_runs(spec)
+    validate_runs(spec, tasks)
+    if args.dry_run:
+        for t in tasks:
+            print(t.run_id, " ".join(f"{p}={v!r}" for p, v in t.values))
+        print(f"{len(tasks)} runs valid ({spec.n_grid} grid points × {spec.count} draws)")
+        return 0
+    bar, update = _progress(len(tasks))
+    try:
+        with dask_client(workers=args.workers, scheduler=args.scheduler,
+                         connect_timeout=args.connect_timeout) as client:
+            outcome = run_sweep(client, tasks, args.out, [p for p, _ in tasks[0].values],
+                                resume=args.resume, on_row=update)
+    finally:
+        if bar is not None:
+            bar.close()
+    if not args.no_plots:
+        write_sweep_report(spec, outcome.rows, args.out)
+    bad = outcome.count("failed") + outcome.count("crashed")
+    print(f"{len(outcome.rows)} runs ({len(outcome.ran)} run, {len(outcome.skipped)} "
+          f"resumed): {len(outcome.rows) - bad} with results, {outcome.count('failed')} "
+          f"failed, {outcome.count('crashed')} crashed -> {outcome.csv_path}")
+    return 0 if bad == 0 else 1

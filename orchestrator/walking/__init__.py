@@ -1,6 +1,0 @@
-"""Walking glue: the stabiliser as a master component, its scenario extension, comparison.
-
-Importing :mod:`orchestrator.walking.extension` registers the ``stabilizer`` extension.
-"""
-
-__all__: list[str] = []
