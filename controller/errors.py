@@ -1,31 +1,11 @@
-"""Exceptions of the controller package."""
+"""Exceptions of the controller package (:class:`ConfigError` is :mod:`confcheck`'s, the
+project's one configuration error)."""
 
 from __future__ import annotations
 
+from confcheck import ConfigError
+
 __all__ = ["ConfigError", "ControllerError", "PlanningError"]
-
-
-def _one_line(text: str) -> str:
-    """Escape line breaks so that an error message stays on one line."""
-    return text.replace("\r", "\\r").replace("\n", "\\n")
-
-
-class ConfigError(ValueError):
-    """A configuration value is wrong; the message names the key (and file, if known).
-
-    Attributes
-    ----------
-    key : str
-        Dotted key of the offending entry (``gait.T_d``, ``controller.Kp`` …).
-    """
-
-    def __init__(self, key: str, message: str) -> None:
-        self.key = key
-        self.message = message
-        super().__init__(_one_line(f"{key}: {message}"))
-
-    def __reduce__(self) -> tuple[type, tuple[str, str]]:  # picklable (Dask workers)
-        return (type(self), (self.key, self.message))
 
 
 class ControllerError(ArithmeticError):

@@ -226,10 +226,7 @@ class GaitConfig:
         unknown = sorted(set(mapping) - names, key=str)
         if unknown:
             leaf = str(unknown[0])
-            err = ConfigError(f"{where}.{leaf}", f"unknown key (known: {', '.join(sorted(names))})")
-            if not leaf.isprintable():  # keep the message on one line
-                err.args = (f"{where}.{leaf!r}: unknown key",)
-            raise err
+            raise ConfigError(f"{where}.{leaf}", f"unknown key (known: {', '.join(sorted(names))})")
         merged = dict(mapping)
         terrain = merged.get("terrain", "flat")
         if isinstance(terrain, str) and terrain in TERRAINS:
@@ -240,7 +237,7 @@ class GaitConfig:
             return cls(**merged)
         except ConfigError as exc:
             if where != "gait" and exc.key.startswith("gait."):
-                raise ConfigError(where + exc.key[4:], str(exc).split(": ", 1)[-1]) from None
+                raise exc.under(where, replace="gait") from None
             raise
 
 
@@ -258,13 +255,11 @@ def load_gait_config(path: str | Path, table: str = "gait") -> GaitConfig:
     try:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(str(path), f"not valid TOML: {exc}") from None
+        raise ConfigError(table, f"not valid TOML: {exc}", source=path) from None
     except RecursionError:
-        raise ConfigError(str(path), "not valid TOML: nested too deeply") from None
+        raise ConfigError(table, "not valid TOML: nested too deeply", source=path) from None
     mapping = data.get(table, data) if isinstance(data.get(table), dict) else data
     try:
         return GaitConfig.from_mapping(mapping, where=table)
     except ConfigError as exc:
-        err = ConfigError(exc.key, f"{str(exc).split(': ', 1)[-1]} (in {path})")
-        err.args = (f"{exc} (in {path})",)
-        raise err from None
+        raise exc.at(path) from None

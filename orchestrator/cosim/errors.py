@@ -1,14 +1,14 @@
 """Exceptions of the orchestrator; each carries the data that locates the problem.
 
-Configuration problems use :class:`controller.errors.ConfigError` (re-exported here), so
-there is one ``ConfigError`` in the project.
+Configuration problems raise :class:`confcheck.ConfigError` (re-exported here), the
+project's one configuration error.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 
 __all__ = [
     "ComponentError",

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 
 __all__ = ["KINDS", "Distribution", "draw_column", "is_distribution", "parse_distribution"]
 

@@ -1,15 +1,15 @@
 """Exceptions of the sweep package; each carries the data that locates the problem.
 
-Spec problems raise :class:`controller.errors.ConfigError` (``ValueError``) whose key is the
-dotted path in the sweep spec (``grid.plant.parameters.payload_mass`` …) and whose message
-starts with the spec file, so the CLI prints one line before any run starts.
+Spec problems raise :class:`confcheck.ConfigError` (``ValueError``) whose key is the
+dotted path in the sweep spec (``grid.plant.parameters.payload_mass`` …) and whose ``source``
+is the spec file, so the CLI prints one line before any run starts.
 """
 
 from __future__ import annotations
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 
-__all__ = ["ConfigError", "SchedulerUnreachableError", "spec_error"]
+__all__ = ["ConfigError", "SchedulerUnreachableError"]
 
 
 class SchedulerUnreachableError(OSError):
@@ -31,11 +31,3 @@ class SchedulerUnreachableError(OSError):
         self.reason = reason
         super().__init__(f"cannot connect to the Dask scheduler at {address!r} within "
                          f"{timeout:g} s ({reason})")
-
-
-def spec_error(source: object, key: str, message: str) -> ConfigError:
-    """A :class:`ConfigError` for ``key`` whose message starts with the spec file ``source``."""
-    err = ConfigError(key, message)
-    if source is not None:
-        err.args = (f"{source}: {err}",)
-    return err

@@ -35,10 +35,9 @@ from typing import Any
 
 import numpy as np
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 
 from orchestrator.cosim.sweep.distributions import Distribution, is_finite_number, parse_distribution
-from orchestrator.cosim.sweep.errors import spec_error
 from orchestrator.cosim.sweep.paths import flatten_leaves, split_path
 
 __all__ = ["TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"]
@@ -146,7 +145,7 @@ def _check_path(source: object, section: str, path: str) -> None:
     try:
         split_path(path)
     except ValueError as exc:
-        raise spec_error(source, f"{section}.{path}", str(exc)) from None
+        raise ConfigError(f"{section}.{path}", str(exc), source=source) from None
 
 
 def sweep_spec_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path("."),
@@ -163,9 +162,7 @@ def sweep_spec_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path(".
     try:
         return _build(data, base_dir, source)
     except ConfigError as exc:
-        if source is not None and not str(exc).startswith(f"{source}:"):
-            raise spec_error(source, exc.key, str(exc).split(": ", 1)[-1]) from None
-        raise
+        raise exc.at(source) from None
 
 
 def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> SweepSpec:
@@ -255,11 +252,11 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
     except FileNotFoundError:
         raise FileNotFoundError(f"sweep spec {str(source)!r} does not exist") from None
     except UnicodeDecodeError:
-        raise spec_error(source, "spec", "not a UTF-8 text file") from None
+        raise ConfigError("spec", "not a UTF-8 text file", source=source) from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise spec_error(source, "spec", f"malformed TOML: {exc}") from None
+        raise ConfigError("spec", f"malformed TOML: {exc}", source=source) from None
     return sweep_spec_from_mapping(data, base_dir=source.parent, source=source)
 
 

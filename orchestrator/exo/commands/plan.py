@@ -14,7 +14,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 
 __all__ = ["register", "run"]
 
@@ -75,9 +75,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         config = type(base).from_mapping(mapping)
     except ConfigError as exc:
-        where = f" (in {args.config})" if args.config is not None and exc.key[5:] in table \
-            else ""
-        raise ConfigError(exc.key, str(exc).split(": ", 1)[1] + where) from None
+        if args.config is not None and exc.key[5:] in table:
+            raise ConfigError(exc.key, f"{exc.message} (in {args.config})") from None
+        raise
     extra: dict[str, Any] = {}
     if args.optimize:
         res = optimize_gait(config, seed=args.seed, maxiter=args.maxiter)

@@ -264,10 +264,7 @@ def scenario_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path(".")
     except ConfigError as exc:
         if source is None:
             raise
-        err = ConfigError(exc.key, str(exc).split(": ", 1)[-1])
-        err.args = (f"{source}: {err}",)
-        err.file = source  # type: ignore[attr-defined]
-        raise err from None
+        raise exc.at(source) from None
 
 
 def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario:
@@ -365,14 +362,12 @@ def load_scenario(path: str | Path | None = None,
         except FileNotFoundError:
             raise FileNotFoundError(f"scenario file {str(source)!r} does not exist") from None
         except UnicodeDecodeError:
-            raise ConfigError("scenario", f"{source}: not a UTF-8 text file") from None
+            raise ConfigError("scenario", "not a UTF-8 text file", source=source) from None
         try:
             data = tomllib.loads(text)
         except (tomllib.TOMLDecodeError, RecursionError) as exc:
             why = exc if isinstance(exc, tomllib.TOMLDecodeError) else "nested too deeply"
-            err = ConfigError("scenario", f"malformed TOML: {why}")
-            err.args = (f"{source}: {err}",)
-            raise err from None
+            raise ConfigError("scenario", f"malformed TOML: {why}", source=source) from None
         base = source.parent
     overrides = dict(overrides or {})
     if "terrain" in overrides.get("plant", {}) and isinstance(data.get("gait"), Mapping):

@@ -20,10 +20,9 @@ from typing import Any
 
 import numpy as np
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 
 from orchestrator.cosim.sweep.distributions import draw_column
-from orchestrator.cosim.sweep.errors import spec_error
 from orchestrator.cosim.sweep.paths import get_path, set_path
 from orchestrator.cosim.sweep.spec import SweepSpec
 
@@ -102,7 +101,7 @@ def base_document(spec: SweepSpec) -> dict[str, Any]:
     try:
         doc = tomllib.loads(spec.base.read_text(encoding="utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise spec_error(spec.source, "base", f"{spec.base}: malformed TOML: {exc}") from None
+        raise ConfigError("base", f"{spec.base}: malformed TOML: {exc}", source=spec.source) from None
     for key in PATH_KEYS:
         value = get_path(doc, key)
         if isinstance(value, str):
@@ -152,7 +151,7 @@ def _set(spec: SweepSpec, doc: dict[str, Any], key: str, path: str, value: Any) 
     try:
         set_path(doc, path, copy.deepcopy(value))
     except ValueError as exc:
-        raise spec_error(spec.source, key, str(exc)) from None
+        raise ConfigError(key, str(exc), source=spec.source) from None
 
 
 def validate_runs(spec: SweepSpec, tasks: Sequence[RunTask]) -> None:
@@ -176,16 +175,16 @@ def validate_runs(spec: SweepSpec, tasks: Sequence[RunTask]) -> None:
         try:
             scenario = scenario_from_mapping(task.document, base_dir=Path(task.base_dir))
         except ConfigError as exc:
-            raise spec_error(spec.source, exc.key, f"{where}: "
-                             f"{str(exc).split(': ', 1)[-1]}") from None
+            raise ConfigError(exc.key, f"{where}: "
+                             f"{str(exc).split(': ', 1)[-1]}", source=spec.source) from None
         fmu = _fmu_of(scenario)
         if fmu not in checked:
             checked[fmu] = _settable_variables(fmu)
         names = checked[fmu]
         for name in scenario.plant.parameters:
             if name not in names:
-                raise spec_error(spec.source, f"plant.parameters.{name}",
-                                 f"{where}: {fmu.name} has no parameter or input {name!r}")
+                raise ConfigError(f"plant.parameters.{name}",
+                                 f"{where}: {fmu.name} has no parameter or input {name!r}", source=spec.source)
 
 
 def _describe(values: Sequence[tuple[str, Any]]) -> str:
