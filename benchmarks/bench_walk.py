@@ -39,7 +39,6 @@ def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
     from controller.stabilizer.config import StabilizerConfig
     from controller.stabilizer.reference import walking_reference
     from controller.stabilizer.stabilizer import Stabilizer
-    from controller.stabilizer.tuning import walking_overrides
     from plant_fmu.outputs import REAL_SLICES as S
     from plant_fmu.plant import ExoPlant
     params_plant = ExoPlant()
@@ -49,7 +48,7 @@ def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
     ref = walking_reference(plan, params, cfg)
     plant = params_plant
     plant.reset(ref.q[0])
-    ctrl = make_controller("tde-ipidesmc", dt=1e-3, overrides=walking_overrides("tde-ipidesmc"),
+    ctrl = make_controller("tde-ipidesmc", dt=1e-3,
                            params=params)
     stab = Stabilizer(ref, params, cfg, 1e-3)
     n = round(stop / 1e-3)

@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from controller._base import Inputs, LawBase
-from controller._checks import check_joint_array
 from controller.config import PIDConfig
-from controller.errors import ControllerError
 
 __all__ = ["PIDController"]
 
@@ -38,28 +36,6 @@ class PIDController(LawBase):
         self._Ki = np.asarray(config.Ki, dtype=float)
         self._Kd = np.asarray(config.Kd, dtype=float)
         super().__init__(config)
-
-    def set_gain_scale(self, scale: ArrayLike) -> None:
-        """Scale the torque gains per joint at run time: gains = ``scale`` × the config's [-].
-
-        The walking procedure gives PID the gains M̄ × (error-dynamics gains); with a
-        phase-dependent M̄ the scale is ``M̄_now / M̄_config``. The integral is rescaled so
-        that the integral torque ``K_I ∫e`` is unchanged by the switch (bumpless).
-        """
-        t = self._t_last if self._t_last is not None else 0.0
-        k = check_joint_array("scale", scale, self.n_joints, t)
-        if not np.all(k > 0.0):
-            j = int(np.flatnonzero(~(k > 0.0))[0])
-            raise ControllerError(f"scale[{j + 1}] = {float(k[j])!r} must be > 0", time=t,
-                                  joint=j + 1)
-        Ki_old = self._Ki
-        cfg = self.config
-        self._Kp = k * np.asarray(cfg.Kp, dtype=float)
-        self._Ki = k * np.asarray(cfg.Ki, dtype=float)
-        self._Kd = k * np.asarray(cfg.Kd, dtype=float)
-        nz = self._Ki > 0.0
-        self._integral = np.where(nz, self._integral * Ki_old / np.where(nz, self._Ki, 1.0),
-                                  self._integral)
 
     @property
     def gains(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:

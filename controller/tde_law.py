@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
 from controller._base import LawBase
-from controller._checks import check_joint_array
 from controller.config import TDEiPIDConfig
-from controller.errors import ControllerError
 from controller.tde import TimeDelayEstimator
 
 __all__ = ["TDELawBase"]
@@ -39,22 +37,6 @@ class TDELawBase(LawBase):
     def F_hat(self) -> NDArray[np.float64]:
         """Last time-delay estimate F̂ [rad/s²] (a copy)."""
         return self._tde.F_hat.copy()
-
-    def set_alpha(self, alpha: ArrayLike) -> None:
-        """Change α per joint at run time [rad/(s²·N·m)] (e.g. stance vs swing M̄ = 1/α).
-
-        The delay line keeps the applied torques, so the next torque is
-        ``u_{k-1} + (1/α_new)(ÿ_d - ÿ_k + …)``: α only scales the increment and ``u`` has no
-        jump from the switch itself (an unchanged torque when the increment is zero).
-        """
-        t = self._t_last if self._t_last is not None else 0.0
-        a = check_joint_array("alpha", alpha, self.n_joints, t)
-        if not np.all(a > 0.0):
-            j = int(np.flatnonzero(~(a > 0.0))[0])
-            raise ControllerError(f"alpha[{j + 1}] = {float(a[j])!r} must be > 0",
-                                  time=t, joint=j + 1)
-        self._alpha = a.copy()
-        self._tde.alpha = self._alpha
 
     @property
     def alpha(self) -> NDArray[np.float64]:

@@ -19,18 +19,35 @@ import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 from controller.errors import ConfigError
 
-__all__ = ["MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config"]
+__all__ = ["DEFAULTS_FILE", "MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config",
+           "terrain_overrides"]
 
 TERRAINS: tuple[str, ...] = ("flat", "stairs")
 """Terrains the planner knows."""
 
 MAX_COUNT = 1000
 """Largest accepted ``steps`` / ``stair_count``."""
+
+
+DEFAULTS_FILE = Path(__file__).with_name("default_gait.toml")
+"""The data file with the per-terrain overrides."""
+
+
+@lru_cache(maxsize=1)
+def _tables() -> dict[str, Any]:
+    return tomllib.loads(DEFAULTS_FILE.read_text(encoding="utf-8"))
+
+
+def terrain_overrides(terrain: str) -> dict[str, Any]:
+    """Keys that ``terrain`` changes from the dataclass defaults (empty for flat ground)."""
+    table = _tables().get(terrain, {})
+    return dict(table) if isinstance(table, dict) else {}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -230,8 +247,6 @@ class GaitConfig:
         merged = dict(mapping)
         terrain = merged.get("terrain", "flat")
         if isinstance(terrain, str) and terrain in TERRAINS:
-            from controller.gait.defaults import terrain_overrides
-
             merged = {**terrain_overrides(terrain), **merged}
         try:
             return cls(**merged)

@@ -1,37 +1,19 @@
 """Default gait configurations per terrain.
 
-Flat ground uses :class:`GaitConfig`'s own defaults (human-scale, tuned once with
-:func:`controller.gait.optimize.optimize_gait` on the start/stop offsets as well). Stairs
-use the ``[stairs]`` table of ``controller/gait/default_gait.toml`` on top of them: a
-slower gait (``T_c`` 1.2 s) and its own tuned hip offsets.
+Flat ground uses :class:`GaitConfig`'s own defaults (human-scale, tuned with
+:func:`controller.gait.optimize.optimize_gait` on the start/stop offsets as well). Other
+terrains add their table of ``controller/gait/default_gait.toml`` (read by
+:mod:`controller.gait.config`, which owns that file) on top of them.
 """
 
 from __future__ import annotations
 
-import tomllib
-from functools import lru_cache
-from pathlib import Path
 from typing import Any
 
 from controller.errors import ConfigError
-from controller.gait.config import TERRAINS, GaitConfig
+from controller.gait.config import DEFAULTS_FILE, TERRAINS, GaitConfig, terrain_overrides
 
 __all__ = ["DEFAULTS_FILE", "default_config", "terrain_overrides"]
-
-DEFAULTS_FILE = Path(__file__).with_name("default_gait.toml")
-"""The data file with the per-terrain overrides."""
-
-
-@lru_cache(maxsize=1)
-def _tables() -> dict[str, Any]:
-    return tomllib.loads(DEFAULTS_FILE.read_text(encoding="utf-8"))
-
-
-def terrain_overrides(terrain: str) -> dict[str, Any]:
-    """Keys that ``terrain`` changes from the dataclass defaults (empty for flat ground)."""
-    table = _tables().get(terrain, {})
-    return dict(table) if isinstance(table, dict) else {}
-
 
 def default_config(terrain: str = "flat", **overrides: Any) -> GaitConfig:
     """The default plan's configuration for ``terrain`` (``"flat"`` or ``"stairs"``).

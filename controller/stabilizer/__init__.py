@@ -12,8 +12,6 @@ Public API
   swing-foot levelling, footprint re-anchoring → joint references.
 - :class:`ComEstimator` — CoM from ``q`` and the pelvis attitude.
 - :func:`preview_com` — cart-table ZMP preview control.
-- :func:`walking_overrides` — the default exoskeleton tuning (``controller/tuning.toml``) as
-  :func:`controller.make_controller` overrides.
 """
 
 from controller.stabilizer.config import StabilizerConfig
@@ -21,7 +19,6 @@ from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.preview import preview_com
 from controller.stabilizer.reference import WalkingReference, walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
-from controller.stabilizer.tuning import walking_overrides
 
 __all__ = [
     "ComEstimator",
@@ -29,6 +26,5 @@ __all__ = [
     "StabilizerConfig",
     "WalkingReference",
     "preview_com",
-    "walking_overrides",
     "walking_reference",
 ]

@@ -10,7 +10,6 @@ import pytest
 
 from controller.factory import KINDS, make_config
 from controller.nominal import alpha_from_model, min_joint_inertia
-from controller.stabilizer.tuning import walking_overrides
 from controller.tuning import load_tuning
 from plant_fmu.params import ExoParams
 from plant_fmu.plant import ExoPlant
@@ -85,8 +84,6 @@ def test_default_is_one_procedure_for_all_three_laws(kind):
     if kind == "tde-ipidesmc":
         np.testing.assert_allclose(cfg.c, 10.0)
         np.testing.assert_allclose((np.asarray(cfg.E) + cfg.eta) / np.asarray(cfg.delta), 200.0)
-    ov = walking_overrides(kind)  # compatibility helper: equal to the default
-    assert make_config(kind, dt=1e-3, overrides=ov) == cfg
 
 
 def test_scenario_overrides_still_apply_and_margin_scales_mbar():
