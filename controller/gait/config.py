@@ -64,7 +64,8 @@ class GaitConfig:
         Time of the swing apex after the step's start [s] (``T_d < T_o < T_c``);
         ``None`` → mid-swing ``(T_c + T_d)/2``.
     D_s : float
-        Step length (footprint to footprint) [m].
+        Step length (footprint to footprint) [m]; >= 0 on flat ground (0 = stepping in
+        place), > 0 on stairs.
     L : float or None
         Swing-ankle x at the apex, measured from the lift-off position [m], for a full
         ``2 D_s`` swing (scaled for half steps); ``None`` → ``D_s`` (mid-way).
@@ -179,11 +180,14 @@ class GaitConfig:
             if not math.isfinite(value):
                 raise ConfigError(f"{where}.{f.name}", f"must be finite, got {value}")
             object.__setattr__(self, f.name, value)
-        positive = ("T_c", "T_d", "D_s", "H", "z_h", "stair_rise", "stair_run", "stair_H",
+        positive = ("T_c", "T_d", "H", "z_h", "stair_rise", "stair_run", "stair_H",
                     "T_start", "T_stop", "dt", "dt_opt")
         for name in positive:
             if getattr(self, name) <= 0.0:
                 raise ConfigError(f"{where}.{name}", f"must be > 0, got {getattr(self, name)}")
+        if self.D_s < 0.0 or (self.D_s == 0.0 and self.terrain != "flat"):
+            rel = ">= 0 (0 = stepping in place)" if self.terrain == "flat" else "> 0 on stairs"
+            raise ConfigError(f"{where}.D_s", f"must be {rel}, got {self.D_s}")
         if not 0.0 <= self.stair_hip_lead <= 1.0:
             raise ConfigError(f"{where}.stair_hip_lead",
                               f"must lie in [0, 1], got {self.stair_hip_lead}")

@@ -58,7 +58,8 @@ def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
     """Via-points ``(t_x, x, t_z, z)`` of one swing [s], [m], [s], [m] (module docstring)."""
     z0, z1 = s.g_from + params.l_fh, s.g_to + params.l_fh
     if s.g_to == s.g_from:
-        L_j = config.L_apex * (s.x_to - s.x_from) / (2.0 * config.D_s)
+        L_j = (config.L_apex * (s.x_to - s.x_from) / (2.0 * config.D_s) if config.D_s > 0.0
+               else 0.0)
         t = np.array([s.t_lift, s.t_apex, s.t_land])
         x = np.array([s.x_from, s.x_from + L_j, s.x_to])
         return t, x, t, np.array([z0, max(s.g_from, s.g_to) + config.H, z1])
@@ -168,7 +169,7 @@ def hip_knots(config: GaitConfig, timeline: Timeline, x_sd: float, x_ed: float,
     ys = [0.0, -s0 * config.y_start, s0 * y_sd, s0 * y_ed]
     t_z, zs = [sw[0].t_start], [config.z_h]
     for s in sw[1:]:
-        sigma = (s.x_stance - s.x_from) / config.D_s
+        sigma = (s.x_stance - s.x_from) / config.D_s if config.D_s > 0.0 else 0.0
         t_x += [s.t_start, s.t_lift]
         xs += [s.x_from + sigma * x_sd, s.x_from + sigma * x_ed]
         sg = s.stance_sign

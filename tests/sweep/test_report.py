@@ -48,3 +48,15 @@ def test_flatten_summary_lists_are_one_based_and_status_is_left_out():
                             "extra": {"a": 1}, "fallen": False})
     assert flat == {"rms_error_rad[1]": 0.1, "rms_error_rad[2]": 0.2, "extra.a": 1,
                     "fallen": False}
+
+
+def test_success_rate_counts_only_runs_that_report_walk_success():
+    """success rate = walk_success true / runs reporting it; shown next to the fall rate."""
+    rows = [_row("pid", 0.0, [0.01], False, 1.0) for _ in range(4)]
+    for r, ok in zip(rows, (True, True, False, None)):
+        if ok is not None:
+            r["summary"]["walk_success"] = ok
+    (s,) = aggregate(rows, "plant.parameters.payload_mass", "controller.type")
+    assert (s.n_success, s.success_rate) == (2, pytest.approx(2 / 3))
+    text = markdown_table([s], "plant.parameters.payload_mass", "controller.type")
+    assert "| fall rate | success rate |" in text and "| 0.00 | 0.67 |" in text

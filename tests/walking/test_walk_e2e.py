@@ -25,7 +25,9 @@ def _summary(out) -> dict:
 @pytest.mark.slow
 def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
     """`exocosim run` without options (flat, floating base, TDE-iPIDESMC, h = 1 ms): start
-    gait + 10 steps + stop (12 swings) without falling, measured ZMP inside the measured
+    gait + 10 steps + stop, 12 swings measured as touchdowns from the foot forces, the
+    pelvis travelling the planned distance within 10 %, landings within 8 cm of the
+    planned footprints, without falling, measured ZMP inside the measured
     support polygon for ≥ 99 % of the samples, torques within the limits, the CoM estimate
     (q + pelvis attitude, nominal model) within 1 cm of DART's CoM; GIF and figures written."""
     out = tmp_path / "out"
@@ -34,7 +36,10 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
     s = _summary(out)
     assert s["controller"] == "tde-ipidesmc" and s["comm_step_s"] == 1e-3
     assert s["status"] == "completed" and s["fallen"] is False
-    assert s["steps_completed"] >= 12
+    assert s["steps_completed"] == s["steps_planned"] == 12  # measured touchdowns
+    assert s["walk_success"] is True
+    assert abs(s["distance_walked_m"] - s["planned_distance_m"]) <= 0.1 * s["planned_distance_m"]
+    assert s["landing_error_max_m"] < 0.08 and s["zmp_error_rms_m"] < 0.10
     assert s["cop_in_support_fraction"] >= 0.99
     assert s["com_estimate_max_error_m"] < 0.01
     rec = read_csv(out / "results.csv")
@@ -79,3 +84,28 @@ def test_stabilizer_can_be_switched_off(plant_fmu_path, tmp_path):
     assert main(["run", "--config", cfg, "--out", str(tmp_path / "o")]) == 0
     rec = read_csv(tmp_path / "o" / "results.csv")
     assert not any(n.startswith("stabilizer.") for n in rec.dtype.names or ())
+
+
+def test_fixed_base_walking_reference_takes_no_step(plant_fmu_path, tmp_path):
+    """The pelvis held in the air while the legs track a walking plan: no foot ever carries
+    load, so 0 touchdowns, 0 distance and no walk_success (the plan alone would say 6)."""
+    path = tmp_path / "fixed.toml"
+    path.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nbase = "fixed"\n[gait]\nsteps = 4\n'
+                    '[output]\nfigures = false\n')
+    assert main(["run", "--config", str(path), "--out", str(tmp_path / "o")]) == 0
+    s = _summary(tmp_path / "o")
+    assert s["steps_planned"] == 6 and s["steps_completed"] == 0
+    assert s["distance_walked_m"] == 0.0 and s["walk_success"] is False
+
+
+@pytest.mark.slow
+def test_stepping_in_place_is_steps_without_distance(plant_fmu_path, tmp_path):
+    """A plan with step length D_s = 0: every swing is measured as a touchdown, yet the
+    pelvis travels less than 3 cm."""
+    cfg = _cfg(tmp_path, plant_fmu_path, "[gait]\nD_s = 0.0\nsteps = 4\n"
+                                         "[output]\nfigures = false\n")
+    assert main(["run", "--config", cfg, "--out", str(tmp_path / "o")]) == 0
+    s = _summary(tmp_path / "o")
+    assert s["fallen"] is False and s["planned_distance_m"] == 0.0
+    assert s["steps_completed"] == s["steps_planned"] == 6
+    assert abs(s["distance_walked_m"]) < 0.03

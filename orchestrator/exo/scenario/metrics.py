@@ -1,8 +1,9 @@
 """The summary of a scenario run: tracking, torque, walking and balance metrics.
 
-Every metric is computed from the recorded results (what the plant FMU reported), not from
-the plan, except ``steps_completed`` which counts planned swings that landed before the run
-ended. Keys that do not apply (no gait, fixed base, foreign plant) are ``None``.
+Every metric is computed from the recorded results (what the plant FMU reported); the plan
+is only what they are compared with. The walking keys (measured touchdowns, distance,
+landing and ZMP errors, ``walk_success``) are :mod:`orchestrator.exo.scenario.walk_metrics`'s.
+Keys that do not apply (no gait, foreign plant) are ``None``.
 """
 
 from __future__ import annotations
@@ -12,11 +13,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from orchestrator.exo.scenario.walk_metrics import walk_metrics
+
 __all__ = [
     "STATUS_OF",
     "cop_metrics",
     "stairs_climbed",
-    "steps_completed",
     "summarize",
     "tracking_metrics",
 ]
@@ -93,13 +95,6 @@ def cop_metrics(rec: np.ndarray, params: Any) -> dict[str, Any]:
             "min_cop_margin_m": float(m.min())}
 
 
-def steps_completed(plan: Any, end_time: float) -> int | None:
-    """Planned swings (footsteps after the two initial ones) landed by ``end_time``."""
-    if plan is None:
-        return None
-    return int(sum(1 for f in plan.footsteps[2:] if f.t <= end_time + 1e-9))
-
-
 def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
     """Highest stair level a foot stood on in contact: round((z_ankle − l_fh) / rise)."""
     if scenario.plant.terrain != "stairs" or params is None or scenario.gait is None:
@@ -127,6 +122,8 @@ def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
     exo = scenario.is_exoskeleton
     end = float(result.end_time)
     sim_time = end - float(rec["time"][0]) if len(rec) else 0.0
+    walk = walk_metrics(rec, plan if exo else None, fallen=fallen,
+                        completed=status == "completed")
     out: dict[str, Any] = {
         "status": status,
         "reason": result.reason,
@@ -139,11 +136,12 @@ def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
         "sim_time_s": sim_time,
         "wall_time_s": wall_time,
         "real_time_factor": (sim_time / wall_time) if wall_time > 0 else None,
-        "steps_completed": steps_completed(plan, end if not fallen else end - 1e-9),
+        "steps_completed": walk["steps_completed"],
         "stairs_climbed": stairs_climbed(rec, scenario, params),
         "fallen": fallen if (exo or fallen) else None,
         "fall_time_s": end if fallen else None,
     }
+    out.update({k: v for k, v in walk.items() if k != "steps_completed"})
     out.update(tracking_metrics(rec, scenario.plant.n_joints, scenario.plant.position))
     floating = exo and scenario.plant.base == "floating"
     out.update(cop_metrics(rec, params) if floating else

@@ -1,5 +1,5 @@
-"""Aggregate a sweep's rows per (group, x) and plot them: RMS error, fall rate and steps
-walked vs x.
+"""Aggregate a sweep's rows per (group, x) and plot them: RMS error, success and fall rate,
+and steps walked vs x.
 
 Defaults: ``x`` = the first numeric grid quantity (e.g. payload), ``group`` = the first
 non-numeric grid quantity (e.g. ``controller.type``); ``[plot] x/group`` in the spec
@@ -36,6 +36,10 @@ class GroupStats:
         Runs, runs with a summary, fallen runs [-].
     fall_rate : float
         ``n_fallen / n_summary`` [-] (nan without summaries).
+    n_success : int
+        Runs whose summary says ``walk_success`` [-].
+    success_rate : float
+        ``n_success`` / runs reporting ``walk_success`` [-] (nan where none reports it).
     rms_error_mean, rms_error_std : float
         Mean and standard deviation over the runs of the per-run mean RMS joint error [rad].
     max_error : float
@@ -61,6 +65,8 @@ class GroupStats:
     peak_torque: float
     steps_mean: float
     fall_time_mean: float
+    n_success: int = 0
+    success_rate: float = math.nan
 
 
 def plot_axes(spec: SweepSpec) -> tuple[str | None, str | None]:
@@ -109,6 +115,7 @@ def aggregate(rows: Sequence[Mapping[str, Any]], x: str | None,
                       for s in sums])
         steps = _finite([s.get("steps_completed") for s in sums])
         t_fall = _finite([s.get("fall_time_s") for s in sums if s.get("fallen") is True])
+        judged = [s["walk_success"] for s in sums if isinstance(s.get("walk_success"), bool)]
         stats.append(GroupStats(
             group=keys[k][0], x=keys[k][1], n=len(rs), n_summary=len(sums), n_fallen=fallen,
             fall_rate=fallen / len(sums) if sums else math.nan,
@@ -116,7 +123,8 @@ def aggregate(rows: Sequence[Mapping[str, Any]], x: str | None,
             rms_error_std=float(np.std(rms)) if rms else math.nan,
             max_error=max(mx) if mx else math.nan, peak_torque=max(pk) if pk else math.nan,
             steps_mean=float(np.mean(steps)) if steps else math.nan,
-            fall_time_mean=float(np.mean(t_fall)) if t_fall else math.nan))
+            fall_time_mean=float(np.mean(t_fall)) if t_fall else math.nan,
+            n_success=sum(judged), success_rate=sum(judged) / len(judged) if judged else math.nan))
     return stats
 
 
@@ -127,13 +135,15 @@ def _fmt(v: float, f: str) -> str:
 def markdown_table(stats: Sequence[GroupStats], x: str | None, group: str | None) -> str:
     """A Markdown table of ``stats`` (errors in degrees at this edge)."""
     head = [group or "group", x or "x", "runs", "with summary", "fell", "fall rate",
+            "success rate",
             "mean RMS error [deg]", "± std [deg]", "max error [deg]", "peak torque [N·m]",
             "mean steps", "mean fall time [s]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for s in stats:
         lines.append("| " + " | ".join([
             str(s.group), "all" if x is None else str(s.x), str(s.n), str(s.n_summary), str(s.n_fallen),
-            _fmt(s.fall_rate, ".2f"), _fmt(math.degrees(s.rms_error_mean), ".3f"),
+            _fmt(s.fall_rate, ".2f"), _fmt(s.success_rate, ".2f"),
+            _fmt(math.degrees(s.rms_error_mean), ".3f"),
             _fmt(math.degrees(s.rms_error_std), ".3f"), _fmt(math.degrees(s.max_error), ".2f"),
             _fmt(s.peak_torque, ".1f"), _fmt(s.steps_mean, ".1f"),
             _fmt(s.fall_time_mean, ".2f")]) + " |")
@@ -167,7 +177,10 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
         ax1.errorbar(xs, [math.degrees(s.rms_error_mean) for s in ss],
                      yerr=[math.degrees(s.rms_error_std) for s in ss], marker="o",
                      capsize=3, label=label)
-        ax2.plot(xs, [s.fall_rate for s in ss], marker="o", label=label)
+        line, = ax2.plot(xs, [s.success_rate for s in ss], marker="o",
+                         label=f"{label}: success" if label else "success")
+        ax2.plot(xs, [s.fall_rate for s in ss], marker="x", linestyle="--",
+                 color=line.get_color(), label=f"{label}: fall" if label else "fall")
         ax3.plot(xs, [s.steps_mean for s in ss], marker="o", label=label)
     ax1.set_xlabel(x)
     ax1.set_ylabel("mean RMS joint error [deg]")
@@ -176,7 +189,7 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     if means and max(means) / min(means) > 20.0:
         ax1.set_yscale("log")
     ax2.set_xlabel(x)
-    ax2.set_ylabel("fall rate [-]")
+    ax2.set_ylabel("success rate (—) and fall rate (- -) [-]")
     ax2.set_ylim(-0.05, 1.05)
     ax3.set_xlabel(x)
     ax3.set_ylabel("mean steps completed [-]")
