@@ -60,3 +60,27 @@ def test_success_rate_counts_only_runs_that_report_walk_success():
     assert (s.n_success, s.success_rate) == (2, pytest.approx(2 / 3))
     text = markdown_table([s], "plant.parameters.payload_mass", "controller.type")
     assert "| fall rate | success rate |" in text and "| 0.00 | 0.67 |" in text
+
+
+def test_a_spec_with_cases_gets_a_per_case_table_and_figure(tmp_path):
+    """With [[cases]] the report adds one row per (controller, case) with its success rate,
+    and sweep_cases.png."""
+    from orchestrator.exo.sweep import sweep_spec_from_mapping
+    from orchestrator.exo.sweep.report import write_sweep_report
+    spec = sweep_spec_from_mapping({
+        "grid": {"controller.type": ["pid", "tde-ipid"]},
+        "cases": [{"name": "payload", "plant.parameters.payload_mass": [0.0, 10.0]},
+                  {"name": "step", "master.step": [0.002]}]})
+    rows = []
+    for ctrl, case, ok in (("pid", "payload", True), ("pid", "payload", False),
+                           ("pid", "step", False), ("tde-ipid", "payload", True),
+                           ("tde-ipid", "payload", True), ("tde-ipid", "step", True)):
+        r = _row(ctrl, 0.0, [0.01], not ok, 1.0)
+        r["values"]["case"] = case
+        r["summary"]["walk_success"] = ok
+        rows.append(r)
+    written = write_sweep_report(spec, rows, tmp_path)
+    assert tmp_path / "sweep_cases.png" in written
+    text = (tmp_path / "sweep_table.md").read_text()
+    assert "| pid | payload | 2 | 2 | 1 | 0.50 | 0.50 |" in text
+    assert "| tde-ipid | step | 1 | 1 | 0 | 0.00 | 1.00 |" in text

@@ -14,6 +14,13 @@ Example
     count = 20
     seed = 1
     "disturbance.push_force" = { uniform = [0.0, 80.0] }
+    [[cases]]                              # optional: a union of small grids ("axes")
+    name = "payload"
+    "plant.parameters.payload_mass" = [0.0, 10.0]
+    [[cases]]
+    name = "step"
+    "master.step" = [0.002, 0.004]
+    "plant.parameters.payload_mass" = [0.0, 20.0]
 
 Keys of ``[set]``, ``[grid]`` and ``[random]`` are dotted paths into the scenario TOML,
 written quoted (``"plant.parameters.payload_mass"``) or as nested tables. The grid is the
@@ -21,6 +28,12 @@ full factorial of its lists (``start/stop/num`` = ``numpy.linspace``, endpoints 
 the last key varying fastest. Draws combine with the grid by **common random numbers**:
 draw ``j`` is the same at every grid point, so ``count`` draws × ``G`` grid points give
 ``G·count`` runs, and two controllers are compared on identical payloads and pushes.
+
+``[[cases]]`` (an array of tables, each with a unique ``name``) makes the sweep a *union*
+of small factorials instead of one big one: every case is the full factorial of its own
+dotted paths (a scalar is a one-value list), crossed with ``[grid]`` and the draws, and the
+runs of a case carry the varied value ``case = "<name>"``, so ``[plot]`` and the reports can
+group by it. This is how an envelope varies each axis alone from the nominal point.
 """
 
 from __future__ import annotations
@@ -40,9 +53,11 @@ from confcheck import ConfigError
 from orchestrator.cosim.sweep.distributions import Distribution, is_finite_number, parse_distribution
 from orchestrator.cosim.sweep.paths import flatten_leaves, split_path
 
-__all__ = ["TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"]
+__all__ = ["CASE_PATH", "TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"]
 
-TOP_KEYS: tuple[str, ...] = ("base", "results", "set", "grid", "random", "plot")
+TOP_KEYS: tuple[str, ...] = ("base", "results", "set", "grid", "random", "plot", "cases")
+CASE_PATH = "case"
+"""The varied value that names a run's ``[[cases]]`` entry (not a scenario key)."""
 _RANGE_KEYS = {"start", "stop", "num"}
 _RESULTS = ("summary", "all")
 MAX_RUNS = 100_000
@@ -110,6 +125,8 @@ class SweepSpec:
     plot : mapping
         ``[plot]`` options: ``x`` (dotted path on the x axis), ``group`` (path whose values
         get one line each).
+    cases : tuple of (str, tuple of (str, tuple))
+        ``[[cases]]``: ``(name, grid)`` per case, ``grid`` like :attr:`grid`.
     source : pathlib.Path or None
         The spec file (named in errors).
     """
@@ -123,17 +140,23 @@ class SweepSpec:
     results: str = "summary"
     plot: Mapping[str, str] = field(default_factory=lambda: MappingProxyType({}))
     source: Path | None = None
+    cases: tuple[tuple[str, tuple[tuple[str, tuple[Any, ...]], ...]], ...] = ()
 
     @property
     def varied(self) -> tuple[str, ...]:
-        """Dotted paths that change between runs (grid first, then random)."""
-        return tuple(p for p, _ in self.grid) + tuple(d.path for d in self.random)
+        """Dotted paths that change between runs (grid, then ``case`` and the cases' paths
+        in first-seen order, then random)."""
+        case_paths = list(dict.fromkeys(p for _, g in self.cases for p, _ in g))
+        return (tuple(p for p, _ in self.grid) + ((CASE_PATH,) if self.cases else ())
+                + tuple(case_paths) + tuple(d.path for d in self.random))
 
     @property
     def n_grid(self) -> int:
-        """Number of grid points [-] (1 for no grid)."""
-        return int(np.prod([len(v) for _, v in self.grid], dtype=np.int64)) if self.grid \
-            else 1
+        """Number of grid points [-]: ``[grid]`` points × the cases' points (1 for none)."""
+        n = int(np.prod([len(v) for _, v in self.grid], dtype=np.int64)) if self.grid else 1
+        if self.cases:
+            n *= sum(math.prod(len(v) for _, v in g) for _, g in self.cases)
+        return n
 
     @property
     def n_runs(self) -> int:
@@ -212,14 +235,18 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
         if not dists:
             raise ConfigError("random", "no quantity to draw (give e.g. "
                                         "\"disturbance.push_force\" = { uniform = [0, 80] })")
+    cases = _cases(data.get("cases", []), source)
+    case_paths = list(dict.fromkeys(p for _, g in cases for p, _ in g))
     varied = [p for p, _ in grid] + [d.path for d in dists]
     seen: set[str] = set()
-    for path in varied:
+    for path in varied + case_paths:
         if path in seen:
-            raise ConfigError(path, "varied twice (in [grid] and [random])")
+            raise ConfigError(path, "varied twice (in [grid], [[cases]] or [random])")
         if path in fixed:
             raise ConfigError(f"set.{path}", "both fixed in [set] and varied")
         seen.add(path)
+    varied = [p for p, _ in grid] + ([CASE_PATH] if cases else []) + case_paths + \
+        [d.path for d in dists]
     plot = dict(data.get("plot", {}))
     bad = sorted(set(plot) - {"x", "group"})
     if bad:
@@ -229,11 +256,42 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
             raise ConfigError(f"plot.{k}", f"{v!r} is not a varied quantity "
                                            f"(varied: {', '.join(varied) or 'none'})")
     n_runs = math.prod(len(v) for _, v in grid) * count
+    if cases:
+        n_runs *= sum(math.prod(len(v) for _, v in g) for _, g in cases)
     if n_runs > MAX_RUNS:
         raise ConfigError("grid", f"{n_runs} runs asked for, more than {MAX_RUNS}")
     return SweepSpec(base=base, fixed=MappingProxyType(fixed), grid=tuple(grid),
                      random=tuple(dists), count=count, seed=seed, results=results,
-                     plot=MappingProxyType(plot), source=source)
+                     plot=MappingProxyType(plot), source=source, cases=cases)
+
+
+def _cases(value: Any, source: Path | None
+           ) -> tuple[tuple[str, tuple[tuple[str, tuple[Any, ...]], ...]], ...]:
+    """Validate ``[[cases]]``: a list of tables, each a unique ``name`` and dotted paths."""
+    if not isinstance(value, list) or not all(isinstance(c, Mapping) for c in value):
+        raise ConfigError("cases", "must be an array of tables ([[cases]]), got "
+                                   f"{value!r}")
+    out, names = [], set()
+    for i, case in enumerate(value, start=1):
+        where = f"cases[{i}]"
+        name = case.get("name")
+        if not isinstance(name, str) or not name.strip():
+            raise ConfigError(f"{where}.name", f"must be a non-empty string, got {name!r}")
+        if name in names:
+            raise ConfigError(f"{where}.name", f"{name!r} is used twice")
+        names.add(name)
+        rest = {k: v for k, v in case.items() if k != "name"}
+        grid = []
+        for path, v in flatten_leaves(rest, _is_grid_leaf):
+            _check_path(source, where, path)
+            if path == CASE_PATH:
+                raise ConfigError(f"{where}.{path}", "is reserved for the case name")
+            values = v if isinstance(v, list) or _is_range(v) else [v]
+            grid.append((path, _grid_values(path, values)))
+        if not grid:
+            raise ConfigError(where, "a case varies nothing (give at least one dotted path)")
+        out.append((name, tuple(grid)))
+    return tuple(out)
 
 
 def load_sweep_spec(path: str | Path) -> SweepSpec:

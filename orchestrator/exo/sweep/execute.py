@@ -122,7 +122,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
             outcome.skipped.append(task.run_id)
             if on_row is not None:
                 on_row(row, True)
-    all_varied = list(varied) + [p for t in tasks[:1] for p, _ in t.values if p not in varied]
+    all_varied = list(dict.fromkeys([*varied, *(p for t in tasks for p, _ in t.values)]))
 
     def flush() -> None:
         write_sweep_csv(outcome.csv_path, list(rows.values()), all_varied)

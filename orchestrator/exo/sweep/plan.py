@@ -24,7 +24,7 @@ from confcheck import ConfigError
 
 from orchestrator.cosim.sweep.distributions import draw_column
 from orchestrator.cosim.sweep.paths import get_path, set_path
-from orchestrator.cosim.sweep.spec import SweepSpec
+from orchestrator.cosim.sweep.spec import CASE_PATH, SweepSpec
 
 __all__ = [
     "NOISE_SEED_PATH",
@@ -111,7 +111,8 @@ def base_document(spec: SweepSpec) -> dict[str, Any]:
 
 
 def plan_runs(spec: SweepSpec) -> list[RunTask]:
-    """All runs of ``spec``, in sweep order (grid-major, draws fastest).
+    """All runs of ``spec``, in sweep order (grid-major, then cases in file order, draws
+    fastest).
 
     Raises
     ------
@@ -122,21 +123,27 @@ def plan_runs(spec: SweepSpec) -> list[RunTask]:
     base_dir = str((spec.base.parent if spec.base is not None else Path(".")).resolve())
     for path, value in spec.fixed.items():
         _set(spec, base, f"set.{path}", path, value)
-    grid_points = list(itertools.product(*[v for _, v in spec.grid])) if spec.grid else [()]
+    grid_points = [list(zip([p for p, _ in spec.grid], point)) for point in
+                   itertools.product(*[v for _, v in spec.grid])] if spec.grid else [[]]
+    if spec.cases:
+        grid_points = [point + [(CASE_PATH, name)] + list(zip([p for p, _ in grid], cpoint))
+                       for point in grid_points for name, grid in spec.cases
+                       for cpoint in itertools.product(*[v for _, v in grid])]
     columns = {d.path: draw_column(d, spec.seed, spec.count) for d in spec.random}
     noise = bool(spec.random) and NOISE_SEED_PATH not in spec.fixed \
         and NOISE_SEED_PATH not in spec.varied
     tasks = []
     for g, point in enumerate(grid_points):
         for j in range(spec.count):
-            values = list(zip([p for p, _ in spec.grid], point))
+            values = list(point)
             values += [(d.path, columns[d.path][j]) for d in spec.random]
             if noise:
                 ss = np.random.SeedSequence([spec.seed, j])
                 values.append((NOISE_SEED_PATH, int(ss.generate_state(1)[0])))
             doc = copy.deepcopy(base)
             for path, value in values:
-                _set(spec, doc, path, path, value)
+                if path != CASE_PATH:
+                    _set(spec, doc, path, path, value)
             tasks.append(RunTask(run_id=run_id_of(values), index=len(tasks), grid_index=g,
                                  draw=j, seed=spec.seed if spec.random else None,
                                  values=tuple(values), document=doc, base_dir=base_dir,
@@ -175,8 +182,7 @@ def validate_runs(spec: SweepSpec, tasks: Sequence[RunTask]) -> None:
         try:
             scenario = scenario_from_mapping(task.document, base_dir=Path(task.base_dir))
         except ConfigError as exc:
-            raise ConfigError(exc.key, f"{where}: "
-                             f"{str(exc).split(': ', 1)[-1]}", source=spec.source) from None
+            raise ConfigError(exc.key, f"{where}: {exc.message}", source=spec.source) from None
         fmu = _fmu_of(scenario)
         if fmu not in checked:
             checked[fmu] = _settable_variables(fmu)
@@ -184,7 +190,8 @@ def validate_runs(spec: SweepSpec, tasks: Sequence[RunTask]) -> None:
         for name in scenario.plant.parameters:
             if name not in names:
                 raise ConfigError(f"plant.parameters.{name}",
-                                 f"{where}: {fmu.name} has no parameter or input {name!r}", source=spec.source)
+                                  f"{where}: {fmu.name} has no parameter or input {name!r}",
+                                  source=spec.source)
 
 
 def _describe(values: Sequence[tuple[str, Any]]) -> str:

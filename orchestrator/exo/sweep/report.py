@@ -4,7 +4,8 @@ and steps walked vs x.
 Defaults: ``x`` = the first numeric grid quantity (e.g. payload), ``group`` = the first
 non-numeric grid quantity (e.g. ``controller.type``); ``[plot] x/group`` in the spec
 override them. Writes ``DIR/sweep_table.md`` (Markdown: per (group, x), then per group over
-all x) and ``DIR/sweep_plot.png``.
+all x, then — for a spec with ``[[cases]]`` — per (group, case)) and ``DIR/sweep_plot.png``;
+with cases also ``DIR/sweep_cases.png`` (success rate and mean RMS error per case).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from orchestrator.cosim.sweep.spec import SweepSpec
+from orchestrator.cosim.sweep.spec import CASE_PATH, SweepSpec
 
 __all__ = ["GroupStats", "aggregate", "markdown_table", "plot_axes", "write_sweep_report"]
 
@@ -161,8 +162,13 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     text = markdown_table(stats, x, group)
     if x is not None and group is not None:  # totals per group over every x
         text += "\n" + markdown_table(aggregate(rows, None, group), None, group)
+    by_case = aggregate(rows, CASE_PATH, group) if spec.cases and x != CASE_PATH else []
+    if by_case:
+        text += "\n" + markdown_table(by_case, CASE_PATH, group)
     table.write_text(text, encoding="utf-8")
     written = [table]
+    if by_case and any(s.n_summary for s in by_case):
+        written.append(_plot_cases(by_case, group, out_dir / "sweep_cases.png"))
     if x is None or not any(s.n_summary for s in stats):
         return written
     import matplotlib
@@ -206,3 +212,34 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     plt.close(fig)
     written.append(png)
     return written
+
+
+def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Path:
+    """Grouped bars per case: success rate (left) and mean RMS joint error (right)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = list(dict.fromkeys(str(s.x) for s in stats))
+    groups = list(dict.fromkeys(repr(s.group) for s in stats))
+    width = 0.8 / max(1, len(groups))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(max(8.0, 1.1 * len(cases) * 2), 4))
+    for i, g in enumerate(groups):
+        ss = {str(s.x): s for s in stats if repr(s.group) == g}
+        xs = np.arange(len(cases)) + (i - (len(groups) - 1) / 2) * width
+        label = str(next(iter(ss.values())).group) if group else None
+        ax1.bar(xs, [ss[c].success_rate if c in ss else np.nan for c in cases], width,
+                label=label)
+        ax2.bar(xs, [math.degrees(ss[c].rms_error_mean) if c in ss else np.nan
+                     for c in cases], width, label=label)
+    for ax, ylabel in ((ax1, "walk success rate [-]"), (ax2, "mean RMS joint error [deg]")):
+        ax.set_xticks(np.arange(len(cases)), cases, rotation=30, ha="right")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, axis="y", alpha=0.3)
+        if group:
+            ax.legend(title=group, fontsize=8)
+    ax1.set_ylim(0.0, 1.05)
+    fig.suptitle(f"sweep by case: {sum(s.n for s in stats)} runs")
+    fig.tight_layout()
+    fig.savefig(png, dpi=100)
+    plt.close(fig)
+    return png
