@@ -58,6 +58,16 @@ def main() -> None:
           f"(the difference is other load on the machine)")
     print(f"ratio to the target of {TARGET_J_PER_S:.0f} J evaluations/s: "
           f"{1.0 / per_j / TARGET_J_PER_S:.2f} wall, {1.0 / per_j_cpu / TARGET_J_PER_S:.2f} CPU")
+    from _results import write_results  # benchmarks/_results.py
+    write_results("bench_gait", ("quantity", "wall", "CPU time"), [
+        (f"plan_gait, start + 10 steps + stop ({plan.t.shape[0]} samples) [ms]",
+         f"{1e3 * t_plan:.1f}", ""),
+        (f"J on the {1e3 * cfg.dt_opt:.0f} ms grid ({cost.t.shape[0]} samples) [ms]",
+         f"{1e3 * per_j:.2f}", f"{1e3 * per_j_cpu:.2f}"),
+        ("J evaluations per second [1/s]", f"{1.0 / per_j:.0f}", f"{1.0 / per_j_cpu:.0f}"),
+        (f"ratio to the target of {TARGET_J_PER_S:.0f}/s", f"{1.0 / per_j / TARGET_J_PER_S:.2f}",
+         f"{1.0 / per_j_cpu / TARGET_J_PER_S:.2f}"),
+    ], note="One process, one core; plan time is the best of 5, J the mean of 200 evaluations.")
 
 
 if __name__ == "__main__":

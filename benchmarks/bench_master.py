@@ -102,7 +102,7 @@ def per_step(run: Callable[[Path, dict[str, object], float, int, int], float], f
 
 
 def _compare(label: str, fmu: Path, params: dict[str, object],
-             args: argparse.Namespace) -> None:
+             args: argparse.Namespace) -> dict[str, float]:
     print(f"{label}, h = {args.step * 1e3:g} ms, {args.steps} timed steps after "
           f"{args.warm}, median of {args.repeat}")
     masters = (("ours", _ours), ("fmpy.simulate_fmu", _fmpy), ("libcosim", _libcosim))
@@ -116,6 +116,7 @@ def _compare(label: str, fmu: Path, params: dict[str, object],
         print(f"  {name:18s} {v:8.1f} µs/step   (runs: {spread})")
     for other in ("fmpy.simulate_fmu", "libcosim"):
         print(f"  ours / {other:18s} = {results['ours'] / results[other]:.3f}")
+    return results
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -141,10 +142,18 @@ def main(argv: list[str] | None = None) -> int:
             script = Path(__file__).resolve().parents[1] / "tests/orchestrator/fmus/Gain.py"
             cases.append(("Gain.fmu (tiny test FMU: master overhead)",
                           Path(FmuBuilder.build_FMU(script, dest=tmp)), {}))
-        for label, fmu, params in cases:
-            _compare(label, fmu, params, args)
+        measured = [(label, _compare(label, fmu, params, args)) for label, fmu, params in cases]
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    from _results import write_results  # benchmarks/_results.py
+    write_results("bench_master", ("FMU", "ours [µs/step]", "fmpy.simulate_fmu [µs/step]",
+                                   "libcosim [µs/step]", "ours/fmpy", "ours/libcosim"),
+                  [(label, f"{r['ours']:.1f}", f"{r['fmpy.simulate_fmu']:.1f}",
+                    f"{r['libcosim']:.1f}", f"{r['ours'] / r['fmpy.simulate_fmu']:.2f}",
+                    f"{r['ours'] / r['libcosim']:.2f}") for label, r in measured],
+                  note=f"Master loop only: {args.steps} steps after {args.warm} warm-up, "
+                       f"h = {args.step * 1e3:g} ms, constant zero inputs, all outputs "
+                       f"recorded; median of {args.repeat} interleaved runs.")
     return 0
 
 

@@ -64,6 +64,26 @@ def main() -> int:
     if a.plot is not None:
         _plot(a.plot, d, c)
         print(f"figure -> {a.plot}")
+    from _results import write_results  # benchmarks/_results.py
+    write_results("bench_memory_long", ["simulated time [s]", "RSS [MB]", "recorded rows [MB]"],
+                  [(f"{t:.0f}", f"{r / MB:.1f}", f"{k * d['row_bytes'] / MB:.1f}")
+                   for t, k, r in d["checkpoints"]],
+                  note=f"Fixed-base run tracking a {a.steps}-step planned walk: {d['status']}, "
+                       f"{d['sim_time_s']:.2f} s simulated in {d['wall_s']:.1f} s wall, "
+                       f"{d['rows']} rows × {d['row_bytes']} B. Growth first → last checkpoint: "
+                       f"RSS {(r1 - r0) / MB:.1f} MB, rows {rows / MB:.1f} MB, beyond the rows "
+                       f"{(r1 - r0 - rows) / MB:+.1f} MB.")
+    write_results("bench_memory_lifecycles", ["quantity", "value"], [
+        ("plant FMU lifecycles in one process", a.cycles),
+        ("wall time per lifecycle [ms]", f"{c['wall_s'] / a.cycles * 1e3:.0f}"),
+        ("RSS first → last [MB]", f"{rss[0] / MB:.1f} → {rss[-1] / MB:.1f}"),
+        (f"RSS growth per lifecycle after {warm} warm-up [MB]", f"{per / MB:.3f}"),
+        ("`ExoPlantSlave` / `ExoPlant` instances alive after the last",
+         " / ".join(str(c["alive"][k]) for k in ("ExoPlantSlave", "ExoPlant"))),
+        ("`ExoPlantSlave` classes alive", c["slave_classes"]),
+        ("stale `sys.path` entries", c["stale_sys_path"]),
+    ], note="Each lifecycle: archive check, extraction, library load, instantiate, "
+            "initialise, 10 steps, terminate, free, library unload.")
     return 0
 
 

@@ -129,6 +129,20 @@ def main() -> None:
         w, c = us(key, 0), us(key, 1)
         print(f"{label}: {w:7.1f} us | {c:7.1f} us   ratio {w / bare_w:.2f} | "
               f"{c / bare_c:.2f} (target <= {target})")
+    from _results import write_results  # benchmarks/_results.py
+    rows = [("bare `world.step()`", f"{bare_w:.1f}", f"{bare_c:.1f}", "1", "")]
+    for key, label, target in (("plain", "`ExoPlant` step + all outputs read", 1.3),
+                               ("fmu", "FMU round trip via fmpy (13 inputs, doStep, 62 + 3 outputs)",
+                                1.6)):
+        if times[key]:
+            w, c = us(key, 0), us(key, 1)
+            rows.append((label, f"{w:.1f}", f"{c:.1f}", f"{w / bare_w:.2f} / {c / bare_c:.2f}",
+                         f"≤ {target}"))
+    write_results("bench_plant", ("variant", "µs per step, wall", "µs per step, CPU",
+                                  "ratio to bare, wall / CPU", "target"), rows,
+                  note=f"Standing, floating base, dt = 1 ms, {n_contacts} contacts; "
+                       f"{args.rounds} interleaved rounds of {BLOCK} steps, fastest block. "
+                       "Under load from other processes the CPU column is the one to read.")
 
 if __name__ == "__main__":
     main()

@@ -110,6 +110,21 @@ def main() -> None:
     print(f"  throughput ratio 2 vs 1 worker: {w1 / w2:.2f}x (target >= 1.7)")
     print(f"  Dask per-run overhead: {1e3 * overhead:.1f} ms = "
           f"{100 * overhead / statistics.mean(walls1):.1f} % of a run (target <= 5 %)")
+    from _results import write_results  # benchmarks/_results.py
+    shares = [sum(best[n][2]) / sum(best[n][1]) for n in (1, 2)]
+    write_results("bench_sweep", (
+        "runs", "in-process", "Dask, 1 worker", "Dask, 2 workers", "ratio 2 vs 1",
+        "CPU share per run, 1 / 2 workers", "Dask per-run overhead",
+    ), [(
+        (f"{args.runs} × {args.stop:g} s sim, mean run {mean_run:.2f} s "
+         f"(load {load0[0]:.1f} → {load[0]:.1f})"),
+        f"{60 * args.runs / t_inproc:.0f} runs/min", f"{60 * args.runs / w1:.0f} runs/min",
+        f"{60 * args.runs / w2:.0f} runs/min", f"{w1 / w2:.2f}×",
+        f"{shares[0]:.2f} / {shares[1]:.2f}",
+        f"{1e3 * overhead:.0f} ms = {100 * overhead / statistics.mean(walls1):.1f} %",
+    )], note=f"Base {args.base}, h = 1 ms, best of {args.repeat}; targets: ratio ≥ 1.7 on "
+             "2 cores, overhead ≤ 5 % of a run. A CPU share well below 1 means other "
+             "processes took the workers' cores.")
 
 
 if __name__ == "__main__":

@@ -113,6 +113,15 @@ def main() -> None:
     m, p, b = best["master+FMU"], best["plain loop"], best["bare world.step()"]
     print(f"master+FMU / bare = {m / b:.2f} (target <= 2.0); master+FMU / plain = {m / p:.2f} "
           f"(target <= 1.15); plain / bare = {p / b:.2f}; steps per run ~{n}")
+    from _results import write_results  # benchmarks/_results.py
+    write_results("bench_walk", ("loop", "µs per step", "ratio"), [
+        ("master + FMU (`run_scenario`, fmpy)", f"{m:.1f}", ""),
+        ("plain loop (plant class + controller + stabiliser, no FMI)", f"{p:.1f}",
+         f"master/plain {m / p:.2f} (target ≤ 1.15)"),
+        ("bare `world.step()` replaying the same torques", f"{b:.1f}",
+         f"master/bare {m / b:.2f} (target ≤ 2.0)"),
+    ], note=f"Default walking scenario (flat, TDE-iPIDESMC, stabiliser, h = 1 ms), "
+            f"{a.stop:g} s simulated (~{n} steps), fastest of {a.rounds} rounds.")
 
 
 if __name__ == "__main__":
