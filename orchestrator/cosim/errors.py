@@ -32,7 +32,7 @@ def status_label(status: int) -> str:
 class ConnectionCheckError(ValueError):
     """One or more connections or variable names do not match the components.
 
-    All problems found are reported together; the message lists them separated by ``; ``
+    All problems found are reported together; the message lists them separated by ``;``
     so that the first line names every problem.
 
     Attributes

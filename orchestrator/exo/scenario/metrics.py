@@ -38,7 +38,7 @@ def _list(x: NDArray[np.float64] | None) -> list[float] | None:
 
 
 def tracking_metrics(rec: np.ndarray, n: int, position: str) -> dict[str, Any]:
-    """RMS / max |q_ref − q| per joint [rad] and RMS / peak |u| per joint [N·m]."""
+    """RMS / max ``|q_ref − q|`` per joint [rad] and RMS / peak ``|u|`` per joint [N·m]."""
     q = _cols(rec, [f"plant.{position.format(i=i)}" for i in range(1, n + 1)])
     q_ref = _cols(rec, [f"reference.q_ref[{i}]" for i in range(1, n + 1)])
     u = _cols(rec, [f"controller.u[{i}]" for i in range(1, n + 1)])
