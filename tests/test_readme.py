@@ -1,5 +1,6 @@
-"""The README's commands are real: the Quick start holds two commands, and every concrete
-``exocosim …`` command line in a shell block parses with the real command-line parser."""
+"""The README's and the docs pages' commands are real: the README's Quick start holds two
+commands, and every concrete ``exocosim …`` command line in a shell block of the README or of
+a page in ``docs/`` parses with the real command-line parser."""
 
 from __future__ import annotations
 
@@ -11,16 +12,18 @@ import pytest
 
 from orchestrator.cli import build_parser
 
-README = Path(__file__).resolve().parents[1] / "README.md"
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+PAGES = sorted((ROOT / "docs").glob("*.md"))
 
 
 def _shell_blocks(text: str) -> list[str]:
     return re.findall(r"^```(?:bash|sh|console)\n(.*?)^```", text, flags=re.M | re.S)
 
 
-def _command_lines() -> list[str]:
+def _command_lines(path: Path = README) -> list[str]:
     lines = []
-    for block in _shell_blocks(README.read_text()):
+    for block in _shell_blocks(path.read_text(encoding="utf-8")):
         rows = [ln.strip() for ln in block.splitlines()]
         if any(ln.startswith("$ ") for ln in rows):  # a console transcript: prompts only
             rows = [ln[2:] for ln in rows if ln.startswith("$ ")]
@@ -59,3 +62,21 @@ def test_readme_command_parses(line):
         build_parser().parse_args(shlex.split(line)[1:])
     except SystemExit as exc:  # argparse's way of rejecting a line
         pytest.fail(f"README command does not parse ({exc.code}): {line}")
+
+
+def test_docs_pages_exist_and_show_commands():
+    """The docs pages the README links to exist, and together they show concrete commands."""
+    linked = set(re.findall(r"\]\((docs/[\w/]+\.md)\)", README.read_text()))
+    assert linked and all((ROOT / page).is_file() for page in linked), sorted(linked)
+    assert sum(len(_command_lines(page)) for page in PAGES) >= 10
+
+
+@pytest.mark.parametrize("line", [(p.name, ln) for p in PAGES for ln in _command_lines(p)],
+                         ids=lambda v: f"{v[0]}: {v[1]}")
+def test_docs_command_parses(line):
+    """Each concrete command line of a docs page is accepted by the exocosim parser."""
+    page, cmd = line
+    try:
+        build_parser().parse_args(shlex.split(cmd)[1:])
+    except SystemExit as exc:
+        pytest.fail(f"{page}: command does not parse ({exc.code}): {cmd}")
