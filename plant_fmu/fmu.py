@@ -10,7 +10,7 @@ output read in Initialization Mode or at ``fmi2ExitInitializationMode``; a bad v
 FMU state (get/set/serialise) is the full :class:`~plant_fmu.state.PlantState` (DART
 positions, velocities, accelerations, held inputs, cached outputs) plus the FMI value arrays.
 
-pythonfmu 0.7 workarounds (README.md, "pythonfmu 0.7 defects and the workarounds here"):
+pythonfmu 0.7 workarounds (docs/plant.md, "pythonfmu 0.7 defects and the workarounds here"):
 its C++ ``findClass`` calls
 ``Py_DECREF`` on the borrowed module dict at every instantiation, and on any Python exception
 it drops its references to the instance, class and log queue and drops them again in

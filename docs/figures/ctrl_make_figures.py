@@ -1,9 +1,9 @@
-"""Make the figures of the README's "Joint controllers" section (run from the repo root).
+"""Make the figures of the docs' "Joint controllers" page (run from the repo root).
 
     python docs/figures/ctrl_make_figures.py
 
 Writes docs/figures/ctrl_tde_boundary.png, ctrl_arm_tracking.png, ctrl_esmc_reaching.png
-and prints the numbers quoted in the README section. Uses the scipy test plants of
+and prints the numbers quoted on that page (docs/controllers.md). Uses the scipy test plants of
 tests/controller (sampled-data loop, zero-order hold, DOP853).
 """
 

@@ -45,8 +45,8 @@ def floating() -> list[np.ndarray]:
 
 def test_default_mbar_meets_the_coupled_condition_on_dart(floating):
     """On postures not used to size it, κ = max eig(Mbar·M⁻¹) of the default Mbar is < 1.1
-    floating and fixed (sized to 1, bound 2); the per-joint rule α = 3/(2 m_eff) of the
-    former default exceeds the bound 2 on the floating base (2.1)."""
+    floating and fixed (sized to 1, bound 2); the per-joint rule α = 3/(2 m_eff) alone
+    exceeds the bound 2 on the floating base (2.1)."""
     cfg = make_config("tde-ipid", dt=1e-3)
     np.testing.assert_allclose(1.0 / np.asarray(cfg.alpha), MBAR, rtol=1e-12)
     assert _kappa(MBAR, floating) < 1.1
@@ -106,8 +106,8 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
     """Fixed base, smooth CSV reference, default TDE-iPID, 2 s on the real FMU: no torque
     ever at its limit, and RMS error per joint < ‖H‖∞·D with H the designed error dynamics
     from a TDE residual and D = 2 rad/s², the reference's own peak acceleration (TDE must
-    cancel F to better than the motion it asks for). The former per-joint tuning saturated
-    here in 18 % of the samples with 14 mrad RMS on the hip roll."""
+    cancel F to better than the motion it asks for). The per-joint α with a triple pole at
+    100 rad/s saturates here in 18 % of the samples with 14 mrad RMS on the hip roll."""
     from orchestrator.cli import main
     from orchestrator.cosim.recording import read_csv
     par = ExoParams()
@@ -137,7 +137,7 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
 
 def test_default_gains_meet_the_stance_routh_condition_on_the_fixed_base():
     """With J = M_jj of DART's fixed-base plant at q0, Kp/Kd < M̄_j/(J_j·dt) on every joint
-    (TDE on a joint with J ≫ M̄ acts as a PID with I/P = Kp/Kd); the former triple pole at
+    (TDE on a joint with J ≫ M̄ acts as a PID with I/P = Kp/Kd); a triple pole at
     100 rad/s (Kp/Kd = 100 1/s) violates it at the hip roll."""
     plant = ExoPlant(base="fixed")
     s = plant._skel  # test-only access to DART's mass matrix

@@ -120,7 +120,7 @@ def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
 
 def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
               wall_time: float) -> dict[str, Any]:
-    """All ``summary.json`` keys of a run (see the README's table)."""
+    """All ``summary.json`` keys of a run (see the table in docs/cosim.md)."""
     rec = result.records
     status = STATUS_OF.get(result.status, "error")
     fallen = status == "fallen"
