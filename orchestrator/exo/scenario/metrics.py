@@ -40,7 +40,7 @@ def _list(x: NDArray[np.float64] | None) -> list[float] | None:
 
 
 def tracking_metrics(rec: np.ndarray, n: int, position: str) -> dict[str, Any]:
-    """RMS / max |q_ref − q| per joint [rad] and RMS / peak |u| per joint [N·m]."""
+    """RMS / max ``|q_ref − q|`` per joint [rad] and RMS / peak ``|u|`` per joint [N·m]."""
     q = _cols(rec, [f"plant.{position.format(i=i)}" for i in range(1, n + 1)])
     q_ref = _cols(rec, [f"reference.q_ref[{i}]" for i in range(1, n + 1)])
     u = _cols(rec, [f"controller.u[{i}]" for i in range(1, n + 1)])
@@ -115,7 +115,7 @@ def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
 
 def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
               wall_time: float) -> dict[str, Any]:
-    """All ``summary.json`` keys of a run (see the README's table)."""
+    """All ``summary.json`` keys of a run (see the table in docs/cosim.md)."""
     rec = result.records
     status = STATUS_OF.get(result.status, "error")
     fallen = status == "fallen"
