@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from orchestrator.cosim.files import atomic_open
+
 __all__ = ["Recorder", "read_csv", "select_names", "write_csv"]
 
 
@@ -109,31 +111,20 @@ class Recorder:
 
 
 def write_csv(path: str | os.PathLike[str], records: np.ndarray) -> Path:
-    """Write a structured array as CSV with a header line; returns the path.
+    """Write a structured array as CSV with a header line, atomically; returns the path.
 
-    Reals use ``repr`` (exact round trip), integer fields plain integers. The rows go to
-    ``<path>.part`` first, which then replaces ``path``: an interrupted write never leaves
-    a truncated file under the final name.
+    Reals are written as ``str(float)`` (the shortest text that reads back to the same
+    double), integer fields as plain integers; names are quoted as :mod:`csv` does. The
+    write goes through :func:`orchestrator.cosim.files.atomic_open` (``<path>.part``, then
+    renamed).
     """
-    path = Path(path)
     names = list(records.dtype.names or ())
-    is_float = [records.dtype[n].kind == "f" for n in names]
     cols = [records[n].tolist() for n in names]
-    part = path.with_name(path.name + ".part")
-    try:
-        with open(part, "w", newline="", encoding="utf-8") as fh:
-            fh.write(",".join(_quote(n) for n in names) + "\n")
-            fmt = [repr if f else str for f in is_float]
-            fh.writelines(",".join([f(v) for f, v in zip(fmt, row)]) + "\n"
-                          for row in zip(*cols))
-        os.replace(part, path)
-    finally:
-        part.unlink(missing_ok=True)
-    return path
-
-
-def _quote(name: str) -> str:
-    return f'"{name}"' if ("," in name or '"' in name) else name
+    with atomic_open(path, newline="") as fh:
+        writer = csv.writer(fh, lineterminator="\n")
+        writer.writerow(names)
+        writer.writerows(zip(*cols))
+    return Path(path)
 
 
 def read_csv(path: str | os.PathLike[str]) -> np.ndarray:

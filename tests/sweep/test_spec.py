@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from controller.errors import ConfigError
 from orchestrator.exo.sweep import plan_runs, sweep_spec_from_mapping
 from orchestrator.cosim.sweep.paths import get_path
-from orchestrator.cosim.sweep.tomlwrite import dumps_toml
 
 
 def _plan(data: dict) -> list:
@@ -90,12 +87,3 @@ def test_set_and_varied_twice_is_rejected():
     """A path fixed in [set] and varied in [grid] is an error naming it."""
     with pytest.raises(ConfigError, match="set.gait.steps"):
         sweep_spec_from_mapping({"set": {"gait.steps": 2}, "grid": {"gait.steps": [1, 2]}})
-
-
-def test_toml_writer_round_trips_a_scenario_document(tmp_path):
-    """dumps_toml output reads back equal with tomllib (quoted keys, arrays, nesting)."""
-    import tomllib
-    doc = {"plant": {"fmu": str(tmp_path / "a b.fmu"), "parameters": {"q0[1]": 0.1, "m": 2}},
-           "controller": {"type": "pid", "Kp": [1.0, 2.5e-3]}, "output": {"figures": False}}
-    assert tomllib.loads(dumps_toml(doc)) == doc
-    assert Path(tomllib.loads(dumps_toml(doc))["plant"]["fmu"]).name == "a b.fmu"

@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
+
+from orchestrator.cosim.files import atomic_open
 
 __all__ = [
     "FIXED_COLUMNS",
@@ -77,8 +78,7 @@ def write_sweep_csv(path: Path, rows: Sequence[Mapping[str, Any]],
     """Write ``rows`` (sorted by ``index``) to ``path`` atomically."""
     rows = sorted(rows, key=lambda r: r["index"])
     cols = row_columns(rows, varied)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with tmp.open("w", newline="", encoding="utf-8") as fh:
+    with atomic_open(path, newline="") as fh:
         w = csv.writer(fh)
         w.writerow(cols)
         for row in rows:
@@ -88,7 +88,6 @@ def write_sweep_csv(path: Path, rows: Sequence[Mapping[str, Any]],
                     "run_wall_s": row.get("run_wall_s"), "run_cpu_s": row.get("run_cpu_s"),
                     **flatten_summary(row.get("summary") or {})}
             w.writerow([_cell(flat.get(c)) for c in cols])
-    os.replace(tmp, path)
 
 
 def read_sweep_csv(path: Path) -> list[dict[str, str]]:

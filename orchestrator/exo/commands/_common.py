@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
+from orchestrator.cosim.files import write_json
 from orchestrator.cosim.master import RunResult
 from orchestrator.cosim.recording import write_csv
 
@@ -16,8 +16,7 @@ def write_run_outputs(out: Path, result: RunResult, summary: dict[str, Any]) -> 
     """Write ``results.csv`` and ``summary.json`` into ``out`` (created if missing)."""
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "results.csv", result.records)
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n",
-                                      encoding="utf-8")
+    write_json(out / "summary.json", summary)
 
 
 def raise_for_result(result: RunResult) -> None:

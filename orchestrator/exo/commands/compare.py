@@ -11,11 +11,11 @@ to compare, not an error).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 from pathlib import Path
 from typing import Any
 
+from orchestrator.cosim.files import write_json, write_text
 from orchestrator.exo.commands.run import add_scenario_options, scenario_overrides
 
 __all__ = ["CONTROLLERS", "compare", "comparison_table", "register"]
@@ -96,11 +96,10 @@ def compare(args: argparse.Namespace) -> int:
         records[kind] = sr.result.records
         print(f"{kind}: {sr.summary['status']}, steps {sr.summary.get('steps_completed')}, "
               f"{sr.summary['sim_time_s']:.3f} s")
-    (out / "comparison.json").write_text(json.dumps(summaries, indent=2, default=str)
-                                         + "\n", encoding="utf-8")
+    write_json(out / "comparison.json", summaries)
     title = (f"# Controller comparison ({summaries[CONTROLLERS[-1]].get('terrain')}, "
              f"{summaries[CONTROLLERS[-1]].get('base')} base)\n\n")
-    (out / "comparison.md").write_text(title + comparison_table(summaries), encoding="utf-8")
+    write_text(out / "comparison.md", title + comparison_table(summaries))
     if not args.no_figures and all(len(r) > 1 for r in records.values()):
         plot_tracking_overlay(records, out / "compare_tracking.png")
         plot_torque_overlay(records, out / "compare_torque.png")

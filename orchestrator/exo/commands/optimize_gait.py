@@ -64,8 +64,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     from orchestrator.exo.sweep import dask_client
     from orchestrator.cosim.sweep.dask_map import DaskMap
     from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
-    from orchestrator.cosim.sweep.tomlwrite import dumps_toml
-    from orchestrator.exo.sweep.worker import write_json
+    from orchestrator.cosim.files import write_json, write_toml
 
     for name in ("workers", "maxiter", "popsize"):
         v = getattr(args, name)
@@ -116,9 +115,9 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
                    "wall_time_s": time.perf_counter() - t0})
     args.out.mkdir(parents=True, exist_ok=True)
     write_json(args.out / "optimum.json", report)
-    (args.out / "gait.toml").write_text(
-        "# exocosim optimize-gait: the optimum hip offsets [m]; paste into a scenario\n"
-        + dumps_toml({"gait": best}), encoding="utf-8")
+    write_toml(args.out / "gait.toml", {"gait": best},
+               header="# exocosim optimize-gait: the optimum hip offsets [m]; paste into a "
+                      "scenario\n")
     xs = ", ".join(f"{k} = {v:.4f}" for k, v in best.items())
     score = (f"J = {report['J']:.3e} m² (start {report['J_start']:.3e})"
              if not args.in_physics else

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
-import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from orchestrator.cosim.files import write_json
 from orchestrator.cosim.interrupt import StopRequest
 from orchestrator.cosim.master import RunResult
 from orchestrator.cosim.recording import write_csv
@@ -82,16 +81,6 @@ def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | N
                           plan=built.plan, params=built.params)
 
 
-def _json_safe(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _json_safe(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_json_safe(v) for v in x]
-    return x
-
-
 def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
     """Write ``results.csv`` and ``summary.json``, then run the post-processing hooks.
 
@@ -122,5 +111,4 @@ def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
 
 
 def _write_summary(out: Path, summary: dict[str, Any]) -> None:
-    (out / "summary.json").write_text(
-        json.dumps(_json_safe(summary), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    write_json(out / "summary.json", summary)

@@ -13,52 +13,26 @@ figures there.
 from __future__ import annotations
 
 import copy
-import json
-import math
-import os
 import time
 from pathlib import Path
 from typing import Any
 
+from orchestrator.cosim.files import json_safe, write_json, write_toml
 from orchestrator.exo.sweep.plan import RunTask
-from orchestrator.cosim.sweep.tomlwrite import dumps_toml
 
 __all__ = [
     "execute_run",
     "failed_row",
-    "json_safe",
     "prepare_run_dir",
     "run_dir_of",
     "run_document",
     "store_row",
-    "write_json",
 ]
 
 
 def run_dir_of(out_dir: str | Path, run_id: str) -> Path:
     """``DIR/runs/<id>``."""
     return Path(out_dir) / "runs" / run_id
-
-
-def json_safe(x: Any) -> Any:
-    """``x`` with non-finite floats as ``None`` and tuples as lists (strict JSON)."""
-    if hasattr(x, "tolist") and not isinstance(x, (str, bytes)):
-        x = x.tolist()  # numpy scalars and arrays
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {str(k): json_safe(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [json_safe(v) for v in x]
-    return x
-
-
-def write_json(path: Path, data: Any) -> None:
-    """Write ``data`` as indented strict JSON, atomically (temporary file + rename)."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(json_safe(data), indent=2, allow_nan=False) + "\n",
-                   encoding="utf-8")
-    os.replace(tmp, path)
 
 
 def _meta(task: RunTask) -> dict[str, Any]:
@@ -92,7 +66,7 @@ def prepare_run_dir(task: RunTask, out_dir: str | Path) -> Path:
         (run_dir / stale).unlink(missing_ok=True)
     doc = run_document(task, out_dir)
     write_json(run_dir / "run.json", {**_meta(task), "document": doc})
-    (run_dir / "run.toml").write_text(dumps_toml(doc), encoding="utf-8")
+    write_toml(run_dir / "run.toml", doc)
     return run_dir
 
 
