@@ -10,10 +10,11 @@ machine), and the ratios to the bare step.
 
 - bare: ``skeleton.setCommands(tau); world.step()``
 - plain: ``ExoPlant.set_torques(tau); advance(1e-3); output_vector(); output_flags()``
-- FMU: fmpy ``fmi2SetReal`` (13 inputs), ``fmi2DoStep``, ``fmi2GetReal`` (62 outputs),
-  ``fmi2GetBoolean`` (3 flags): one call per type (:class:`plant_fmu.fmu_client.FmuPlantClient`,
-  which calls fmpy's ctypes prototypes of these four functions directly, with fmpy's status
-  check, and copies the outputs into a new array)
+- FMU: ``fmi2SetReal`` (13 inputs), ``fmi2DoStep``, ``fmi2GetReal`` (62 outputs),
+  ``fmi2GetBoolean`` (3 flags): one call per type through the engine's FMI client
+  (:class:`orchestrator.cosim.fmu_component.FMUComponent` on
+  :class:`orchestrator.cosim.fmi2.FMI2Instance`: library loaded by fmpy, ctypes prototypes
+  and the status check of our own), outputs gathered into the component's ``y`` array
 
 Run: ``python benchmarks/bench_plant.py [--fmu dist/ExoPlant.fmu] [--rounds N]``.
 """
@@ -26,6 +27,9 @@ from pathlib import Path
 
 import numpy as np
 
+from orchestrator.cosim.fmu_component import FMUComponent
+from plant_fmu.fmu_variables import VARIABLES
+from plant_fmu.outputs import N_REAL_OUTPUTS
 from plant_fmu.plant import ExoPlant
 
 BLOCK = 200
@@ -70,16 +74,33 @@ def block_plain(plant: ExoPlant, state: object, tau: np.ndarray) -> float:
     return time.perf_counter() - t0, time.thread_time() - c0
 
 
-def block_fmu(client: object, saved: object, tau: np.ndarray) -> float:
-    """(wall, CPU) seconds for BLOCK FMU round trips."""
-    client.set_state(saved)  # type: ignore[attr-defined]
-    t = client.time  # type: ignore[attr-defined]
+def block_fmu(fmu: FMUComponent, saved: object, t: float, tau: np.ndarray) -> float:
+    """(wall, CPU) seconds for BLOCK FMU round trips from the saved state at ``t`` [s]."""
+    fmu.fmi.set_fmu_state(saved)  # type: ignore[arg-type]
     t0, c0 = time.perf_counter(), time.thread_time()
     for k in range(BLOCK):
-        client.set_inputs(tau)  # type: ignore[attr-defined]
-        client.do_step(t + k * 1e-3, 1e-3)  # type: ignore[attr-defined]
-        client.get_outputs()  # type: ignore[attr-defined]
+        fmu.u[:10] = tau
+        fmu.write_inputs()
+        fmu.do_step(t + k * 1e-3, 1e-3)
+        fmu.read_outputs()
     return time.perf_counter() - t0, time.thread_time() - c0
+
+
+def settled_fmu(path: Path, q0: np.ndarray) -> tuple[FMUComponent, object, float]:
+    """The plant FMU after the settling of :func:`settled_plant`, its state and time [s]."""
+    names = [v.name for v in VARIABLES]
+    fmu = FMUComponent("plant", path, logging_on=False)
+    fmu.bind([f"tau[{j}]" for j in range(1, 11)] + [f"F_ext[{i}]" for i in range(1, 4)],
+             names[:N_REAL_OUTPUTS] + ["contact_right", "contact_left", "fallen"])
+    fmu.setup(0.0, None)
+    fmu.initialize()
+    fmu.read_outputs()
+    for k in range(1000):  # the same settling as settled_plant()
+        fmu.u[:10] = KP * (q0 - fmu.y[0:10]) - KD * fmu.y[10:20]
+        fmu.write_inputs()
+        fmu.do_step(k * 1e-3, 1e-3)
+        fmu.read_outputs()
+    return fmu, fmu.fmi.get_fmu_state(), 999 * 1e-3 + 1e-3
 
 
 def main() -> None:
@@ -91,28 +112,20 @@ def main() -> None:
     state = plant.save_state()
     n_contacts = len(plant.model.world.getLastCollisionResult().getContacts())
     times: dict[str, list[tuple[float, float]]] = {"bare": [], "plain": [], "fmu": []}
-    client = saved = None
+    fmu = saved = None
+    t_saved = 0.0
     if args.fmu.exists():
-        from plant_fmu.fmu_client import FmuPlantClient
-
-        client = FmuPlantClient(args.fmu, logging_on=False)
-        q0 = np.array(plant.params.q0)
-        y, _ = client.get_outputs()
-        for k in range(1000):  # the same settling as settled_plant()
-            client.set_inputs(KP * (q0 - y[0:10]) - KD * y[10:20])
-            client.do_step(k * 1e-3, 1e-3)
-            y, _ = client.get_outputs()
-        saved = client.get_state()
+        fmu, saved, t_saved = settled_fmu(args.fmu, np.array(plant.params.q0))
     try:
         for _ in range(args.rounds):
             times["bare"].append(block_bare(plant, state, tau))
             times["plain"].append(block_plain(plant, state, tau))
-            if client is not None:
-                times["fmu"].append(block_fmu(client, saved, tau))
+            if fmu is not None:
+                times["fmu"].append(block_fmu(fmu, saved, t_saved, tau))
     finally:
-        if client is not None:
-            client.free_state(saved)
-            client.close()
+        if fmu is not None:
+            fmu.fmi.free_fmu_state(saved)  # type: ignore[arg-type]
+            fmu.free()
 
     def us(key: str, which: int) -> float:
         return min(t[which] for t in times[key]) / BLOCK * 1e6

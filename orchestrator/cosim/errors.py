@@ -7,6 +7,7 @@ project's one configuration error.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import NamedTuple
 
 from confcheck import ConfigError
 
@@ -15,6 +16,7 @@ __all__ = [
     "ConfigError",
     "ConnectionCheckError",
     "FMIStatusError",
+    "LogRecord",
     "SimulationError",
 ]
 
@@ -27,6 +29,20 @@ def status_label(status: int) -> str:
     if 0 <= status < len(_STATUS_LABELS):
         return _STATUS_LABELS[status]
     return f"illegal status {status}"
+
+
+class LogRecord(NamedTuple):
+    """One message an FMU logged through the ``fmi2CallbackLogger``."""
+
+    status: int
+    """FMI status of the message (0 OK … 4 fatal)."""
+    category: str | None
+    """Log category (``logStatusError`` …), ``None`` when the FMU passed NULL."""
+    message: str
+    """The formatted message, stripped."""
+
+    def __str__(self) -> str:
+        return f"[{status_label(self.status)}] {self.message}"
 
 
 class ConnectionCheckError(ValueError):
@@ -61,12 +77,12 @@ class FMIStatusError(RuntimeError):
         FMI status code (2 discard, 3 error, 4 fatal).
     time : float or None
         Communication time of the call [s]; ``None`` before the experiment starts.
-    log : tuple of str
-        The FMU's last log messages (most recent last), if it logged any.
+    log : tuple of LogRecord
+        The FMU's last log records (most recent last), if it logged any.
     """
 
     def __init__(self, component: str, function: str, status: int, time: float | None,
-                 log: Sequence[str] = ()) -> None:
+                 log: Sequence[LogRecord] = ()) -> None:
         self.component = component
         self.function = function
         self.status = status
@@ -75,11 +91,15 @@ class FMIStatusError(RuntimeError):
         when = "" if time is None else f" at t = {time:.6f} s"
         # the last two error-level messages: pythonfmu logs the slave's own message (naming
         # the cause), then a generic "Fatal py exception" line
-        severe = [m for m in self.log if m.startswith(("[fmi2Error]", "[fmi2Fatal]"))][-2:]
+        severe = [r for r in self.log if r.status in (3, 4)][-2:]
         shown = severe or list(self.log[-1:])
-        last = (" (FMU log: " + " | ".join(" | ".join(m.split("\n")) for m in shown) + ")"
-                if shown else "")
+        last = (" (FMU log: " + " | ".join(" | ".join(str(r).split("\n")) for r in shown)
+                + ")" if shown else "")
         super().__init__(f"{component}: {function} returned {status_label(status)}{when}{last}")
+
+    def __reduce__(self) -> tuple[type, tuple[object, ...]]:
+        """Pickle with the constructor's arguments (errors cross process boundaries)."""
+        return (type(self), (self.component, self.function, self.status, self.time, self.log))
 
 
 class ComponentError(RuntimeError):

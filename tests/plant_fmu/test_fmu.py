@@ -1,39 +1,69 @@
 """The built ExoPlant.fmu: model description, FMI behaviour through fmpy and libcosim,
 FMU state, error reporting and clean process exit."""
 
+import json
 import re
 import subprocess
 import sys
 import textwrap
 import xml.etree.ElementTree as ET
 import zipfile
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 
 import numpy as np
 import pytest
 
-from plant_fmu.fmu_client import FmuCallError, FmuPlantClient
+from orchestrator.cosim.errors import FMIStatusError
+from orchestrator.cosim.fmu_component import FMUComponent
 from plant_fmu.fmu_variables import VARIABLES
 from plant_fmu.params import ExoParams
 from plant_fmu.plant import ExoPlant
+from plant_fmu.state import PlantState
 
 from .helpers import KD, KP
 
 Q0 = np.array(ExoParams().q0)
+INPUTS = [f"tau[{j}]" for j in range(1, 11)] + [f"F_ext[{i}]" for i in range(1, 4)]
+OUTPUTS = [v.name for v in VARIABLES[:62]] + ["contact_right", "contact_left", "fallen"]
 
 
 def _pd(y: np.ndarray) -> np.ndarray:
     return KP * (Q0 - y[0:10]) - KD * y[10:20]
 
 
-def _run_fmpy(client: FmuPlantClient, n: int, t0: float = 0.0) -> np.ndarray:
+@contextmanager
+def _plant(path, parameters: Mapping[str, object] | None = None,
+           name: str = "plant") -> Iterator[FMUComponent]:
+    """The plant FMU through the engine's FMI client: ``u`` = tau[1..10], F_ext[1..3];
+    ``y`` = the 62 real outputs, then the 3 flags; initialised with ``parameters``."""
+    with FMUComponent(name, path) as c:
+        c.bind(INPUTS, OUTPUTS)
+        c.setup(0.0, None)
+        c.set_start(parameters or {})
+        c.initialize()
+        c.read_outputs()
+        yield c
+
+
+def _run_fmpy(c: FMUComponent, n: int, t0: float = 0.0) -> tuple[np.ndarray, float]:
+    """``n`` closed-loop PD steps of 1 ms from ``t0`` [s]: the outputs, the time reached."""
     out = np.empty((n, 62))
-    y, _ = client.get_outputs()
+    c.read_outputs()
+    t = t0
     for k in range(n):
-        client.set_inputs(_pd(y))
-        client.do_step(t0 + k * 1e-3, 1e-3)
-        y, _ = client.get_outputs()
-        out[k] = y
-    return out
+        c.u[:10] = _pd(c.y)
+        c.write_inputs()
+        c.do_step(t0 + k * 1e-3, 1e-3)
+        t = t0 + k * 1e-3 + 1e-3
+        c.read_outputs()
+        out[k] = c.y[:62]
+    return out, t
+
+
+def _state_time(data: bytes) -> float:
+    """Simulation time [s] recorded in serialised ExoPlant FMU state bytes."""
+    return PlantState.from_bytes(json.loads(data)["plant"].encode("utf-8")).time
 
 
 def test_fmpy_validation_is_clean(plant_fmu_path):
@@ -84,8 +114,8 @@ def test_fmu_matches_the_plain_class(plant_fmu_path):
         plant.set_torques(_pd(plant.output_vector()))
         plant.advance(1e-3)
         ref[k] = plant.output_vector()
-    with FmuPlantClient(plant_fmu_path) as client:
-        got = _run_fmpy(client, 200)
+    with _plant(plant_fmu_path) as client:
+        got, _ = _run_fmpy(client, 200)
     np.testing.assert_array_equal(got, ref)
 
 
@@ -98,9 +128,9 @@ def test_fmpy_and_libcosim_agree(plant_fmu_path):
     from libcosimpy.CosimSlave import CosimLocalSlave
 
     n = 150
-    with FmuPlantClient(plant_fmu_path) as client:
-        y0, _ = client.get_outputs()
-        ref = _run_fmpy(client, n)
+    with _plant(plant_fmu_path) as client:
+        y0 = client.y[:62].copy()
+        ref, _ = _run_fmpy(client, n)
     execution = CosimExecution.from_step_size(step_size=1_000_000)  # [ns]
     slave = execution.add_local_slave(CosimLocalSlave(fmu_path=str(plant_fmu_path),
                                                       instance_name="plant"))
@@ -125,36 +155,40 @@ def test_fmpy_and_libcosim_agree(plant_fmu_path):
 
 def test_get_set_state_is_bit_identical(plant_fmu_path):
     """fmi2GetFMUstate → 100 steps → fmi2SetFMUstate → the same 100 steps: identical."""
-    with FmuPlantClient(plant_fmu_path) as client:
-        _run_fmpy(client, 50)
-        state = client.get_state()
-        first = _run_fmpy(client, 100, t0=client.time)
-        client.set_state(state)
-        second = _run_fmpy(client, 100, t0=client.time)
-        client.free_state(state)
+    with _plant(plant_fmu_path) as client:
+        _, t = _run_fmpy(client, 50)
+        state = client.fmi.get_fmu_state()
+        first, _ = _run_fmpy(client, 100, t0=t)
+        client.fmi.set_fmu_state(state)
+        second, _ = _run_fmpy(client, 100, t0=t)
+        client.fmi.free_fmu_state(state)
     np.testing.assert_array_equal(first, second)
 
 
 def test_serialized_state_restores_in_a_fresh_instance(plant_fmu_path):
     """State serialised from one instance and deserialised into a new one continues
     bit-identically."""
-    with FmuPlantClient(plant_fmu_path) as a:
-        _run_fmpy(a, 50)
-        data = a.serialize_state()
-        first = _run_fmpy(a, 100, t0=a.time)
-    with FmuPlantClient(plant_fmu_path, instance_name="other") as b:
-        b.deserialize_state(data)
-        assert b.time == pytest.approx(0.05, abs=1e-12)
-        second = _run_fmpy(b, 100, t0=b.time)
+    with _plant(plant_fmu_path) as a:
+        _, t = _run_fmpy(a, 50)
+        state = a.fmi.get_fmu_state()
+        data = a.fmi.serialize_fmu_state(state)
+        a.fmi.free_fmu_state(state)
+        first, _ = _run_fmpy(a, 100, t0=t)
+    with _plant(plant_fmu_path, name="other") as b:
+        state = b.fmi.deserialize_fmu_state(data)
+        b.fmi.set_fmu_state(state)
+        b.fmi.free_fmu_state(state)
+        assert _state_time(data) == pytest.approx(0.05, abs=1e-12)
+        second, _ = _run_fmpy(b, 100, t0=t)
     np.testing.assert_array_equal(first, second)
 
 
 def test_two_fresh_instances_are_bit_identical(plant_fmu_path):
     """Two fresh FMU instances with the same inputs give identical outputs."""
-    with FmuPlantClient(plant_fmu_path) as a:
-        first = _run_fmpy(a, 100)
-    with FmuPlantClient(plant_fmu_path) as b:
-        second = _run_fmpy(b, 100)
+    with _plant(plant_fmu_path) as a:
+        first, _ = _run_fmpy(a, 100)
+    with _plant(plant_fmu_path) as b:
+        second, _ = _run_fmpy(b, 100)
     np.testing.assert_array_equal(first, second)
 
 
@@ -162,19 +196,20 @@ def test_parameters_reach_the_model(plant_fmu_path):
     """A 10 kg payload raises the standing vertical force by 10 kg × g (1 %)."""
     forces = []
     for payload in (0.0, 10.0):
-        with FmuPlantClient(plant_fmu_path, {"payload_mass": payload}) as c:
-            y = _run_fmpy(c, 500)[-1]
+        with _plant(plant_fmu_path, {"payload_mass": payload}) as c:
+            y = _run_fmpy(c, 500)[0][-1]
             forces.append(y[42] + y[43])
     assert forces[1] - forces[0] == pytest.approx(98.1, rel=0.01)
 
 
 def test_sliver_step(plant_fmu_path):
     """A 1e-14 s communication step is accepted and the next regular step continues."""
-    with FmuPlantClient(plant_fmu_path) as c:
+    with _plant(plant_fmu_path) as c:
         c.do_step(0.0, 1e-3)
         c.do_step(1e-3, 1e-14)
         c.do_step(1e-3 + 1e-14, 1e-3)
-        _, flags = c.get_outputs()
+        c.read_outputs()
+        flags = c.y[62:]
         assert not flags[2]
 
 
@@ -187,8 +222,8 @@ def test_sliver_step(plant_fmu_path):
 ])
 def test_bad_parameter_fails_initialisation_naming_it(plant_fmu_path, params, name):
     """A bad parameter makes initialisation fail; the categorised error log names it."""
-    with pytest.raises(FmuCallError) as info:
-        FmuPlantClient(plant_fmu_path, params)
+    with pytest.raises(FMIStatusError) as info, _plant(plant_fmu_path, params):
+        pass
     assert info.value.function == "fmi2ExitInitializationMode"
     ours = [(s, c, m) for s, c, m in info.value.log if c == "logStatusError"]
     assert ours and ours[0][0] == 3
@@ -197,8 +232,8 @@ def test_bad_parameter_fails_initialisation_naming_it(plant_fmu_path, params, na
 
 def test_fixed_parameter_cannot_change_after_initialisation(plant_fmu_path):
     """Setting body_mass after initialisation is refused with a message naming it."""
-    with FmuPlantClient(plant_fmu_path) as c, pytest.raises(FmuCallError, match="body_mass"):
-        c.set_parameters({"body_mass": 80.0})
+    with _plant(plant_fmu_path) as c, pytest.raises(FMIStatusError, match="body_mass"):
+        c.set_start({"body_mass": 80.0})
 
 
 _EXIT_SCRIPT = textwrap.dedent("""
@@ -278,11 +313,12 @@ def test_external_force_input_reaches_the_pelvis(plant_fmu_path):
     """F_ext[3] = -150 N through the FMU raises the standing vertical force by 150 N (1 %)."""
     totals = []
     for push in (0.0, -150.0):
-        with FmuPlantClient(plant_fmu_path) as c:
-            y, _ = c.get_outputs()
+        with _plant(plant_fmu_path) as c:
             for k in range(800):
-                c.set_inputs(_pd(y), (0.0, 0.0, push))
+                c.u[:10] = _pd(c.y)
+                c.u[10:] = (0.0, 0.0, push)
+                c.write_inputs()
                 c.do_step(k * 1e-3, 1e-3)
-                y, _ = c.get_outputs()
-            totals.append(y[42] + y[43])
+                c.read_outputs()
+            totals.append(c.y[42] + c.y[43])
     assert totals[0] - totals[1] == pytest.approx(-150.0, rel=0.01)

@@ -1,0 +1,237 @@
+"""The FMI 2.0 Co-Simulation host client: one library, one instance, one status check.
+
+fmpy loads the shared library (:class:`fmpy.fmi2.FMU2Slave`, its public constructor, for
+the platform rules of finding and loading it); the calls then go through ctypes prototypes
+declared here on fresh function pointers of that library (``dll[name]``), not through
+fmpy's Python wrappers nor its internal function table, so they cost one ctypes call each
+and do not depend on how a given fmpy version builds its own. Every status passes through
+:meth:`FMI2Instance._check`: anything but ``fmi2OK``/``fmi2Warning`` raises
+:class:`~orchestrator.cosim.errors.FMIStatusError` with the instance, function, status, time
+and the FMU's last log records; only :meth:`FMI2Instance.do_step` turns ``fmi2Discard``
+into ``False``.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+from collections import deque
+from ctypes import POINTER, c_char, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+from typing import Any
+
+from fmpy.fmi1 import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+from orchestrator.cosim.errors import ComponentError, FMIStatusError, LogRecord
+
+__all__ = ["CTYPES", "FMI2Instance"]
+
+_OK, _WARNING, _DISCARD, _ERROR, _FATAL = 0, 1, 2, 3, 4
+_LOG_LENGTH = 50  # log records kept per instance (most recent)
+
+CTYPES = {"Real": c_double, "Integer": c_int, "Boolean": c_int, "String": c_char_p}
+"""ctypes element type of an FMI 2.0 value array, by the type in the function names."""
+
+_VR = POINTER(c_uint)
+_PROTOTYPES: dict[str, tuple[Any, list[Any]]] = {
+    "fmi2Instantiate": (c_void_p, [c_char_p, c_int, c_char_p, c_char_p,
+                                   POINTER(fmi2CallbackFunctions), c_int, c_int]),
+    "fmi2FreeInstance": (None, [c_void_p]),
+    "fmi2SetupExperiment": (c_int, [c_void_p, c_int, c_double, c_double, c_int, c_double]),
+    "fmi2EnterInitializationMode": (c_int, [c_void_p]),
+    "fmi2ExitInitializationMode": (c_int, [c_void_p]),
+    "fmi2Terminate": (c_int, [c_void_p]),
+    "fmi2DoStep": (c_int, [c_void_p, c_double, c_double, c_int]),
+    "fmi2GetFMUstate": (c_int, [c_void_p, POINTER(c_void_p)]),
+    "fmi2SetFMUstate": (c_int, [c_void_p, c_void_p]),
+    "fmi2FreeFMUstate": (c_int, [c_void_p, POINTER(c_void_p)]),
+    "fmi2SerializedFMUstateSize": (c_int, [c_void_p, c_void_p, POINTER(c_size_t)]),
+    "fmi2SerializeFMUstate": (c_int, [c_void_p, c_void_p, POINTER(c_char), c_size_t]),
+    "fmi2DeSerializeFMUstate": (c_int, [c_void_p, POINTER(c_char), c_size_t,
+                                        POINTER(c_void_p)]),
+    **{f"fmi2{op}{kind}": (c_int, [c_void_p, _VR, c_size_t, POINTER(ctype)])
+       for kind, ctype in CTYPES.items() for op in ("Get", "Set")},
+}
+
+
+class FMI2Instance:
+    """A loaded FMI 2.0 Co-Simulation library and (after :meth:`instantiate`) its instance.
+
+    Parameters
+    ----------
+    name : str
+        Instance name (also in every error).
+    unzip_dir : str
+        The extracted FMU (``binaries/<platform>/<model_identifier>.<ext>`` inside).
+    guid, model_identifier : str
+        From the model description.
+
+    Attributes
+    ----------
+    time : float or None
+        Communication time of the call in progress [s], for error messages; ``None``
+        before the experiment starts.
+    log : deque of LogRecord
+        The FMU's last log records, most recent last.
+    state : str
+        ``loaded`` → ``instantiated`` → ``initialized`` → ``terminated``, or ``failed``
+        (after ``fmi2Error``) / ``fatal`` (after ``fmi2Fatal``), then ``freed``.
+
+    Raises
+    ------
+    ComponentError
+        The library cannot be loaded or lacks an FMI 2.0 function.
+    """
+
+    def __init__(self, name: str, unzip_dir: str, *, guid: str, model_identifier: str) -> None:
+        self.name = name
+        self.guid = guid
+        self.time: float | None = None
+        self.log: deque[LogRecord] = deque(maxlen=_LOG_LENGTH)
+        self.state = "loaded"
+        self._component: int | None = None
+        try:
+            self._library: FMU2Slave | None = FMU2Slave(
+                guid=guid, unzipDirectory=unzip_dir, modelIdentifier=model_identifier,
+                instanceName=name)
+        except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
+            raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
+        dll = self._library.dll
+        self._fn: dict[str, Any] = {}
+        try:
+            for function, (restype, argtypes) in _PROTOTYPES.items():
+                fn = dll[function]  # a new function pointer: fmpy's prototypes stay fmpy's
+                fn.restype, fn.argtypes = restype, argtypes
+                self._fn[function] = fn
+        except AttributeError as exc:
+            self.unload()
+            raise ComponentError(name, f"the FMU's library lacks {exc}") from None
+        self._do_step = self._fn["fmi2DoStep"]
+        self._callbacks = self._make_callbacks()
+
+    def _make_callbacks(self) -> fmi2CallbackFunctions:
+        def logger(env: object, instance: bytes | None, status: int, category: bytes | None,
+                   message: bytes | None) -> None:
+            self.log.append(LogRecord(
+                status, None if category is None else category.decode("utf-8", "replace"),
+                (message or b"").decode("utf-8", "replace").strip()))
+
+        cb = fmi2CallbackFunctions()
+        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:
+            from fmpy.logging import addLoggerProxy  # formats the variadic message in C
+            addLoggerProxy(ctypes.byref(cb))
+        except (ImportError, OSError, AttributeError):
+            pass
+        return cb
+
+    # ------------------------------------------------------------------ the status check
+    def _check(self, function: str, status: int) -> None:
+        """Raise :class:`FMIStatusError` unless ``status`` is ``fmi2OK`` or ``fmi2Warning``."""
+        if status > _WARNING:
+            if status >= _FATAL:
+                self.state = "fatal"
+            elif status == _ERROR:
+                self.state = "failed"
+            raise FMIStatusError(self.name, function, status, self.time, tuple(self.log))
+
+    def call(self, function: str, *args: object) -> int:
+        """Call FMI function ``function`` on the instance with ``args``; check its status."""
+        status = self._fn[function](self._component, *args)
+        self._check(function, status)
+        return status
+
+    # ------------------------------------------------------------------ lifecycle
+    def instantiate(self, resource_uri: str, *, logging_on: bool = True) -> None:
+        """``fmi2Instantiate`` as a Co-Simulation slave, invisible.
+
+        Raises
+        ------
+        ComponentError
+            The FMU returned NULL (the message quotes its last log record).
+        """
+        self._component = self._fn["fmi2Instantiate"](
+            self.name.encode(), 1, self.guid.encode(), resource_uri.encode(),
+            ctypes.byref(self._callbacks), 0, int(logging_on))
+        if not self._component:
+            last = f" (FMU log: {self.log[-1]})" if self.log else ""
+            raise ComponentError(self.name, f"fmi2Instantiate failed{last}")
+        self.state = "instantiated"
+
+    def setup_experiment(self, t0: float, t_stop: float | None) -> None:
+        """``fmi2SetupExperiment`` without tolerance, from ``t0`` [s] to ``t_stop`` [s]."""
+        self.call("fmi2SetupExperiment", 0, 0.0, float(t0),
+                  0 if t_stop is None else 1, 0.0 if t_stop is None else float(t_stop))
+
+    def initialize(self) -> None:
+        """Enter and exit Initialization Mode."""
+        self.call("fmi2EnterInitializationMode")
+        self.call("fmi2ExitInitializationMode")
+        self.state = "initialized"
+
+    def do_step(self, t: float, h: float) -> bool:
+        """``fmi2DoStep(t, h)`` [s]; ``False`` on ``fmi2Discard``."""
+        self.time = t
+        status = self._do_step(self._component, t, h, 1)
+        if status == _DISCARD:
+            return False
+        self._check("fmi2DoStep", status)
+        return True
+
+    def terminate(self) -> None:
+        """``fmi2Terminate``, only in a state that allows it."""
+        if self.state in ("initialized", "instantiated"):
+            self.state = "terminating"
+            self.call("fmi2Terminate")
+            self.state = "terminated"
+
+    def free_instance(self) -> None:
+        """``fmi2FreeInstance`` (skipped after ``fmi2Fatal``); idempotent."""
+        if self._component and self.state != "fatal":
+            self._fn["fmi2FreeInstance"](self._component)
+        self._component = None
+        self.state = "freed"
+
+    def unload(self) -> None:
+        """Unload the library (kept when ``EXOCOSIM_KEEP_FMU_LIBRARY=1``); idempotent."""
+        library, self._library = self._library, None
+        if library is not None and os.environ.get("EXOCOSIM_KEEP_FMU_LIBRARY") != "1":
+            library.freeLibrary()
+
+    # ------------------------------------------------------------------ FMU state
+    def get_fmu_state(self) -> c_void_p:
+        """``fmi2GetFMUstate``: a new state handle (free it with :meth:`free_fmu_state`)."""
+        state = c_void_p()
+        self.call("fmi2GetFMUstate", ctypes.byref(state))
+        return state
+
+    def set_fmu_state(self, state: c_void_p) -> None:
+        """``fmi2SetFMUstate``."""
+        self.call("fmi2SetFMUstate", state)
+
+    def free_fmu_state(self, state: c_void_p) -> None:
+        """``fmi2FreeFMUstate``."""
+        self.call("fmi2FreeFMUstate", ctypes.byref(state))
+
+    def serialize_fmu_state(self, state: c_void_p) -> bytes:
+        """``fmi2SerializedFMUstateSize`` and ``fmi2SerializeFMUstate``: the state's bytes."""
+        size = c_size_t()
+        self.call("fmi2SerializedFMUstateSize", state, ctypes.byref(size))
+        data = ctypes.create_string_buffer(size.value)
+        self.call("fmi2SerializeFMUstate", state, data, size)
+        return data.raw
+
+    def deserialize_fmu_state(self, data: bytes) -> c_void_p:
+        """``fmi2DeSerializeFMUstate``: a new state handle from bytes."""
+        state = c_void_p()
+        self.call("fmi2DeSerializeFMUstate", ctypes.create_string_buffer(data, len(data)),
+                  len(data), ctypes.byref(state))
+        return state
