@@ -22,119 +22,27 @@ The last tick :math:`t_N` is evaluated and recorded but not stepped, so a comple
 
 from __future__ import annotations
 
-import math
 import time as _time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 
 from orchestrator.cosim.component import Component
-from orchestrator.cosim.connections import Connection, check_connections, parse_connection, split_name
-from orchestrator.cosim.errors import ComponentError, ConfigError, ConnectionCheckError, FMIStatusError
+from orchestrator.cosim.config import ALGORITHMS, MasterConfig
+from orchestrator.cosim.connections import (
+    Connection,
+    check_connections,
+    parse_connection,
+    split_name,
+)
+from orchestrator.cosim.coupling import Coupling
+from orchestrator.cosim.errors import ComponentError, ConnectionCheckError, FMIStatusError
 from orchestrator.cosim.interrupt import StopRequest
 from orchestrator.cosim.recording import Recorder, select_names
+from orchestrator.cosim.result import RunResult, Status
 from orchestrator.cosim.variables import RECORD_DTYPE
 
 __all__ = ["ALGORITHMS", "Master", "MasterConfig", "RunResult", "Status"]
-
-ALGORITHMS = ("gauss-seidel", "jacobi")
-Status = Literal["completed", "stopped", "discarded", "error", "interrupted"]
-
-
-@dataclass(frozen=True, kw_only=True)
-class MasterConfig:
-    r"""Time grid and coupling of a run.
-
-    Parameters
-    ----------
-    step : float
-        Communication step h [s], > 0.
-    stop_time : float
-        End of the run [s]; the grid ends at :math:`t_0 + N h`, N = the largest integer with
-        :math:`t_0 + N h \le` ``stop_time`` (to 1e-9 relative).
-    start_time : float
-        :math:`t_0` [s].
-    algorithm : {"gauss-seidel", "jacobi"}
-        Coupling order (see the module docstring).
-    record_every : int
-        Record every n-th tick (1 = all) [-].
-    """
-
-    step: float
-    stop_time: float
-    start_time: float = 0.0
-    algorithm: str = "gauss-seidel"
-    record_every: int = 1
-
-    def __post_init__(self) -> None:
-        for key in ("step", "stop_time", "start_time"):
-            v = getattr(self, key)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ConfigError(f"master.{key}", f"must be a finite number of seconds, "
-                                                   f"got {v!r}")
-        if self.step <= 0:
-            raise ConfigError("master.step", f"must be > 0 s, got {self.step!r}")
-        if self.stop_time < self.start_time:
-            raise ConfigError("master.stop_time", f"{self.stop_time!r} s is before the start "
-                                                  f"time {self.start_time!r} s")
-        if self.algorithm not in ALGORITHMS:
-            raise ConfigError("master.algorithm", f"{self.algorithm!r} is not one of "
-                                                  f"{', '.join(ALGORITHMS)}")
-        if (isinstance(self.record_every, bool) or not isinstance(self.record_every, int)
-                or self.record_every < 1):
-            raise ConfigError("output.record_every",
-                              f"must be an integer >= 1, got {self.record_every!r}")
-
-    @property
-    def n_steps(self) -> int:
-        """Number of communication steps N [-]."""
-        span = (self.stop_time - self.start_time) / self.step
-        return math.floor(span * (1 + 1e-9) + 1e-9)
-
-    def time(self, k: int) -> float:
-        """Communication point :math:`t_k = t_0 + k h` [s]."""
-        return self.start_time + k * self.step
-
-
-@dataclass(kw_only=True)
-class RunResult:
-    """What a run produced, also when it stopped early.
-
-    Attributes
-    ----------
-    records : numpy structured array
-        ``time`` [s] and one field per recorded ``comp.var``.
-    status : str
-        ``completed``, ``stopped`` (a stop signal fired), ``discarded`` (an FMU returned
-        ``fmi2Discard``), ``error`` or ``interrupted``.
-    reason : str
-        One line saying why it stopped ("" when completed).
-    stop_signal : str or None
-        The stop signal (``plant.fallen``) that fired, if any.
-    n_steps : int
-        Ticks evaluated after t0, i.e. the run reached ``t0 + n_steps·h`` [-].
-    end_time : float
-        ``t0 + n_steps·h``, the last tick evaluated (and, with ``record_every = 1`` or when
-        a stop signal fired, recorded) [s].
-    wall_time : float
-        Wall-clock time of the run: set-up, loop and shutdown [s].
-    comm_step : float
-        Communication step h [s].
-    error : BaseException or None
-        The exception that ended the run.
-    """
-
-    records: np.ndarray
-    status: str
-    reason: str = ""
-    stop_signal: str | None = None
-    n_steps: int = 0
-    end_time: float = 0.0
-    wall_time: float = 0.0
-    comm_step: float = 0.0
-    error: BaseException | None = field(default=None, repr=False)
 
 
 class Master:
@@ -296,40 +204,19 @@ class Master:
         """
         cfg = self.config
         n = cfg.n_steps
-        every = cfg.record_every
-        rec = Recorder(self.record_names, self._rec_dtypes, n // every + 2,
-                       t0=cfg.start_time, h=cfg.step)
-        V = np.zeros(self._n_values)
-        jacobi = cfg.algorithm == "jacobi"
-        def gather(c: Component) -> np.ndarray | None:
-            g = self._gather[c.name]
-            return g if len(g) else None  # None: nothing to copy in
-
-        inproc = [(c, gather(c), self._slices[c.name])
-                  for c in self.components if c.in_process]
-        fmus = [(c, gather(c), self._slices[c.name])
-                for c in self.components if not c.in_process]
-        stops = self._stop
-        rec_idx: np.ndarray | slice = self._rec_idx
-        if np.array_equal(self._rec_idx, np.arange(self._n_values)):
-            rec_idx = slice(None)  # recording everything, in order: no gather needed
         t0, h = cfg.start_time, cfg.step
+        rec = Recorder(self.record_names, self._rec_dtypes, n // cfg.record_every + 2,
+                       t0=t0, h=h)
+        run = Coupling(self.components, gather=self._gather, slices=self._slices,
+                       n_values=self._n_values, stops=self._stop, recorder=rec,
+                       rec_idx=self._rec_idx, record_every=cfg.record_every, n_steps=n, h=h,
+                       value_names=self._value_names)
+        tick = run.jacobi_tick if cfg.algorithm == "jacobi" else run.gauss_seidel_tick
         status, reason, signal, err = "completed", "", None, None
-        k, t, current, last_k = 0, t0, None, -1
-        started = []
+        t = t0
         wall0 = _time.perf_counter()
         try:
-            for c in self.components:
-                current = c
-                started.append(c)
-                c.setup(t0, cfg.time(n))
-                if self.start_values.get(c.name):
-                    c.set_start(self.start_values[c.name])
-            for c in self.components:
-                current = c
-                c.initialize()
-                c.read_outputs()
-                V[self._slices[c.name]] = c.y
+            run.start(t0, cfg.time(n), self.start_values)
             for k in range(n + 1):
                 t = t0 + k * h
                 if stop_request is not None and stop_request.requested:
@@ -337,65 +224,17 @@ class Master:
                     reason = (f"interrupted by {stop_request.signal_name or 'request'} "
                               f"at t = {t:.6f} s")
                     break
-                src = V.copy() if jacobi else V
-                for c, g, sl in inproc:
-                    current = c
-                    if g is not None:
-                        np.take(src, g, out=c.u)
-                        c.write_inputs()
-                    if not c.do_step(t, h):
-                        status, reason = "discarded", f"{c.name} ended the run at t = {t:.6f} s"
-                        break
-                    V[sl] = c.y
-                if status != "completed":
+                if not tick(k, t):
                     break
-                for i, s, r in stops:
-                    if V[i] != 0.0:
-                        status, signal = "stopped", s
-                        reason = f"{r} ({s} became {V[i]:g}) at t = {t:.6f} s"
-                        break
-                if k % every == 0 or k == n or signal is not None:
-                    rec.append(k, V[rec_idx])
-                last_k = k
-                if signal is not None:
-                    break
-                if not math.isfinite(V.sum()) and not np.isfinite(V).all():
-                    bad = self._value_names[int(np.flatnonzero(~np.isfinite(V))[0])]
-                    comp = split_name(bad)[0]
-                    raise ComponentError(comp, f"output {bad} is not finite", time=t)
-                if k == n:
-                    break
-                if jacobi:
-                    for c, g, sl in fmus:
-                        if g is not None:
-                            np.take(src, g, out=c.u)
-                for c, g, sl in fmus:
-                    current = c
-                    if g is not None:
-                        if not jacobi:
-                            np.take(V, g, out=c.u)
-                        c.write_inputs()
-                    if not c.do_step(t, h):
-                        status = "discarded"
-                        reason = f"{c.name}: fmi2DoStep returned fmi2Discard at t = {t:.6f} s"
-                        break
-                    if not jacobi:
-                        c.read_outputs()
-                        V[sl] = c.y
-                if status != "completed":
-                    break
-                if jacobi:
-                    for c, g, sl in fmus:
-                        current = c
-                        c.read_outputs()
-                        V[sl] = c.y
                 if progress is not None and (k + 1) % progress_every == 0:
                     progress(k + 1)
+            if run.ending is not None:
+                status, reason, signal = run.ending.status, run.ending.reason, run.ending.signal
         except KeyboardInterrupt as exc:
             status, reason, err = "interrupted", f"interrupted at t = {t:.6f} s", exc
         except Exception as exc:  # noqa: BLE001 (any failure ends the run with its status)
             if not isinstance(exc, (FMIStatusError, ComponentError)):
-                name = current.name if current is not None else "master"
+                name = run.current.name if run.current is not None else "master"
                 wrapped = ComponentError(name, f"{type(exc).__name__}: {exc}", time=t)
                 wrapped.__cause__ = exc
                 exc = wrapped
@@ -407,17 +246,15 @@ class Master:
                 reason = (f"interrupted by {stop_request.signal_name or 'request'} "
                           f"at t = {t:.6f} s ({exc})")
         finally:
-            self._shutdown(started, status)
+            self._shutdown(run.started, status)
         if err is None and self._shutdown_error is not None:
             status, err = "error", self._shutdown_error
             reason = str(err)
         wall = _time.perf_counter() - wall0
-        records = rec.to_array()
-        end = cfg.time(max(last_k, 0))
-        steps = max(last_k, 0)
-        return RunResult(records=records, status=status, reason=reason, stop_signal=signal,
-                         n_steps=steps, end_time=end, wall_time=wall, comm_step=h,
-                         error=err)
+        steps = max(run.last_k, 0)
+        return RunResult(records=rec.to_array(), status=status, reason=reason,
+                         stop_signal=signal, n_steps=steps, end_time=cfg.time(steps),
+                         wall_time=wall, comm_step=h, error=err)
 
     def _shutdown(self, started: list[Component], status: str) -> None:
         """Terminate the started components (where FMI allows) and free all of them.

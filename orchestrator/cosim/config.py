@@ -1,0 +1,68 @@
+"""The time grid and coupling of a run: :class:`MasterConfig`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from orchestrator.cosim.errors import ConfigError
+
+__all__ = ["ALGORITHMS", "MasterConfig"]
+
+ALGORITHMS = ("gauss-seidel", "jacobi")
+"""The coupling algorithms (see :mod:`orchestrator.cosim.master`)."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class MasterConfig:
+    r"""Time grid and coupling of a run.
+
+    Parameters
+    ----------
+    step : float
+        Communication step h [s], > 0.
+    stop_time : float
+        End of the run [s]; the grid ends at :math:`t_0 + N h`, N = the largest integer with
+        :math:`t_0 + N h \le` ``stop_time`` (to 1e-9 relative).
+    start_time : float
+        :math:`t_0` [s].
+    algorithm : {"gauss-seidel", "jacobi"}
+        Coupling order (see :mod:`orchestrator.cosim.master`).
+    record_every : int
+        Record every n-th tick (1 = all) [-].
+    """
+
+    step: float
+    stop_time: float
+    start_time: float = 0.0
+    algorithm: str = "gauss-seidel"
+    record_every: int = 1
+
+    def __post_init__(self) -> None:
+        for key in ("step", "stop_time", "start_time"):
+            v = getattr(self, key)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise ConfigError(f"master.{key}", f"must be a finite number of seconds, "
+                                                   f"got {v!r}")
+        if self.step <= 0:
+            raise ConfigError("master.step", f"must be > 0 s, got {self.step!r}")
+        if self.stop_time < self.start_time:
+            raise ConfigError("master.stop_time", f"{self.stop_time!r} s is before the start "
+                                                  f"time {self.start_time!r} s")
+        if self.algorithm not in ALGORITHMS:
+            raise ConfigError("master.algorithm", f"{self.algorithm!r} is not one of "
+                                                  f"{', '.join(ALGORITHMS)}")
+        if (isinstance(self.record_every, bool) or not isinstance(self.record_every, int)
+                or self.record_every < 1):
+            raise ConfigError("output.record_every",
+                              f"must be an integer >= 1, got {self.record_every!r}")
+
+    @property
+    def n_steps(self) -> int:
+        """Number of communication steps N [-]."""
+        span = (self.stop_time - self.start_time) / self.step
+        return math.floor(span * (1 + 1e-9) + 1e-9)
+
+    def time(self, k: int) -> float:
+        """Communication point :math:`t_k = t_0 + k h` [s]."""
+        return self.start_time + k * self.step
