@@ -5,9 +5,13 @@ It knows no exoskeleton and imports neither :mod:`controller` nor :mod:`plant_fm
 
 - :mod:`.variables`, :mod:`.component`, :mod:`.connections`: scalar variables, the component
   protocol (FMU or in-process Python) and checked ``"a.y[1]" -> "b.u[1]"`` connections.
-- :mod:`.master`: the fixed-step master (Gauss–Seidel or Jacobi), :mod:`.recording`,
-  :mod:`.interrupt` (Ctrl-C / SIGTERM between steps).
-- :mod:`.fmu_component`, :mod:`.fmu_archive`: FMU loading with fmpy and the archive checks.
+- :mod:`.master`: the fixed-step master, with :mod:`.config` (time grid, algorithm),
+  :mod:`.coupling` (one tick of Gauss–Seidel or Jacobi), :mod:`.result`, :mod:`.recording`
+  and :mod:`.interrupt` (Ctrl-C / SIGTERM between steps).
+- :mod:`.fmi2`: the one FMI 2.0 host client and its status check; :mod:`.fmu_component`:
+  an FMU behind the component protocol; :mod:`.fmu_archive`: the archive checks and safe
+  extraction.
+- :mod:`.files`: the atomic writer, strict JSON, TOML.
 - :mod:`.sweep`: sweep specs, distributions, the result table and Dask clusters.
 """
 

@@ -55,7 +55,8 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
 
 
 def json_safe(x: Any) -> Any:
-    """``x`` as strict-JSON data: numpy → Python, tuples → lists, keys → str, NaN/±inf → None."""
+    """``x`` as strict-JSON data: numpy values → Python, tuples → lists, keys → str,
+    NaN and ±inf → ``None``."""
     if hasattr(x, "tolist") and not isinstance(x, (str, bytes)):
         x = x.tolist()  # numpy scalars and arrays
     if isinstance(x, float) and not math.isfinite(x):

@@ -347,8 +347,8 @@ def test_writer_refuses_escape_without_name_check(real_fmu: Path, box: Path, tmp
                                                   monkeypatch: pytest.MonkeyPatch,
                                                   name: str) -> None:
     """With the up-front entry check switched off, the writer itself still refuses to escape."""
-    import orchestrator.cosim.fmu_archive as module
-    monkeypatch.setattr(module, "_check_entries", lambda *args, **kwargs: None)
+    import orchestrator.cosim.fmu_archive.extract as module
+    monkeypatch.setattr(module, "check_entries", lambda *args, **kwargs: None)
     name = name.replace("/ABS", str(tmp_path / "box"))
     fmu = variant(real_fmu, tmp_path / "bad.fmu", extra=[(name, b"pwned")])
     err = rejected(fmu, box, tmp_path)
@@ -358,8 +358,8 @@ def test_writer_refuses_escape_without_name_check(real_fmu: Path, box: Path, tmp
 def test_writer_never_creates_links(real_fmu: Path, box: Path, tmp_path: Path,
                                     monkeypatch: pytest.MonkeyPatch) -> None:
     """With the entry check off, a symlink entry is written as a plain file, never a link."""
-    import orchestrator.cosim.fmu_archive as module
-    monkeypatch.setattr(module, "_check_entries", lambda *args, **kwargs: None)
+    import orchestrator.cosim.fmu_archive.extract as module
+    monkeypatch.setattr(module, "check_entries", lambda *args, **kwargs: None)
     link = zipfile.ZipInfo("resources/link")
     link.external_attr = (stat.S_IFLNK | 0o777) << 16
     extract_fmu(variant(real_fmu, tmp_path / "l.fmu", extra=[(link, b"/etc/passwd")]), box)
