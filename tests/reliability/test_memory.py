@@ -61,9 +61,6 @@ def test_fmu_lifecycles_free_every_plant(cycles):
     assert per_cycle < 0.3 * MB, f"{per_cycle / MB:.3f} MB per lifecycle"
 
 
-@pytest.mark.xfail(strict=True, reason="~0.10 MB of native memory per plant FMU lifecycle "
-                   "stays allocated (pythonfmu 0.7's load/instantiate path; the slave class "
-                   "itself is now released); see README.md, 'Long runs and memory'")
 def test_fmu_lifecycles_grow_memory_by_a_few_mb_at_most(cycles):
     """100 plant FMU lifecycles in one process grow RSS by less than 5 MB after warm-up."""
     rss = cycles["rss"]
