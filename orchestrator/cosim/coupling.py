@@ -4,7 +4,7 @@
 the value vector ``V`` (the bound outputs of all components, in component order), the
 in-process components and the FMUs with their gather indices into ``V``, the recorder and
 the stop signals. :meth:`Coupling.gauss_seidel_tick` and :meth:`Coupling.jacobi_tick` are
-the two coupling algorithms (semantics in :mod:`orchestrator.cosim.master`); both evaluate
+the two coupling algorithms (semantics in :mod:`orchestrator.cosim.master`); both advance
 the in-process components, observe the tick (stop signals, recording, finiteness), then
 step the FMUs, and differ only in where inputs are read from and when FMU outputs are read.
 """
@@ -109,24 +109,14 @@ class Coupling:
         """Tick ``k`` at ``t`` [s], every input read from the latest values; ``False`` ends
         the run (after its last tick, a stop signal or a discard)."""
         V = self.V
-        if not self._evaluate(V, t) or not self._observe(k, t):
-            return False
-        for c, g, sl in self.fmus:
-            self.current = c
-            if g is not None:
-                np.take(V, g, out=c.u)
-                c.write_inputs()
-            if not c.do_step(t, self.h):
-                return self._discarded(c, t)
-            c.read_outputs()
-            V[sl] = c.y
-        return True
+        return (self._advance(self.inproc, V, t) and self._observe(k, t)
+                and self._advance(self.fmus, V, t))
 
     def jacobi_tick(self, k: int, t: float) -> bool:
         """Tick ``k`` at ``t`` [s], every input read from the values at the tick's start;
         ``False`` ends the run."""
         src = self.V.copy()
-        if not self._evaluate(src, t) or not self._observe(k, t):
+        if not self._advance(self.inproc, src, t) or not self._observe(k, t):
             return False
         for c, g, _ in self.fmus:
             if g is not None:
@@ -144,17 +134,19 @@ class Coupling:
         return True
 
     # ------------------------------------------------------------------ shared phases
-    def _evaluate(self, src: np.ndarray, t: float) -> bool:
-        """Run the in-process components on inputs gathered from ``src``."""
+    def _advance(self, slots: Sequence[_Slot], src: np.ndarray, t: float) -> bool:
+        """Each component in turn: inputs gathered from ``src``, step, outputs into ``V``
+        (an FMU's read after its step; an in-process block's are there after it)."""
         V = self.V
-        for c, g, sl in self.inproc:
+        for c, g, sl in slots:
             self.current = c
             if g is not None:
                 np.take(src, g, out=c.u)
                 c.write_inputs()
             if not c.do_step(t, self.h):
-                self.ending = Ending("discarded", f"{c.name} ended the run at t = {t:.6f} s")
-                return False
+                return self._discarded(c, t)
+            if not c.in_process:
+                c.read_outputs()
             V[sl] = c.y
         return True
 
@@ -178,6 +170,7 @@ class Coupling:
         return k != self.n
 
     def _discarded(self, c: Component, t: float) -> bool:
-        self.ending = Ending("discarded",
+        self.ending = Ending("discarded", f"{c.name} ended the run at t = {t:.6f} s"
+                             if c.in_process else
                              f"{c.name}: fmi2DoStep returned fmi2Discard at t = {t:.6f} s")
         return False

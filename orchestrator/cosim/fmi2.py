@@ -60,6 +60,16 @@ _PROTOTYPES: dict[str, tuple[Any, list[Any]]] = {
 }
 
 
+_OPTIONAL = frozenset(f for f in _PROTOTYPES if "FMUstate" in f)
+"""Functions some FMUs leave out of their library (FMU states); calling one then fails."""
+
+
+def _missing(name: str, function: str) -> Any:
+    def fail(*args: object) -> int:
+        raise ComponentError(name, f"the FMU's library lacks {function}")
+    return fail
+
+
 class FMI2Instance:
     """A loaded FMI 2.0 Co-Simulation library and (after :meth:`instantiate`) its instance.
 
@@ -104,14 +114,17 @@ class FMI2Instance:
             raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
         dll = self._library.dll
         self._fn: dict[str, Any] = {}
-        try:
-            for function, (restype, argtypes) in _PROTOTYPES.items():
+        for function, (restype, argtypes) in _PROTOTYPES.items():
+            try:
                 fn = dll[function]  # a new function pointer: fmpy's prototypes stay fmpy's
+            except AttributeError:
+                if function not in _OPTIONAL:
+                    self.unload()
+                    raise ComponentError(name, f"the FMU's library lacks {function}") from None
+                fn = _missing(name, function)
+            else:
                 fn.restype, fn.argtypes = restype, argtypes
-                self._fn[function] = fn
-        except AttributeError as exc:
-            self.unload()
-            raise ComponentError(name, f"the FMU's library lacks {exc}") from None
+            self._fn[function] = fn
         self._do_step = self._fn["fmi2DoStep"]
         self._callbacks = self._make_callbacks()
 
