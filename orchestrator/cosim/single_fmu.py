@@ -26,7 +26,8 @@ def default_experiment(fmu: FMUComponent) -> tuple[float, float | None, float | 
 
 
 def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None = None,
-                        step: float | None = None, start_values: Mapping[str, object] = {},
+                        step: float | None = None,
+                        start_values: Mapping[str, object] | None = None,
                         record: Sequence[str] | None = None, algorithm: str = "gauss-seidel",
                         name: str = "fmu", stop_request: StopRequest | None = None
                         ) -> RunResult:
@@ -40,7 +41,7 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
         End time [s]; default the FMU's DefaultExperiment stopTime, else 1 s.
     step : float, optional
         Communication step [s]; default its stepSize, else stop_time / 500.
-    start_values : mapping of str to object
+    start_values : mapping of str to object, optional
         Parameters and start values (inputs stay at these constants) by variable name.
     record : sequence of str, optional
         Variable names or glob patterns (without the component prefix); default all
@@ -74,7 +75,7 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
             raise ConfigError("step", f"must be > 0 s, got {step!r}")
         config = MasterConfig(step=step, stop_time=stop, start_time=t0, algorithm=algorithm)
         patterns = [f"{name}.{p}" for p in record] if record is not None else None
-        master = Master([fmu], [], config=config, start_values={name: dict(start_values)},
+        master = Master([fmu], [], config=config, start_values={name: dict(start_values or {})},
                         outputs=[f"{name}.*"] if record is None else patterns or [],
                         record=patterns)
     except BaseException:
