@@ -204,28 +204,33 @@ def path(key: str, value: Any, base: Path | None = None) -> Path:
 
 
 def _printable(name: Any) -> str:
-    text = str(name)
+    """``str(name)`` with its unprintable characters escaped (``\\n`` …)."""
     return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
-                   for c in text)
+                   for c in str(name))
 
 
 def reject_unknown(where: str, mapping: Mapping[Any, Any], known: Iterable[str], *,
-                   what: str = "key") -> None:
+                   what: str = "key", escape: bool = False) -> None:
     """Raise for the first entry of ``mapping`` not in ``known`` (in sorted order, so the
     error is the same every time), naming ``where.<entry>`` (``<entry>`` for
-    ``where = ""``) with unprintable characters escaped."""
+    ``where = ""``).
+
+    The error's text is always one line; ``escape`` also escapes unprintable characters of
+    the entry's name in the error's ``key`` itself.
+    """
     names = sorted(known)
     unknown = sorted((k for k in mapping if k not in names), key=str)
     if unknown:
-        leaf = _printable(unknown[0])
+        leaf = _printable(unknown[0]) if escape else str(unknown[0])
         raise ConfigError(f"{where}.{leaf}" if where else leaf,
                           f"unknown {what} (known: {', '.join(names)})")
 
 
-def from_table(cls: type[_T], value: Any, key: str) -> _T:
+def from_table(cls: type[_T], value: Any, key: str, *, escape: bool = False) -> _T:
     """Build the keyword-only dataclass ``cls`` from the table ``value`` whose entries are
-    its field names (an unknown entry raises naming ``key.<entry>``); the dataclass
-    validates the values itself."""
+    its field names (an unknown entry raises naming ``key.<entry>``, ``escape`` as in
+    :func:`reject_unknown`); the dataclass validates the values itself."""
     t = table(key, value)
-    reject_unknown(key, t, [f.name for f in fields(cls) if f.init])  # type: ignore[arg-type]
+    reject_unknown(key, t, [f.name for f in fields(cls) if f.init],  # type: ignore[arg-type]
+                   escape=escape)
     return cls(**t)

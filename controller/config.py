@@ -2,7 +2,7 @@
 
 Every per-joint parameter is a tuple with one entry per joint (index ``j-1`` for the
 paper's joint ``j``), named as in the paper. Construction validates everything and raises
-:class:`~controller.errors.ConfigError` naming the key, e.g. ``controller.Kp[3]``.
+:class:`confcheck.ConfigError` naming the key, e.g. ``controller.Kp[3]``.
 
 Units differ between the classic PID and the model-free laws: PID gains act on torque
 (``Kp`` [N·m/rad]), the iPID gains act on the error dynamics
@@ -15,10 +15,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from controller._checks import joint_tuple, positive_number
-from controller.errors import ConfigError
+from confcheck.checks import boolean, integer, joint_tuple, number
 
 __all__ = ["ControllerConfig", "PIDConfig", "TDEiPIDConfig", "TDEiPIDESMCConfig"]
+
+_set = object.__setattr__  # a frozen dataclass stores its validated values
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -46,13 +47,12 @@ class PIDConfig:
     tau_max: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "dt", positive_number("dt", self.dt))
-        n = len(joint_tuple("Kp", self.Kp, None, lower=0.0))
+        _set(self, "dt", number("controller.dt", self.dt, lower=0.0, strict=True))
+        n = len(joint_tuple("controller.Kp", self.Kp, None, lower=0.0))
         for key in ("Kp", "Ki", "Kd"):
-            object.__setattr__(self, key, joint_tuple(key, getattr(self, key), n, lower=0.0))
-        object.__setattr__(self, "tau_max", joint_tuple("tau_max", self.tau_max, n,
-                                                        lower=0.0, strict=True,
-                                                        allow_inf=True))
+            _set(self, key, joint_tuple(f"controller.{key}", getattr(self, key), n, lower=0.0))
+        _set(self, "tau_max", joint_tuple("controller.tau_max", self.tau_max, n, lower=0.0,
+                                          strict=True, allow_inf=True))
 
     @property
     def n_joints(self) -> int:
@@ -90,15 +90,10 @@ class TDEiPIDConfig(PIDConfig):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        object.__setattr__(self, "alpha", joint_tuple("alpha", self.alpha, self.n_joints,
-                                                      lower=0.0, strict=True))
-        if (isinstance(self.eps_steps, bool) or not isinstance(self.eps_steps, int)
-                or self.eps_steps < 1):
-            raise ConfigError("controller.eps_steps",
-                              f"must be a whole number of periods >= 1, got {self.eps_steps!r}")
-        if not isinstance(self.estimate_ddy, bool):
-            raise ConfigError("controller.estimate_ddy",
-                              f"must be true or false, got {self.estimate_ddy!r}")
+        _set(self, "alpha", joint_tuple("controller.alpha", self.alpha, self.n_joints,
+                                        lower=0.0, strict=True))
+        _set(self, "eps_steps", integer("controller.eps_steps", self.eps_steps, lower=1))
+        boolean("controller.estimate_ddy", self.estimate_ddy)
 
     @property
     def eps(self) -> float:
@@ -132,12 +127,9 @@ class TDEiPIDESMCConfig(TDEiPIDConfig):
     def __post_init__(self) -> None:
         super().__post_init__()
         n = self.n_joints
-        object.__setattr__(self, "c", joint_tuple("c", self.c, n, lower=0.0, strict=True))
-        object.__setattr__(self, "E", joint_tuple("E", self.E, n, lower=0.0))
-        object.__setattr__(self, "eta", joint_tuple("eta", self.eta, n, lower=0.0,
-                                                    strict=True))
-        object.__setattr__(self, "delta", joint_tuple("delta", self.delta, n, lower=0.0,
-                                                      strict=True))
+        for key in ("c", "E", "eta", "delta"):
+            _set(self, key, joint_tuple(f"controller.{key}", getattr(self, key), n, lower=0.0,
+                                        strict=key != "E"))
 
     @property
     def K(self) -> tuple[float, ...]:

@@ -8,7 +8,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from controller._checks import joint_tuple
+from confcheck.checks import choice, integer, joint_tuple, per_joint, reject_unknown
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
 from controller.nominal import min_joint_inertia, tde_coupling_number
@@ -16,10 +16,10 @@ from controller.pid import PIDController
 from controller.protocol import JointController
 from controller.tde_ipid import TDEiPIDController
 from controller.tde_ipidesmc import TDEiPIDESMCController
-from controller.tuning import error_gains, esmc_surface, load_tuning, per_joint, section_value
+from controller.tuning import MODELS, error_gains, esmc_surface, load_tuning, section_value
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["KINDS", "OVERRIDE_KEYS", "make_config", "make_controller"]
+__all__ = ["KINDS", "MODELS", "OVERRIDE_KEYS", "make_config", "make_controller"]
 
 KINDS: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
 """Names accepted by :func:`make_controller` (``controller.type`` in a scenario)."""
@@ -31,7 +31,8 @@ OVERRIDE_KEYS: tuple[str, ...] = _PROCEDURE_KEYS + _PAPER_KEYS
 """Keys an ``overrides`` mapping may hold (besides ``type``), each a scalar or per-joint list.
 
 Procedure inputs (``bandwidth`` [rad/s], ``alpha_margin`` [-], ``s_pole_ratio`` [-]) re-derive
-the gains (for 10 joints ``alpha_margin`` m scales the stored Mbar by its sizing margin / m);
+the gains (for the exoskeleton ``alpha_margin`` m scales the stored Mbar by its sizing
+margin / m);
 paper-named values replace the derived ones. Keys a law does not use are
 accepted and have no effect (so one ``[controller]`` table serves all three kinds)."""
 
@@ -55,13 +56,13 @@ def _exo_mbar(section: dict[str, object], ov: dict[str, object],
     ConfigError
         Bad ``alpha_margin``, or a Mbar that fails the stability checks on ``params``.
     """
-    mbar = per_joint("Mbar", section_value(section, "Mbar", where), N_JOINTS)
+    mbar = per_joint(f"{where}.Mbar", section_value(section, "Mbar", where), N_JOINTS)
     if not np.all(mbar > 0.0):
         raise ConfigError(f"{where}.Mbar", "must be > 0 [kg·m²]")
-    sized = float(per_joint("alpha_margin", section_value(section, "alpha_margin", where),
-                            1)[0])
+    sized = float(per_joint(f"{where}.alpha_margin",
+                            section_value(section, "alpha_margin", where), 1)[0])
     if "alpha_margin" in ov:
-        margin = float(per_joint("alpha_margin", ov["alpha_margin"], 1)[0])
+        margin = float(per_joint("controller.alpha_margin", ov["alpha_margin"], 1)[0])
         if not margin > 1.0:
             raise ConfigError("controller.alpha_margin", f"must be > 1, got {margin!r}")
         mbar = mbar * (sized / margin)
@@ -75,51 +76,69 @@ def _exo_mbar(section: dict[str, object], ov: dict[str, object],
     return mbar
 
 
-def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
+def _model_and_joints(model: str | None, n_joints: int | None) -> tuple[str, int]:
+    """The plant model and its number of joints from what the caller said.
+
+    No model: the exoskeleton when no ``n_joints`` is given either, else a generic plant of
+    ``n_joints`` joints.
+    """
+    if model is None:
+        model = "exoskeleton" if n_joints is None else "generic"
+    choice("controller.model", model, MODELS)
+    if n_joints is None:
+        if model != "exoskeleton":
+            raise ConfigError("controller.n_joints", "a generic plant needs its n_joints")
+        return model, N_JOINTS
+    n = integer("controller.n_joints", n_joints, lower=1)
+    if model == "exoskeleton" and n != N_JOINTS:
+        raise ConfigError("controller.n_joints", f"the exoskeleton has {N_JOINTS} joints, "
+                                                 f"got {n}")
+    return model, n
+
+
+def make_config(kind: str, *, dt: float, n_joints: int | None = None, model: str | None = None,
                 overrides: Mapping[str, object] | None = None,
                 params: ExoParams | None = None
                 ) -> PIDConfig | TDEiPIDConfig | TDEiPIDESMCConfig:
     """The validated configuration :func:`make_controller` would use (same arguments)."""
-    if kind not in KINDS:
+    if not isinstance(kind, str) or kind not in KINDS:
         raise ConfigError("controller.type", f"unknown controller {kind!r}; "
                                              f"choose one of {', '.join(KINDS)}")
-    if isinstance(n_joints, bool) or not isinstance(n_joints, int) or n_joints < 1:
-        raise ConfigError("controller.n_joints", f"must be a whole number >= 1, got {n_joints!r}")
+    model, n = _model_and_joints(model, n_joints)
+    exo = model == "exoskeleton"
     ov = dict(overrides or {})
     if "type" in ov and ov.pop("type") != kind:
         raise ConfigError("controller.type", "overrides name a different controller type")
-    unknown = sorted(set(ov) - set(OVERRIDE_KEYS))
-    if unknown:
-        raise ConfigError(f"controller.{unknown[0]}", "unknown parameter; known: "
-                                                      f"{', '.join(OVERRIDE_KEYS)}")
-    exo = n_joints == N_JOINTS
+    reject_unknown("controller", ov, OVERRIDE_KEYS)
     if params is not None and not exo:
-        raise ConfigError("controller.n_joints", f"a nominal ExoParams model has {N_JOINTS} "
-                                                 f"joints, n_joints = {n_joints}")
-    section_name = "exoskeleton" if exo else "generic"
-    section = load_tuning()[section_name]
-    where = f"tuning.{section_name}"
+        raise ConfigError("controller.model", "a nominal ExoParams model is the exoskeleton's; "
+                                              f"model = {model!r}")
+    section = load_tuning()[model]
+    where = f"tuning.{model}"
 
     def value(key: str) -> object:
         return ov[key] if key in ov else section_value(section, key, where)
 
-    n = n_joints
-    lam = per_joint("bandwidth", value("bandwidth"), n)
-    r_slow = per_joint("slow_pole_ratio", section_value(section, "slow_pole_ratio", where), n)
-    r_int = per_joint("integral_pole_ratio",
+    def joints(key: str, given: object) -> NDArray[np.float64]:
+        return per_joint(f"controller.{key}", given, n)
+
+    lam = joints("bandwidth", value("bandwidth"))
+    r_slow = per_joint(f"{where}.slow_pole_ratio",
+                       section_value(section, "slow_pole_ratio", where), n)
+    r_int = per_joint(f"{where}.integral_pole_ratio",
                       section_value(section, "integral_pole_ratio", where), n)
     if "alpha" in ov or not exo:
-        alpha = per_joint("alpha", value("alpha"), n)
+        alpha = joints("alpha", value("alpha"))
         with np.errstate(divide="ignore"):  # alpha <= 0 is refused below
             m_bar = 1.0 / alpha  # [kg·m²]
     else:
         m_bar = _exo_mbar(section, ov, params, where)
         alpha = 1.0 / m_bar
     if "tau_max" in ov or not exo:
-        tau_max = per_joint("tau_max", value("tau_max"), n)
+        tau_max = joints("tau_max", value("tau_max"))
     else:
         tau_max = np.asarray((params if params is not None else ExoParams()).tau_max)
-    alpha = np.asarray(joint_tuple("alpha", tuple(alpha), n, lower=0.0, strict=True))
+    alpha = np.asarray(joint_tuple("controller.alpha", tuple(alpha), n, lower=0.0, strict=True))
     Kp, Ki, Kd = error_gains(lam, r_slow, r_int)
     gains = {"Kp": Kp, "Ki": Ki, "Kd": Kd}
     if kind == "pid":  # same nominal inertia as the model-free laws
@@ -127,7 +146,7 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
             gains = {k: m_bar * v for k, v in gains.items()}
     for key in ("Kp", "Ki", "Kd"):
         if key in ov:
-            gains[key] = per_joint(key, ov[key], n)
+            gains[key] = joints(key, ov[key])
     common = {"dt": dt, "tau_max": tuple(tau_max), **{k: tuple(v) for k, v in gains.items()}}
     if kind == "pid":
         return PIDConfig(**common)
@@ -135,20 +154,19 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
            "estimate_ddy": value("estimate_ddy")}
     if kind == "tde-ipid":
         return TDEiPIDConfig(**common, **tde)
-    E = per_joint("E", value("E"), n)
-    eta = per_joint("eta", value("eta"), n)
-    c, delta = esmc_surface(lam, E, eta, per_joint("s_pole_ratio", value("s_pole_ratio"), n),
-                            r_slow)
+    E = joints("E", value("E"))
+    eta = joints("eta", value("eta"))
+    c, delta = esmc_surface(lam, E, eta, joints("s_pole_ratio", value("s_pole_ratio")), r_slow)
     if "c" in ov:
-        c = per_joint("c", ov["c"], n)
+        c = joints("c", ov["c"])
     if "delta" in ov:
-        delta = per_joint("delta", ov["delta"], n)
+        delta = joints("delta", ov["delta"])
     return TDEiPIDESMCConfig(**common, **tde, c=tuple(c), E=tuple(E), eta=tuple(eta),
                              delta=tuple(delta))
 
 
-def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
-                    overrides: Mapping[str, object] | None = None,
+def make_controller(kind: str, *, dt: float, n_joints: int | None = None,
+                    model: str | None = None, overrides: Mapping[str, object] | None = None,
                     params: ExoParams | None = None) -> JointController:
     """Build one of the three joint controllers with the default tuning.
 
@@ -158,11 +176,14 @@ def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         The law (``controller.type``).
     dt : float
         Sample period [s].
-    n_joints : int
-        Number of joints. 10 uses the ``[exoskeleton]`` tuning, the one default of every
-        exoskeleton scenario (α = 1/Mbar with the stored Mbar sized on the coupled TDE
-        stability condition, poles (200, 10, 2) rad/s, torque limits from
-        ``params.tau_max``); any other number uses the ``[generic]`` tuning.
+    n_joints : int, optional
+        Number of joints (the exoskeleton's 10 when not given).
+    model : {"exoskeleton", "generic"}, optional
+        The plant, which picks the section of the tuning file: ``exoskeleton`` is the one
+        default of every exoskeleton scenario (α = 1/Mbar with the stored Mbar sized on the
+        coupled TDE stability condition, poles (200, 10, 2) rad/s, torque limits from
+        ``params.tau_max``), ``generic`` any other plant (give its ``alpha``). Default: the
+        exoskeleton when ``n_joints`` is not given either, else generic.
     overrides : mapping, optional
         Scenario values (:data:`OVERRIDE_KEYS`), each a scalar or a per-joint list.
         For ``pid``, ``Kp``/``Ki``/``Kd`` are torque gains ([N·m/rad], [N·m/(rad·s)],
@@ -179,11 +200,13 @@ def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
     Raises
     ------
     ConfigError
-        Unknown kind (key ``controller.type``), unknown override, or a bad value (the key
-        names it, e.g. ``controller.Kp[3]``); ``controller.alpha`` when the default Mbar
-        fails the stability checks on ``params``.
+        Unknown kind (key ``controller.type``), a model without its number of joints
+        (``controller.n_joints``), unknown override, or a bad value (the key names it, e.g.
+        ``controller.Kp[3]``); ``controller.alpha`` when the default Mbar fails the
+        stability checks on ``params``.
     """
-    config = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides, params=params)
+    config = make_config(kind, dt=dt, n_joints=n_joints, model=model, overrides=overrides,
+                         params=params)
     if isinstance(config, TDEiPIDESMCConfig):
         return TDEiPIDESMCController(config)
     if isinstance(config, TDEiPIDConfig):

@@ -18,7 +18,6 @@ laws use the same nominal inertia :math:`\\bar M = 1/\\alpha`:
 
 from __future__ import annotations
 
-import math
 import tomllib
 from collections.abc import Mapping
 from importlib import resources
@@ -27,16 +26,18 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from controller._checks import as_float
+from confcheck.checks import number
 from controller.errors import ConfigError
 
-__all__ = ["TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains", "load_tuning", "per_joint",
+__all__ = ["MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains", "load_tuning",
            "section_value"]
 
 TUNING_FILE = "tuning.toml"
 """Name of the packaged default-tuning file (in the :mod:`controller` package)."""
 
-_SECTIONS = ("exoskeleton", "generic")
+MODELS: tuple[str, ...] = ("exoskeleton", "generic")
+"""The plant models, each with its section of the tuning file: ``exoskeleton`` (10 joints,
+nominal model :class:`~plant_fmu.params.ExoParams`) and ``generic`` (any plant)."""
 
 
 def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
@@ -50,7 +51,7 @@ def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     Raises
     ------
     ConfigError
-        A section is missing or the file is not valid TOML (the key names the file).
+        A section is missing or the file is not valid TOML (the source is the file).
     OSError
         The file cannot be read.
     """
@@ -63,37 +64,11 @@ def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(where, f"not valid TOML: {exc}") from exc
-    for section in _SECTIONS:
+        raise ConfigError("tuning", f"not valid TOML: {exc}", source=where) from exc
+    for section in MODELS:
         if not isinstance(data.get(section), dict):
-            raise ConfigError(f"{where}:{section}", "section missing")
-    return {s: dict(data[s]) for s in _SECTIONS}
-
-
-def per_joint(key: str, value: object, n: int) -> NDArray[np.float64]:
-    """Broadcast a scalar or check a per-joint list, returning ``(n,)`` floats.
-
-    Raises
-    ------
-    ConfigError
-        Naming ``controller.<key>`` (or ``controller.<key>[j]`` for a bad entry).
-    """
-    if isinstance(value, bool):
-        raise ConfigError(f"controller.{key}", f"must be a number, got {value!r}")
-    if isinstance(value, (int, float, np.integer, np.floating)):
-        return np.full(n, as_float(f"controller.{key}", value))
-    if isinstance(value, (list, tuple, np.ndarray)):
-        if len(value) != n:
-            raise ConfigError(f"controller.{key}", f"must be a scalar or have {n} entries "
-                                                   f"(one per joint), has {len(value)}")
-        out = np.empty(n)
-        for j, v in enumerate(value, start=1):
-            if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
-                raise ConfigError(f"controller.{key}[{j}]", f"must be a number, got {v!r}")
-            out[j - 1] = as_float(f"controller.{key}[{j}]", v)
-        return out
-    raise ConfigError(f"controller.{key}", f"must be a number or a list of numbers, "
-                                           f"got {value!r}")
+            raise ConfigError(f"tuning.{section}", "section missing", source=where)
+    return {s: dict(data[s]) for s in MODELS}
 
 
 def ipid_gains(bandwidth: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64],
@@ -178,11 +153,11 @@ def esmc_surface(bandwidth: ArrayLike, E: ArrayLike, eta: ArrayLike,
 
 
 def _positive(key: str, value: ArrayLike) -> NDArray[np.float64]:
+    """``value`` as a 1-D float array of finite numbers > 0 (``controller.<key>[j]``)."""
     arr = np.atleast_1d(np.asarray(value, dtype=float))
     for j, v in enumerate(arr, start=1):
-        if not (math.isfinite(v) and v > 0.0):
-            name = f"controller.{key}" if arr.size == 1 else f"controller.{key}[{j}]"
-            raise ConfigError(name, f"must be a finite number > 0, got {v!r}")
+        number(f"controller.{key}" if arr.size == 1 else f"controller.{key}[{j}]", v,
+               lower=0.0, strict=True)
     return arr
 
 

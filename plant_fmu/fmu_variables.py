@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from plant_fmu.outputs import BOOL_OUTPUTS, REAL_OUTPUTS
-from plant_fmu.params import N_JOINTS, ExoParams
+from plant_fmu.params import N_JOINTS, STAIR_START, ExoParams
 
 __all__ = ["REAL_PARAMETERS", "VARIABLES", "Variable", "by_name", "indexed"]
 
@@ -76,7 +76,7 @@ def _build() -> tuple[Variable, ...]:
         Variable("stair_rise", "Real", "parameter", "m", "stair step height [m]", 0.10),
         Variable("stair_run", "Real", "parameter", "m", "stair step depth [m]", 0.30),
         Variable("stair_start", "Real", "parameter", "m", "x of the first stair edge [m]",
-                 0.50),
+                 STAIR_START),
         Variable("start_x", "Real", "parameter", "m",
                  "initial x of the ankle midpoint [m]", 0.0),
         Variable("start_y", "Real", "parameter", "m",

@@ -36,7 +36,7 @@ from numpy.typing import NDArray
 
 from plant_fmu.errors import ParameterError
 from plant_fmu.kinematics import R_WORLD_FRAME0, chain_transforms
-from plant_fmu.params import N_JOINTS, ExoParams
+from plant_fmu.params import N_JOINTS, STAIR_START, ExoParams
 
 __all__ = [
     "BASES",
@@ -93,7 +93,7 @@ class TerrainSpec:
     stair_count: int = 4
     stair_rise: float = 0.10  # [m]
     stair_run: float = 0.30  # [m]
-    stair_start: float = 0.50  # [m]
+    stair_start: float = STAIR_START  # [m]
 
     def __post_init__(self) -> None:
         if self.kind not in TERRAINS:

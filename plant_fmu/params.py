@@ -39,6 +39,7 @@ from plant_fmu.errors import ParameterError
 
 __all__ = [
     "N_JOINTS",
+    "STAIR_START",
     "JOINT_NAMES",
     "Segment",
     "ExoParams",
@@ -46,6 +47,9 @@ __all__ = [
 
 N_JOINTS = 10
 """Number of actuated joints (paper Table 1)."""
+
+STAIR_START = 0.80  # [m]
+"""Default x of the first stair's front edge (the plant's terrain and the gait planner)."""
 
 JOINT_NAMES: tuple[str, ...] = (
     "right_ankle_roll",

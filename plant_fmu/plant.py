@@ -31,7 +31,7 @@ from plant_fmu.contacts import foot_loads
 from plant_fmu.errors import DivergenceError, ParameterError
 from plant_fmu.model import GRAVITY, ExoModel, TerrainSpec, build_model
 from plant_fmu.outputs import N_REAL_OUTPUTS, REAL_SLICES, PlantOutputs
-from plant_fmu.params import N_JOINTS, ExoParams
+from plant_fmu.params import N_JOINTS, STAIR_START, ExoParams
 from plant_fmu.state import PlantState
 
 __all__ = [
@@ -96,7 +96,7 @@ class ExoPlant:
 
     def __init__(self, params: ExoParams | None = None, *, base: str = "floating",
                  terrain: str = "flat", stair_count: int = 4, stair_rise: float = 0.10,
-                 stair_run: float = 0.30, stair_start: float = 0.50,
+                 stair_run: float = 0.30, stair_start: float = STAIR_START,
                  dart_step: float = 1e-3) -> None:
         self.params = params if params is not None else ExoParams()
         spec = TerrainSpec(kind=terrain, stair_count=stair_count, stair_rise=stair_rise,

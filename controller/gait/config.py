@@ -15,7 +15,6 @@ Conventions (see also :mod:`controller.gait.planner`)
 from __future__ import annotations
 
 import dataclasses
-import math
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -23,7 +22,9 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from confcheck import checks
 from controller.errors import ConfigError
+from plant_fmu.params import STAIR_START
 
 __all__ = ["DEFAULTS_FILE", "MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config",
            "terrain_overrides"]
@@ -48,6 +49,14 @@ def terrain_overrides(terrain: str) -> dict[str, Any]:
     """Keys that ``terrain`` changes from the dataclass defaults (empty for flat ground)."""
     table = _tables().get(terrain, {})
     return dict(table) if isinstance(table, dict) else {}
+
+
+_COUNTS = {"steps": 0, "stair_count": 1}
+"""Whole-number keys and their smallest value (the largest is :data:`MAX_COUNT`)."""
+_OPTIONAL = ("T_o", "L")
+_POSITIVE = ("T_c", "T_d", "D_s", "H", "z_h", "stair_rise", "stair_run", "stair_H", "T_start",
+             "T_stop", "dt", "dt_opt")
+_NON_NEGATIVE = ("t_rest", "y_sd", "y_ed", "y_start", "y_stop", "stair_hip_lead")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -140,7 +149,7 @@ class GaitConfig:
     stair_count: int = 4
     stair_rise: float = 0.10  # [m]
     stair_run: float = 0.30  # [m]
-    stair_start: float = 0.80  # [m]
+    stair_start: float = STAIR_START  # [m]
     stair_H: float = 0.05  # [m]
     stair_hip_lead: float = 0.5  # [-]
     stair_foot_pitch: float = 0.0  # [rad]
@@ -153,42 +162,17 @@ class GaitConfig:
     def __post_init__(self) -> None:
         where = "gait"
         for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
+            key, value = f"{where}.{f.name}", getattr(self, f.name)
             if f.name == "terrain":
-                if value not in TERRAINS:
-                    raise ConfigError(f"{where}.terrain",
-                                      f"must be one of {', '.join(TERRAINS)}, got {value!r}")
-                continue
-            if f.name in ("steps", "stair_count"):
-                if not isinstance(value, int) or isinstance(value, bool):
-                    raise ConfigError(f"{where}.{f.name}", f"must be an integer, got {value!r}")
-                low = 1 if f.name == "stair_count" else 0
-                if not low <= value <= MAX_COUNT:
-                    raise ConfigError(f"{where}.{f.name}",
-                                      f"must lie in [{low}, {MAX_COUNT}], got {value}")
-                continue
-            if value is None and f.name in ("T_o", "L"):
-                continue
-            if not isinstance(value, (int, float)) or isinstance(value, bool):
-                raise ConfigError(f"{where}.{f.name}", f"must be a number, got {value!r}")
-            try:
-                value = float(value)
-            except OverflowError:
-                raise ConfigError(f"{where}.{f.name}", "must be finite, got an integer "
-                                  "beyond the float range") from None
-            if not math.isfinite(value):
-                raise ConfigError(f"{where}.{f.name}", f"must be finite, got {value}")
-            object.__setattr__(self, f.name, value)
-        positive = ("T_c", "T_d", "D_s", "H", "z_h", "stair_rise", "stair_run", "stair_H",
-                    "T_start", "T_stop", "dt", "dt_opt")
-        for name in positive:
-            if getattr(self, name) <= 0.0:
-                raise ConfigError(f"{where}.{name}", f"must be > 0, got {getattr(self, name)}")
-        if not 0.0 <= self.stair_hip_lead <= 1.0:
-            raise ConfigError(f"{where}.stair_hip_lead",
-                              f"must lie in [0, 1], got {self.stair_hip_lead}")
-        if self.t_rest < 0.0:
-            raise ConfigError(f"{where}.t_rest", f"must be >= 0, got {self.t_rest}")
+                checks.choice(key, value, TERRAINS)
+            elif f.name in _COUNTS:
+                object.__setattr__(self, f.name, checks.integer(
+                    key, value, lower=_COUNTS[f.name], upper=MAX_COUNT))
+            else:
+                lower = 0.0 if f.name in _POSITIVE or f.name in _NON_NEGATIVE else None
+                object.__setattr__(self, f.name, checks.number(
+                    key, value, lower=lower, upper=1.0 if f.name == "stair_hip_lead" else None,
+                    strict=f.name in _POSITIVE, allow_none=f.name in _OPTIONAL))
         if self.T_d >= self.T_c:
             raise ConfigError(f"{where}.T_d", f"must be < T_c = {self.T_c} s, got {self.T_d}")
         if self.T_o is not None and not self.T_d < self.T_o < self.T_c:
@@ -198,9 +182,6 @@ class GaitConfig:
         if self.L is not None and not 0.0 < self.L < 2.0 * self.D_s:
             raise ConfigError(f"{where}.L", f"must lie in (0, 2 D_s) = (0, {2 * self.D_s}) m, "
                               f"got {self.L}")
-        for name in ("y_sd", "y_ed", "y_start", "y_stop"):
-            if getattr(self, name) < 0.0:
-                raise ConfigError(f"{where}.{name}", f"must be >= 0, got {getattr(self, name)}")
         if self.dt > self.T_d / 4.0:
             raise ConfigError(f"{where}.dt", f"must be <= T_d/4 = {self.T_d / 4} s, got {self.dt}")
         if self.dt_opt > self.T_d / 2.0:
@@ -237,13 +218,8 @@ class GaitConfig:
             For an unknown key, a value of the wrong type or out of range; the error's
             ``key`` is dotted (``gait.T_d``).
         """
-        if not isinstance(mapping, Mapping):
-            raise ConfigError(where, f"must be a table, got {type(mapping).__name__}")
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(mapping) - names, key=str)
-        if unknown:
-            leaf = str(unknown[0])
-            raise ConfigError(f"{where}.{leaf}", f"unknown key (known: {', '.join(sorted(names))})")
+        checks.reject_unknown(where, checks.table(where, mapping),
+                              [f.name for f in dataclasses.fields(cls)])
         merged = dict(mapping)
         terrain = merged.get("terrain", "flat")
         if isinstance(terrain, str) and terrain in TERRAINS:

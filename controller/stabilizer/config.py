@@ -3,20 +3,19 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from controller.errors import ConfigError
+from confcheck.checks import boolean, from_table, integer, number
 
 __all__ = ["StabilizerConfig"]
 
-
-def _short(v: object) -> str:
-    """A one-line, bounded repr of a bad value for an error message."""
-    text = repr(v)
-    return text if len(text) <= 40 else text[:37] + "..."
+_SWITCHES = ("enabled", "replan_com", "reanchor")
+_POSITIVE = ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset", "T_reanchor",
+             "max_reanchor")
+_NON_NEGATIVE = ("K1", "K2", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
+                 "landing_depth", "T_landing")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -96,41 +95,17 @@ class StabilizerConfig:
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            key = f"stabilizer.{f.name}"
-            if f.name in ("enabled", "replan_com", "reanchor"):
-                if not isinstance(v, bool):
-                    raise ConfigError(key, f"must be true or false, got {_short(v)}")
-                continue
-            if f.name == "com_iterations":
-                if isinstance(v, bool) or not isinstance(v, int) or v < 0:
-                    raise ConfigError(key, f"must be a whole number >= 0, got {_short(v)}")
-                continue
-            try:
-                fv = float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) \
-                    else math.nan
-            except OverflowError:
-                fv = math.nan
-            if not math.isfinite(fv):
-                raise ConfigError(key, f"must be a finite number, got {_short(v)}")
-            object.__setattr__(self, f.name, fv)
-            v = fv
-            if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset",
-                          "T_reanchor", "max_reanchor") and v <= 0:
-                raise ConfigError(key, f"must be > 0, got {v}")
-            if f.name in ("K1", "K2", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
-                          "landing_depth", "T_landing") and v < 0:
-                raise ConfigError(key, f"must be >= 0, got {v}")
+            key, v = f"stabilizer.{f.name}", getattr(self, f.name)
+            if f.name in _SWITCHES:
+                boolean(key, v)
+            elif f.name == "com_iterations":
+                object.__setattr__(self, f.name, integer(key, v, lower=0))
+            else:
+                bounded = f.name in _POSITIVE or f.name in _NON_NEGATIVE
+                object.__setattr__(self, f.name, number(key, v, lower=0.0 if bounded else None,
+                                                        strict=f.name in _POSITIVE))
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> StabilizerConfig:
         """Build from a TOML table; unknown keys raise :class:`ConfigError` naming them."""
-        if not isinstance(mapping, Mapping):
-            raise ConfigError("stabilizer", f"must be a table, got {type(mapping).__name__}")
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(mapping) - names, key=str)
-        if unknown:
-            name = str(unknown[0]).encode("unicode_escape").decode("ascii")
-            raise ConfigError(f"stabilizer.{name}",
-                              f"unknown key (known: {', '.join(sorted(names))})")
-        return cls(**dict(mapping))
+        return from_table(cls, mapping, "stabilizer", escape=True)

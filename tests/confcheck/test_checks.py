@@ -107,11 +107,14 @@ def test_path_is_relative_to_base():
     assert _error(checks.path, "p", "~no_such_user_here/a").key == "p"
 
 
-def test_reject_unknown_names_the_first_unknown_key_escaped():
-    """The first unknown entry in sorted order is named, unprintable characters escaped."""
+def test_reject_unknown_names_the_first_unknown_key():
+    """The first unknown entry in sorted order is named; escape=True escapes its name."""
     checks.reject_unknown("s", {"a": 1}, ("a", "b"))
     err = _error(checks.reject_unknown, "s", {"z": 1, "bad\nkey": 2, "a": 3}, ("a",))
-    assert (err.key, err.message) == ("s.bad\\nkey", "unknown key (known: a)")
+    assert (err.key, err.message) == ("s.bad\nkey", "unknown key (known: a)")
+    assert str(err) == "s.bad\\nkey: unknown key (known: a)"
+    err = _error(checks.reject_unknown, "s", {"bad\nkey": 2}, ("a",), escape=True)
+    assert err.key == "s.bad\\nkey"
     err = _error(checks.reject_unknown, "", {"x": 1}, ("b", "a"), what="section")
     assert (err.key, err.message) == ("x", "unknown section (known: a, b)")
 

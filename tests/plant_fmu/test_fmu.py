@@ -261,14 +261,16 @@ def test_outputs_in_initialization_mode_and_stairs_parameters(plant_fmu_path):
         fmu.setupExperiment(startTime=0.0)
         fmu.setString([vr["terrain"]], ["stairs"])
         fmu.setInteger([vr["stair_count"]], [3])
-        fmu.setReal([vr["stair_rise"], vr["stair_run"], vr["start_x"]], [0.12, 0.35, 0.975])
+        fmu.setReal([vr["stair_rise"], vr["stair_run"], vr["stair_start"], vr["start_x"]],
+                    [0.12, 0.35, 0.5, 0.975])
         fmu.enterInitializationMode()
         y = np.array(fmu.getReal([vr[v.name] for v in VARIABLES[:62]]))
         fmu.exitInitializationMode()
         fmu.terminate()
     finally:
         fmu.freeInstance()
-    plant = ExoPlant(terrain="stairs", stair_count=3, stair_rise=0.12, stair_run=0.35)
+    plant = ExoPlant(terrain="stairs", stair_count=3, stair_rise=0.12, stair_run=0.35,
+                     stair_start=0.5)
     plant.reset(position=(0.975, 0.0))
     np.testing.assert_array_equal(y, plant.output_vector())
     assert y[52] == pytest.approx(0.24 + plant.params.l_fh, abs=1e-12)  # ankle_right z

@@ -311,7 +311,8 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
     master = MasterSection(**m)
     try:  # validates the overrides now
         make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
-                    overrides=controller.overrides)
+                    model="exoskeleton" if plant.fmu is None or plant.fmu.name == "ExoPlant.fmu"
+                    else "generic", overrides=controller.overrides)
     except (OverflowError, TypeError) as exc:
         raise ConfigError("controller", f"bad parameter value: {exc}") from None
     d = dict(sec["disturbance"])
