@@ -18,7 +18,6 @@ Forms (TOML inline tables)
 
 from __future__ import annotations
 
-import math
 import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -27,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from confcheck import ConfigError
+from confcheck.checks import number, shown
 
 __all__ = ["KINDS", "Distribution", "draw_column", "is_distribution", "parse_distribution"]
 
@@ -38,22 +38,6 @@ _OPTIONAL = ("min", "max")
 def is_distribution(value: Any) -> bool:
     """Whether a TOML table is a distribution (has exactly one key of :data:`KINDS`)."""
     return isinstance(value, Mapping) and len(set(value) & set(KINDS)) == 1
-
-
-def is_finite_number(v: Any) -> bool:
-    """``v`` is an int or float (not a bool) that converts to a finite float."""
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        return False
-    try:
-        return math.isfinite(float(v))
-    except OverflowError:  # an int beyond float range
-        return False
-
-
-def _real(key: str, v: Any) -> float:
-    if not is_finite_number(v):
-        raise ConfigError(key, f"must be a finite number, got {v!r}")
-    return float(v)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -88,8 +72,8 @@ class Distribution:
                 raise ConfigError(key, "choice needs at least one value")
             return
         if len(self.args) != 2:
-            raise ConfigError(key, f"{self.kind} takes 2 numbers, got {list(self.args)!r}")
-        a, b = (_real(key, x) for x in self.args)
+            raise ConfigError(key, f"{self.kind} takes 2 numbers, got {shown(list(self.args))}")
+        a, b = (float(number(key, x)) for x in self.args)
         if self.kind == "uniform" and not a < b:
             raise ConfigError(key, f"uniform bounds need low < high, got [{a:g}, {b:g}]")
         if self.kind == "integers" and (a != int(a) or b != int(b) or not a <= b):
@@ -101,8 +85,8 @@ class Distribution:
         if self.kind == "normal":
             if not b > 0.0:
                 raise ConfigError(key, f"normal std must be > 0, got {b:g}")
-            lo = None if self.low is None else _real(f"{key}.min", self.low)
-            hi = None if self.high is None else _real(f"{key}.max", self.high)
+            lo = number(f"{key}.min", self.low, allow_none=True)
+            hi = number(f"{key}.max", self.high, allow_none=True)
             if lo is not None and hi is not None and not lo < hi:
                 raise ConfigError(key, f"normal clip needs min < max, got [{lo:g}, {hi:g}]")
         elif self.low is not None or self.high is not None:
@@ -135,7 +119,7 @@ def parse_distribution(path: str, table: Mapping[str, Any]) -> Distribution:
     key = f"random.{path}"
     if not isinstance(table, Mapping):
         raise ConfigError(key, f"must be a distribution table like {{ uniform = [0, 1] }}, "
-                               f"got {table!r}")
+                               f"got {shown(table)}")
     kinds = [k for k in table if k in KINDS]
     unknown = sorted(set(table) - set(KINDS) - set(_OPTIONAL))
     if unknown or len(kinds) != 1:
@@ -143,7 +127,7 @@ def parse_distribution(path: str, table: Mapping[str, Any]) -> Distribution:
                                f"for normal), got keys {sorted(table)!r}")
     args = table[kinds[0]]
     if not isinstance(args, Sequence) or isinstance(args, str):
-        raise ConfigError(key, f"{kinds[0]} takes a list, got {args!r}")
+        raise ConfigError(key, f"{kinds[0]} takes a list, got {shown(args)}")
     return Distribution(path=path, kind=kinds[0], args=tuple(args), low=table.get("min"),
                         high=table.get("max"))
 

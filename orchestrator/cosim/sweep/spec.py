@@ -35,9 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from confcheck import ConfigError
-
-from orchestrator.cosim.sweep.distributions import Distribution, is_finite_number, parse_distribution
+from confcheck import ConfigError, checks
+from orchestrator.cosim.sweep.distributions import Distribution, parse_distribution
 from orchestrator.cosim.sweep.paths import flatten_leaves, split_path
 
 __all__ = ["TOP_KEYS", "SweepSpec", "load_sweep_spec", "sweep_spec_from_mapping"]
@@ -68,19 +67,16 @@ def _is_random_leaf(value: Any) -> bool:
 def _grid_values(path: str, value: Any) -> tuple[Any, ...]:
     key = f"grid.{path}"
     if _is_range(value):
-        start, stop, num = value["start"], value["stop"], value["num"]
-        for name, v in (("start", start), ("stop", stop)):
-            if not is_finite_number(v):
-                raise ConfigError(key, f"{name} must be a finite number, got {v!r}")
-        if isinstance(num, bool) or not isinstance(num, int) or not 1 <= num <= MAX_RUNS:
-            raise ConfigError(key, f"num must be a whole number >= 1 and <= {MAX_RUNS}, "
-                                   f"got {num!r}")
-        return tuple(float(x) for x in np.linspace(float(start), float(stop), num))
+        start = checks.number(f"{key}.start", value["start"])
+        stop = checks.number(f"{key}.stop", value["stop"])
+        num = checks.integer(f"{key}.num", value["num"], lower=1, upper=MAX_RUNS)
+        return tuple(float(x) for x in np.linspace(start, stop, num))
     if isinstance(value, Mapping):
         raise ConfigError(key, f"a grid is a list or {{ start, stop, num }}, got keys "
-                               f"{sorted(value)!r}")
+                               f"{checks.shown(sorted(value))}")
     if not isinstance(value, list):
-        raise ConfigError(key, f"a grid is a list or {{ start, stop, num }}, got {value!r}")
+        raise ConfigError(key, f"a grid is a list or {{ start, stop, num }}, got "
+                               f"{checks.shown(value)}")
     if len(value) == 0:
         raise ConfigError(key, "empty grid (give at least one value)")
     return tuple(value)
@@ -166,27 +162,16 @@ def sweep_spec_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path(".
 
 
 def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> SweepSpec:
-    unknown = sorted(set(data) - set(TOP_KEYS))
-    if unknown:
-        raise ConfigError(unknown[0], f"unknown key of a sweep spec (known: "
-                                      f"{', '.join(TOP_KEYS)})")
+    checks.reject_unknown("", data, TOP_KEYS)
     base = None
     if "base" in data:
-        if not isinstance(data["base"], str) or not data["base"].strip():
-            raise ConfigError("base", f"must be a scenario file name, got {data['base']!r}")
-        try:
-            base = Path(data["base"]).expanduser()
-        except RuntimeError:  # "~user" with no such user
-            raise ConfigError("base", f"cannot expand {data['base']!r}") from None
-        base = base if base.is_absolute() else base_dir / base
+        base = checks.path("base", data["base"], base_dir)
         if not base.is_file():
             raise ConfigError("base", f"scenario file {str(base)!r} does not exist")
-    results = data.get("results", "summary")
-    if results not in _RESULTS:
-        raise ConfigError("results", f"must be one of {', '.join(_RESULTS)}, got {results!r}")
+    results = checks.choice("results", data.get("results", "summary"), _RESULTS)
     for name in ("set", "grid", "random", "plot"):
-        if name in data and not isinstance(data[name], Mapping):
-            raise ConfigError(name, f"must be a table, got {data[name]!r}")
+        if name in data:
+            checks.table(name, data[name])
     fixed = dict(flatten_leaves(data.get("set", {}), lambda v: False))
     for path in fixed:
         _check_path(source, "set", path)
@@ -199,13 +184,8 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
     rnd = dict(data.get("random", {}))
     count, seed, dists = 1, 0, []
     if "random" in data:
-        count = rnd.pop("count", None)
-        seed = rnd.pop("seed", 0)
-        if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_RUNS:
-            raise ConfigError("random.count", f"must be a whole number >= 1 and <= {MAX_RUNS}, "
-                                              f"got {count!r}")
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise ConfigError("random.seed", f"must be a whole number >= 0, got {seed!r}")
+        count = checks.integer("random.count", rnd.pop("count", None), lower=1, upper=MAX_RUNS)
+        seed = checks.integer("random.seed", rnd.pop("seed", 0), lower=0)
         for path, value in flatten_leaves(rnd, _is_random_leaf):
             _check_path(source, "random", path)
             dists.append(parse_distribution(path, value))
@@ -221,12 +201,10 @@ def _build(data: Mapping[str, Any], base_dir: Path, source: Path | None) -> Swee
             raise ConfigError(f"set.{path}", "both fixed in [set] and varied")
         seen.add(path)
     plot = dict(data.get("plot", {}))
-    bad = sorted(set(plot) - {"x", "group"})
-    if bad:
-        raise ConfigError(f"plot.{bad[0]}", "unknown key (known: x, group)")
+    checks.reject_unknown("plot", plot, ("x", "group"))
     for k, v in plot.items():
         if v not in varied:
-            raise ConfigError(f"plot.{k}", f"{v!r} is not a varied quantity "
+            raise ConfigError(f"plot.{k}", f"{checks.shown(v)} is not a varied quantity "
                                            f"(varied: {', '.join(varied) or 'none'})")
     n_runs = math.prod(len(v) for _, v in grid) * count
     if n_runs > MAX_RUNS:

@@ -175,8 +175,7 @@ def validate_runs(spec: SweepSpec, tasks: Sequence[RunTask]) -> None:
         try:
             scenario = scenario_from_mapping(task.document, base_dir=Path(task.base_dir))
         except ConfigError as exc:
-            raise ConfigError(exc.key, f"{where}: "
-                             f"{str(exc).split(': ', 1)[-1]}", source=spec.source) from None
+            raise ConfigError(exc.key, f"{where}: {exc.message}", source=spec.source) from None
         fmu = _fmu_of(scenario)
         if fmu not in checked:
             checked[fmu] = _settable_variables(fmu)
