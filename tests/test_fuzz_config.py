@@ -30,7 +30,8 @@ from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
 from controller.stabilizer.config import StabilizerConfig
 from orchestrator.cosim.master import ALGORITHMS
 from orchestrator.exo.scenario import load_scenario, scenario_from_mapping
-from orchestrator.exo.scenario.config import BASES, SECTIONS
+from orchestrator.exo.scenario.config import SECTIONS
+from orchestrator.exo.scenario.plant_section import BASES
 from orchestrator.exo.sweep import sweep_spec_from_mapping
 from orchestrator.cosim.sweep.distributions import draw_column
 

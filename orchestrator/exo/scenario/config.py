@@ -1,16 +1,19 @@
-"""The scenario file (TOML) as frozen, keyword-only dataclasses that validate themselves.
+"""The scenario file (TOML) as a frozen :class:`Scenario` of validated sections.
 
-Sections: ``[plant]``, ``[gait]`` *or* ``[reference]``, ``[controller]``, ``[master]``,
-``[disturbance]``, ``[output]``, plus the sections registered by extensions
-(:mod:`.extensions`). Unknown sections and keys raise
-:class:`~controller.errors.ConfigError` whose message starts with the file and names the key.
-Relative input paths (``plant.fmu``, ``reference.csv``) are resolved against the TOML file's
-directory, ``output.dir`` against the working directory. TOML is read only here.
+Sections: ``[plant]`` (:mod:`.plant_section`), ``[gait]`` (:class:`controller.gait.config.
+GaitConfig`) *or* ``[reference]``, ``[controller]``, ``[master]``, ``[disturbance]``,
+``[output]`` (:mod:`.sections`), plus the sections registered by extensions
+(:mod:`.extensions`). Each section parses its own table; this module checks what spans
+sections (the gait's terrain is the plant's, the controller overrides fit the plant and
+the step). Unknown sections and keys raise :class:`confcheck.ConfigError` whose message
+starts with the file and names the key. Relative input paths (``plant.fmu``,
+``reference.csv``) are resolved against the TOML file's directory, ``output.dir`` against
+the working directory. TOML is read only here.
 """
 
 from __future__ import annotations
 
-import math
+import dataclasses
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -18,192 +21,22 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from orchestrator.cosim.errors import ConfigError
-from orchestrator.cosim.master import ALGORITHMS
-from orchestrator.exo.scenario import _checks as chk
+from confcheck import ConfigError, checks
+from controller.factory import make_config
+from controller.gait.config import GaitConfig
 from orchestrator.exo.scenario.extensions import extensions
+from orchestrator.exo.scenario.plant_section import PlantSection
+from orchestrator.exo.scenario.sections import (
+    ControllerSection,
+    DisturbanceSection,
+    MasterSection,
+    OutputSection,
+    ReferenceSection,
+)
 
-__all__ = [
-    "BASES",
-    "SECTIONS",
-    "TERRAINS",
-    "ControllerSection",
-    "DisturbanceSection",
-    "MasterSection",
-    "OutputSection",
-    "PlantSection",
-    "ReferenceSection",
-    "Scenario",
-    "load_scenario",
-    "scenario_from_mapping",
-]
+__all__ = ["SECTIONS", "Scenario", "load_scenario", "scenario_from_mapping"]
 
-BASES = ("floating", "fixed")
-TERRAINS = ("flat", "stairs")
-MAX_JOINTS = 1000
-"""Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
-
-
-@dataclass(frozen=True, kw_only=True)
-class PlantSection:
-    """``[plant]``: the plant FMU and how joint variables are named in it.
-
-    Parameters
-    ----------
-    fmu : pathlib.Path or None
-        FMU file; ``None`` = the exoskeleton ``dist/ExoPlant.fmu`` (built when missing).
-    parameters : mapping
-        FMU parameters / start values by variable name (``payload_mass = 10.0`` …).
-    n_joints : int
-        Number of actuated joints [-] (10 for the exoskeleton).
-    position, velocity, acceleration, torque : str
-        Name patterns with ``{i}`` = joint 1..n (defaults ``q[{i}]``, ``dq[{i}]``,
-        ``ddq[{i}]``, ``tau[{i}]``).
-    base : {"floating", "fixed"}
-        Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
-    terrain : {"flat", "stairs"}
-        Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
-    """
-
-    fmu: Path | None = None
-    parameters: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
-    n_joints: int = 10
-    position: str = "q[{i}]"
-    velocity: str = "dq[{i}]"
-    acceleration: str = "ddq[{i}]"
-    torque: str = "tau[{i}]"
-    base: str = "floating"
-    terrain: str = "flat"
-
-    def __post_init__(self) -> None:
-        chk.integer("plant.n_joints", self.n_joints, lower=1, upper=MAX_JOINTS)
-        for key in ("position", "velocity", "acceleration", "torque"):
-            pattern = chk.string(f"plant.{key}", getattr(self, key))
-            if "{i}" not in pattern:
-                raise ConfigError(f"plant.{key}", f"pattern {pattern!r} lacks '{{i}}'")
-            try:
-                pattern.format(i=1)
-            except (KeyError, IndexError, ValueError, AttributeError):
-                raise ConfigError(f"plant.{key}", f"pattern {pattern!r}: only '{{i}}' may "
-                                                  "appear in braces") from None
-        chk.choice("plant.base", self.base, BASES)
-        chk.choice("plant.terrain", self.terrain, TERRAINS)
-        params = chk.table("plant.parameters", self.parameters)
-        for k, v in params.items():
-            if isinstance(v, (Mapping, list)) or v is None:
-                raise ConfigError(f"plant.parameters.{k}", f"must be a scalar, got {v!r}")
-        object.__setattr__(self, "parameters", MappingProxyType(dict(params)))
-
-    def name(self, kind: str, i: int) -> str:
-        """FMU variable name of joint ``i`` (1-based) for ``kind`` (``position`` …)."""
-        return getattr(self, kind).format(i=i)
-
-
-@dataclass(frozen=True, kw_only=True)
-class ReferenceSection:
-    """``[reference]``: a joint reference from a CSV file (columns ``time``, ``q[i]``,
-    optional ``dq[i]``, ``ddq[i]``; missing derivatives from a spline of the positions)."""
-
-    csv: Path
-
-    def __post_init__(self) -> None:
-        if not isinstance(self.csv, Path):
-            raise ConfigError("reference.csv", f"must be a path, got {self.csv!r}")
-
-
-@dataclass(frozen=True, kw_only=True)
-class ControllerSection:
-    """``[controller]``: ``type`` and parameter overrides by their paper names (``Kp``,
-    ``Ki``, ``Kd``, ``alpha``, ``c``, ``E``, ``eta``, ``delta``, ``tau_max`` …), each a scalar
-    or a per-joint list; validated by :func:`controller.factory.make_config`."""
-
-    type: str = "tde-ipidesmc"
-    overrides: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
-
-    def __post_init__(self) -> None:
-        from controller.factory import KINDS
-        chk.choice("controller.type", self.type, KINDS)
-        object.__setattr__(self, "overrides", MappingProxyType(dict(self.overrides)))
-
-
-@dataclass(frozen=True, kw_only=True)
-class MasterSection:
-    """``[master]``: ``step`` h [s], ``stop_time`` [s] (``None`` = end of the reference),
-    ``algorithm`` (``gauss-seidel`` | ``jacobi``)."""
-
-    step: float = 1e-3
-    stop_time: float | None = None
-    algorithm: str = "gauss-seidel"
-
-    def __post_init__(self) -> None:
-        chk.number("master.step", self.step, lower=0.0, strict=True)
-        chk.number("master.stop_time", self.stop_time, lower=0.0, strict=True,
-                   allow_none=True)
-        chk.choice("master.algorithm", self.algorithm, ALGORITHMS)
-
-
-@dataclass(frozen=True, kw_only=True)
-class DisturbanceSection:
-    """``[disturbance]``: a push on the pelvis through the FMU's ``F_ext`` and measurement
-    noise.
-
-    Parameters
-    ----------
-    push_force : float
-        Force magnitude [N] (0 = no push).
-    push_direction : tuple of 3 float
-        Direction in the world frame [-] (normalised here).
-    push_time, push_duration : float
-        Start and length of the push [s].
-    noise_q, noise_ddq : float
-        Standard deviations of Gaussian noise on the measured angles [rad] and
-        accelerations [rad/s²] the controller sees.
-    seed : int
-        Seed of the noise generator.
-    """
-
-    push_force: float = 0.0
-    push_direction: tuple[float, float, float] = (0.0, 1.0, 0.0)
-    push_time: float = 1.0
-    push_duration: float = 0.1
-    noise_q: float = 0.0
-    noise_ddq: float = 0.0
-    seed: int = 0
-
-    def __post_init__(self) -> None:
-        chk.number("disturbance.push_force", self.push_force, lower=0.0)
-        d = chk.vector("disturbance.push_direction", self.push_direction, 3)
-        norm = math.hypot(*d)
-        if norm == 0.0 or not math.isfinite(norm):
-            raise ConfigError("disturbance.push_direction", "must not be the zero vector")
-        object.__setattr__(self, "push_direction", tuple(x / norm for x in d))
-        chk.number("disturbance.push_time", self.push_time, lower=0.0)
-        chk.number("disturbance.push_duration", self.push_duration, lower=0.0)
-        chk.number("disturbance.noise_q", self.noise_q, lower=0.0)
-        chk.number("disturbance.noise_ddq", self.noise_ddq, lower=0.0)
-        chk.integer("disturbance.seed", self.seed, lower=0)
-
-
-@dataclass(frozen=True, kw_only=True)
-class OutputSection:
-    """``[output]``: ``dir`` (results directory), ``record`` (``comp.var`` names or glob
-    patterns, plus the columns the summary needs; default every output), ``record_every``
-    (every n-th tick), ``figures``,
-    ``animate`` (GIF, when an extension provides it)."""
-
-    dir: Path = Path("results")
-    record: tuple[str, ...] | None = None
-    record_every: int = 1
-    figures: bool = True
-    animate: bool = False
-
-    def __post_init__(self) -> None:
-        chk.string_list("output.record", self.record)
-        chk.integer("output.record_every", self.record_every, lower=1)
-        chk.boolean("output.figures", self.figures)
-        chk.boolean("output.animate", self.animate)
-
 
 SECTIONS = ("plant", "gait", "reference", "controller", "master", "disturbance", "output")
 
@@ -217,7 +50,7 @@ class Scenario:
     """
 
     plant: PlantSection = field(default_factory=PlantSection)
-    gait: Any = None  # controller.gait.GaitConfig or None
+    gait: GaitConfig | None = None
     reference: ReferenceSection | None = None
     controller: ControllerSection = field(default_factory=ControllerSection)
     master: MasterSection = field(default_factory=MasterSection)
@@ -228,17 +61,8 @@ class Scenario:
 
     @property
     def is_exoskeleton(self) -> bool:
-        """Whether the plant is our exoskeleton FMU (default FMU and 10 joints)."""
-        return self.plant.fmu is None or self.plant.fmu.name == "ExoPlant.fmu"
-
-
-def _path(key: str, value: Any, base: Path) -> Path:
-    text = chk.string(key, value)
-    try:
-        p = Path(text).expanduser()
-    except RuntimeError:  # "~user" without such a user
-        raise ConfigError(key, f"cannot expand the home directory in {text!r}") from None
-    return p if p.is_absolute() else base / p
+        """Whether the plant is the exoskeleton (``plant.model``)."""
+        return self.plant.is_exoskeleton
 
 
 def scenario_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path("."),
@@ -268,71 +92,46 @@ def scenario_from_mapping(data: Mapping[str, Any], *, base_dir: Path = Path(".")
 
 
 def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario:
-    from controller.factory import make_config
-    from controller.gait.config import GaitConfig
-
-    chk.table("scenario", data)
+    checks.table("scenario", data)
     ext = extensions(sections_only=True)
-    unknown = sorted(set(data) - set(SECTIONS) - set(ext))
-    if unknown:
-        raise ConfigError(unknown[0], "unknown section (known: "
-                                      f"{', '.join(sorted(set(SECTIONS) | set(ext)))})")
-    sec = {k: chk.table(k, data.get(k, {})) for k in SECTIONS}
+    checks.reject_unknown("", data, (*SECTIONS, *ext), what="section")
     if "gait" in data and "reference" in data:
         raise ConfigError("reference", "give either [gait] or [reference], not both")
-    p = dict(sec["plant"])
-    chk.reject_unknown("plant", p, ("fmu", "parameters", "n_joints", "position", "velocity",
-                                    "acceleration", "torque", "base", "terrain"))
-    if "fmu" in p:
-        p["fmu"] = _path("plant.fmu", p["fmu"], base)
-    plant = PlantSection(**p)
-    reference = None
-    gait = None
+    plant_table = checks.table("plant", data.get("plant", {}))
+    plant = PlantSection.from_table(plant_table, base)
+    reference = gait = None
     if "reference" in data:
-        r = dict(sec["reference"])
-        chk.reject_unknown("reference", r, ("csv",))
-        if "csv" not in r:
-            raise ConfigError("reference.csv", "missing (the reference CSV file)")
-        reference = ReferenceSection(csv=_path("reference.csv", r["csv"], base))
+        reference = ReferenceSection.from_table(data["reference"], base)
     else:
-        g = dict(sec["gait"])
-        if "terrain" in g and g["terrain"] != plant.terrain and "terrain" in p:
-            raise ConfigError("gait.terrain", f"{g['terrain']!r} differs from plant.terrain "
-                                              f"{plant.terrain!r}")
-        g.setdefault("terrain", plant.terrain)
-        gait = GaitConfig.from_mapping(g, where="gait")
+        gait = _gait(checks.table("gait", data.get("gait", {})), plant,
+                     terrain_given="terrain" in plant_table)
         if gait.terrain != plant.terrain:
-            plant = PlantSection(**{**p, "terrain": gait.terrain})
-    c = dict(sec["controller"])
-    kind = c.pop("type", "tde-ipidesmc")
-    controller = ControllerSection(type=kind, overrides=c)
-    m = dict(sec["master"])
-    chk.reject_unknown("master", m, ("step", "stop_time", "algorithm"))
-    master = MasterSection(**m)
+            plant = dataclasses.replace(plant, terrain=gait.terrain)
+    controller = ControllerSection.from_table(data.get("controller", {}))
+    master = MasterSection.from_table(data.get("master", {}))
     try:  # validates the overrides now
         make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
-                    model="exoskeleton" if plant.fmu is None or plant.fmu.name == "ExoPlant.fmu"
-                    else "generic", overrides=controller.overrides)
+                    model=plant.model, overrides=controller.overrides)
     except (OverflowError, TypeError) as exc:
         raise ConfigError("controller", f"bad parameter value: {exc}") from None
-    d = dict(sec["disturbance"])
-    chk.reject_unknown("disturbance", d, ("push_force", "push_direction", "push_time",
-                                          "push_duration", "noise_q", "noise_ddq", "seed"))
-    if "push_direction" in d:
-        d["push_direction"] = chk.vector("disturbance.push_direction", d["push_direction"], 3)
-    disturbance = DisturbanceSection(**d)
-    o = dict(sec["output"])
-    chk.reject_unknown("output", o, ("dir", "record", "record_every", "figures", "animate"))
-    if "dir" in o:  # relative to the working directory, not to the file
-        o["dir"] = Path(chk.string("output.dir", o["dir"])).expanduser()
-    if "record" in o:
-        o["record"] = chk.string_list("output.record", o["record"])
-    output = OutputSection(**o)
-    extras = {name: e.parse(chk.table(name, data.get(name, {})), name)
+    disturbance = DisturbanceSection.from_table(data.get("disturbance", {}))
+    output = OutputSection.from_table(data.get("output", {}))
+    extras = {name: e.parse(checks.table(name, data.get(name, {})), name)
               for name, e in ext.items() if e.parse is not None}
     return Scenario(plant=plant, gait=gait, reference=reference, controller=controller,
                     master=master, disturbance=disturbance, output=output,
                     extras=MappingProxyType(extras), source=source)
+
+
+def _gait(table: Mapping[str, Any], plant: PlantSection, *, terrain_given: bool) -> GaitConfig:
+    """The ``[gait]`` section on the plant's terrain (a different one given in both is an
+    error)."""
+    g = dict(table)
+    if "terrain" in g and g["terrain"] != plant.terrain and terrain_given:
+        raise ConfigError("gait.terrain", f"{checks.shown(g['terrain'])} differs from "
+                                          f"plant.terrain {plant.terrain!r}")
+    g.setdefault("terrain", plant.terrain)
+    return GaitConfig.from_mapping(g, where="gait")
 
 
 def load_scenario(path: str | Path | None = None,

@@ -1,0 +1,151 @@
+"""``[plant]``: the plant FMU, how its joint variables are named, and which model it is.
+
+The model (``exoskeleton`` or ``generic``) is the one decision of what the plant is: it
+picks the controller's default tuning, the nominal model, the exoskeleton's FMU parameters
+and the walking metrics. ``[plant] model`` says it; without it the plant is the exoskeleton
+when no FMU is given or the FMU's ``modelIdentifier`` (read from its
+``modelDescription.xml``) is ``ExoPlant``, and generic otherwise.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from fmpy import read_model_description
+
+from confcheck import ConfigError, checks
+from controller.gait.config import TERRAINS
+from controller.tuning import MODELS
+from plant_fmu.params import N_JOINTS
+
+__all__ = ["BASES", "EXO_MODEL_IDENTIFIER", "MAX_JOINTS", "PlantSection", "model_of_fmu"]
+
+BASES = ("floating", "fixed")
+"""Bases of the exoskeleton (its FMU parameter ``base``)."""
+
+EXO_MODEL_IDENTIFIER = "ExoPlant"
+"""``modelIdentifier`` of the exoskeleton FMU (``plant_fmu.fmu.MODEL_NAME``, which imports
+DART, hence written here; a test checks the two agree)."""
+
+MAX_JOINTS = 1000
+"""Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
+
+_PATTERNS = ("position", "velocity", "acceleration", "torque")
+_EMPTY: Mapping[str, Any] = MappingProxyType({})
+
+
+@lru_cache(maxsize=64)
+def _model_identifier(path: str, mtime_ns: int, size: int) -> str | None:
+    """``modelIdentifier`` of the FMU at ``path`` (cached per file version), or ``None``
+    when it cannot be read."""
+    try:
+        md = read_model_description(path, validate=False)
+    # fmpy raises bare exceptions for bad archives
+    except Exception:  # noqa: BLE001
+        return None
+    kind = md.coSimulation or md.modelExchange
+    return None if kind is None else str(kind.modelIdentifier)
+
+
+def model_of_fmu(fmu: Path | None) -> str:
+    """The model of the plant FMU ``fmu``: ``exoskeleton`` for ``None`` (the built-in
+    ``ExoPlant.fmu``) or an FMU whose ``modelIdentifier`` is ``ExoPlant``, else ``generic``.
+
+    An FMU that cannot be read is ``generic`` here; loading it reports why it cannot be.
+    """
+    if fmu is None:
+        return "exoskeleton"
+    try:
+        st = os.stat(fmu)
+    except OSError:
+        return "generic"
+    ident = _model_identifier(str(fmu), st.st_mtime_ns, st.st_size)
+    return "exoskeleton" if ident == EXO_MODEL_IDENTIFIER else "generic"
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlantSection:
+    """``[plant]``: the plant FMU and how joint variables are named in it.
+
+    Parameters
+    ----------
+    fmu : pathlib.Path or None
+        FMU file; ``None`` = the exoskeleton ``dist/ExoPlant.fmu`` (built when missing).
+    model : {"exoskeleton", "generic"} or None
+        What the plant is; ``None``: decided from the FMU by :func:`model_of_fmu`.
+    parameters : mapping
+        FMU parameters / start values by variable name (``payload_mass = 10.0`` …).
+    n_joints : int
+        Number of actuated joints [-] (10 for the exoskeleton).
+    position, velocity, acceleration, torque : str
+        Name patterns with ``{i}`` = joint 1..n (defaults ``q[{i}]``, ``dq[{i}]``,
+        ``ddq[{i}]``, ``tau[{i}]``).
+    base : {"floating", "fixed"}
+        Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
+    terrain : {"flat", "stairs"}
+        Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
+    """
+
+    fmu: Path | None = None
+    model: str | None = None
+    parameters: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
+    n_joints: int = N_JOINTS
+    position: str = "q[{i}]"
+    velocity: str = "dq[{i}]"
+    acceleration: str = "ddq[{i}]"
+    torque: str = "tau[{i}]"
+    base: str = "floating"
+    terrain: str = "flat"
+
+    def __post_init__(self) -> None:
+        if self.fmu is not None and not isinstance(self.fmu, Path):
+            raise ConfigError("plant.fmu", f"must be a path, got {checks.shown(self.fmu)}")
+        model = model_of_fmu(self.fmu) if self.model is None else self.model
+        object.__setattr__(self, "model", checks.choice("plant.model", model, MODELS))
+        n = checks.integer("plant.n_joints", self.n_joints, lower=1, upper=MAX_JOINTS)
+        if self.model == "exoskeleton" and n != N_JOINTS:
+            raise ConfigError("plant.n_joints", f"the exoskeleton has {N_JOINTS} joints, got "
+                                                f"{n} (a plant of another model needs "
+                                                "plant.model = \"generic\")")
+        for key in _PATTERNS:
+            pattern = checks.string(f"plant.{key}", getattr(self, key))
+            if "{i}" not in pattern:
+                raise ConfigError(f"plant.{key}", f"pattern {pattern!r} lacks '{{i}}'")
+            try:
+                pattern.format(i=1)
+            except (KeyError, IndexError, ValueError, AttributeError):
+                raise ConfigError(f"plant.{key}", f"pattern {pattern!r}: only '{{i}}' may "
+                                                  "appear in braces") from None
+        checks.choice("plant.base", self.base, BASES)
+        checks.choice("plant.terrain", self.terrain, TERRAINS)
+        params = checks.table("plant.parameters", self.parameters)
+        for k, v in params.items():
+            if isinstance(v, (Mapping, list)) or v is None:
+                raise ConfigError(f"plant.parameters.{k}",
+                                  f"must be a scalar, got {checks.shown(v)}")
+        object.__setattr__(self, "parameters", MappingProxyType(dict(params)))
+
+    @classmethod
+    def from_table(cls, value: Any, base_dir: Path) -> PlantSection:
+        """Build from the ``[plant]`` table; a relative ``fmu`` is relative to ``base_dir``."""
+        table = dict(checks.table("plant", value))
+        checks.reject_unknown("plant", table, ("fmu", "model", "parameters", "n_joints",
+                                               *_PATTERNS, "base", "terrain"))
+        if "fmu" in table:
+            table["fmu"] = checks.path("plant.fmu", table["fmu"], base_dir)
+        return cls(**table)
+
+    @property
+    def is_exoskeleton(self) -> bool:
+        """Whether the plant is the exoskeleton (``model == "exoskeleton"``)."""
+        return self.model == "exoskeleton"
+
+    def name(self, kind: str, i: int) -> str:
+        """FMU variable name of joint ``i`` (1-based) for ``kind`` (``position`` …)."""
+        return getattr(self, kind).format(i=i)
