@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.errors import ConfigError
 from controller.gait.config import GaitConfig
 from controller.gait.footsteps import Timeline, build_timeline
 from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
@@ -235,8 +236,6 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
     PlanningError
         If a target is unreachable (names the time and the leg) or the stairs do not fit.
     """
-    from controller.errors import ConfigError
-
     config = GaitConfig() if config is None else config
     params = ExoParams() if params is None else params
     if config.H <= params.l_fh:

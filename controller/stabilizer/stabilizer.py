@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controller.errors import PlanningError
+from controller.gait.kinematics import leg_ik
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.reference import WalkingReference
@@ -93,7 +94,6 @@ class Stabilizer:
         self._q_lo = np.asarray(params.q_min, dtype=float)
         self._q_hi = np.asarray(params.q_max, dtype=float)
         self._half = np.array([0.0, 0.5 * params.l_1, 0.0])
-        from controller.gait.kinematics import leg_ik
         # the leg IK of the unshifted reference, once for all samples (re-anchoring adds
         # the difference to the shifted IK, so planned foot pitch etc. are kept)
         self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
@@ -211,7 +211,6 @@ class Stabilizer:
         feet, weighted by where the ZMP reference lies between them. The joint reference
         gets the difference of the leg IK (Eq. 2-3) with and without the shifts.
         """
-        from controller.gait.kinematics import leg_ik
         cfg, dt, r = self.config, self.dt, self.ref
         sh = self.foot_shift
         loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])

@@ -13,6 +13,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.gait.zmp import foot_rectangle
+from controller.stabilizer.estimator import rpy_matrix
+from plant_fmu.kinematics import body_frames_from_right_foot
+
 __all__ = ["stick_points", "write_gif"]
 
 # joint centres along the chain: right ankle, knee, hip, left hip, knee, ankle (D-H frames)
@@ -26,8 +30,6 @@ def stick_points(params: Any, q: NDArray[np.float64], pelvis_rpy: NDArray[np.flo
     The nominal chain with the right foot flat is rotated so that its pelvis has the
     measured attitude and translated so that its right ankle is the measured one.
     """
-    from controller.stabilizer.estimator import rpy_matrix
-    from plant_fmu.kinematics import body_frames_from_right_foot
     T = body_frames_from_right_foot(params, q)
     R = rpy_matrix(*pelvis_rpy) @ T[5, :3, :3].T
     pts = T[list(_CHAIN_FRAMES), :3, 3]
@@ -54,8 +56,6 @@ def write_gif(rec: np.ndarray, params: Any, plan: Any, path: Path | str, *,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
-
-    from controller.gait.zmp import foot_rectangle
 
     t = np.asarray(rec["time"], dtype=float)
     q = np.column_stack([rec[f"plant.q[{i}]"] for i in range(1, 11)])

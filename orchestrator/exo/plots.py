@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from controller.gait.zmp import foot_rectangle
+
 __all__ = ["plot_torque_overlay", "plot_tracking_overlay", "walking_figures"]
 
 _JOINTS = (1, 2, 3, 4, 5)
@@ -85,7 +87,6 @@ def plot_torque_overlay(runs: Mapping[str, np.ndarray], path: Path,
 
 
 def _plot_zmp(rec: np.ndarray, params: Any, plan: Any, path: Path) -> Path:
-    from controller.gait.zmp import foot_rectangle
     plt = _plt()
     fig, ax = plt.subplots(figsize=(10, 3.2))
     for fs in plan.footsteps:

@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.exo.commands.run import add_scenario_options, scenario_overrides
+from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
+from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
 __all__ = ["CONTROLLERS", "compare", "comparison_table", "register"]
 
@@ -78,9 +80,6 @@ def comparison_table(summaries: dict[str, dict[str, Any]], joints: int = 5) -> s
 
 def compare(args: argparse.Namespace) -> int:
     """Run the three controllers and write the comparison (see the module docstring)."""
-    from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
-    from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
-
     base = scenario_overrides(args)
     out = Path(args.out) if args.out is not None else Path("results") / "compare"
     out.mkdir(parents=True, exist_ok=True)

@@ -7,6 +7,19 @@ import time
 from pathlib import Path
 from typing import Any
 
+from controller.gait.optimize import DEFAULT_BOUNDS, PARAM_NAMES, optimize_gait
+from controller.gait.planner import plan_gait
+from orchestrator.cosim.sweep.dask_map import DaskMap
+from orchestrator.cosim.sweep.spec import SweepSpec
+from orchestrator.cosim.sweep.tomlwrite import dumps_toml
+from orchestrator.exo.scenario import load_scenario
+from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
+from orchestrator.exo.sweep import dask_client
+from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
+from orchestrator.exo.sweep.plan import base_document
+from orchestrator.exo.sweep.worker import write_json
+from plant_fmu.params import ExoParams
+
 __all__ = ["optimize_gait_command", "register"]
 
 
@@ -43,8 +56,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _document(path: Path | None) -> tuple[dict[str, Any], str]:
-    from orchestrator.exo.sweep.plan import base_document
-    from orchestrator.cosim.sweep.spec import SweepSpec
     if path is None:
         return {}, str(Path.cwd())
     return base_document(SweepSpec(base=path)), str(path.parent.resolve())
@@ -54,18 +65,6 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     """Run the optimisation; prints the optimum and writes DIR/optimum.json, DIR/gait.toml."""
     import numpy as np
     from scipy.optimize import differential_evolution
-
-    from controller.gait.optimize import DEFAULT_BOUNDS, PARAM_NAMES, optimize_gait
-    from controller.gait.planner import plan_gait
-    from plant_fmu.params import ExoParams
-
-    from orchestrator.exo.scenario import load_scenario
-    from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
-    from orchestrator.exo.sweep import dask_client
-    from orchestrator.cosim.sweep.dask_map import DaskMap
-    from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
-    from orchestrator.cosim.sweep.tomlwrite import dumps_toml
-    from orchestrator.exo.sweep.worker import write_json
 
     for name in ("workers", "maxiter", "popsize"):
         v = getattr(args, name)

@@ -9,6 +9,7 @@ from typing import Any
 
 from orchestrator.cosim.interrupt import deferred_interrupts
 from orchestrator.exo.commands._common import raise_for_result
+from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
 __all__ = ["add_scenario_options", "register", "run", "scenario_overrides"]
 
@@ -92,8 +93,6 @@ def _progress_bar(total_hint: str) -> tuple[Any, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario; 0 when completed, else raises after writing what was recorded."""
-    from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
-
     scenario = load_scenario(args.config, scenario_overrides(args))
     bar, update = _progress_bar("exocosim run")
     with deferred_interrupts() as stop:

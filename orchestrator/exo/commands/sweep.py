@@ -7,6 +7,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
+from orchestrator.exo.sweep.report import write_sweep_report
+
 __all__ = ["register", "sweep"]
 
 
@@ -49,9 +52,6 @@ def _progress(total: int) -> tuple[Any, Any]:
 
 def sweep(args: argparse.Namespace) -> int:
     """Validate all runs, then run them; 0 when every run produced a summary."""
-    from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
-    from orchestrator.exo.sweep.report import write_sweep_report
-
     if args.workers is not None and args.workers < 1:
         raise ValueError(f"--workers must be >= 1, got {args.workers}")
     spec = load_sweep_spec(args.spec)

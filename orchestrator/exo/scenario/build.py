@@ -20,14 +20,23 @@ from typing import Any
 
 import numpy as np
 
+import plant_fmu
+from controller.factory import make_controller
+from controller.gait.planner import plan_gait
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.master import MasterConfig
-from orchestrator.exo.scenario.blocks import ControllerBlock, NoisySensor, PushDisturbance, ReferenceSource
+from orchestrator.exo.scenario.blocks import (
+    ControllerBlock,
+    NoisySensor,
+    PushDisturbance,
+    ReferenceSource,
+)
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import BuildContext, extensions
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder
+from plant_fmu.params import ExoParams
 
 __all__ = ["EXO_PARAM_KEYS", "Built", "build_system", "ensure_exo_fmu", "exo_fmu_path"]
 
@@ -50,7 +59,6 @@ class Built:
 
 def exo_fmu_path() -> Path:
     """``<repo>/dist/ExoPlant.fmu``."""
-    import plant_fmu
     return Path(plant_fmu.__file__).resolve().parents[1] / "dist" / "ExoPlant.fmu"
 
 
@@ -75,7 +83,6 @@ def ensure_exo_fmu() -> Path:
 
 
 def _nominal_params(scenario: Scenario) -> Any:
-    from plant_fmu.params import ExoParams
     given = {k: v for k, v in scenario.plant.parameters.items() if k in EXO_PARAM_KEYS}
     try:
         return ExoParams(**given)
@@ -93,8 +100,6 @@ def build_system(scenario: Scenario) -> Built:
     FMUArchiveError, ComponentError, ConnectionCheckError
         A plant that is not a usable FMU, or lacks the named variables.
     """
-    from controller.factory import make_controller
-
     pl = scenario.plant
     n = pl.n_joints
     exo = scenario.is_exoskeleton
@@ -106,7 +111,6 @@ def build_system(scenario: Scenario) -> Built:
         if n != 10:
             raise ConfigError("plant.n_joints", "the gait planner plans 10 joints; give a "
                                                 "[reference] csv for other plants")
-        from controller.gait.planner import plan_gait
         plan = plan_gait(scenario.gait, params)
         ref = (plan.t, plan.q, plan.dq, plan.ddq)
     h = scenario.master.step

@@ -28,6 +28,8 @@ from typing import Any
 
 import numpy as np
 
+from orchestrator.exo.scenario import run_scenario, scenario_from_mapping
+
 __all__ = ["E0_RAD", "M0_M", "PhysicsFitness"]
 
 E0_RAD = 0.01
@@ -51,7 +53,6 @@ class PhysicsFitness:
         Duration of a full walk [s] (the reference's end or the stop time; the hip offsets
         do not change it).
     """
-
     def __init__(self, document: Mapping[str, Any], base_dir: str, names: Sequence[str],
                  t_end: float) -> None:
         self.document = copy.deepcopy(dict(document))
@@ -61,7 +62,6 @@ class PhysicsFitness:
 
     def details(self, x: Sequence[float]) -> dict[str, Any]:
         """Fitness and the measured quantities it came from, for candidate ``x`` [m]."""
-        from orchestrator.exo.scenario import run_scenario, scenario_from_mapping
         doc = copy.deepcopy(self.document)
         gait = doc.setdefault("gait", {})
         gait.update({n: float(v) for n, v in zip(self.names, x)})

@@ -21,10 +21,11 @@ from typing import Any
 import numpy as np
 
 from confcheck import ConfigError
-
 from orchestrator.cosim.sweep.distributions import draw_column
 from orchestrator.cosim.sweep.paths import get_path, set_path
 from orchestrator.cosim.sweep.spec import SweepSpec
+from orchestrator.exo.scenario import scenario_from_mapping
+from orchestrator.exo.scenario.build import ensure_exo_fmu
 
 __all__ = [
     "NOISE_SEED_PATH",
@@ -65,7 +66,6 @@ class RunTask:
     results : {"summary", "all"}
         What the run writes.
     """
-
     run_id: str
     index: int
     grid_index: int
@@ -167,8 +167,6 @@ def validate_runs(spec: SweepSpec, tasks: Sequence[RunTask]) -> None:
     OSError
         A file the scenarios need is missing.
     """
-    from orchestrator.exo.scenario import scenario_from_mapping
-
     checked: dict[Path, Mapping[str, str]] = {}
     for task in tasks:
         where = f"run {task.run_id} ({_describe(task.values)})"
@@ -191,7 +189,6 @@ def _describe(values: Sequence[tuple[str, Any]]) -> str:
 
 
 def _fmu_of(scenario: Any) -> Path:
-    from orchestrator.exo.scenario.build import ensure_exo_fmu
     return Path(scenario.plant.fmu) if scenario.plant.fmu is not None else ensure_exo_fmu()
 
 

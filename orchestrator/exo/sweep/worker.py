@@ -20,8 +20,9 @@ import time
 from pathlib import Path
 from typing import Any
 
-from orchestrator.exo.sweep.plan import RunTask
 from orchestrator.cosim.sweep.tomlwrite import dumps_toml
+from orchestrator.exo.scenario import run_scenario, scenario_from_mapping, write_outputs
+from orchestrator.exo.sweep.plan import RunTask
 
 __all__ = [
     "execute_run",
@@ -122,8 +123,6 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
         ``run_cpu_s`` [s] (wall-clock and CPU time of the whole task: load, build, run; their
         ratio shows how much of a core the run got) and ``summary`` (the run's summary, strict JSON).
     """
-    from orchestrator.exo.scenario import run_scenario, scenario_from_mapping, write_outputs
-
     t0 = time.perf_counter()
     c0 = time.process_time()
     doc = run_document(task, out_dir)

@@ -24,9 +24,15 @@ import numpy as np
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.reference import walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
-
+from orchestrator.exo.animate import write_gif
+from orchestrator.exo.plots import walking_figures
 from orchestrator.exo.scenario.blocks import ReferenceSource
-from orchestrator.exo.scenario.extensions import BuildContext, Extension, PostContext, register_extension
+from orchestrator.exo.scenario.extensions import (
+    BuildContext,
+    Extension,
+    PostContext,
+    register_extension,
+)
 from orchestrator.exo.scenario.reference import on_grid
 from orchestrator.exo.walking.component import MEASURED, StabilizerBlock
 
@@ -98,10 +104,8 @@ def postprocess(ctx: PostContext) -> None:
     """Write the walking figures (Fig. 9 b measured, 10, 11, CoM/ZMP) into ``out_dir``."""
     if ctx.out_dir is None or ctx.plan is None:
         return
-    from orchestrator.exo.plots import walking_figures
     walking_figures(ctx.records, ctx.params, ctx.plan, ctx.out_dir)
     if getattr(ctx.scenario.output, "animate", False):
-        from orchestrator.exo.animate import write_gif
         write_gif(ctx.records, ctx.params, ctx.plan, Path(ctx.out_dir) / "walk.gif")
 
 
