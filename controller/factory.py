@@ -101,9 +101,7 @@ def make_config(kind: str, *, dt: float, n_joints: int | None = None, model: str
                 params: ExoParams | None = None
                 ) -> PIDConfig | TDEiPIDConfig | TDEiPIDESMCConfig:
     """The validated configuration :func:`make_controller` would use (same arguments)."""
-    if not isinstance(kind, str) or kind not in KINDS:
-        raise ConfigError("controller.type", f"unknown controller {kind!r}; "
-                                             f"choose one of {', '.join(KINDS)}")
+    choice("controller.type", kind, KINDS)
     model, n = _model_and_joints(model, n_joints)
     exo = model == "exoskeleton"
     ov = dict(overrides or {})

@@ -28,6 +28,7 @@ from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
 from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
 from controller.stabilizer.config import StabilizerConfig
+from controller.tuning import MODELS
 from orchestrator.cosim.master import ALGORITHMS
 from orchestrator.exo.scenario import load_scenario, scenario_from_mapping
 from orchestrator.exo.scenario.config import SECTIONS
@@ -278,7 +279,8 @@ PATHS = st.one_of(st.sampled_from(["plant.fmu", "/abs/p.fmu", "~/p.fmu", "~nosuc
 PATTERNS = st.sampled_from(["q[{i}]", "x_{i}", "{i}", "q", "{j}", "{i}{", "{0}{i}", "{x}{i}",
                             "{i:>3}", "{i!r}"])
 SCENARIO_KEYS: dict[str, dict[str, st.SearchStrategy[Any]]] = {
-    "plant": {"fmu": PATHS, "n_joints": st.one_of(st.integers(-1, 12), HUGE),
+    "plant": {"fmu": PATHS, "model": st.sampled_from(MODELS + ("robot",)),
+              "n_joints": st.one_of(st.integers(-1, 12), HUGE),
               "parameters": st.dictionaries(st.text(max_size=6), WILD, max_size=3),
               "position": PATTERNS, "velocity": PATTERNS, "acceleration": PATTERNS,
               "torque": PATTERNS, "base": st.sampled_from(BASES + ("free",)),

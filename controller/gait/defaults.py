@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from controller.errors import ConfigError
+from confcheck.checks import choice
 from controller.gait.config import DEFAULTS_FILE, TERRAINS, GaitConfig, terrain_overrides
 
 __all__ = ["DEFAULTS_FILE", "default_config", "terrain_overrides"]
@@ -20,7 +20,5 @@ def default_config(terrain: str = "flat", **overrides: Any) -> GaitConfig:
 
     ``overrides`` are applied last (validated like any key, e.g. ``steps=4``).
     """
-    if terrain not in TERRAINS:
-        raise ConfigError("gait.terrain", f"must be one of {', '.join(TERRAINS)}, "
-                          f"got {terrain!r}")
+    choice("gait.terrain", terrain, TERRAINS)
     return GaitConfig.from_mapping({**overrides, "terrain": terrain})

@@ -36,7 +36,7 @@ from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import BuildContext, extensions
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder
-from plant_fmu.params import ExoParams
+from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["EXO_PARAM_KEYS", "Built", "build_system", "ensure_exo_fmu", "exo_fmu_path"]
 
@@ -108,7 +108,7 @@ def build_system(scenario: Scenario) -> Built:
     if scenario.reference is not None:
         ref = reference_from_csv(scenario.reference.csv, n)
     else:
-        if n != 10:
+        if n != N_JOINTS:
             raise ConfigError("plant.n_joints", "the gait planner plans 10 joints; give a "
                                                 "[reference] csv for other plants")
         plan = plan_gait(scenario.gait, params)
