@@ -30,11 +30,11 @@ from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
 from controller.stabilizer.config import StabilizerConfig
 from controller.tuning import MODELS
 from orchestrator.cosim.master import ALGORITHMS
+from orchestrator.cosim.sweep.distributions import draw_column
 from orchestrator.exo.scenario import load_scenario, scenario_from_mapping
 from orchestrator.exo.scenario.config import SECTIONS
 from orchestrator.exo.scenario.plant_section import BASES
 from orchestrator.exo.sweep import sweep_spec_from_mapping
-from orchestrator.cosim.sweep.distributions import draw_column
 
 FUZZ = settings(max_examples=200, deadline=5000, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
