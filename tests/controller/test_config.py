@@ -117,6 +117,26 @@ def test_other_nominal_model_is_checked_for_stability():
     assert make_config("tde-ipid", dt=1e-3, params=ExoParams(body_mass=90.0)).n_joints == 10
 
 
+def test_model_not_joint_count_picks_the_tuning():
+    """model= picks the tuning section: a generic plant with 10 joints gets [generic]
+    (alpha, unlimited torque), the exoskeleton [exoskeleton] (Mbar, ExoParams.tau_max);
+    no model means the exoskeleton without n_joints and generic with it."""
+    generic = load_tuning()["generic"]
+    cfg = make_config("tde-ipid", dt=1e-3, n_joints=10, model="generic")
+    assert cfg.alpha == (generic["alpha"],) * 10 and cfg.tau_max == (np.inf,) * 10
+    exo = make_config("tde-ipid", dt=1e-3, n_joints=10, model="exoskeleton")
+    assert exo == make_config("tde-ipid", dt=1e-3) and exo.tau_max == ExoParams().tau_max
+    assert make_config("tde-ipid", dt=1e-3, n_joints=10) == cfg
+    for kwargs, key in (({"model": "exoskeleton", "n_joints": 2}, "controller.n_joints"),
+                        ({"model": "generic"}, "controller.n_joints"),
+                        ({"model": "robot"}, "controller.model"),
+                        ({"model": "generic", "n_joints": 10, "params": ExoParams()},
+                         "controller.model")):
+        with pytest.raises(ConfigError) as info:
+            make_config("pid", dt=1e-3, **kwargs)
+        assert info.value.key == key
+
+
 def test_overrides_scalar_broadcast_and_pid_torque_units():
     """A scalar override applies to all joints; PID Kp overrides are taken as torque gains."""
     cfg = make_config("pid", dt=1e-3, overrides={"Kp": 1e4, "type": "pid"})
