@@ -62,8 +62,15 @@ def long_run(fmu: str, steps: int, out: str) -> dict:
 
 
 def instance_cycles(fmu: str, n: int) -> dict:
-    """``n`` complete lifecycles of the plant FMU; RSS after each [bytes]."""
+    """``n`` complete lifecycles of the plant FMU in a process that imported what an
+    ``exocosim`` process imports (the command line and every command); RSS after each
+    [bytes]. The native memory a lifecycle leaves behind depends on what the host process
+    imported before (docs/reliability.md, "Long runs and memory"), so the probe measures the
+    process users run."""
+    import orchestrator.cli  # noqa: F401  (the modules an exocosim process has loaded)
     from orchestrator.cosim.single_fmu import simulate_single_fmu
+
+    orchestrator.cli.build_parser()
 
     rss = []
     wall0 = time.perf_counter()
