@@ -15,6 +15,7 @@ __all__ = [
     "ConfigError",
     "ConnectionCheckError",
     "FMIStatusError",
+    "FMUProcessError",
     "SimulationError",
 ]
 
@@ -81,6 +82,9 @@ class FMIStatusError(RuntimeError):
                 if shown else "")
         super().__init__(f"{component}: {function} returned {status_label(status)}{when}{last}")
 
+    def __reduce__(self) -> tuple[object, ...]:
+        return (type(self), (self.component, self.function, self.status, self.time, self.log))
+
 
 class ComponentError(RuntimeError):
     """An in-process component failed or an FMU could not be loaded or instantiated.
@@ -96,8 +100,45 @@ class ComponentError(RuntimeError):
     def __init__(self, component: str, message: str, *, time: float | None = None) -> None:
         self.component = component
         self.time = time
+        self.message = message
         when = "" if time is None else f" at t = {time:.6f} s"
         super().__init__(f"{component}{when}: {message}")
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (_rebuild, (type(self), dict(vars(self)), str(self)))
+
+
+def _rebuild(cls: type[BaseException], fields: dict[str, object], text: str) -> BaseException:
+    """Unpickle an error whose ``__init__`` takes other arguments than its message."""
+    exc = cls.__new__(cls)
+    BaseException.__init__(exc, text)
+    vars(exc).update(fields)
+    return exc
+
+
+class FMUProcessError(ComponentError):
+    """The process that runs an isolated FMU died, or an FMI call exceeded its time limit.
+
+    Attributes
+    ----------
+    component : str
+        Component name in the master.
+    function : str
+        The FMI call in progress (``fmi2DoStep`` …).
+    time : float or None
+        Communication time of that call [s].
+    cause : str
+        What happened: ``killed by SIGSEGV``, ``exited with status 3``,
+        ``no answer within step_timeout = 2 s`` …
+    """
+
+    def __init__(self, component: str, function: str, time: float | None, cause: str) -> None:
+        self.function = function
+        self.cause = cause
+        when = "" if time is None else f" at t = {time:.6f} s"
+        ComponentError.__init__(self, component, f"{function}{when}: {cause}")
+        # the one line starts with the component, then the call and the time
+        BaseException.__init__(self, f"{component}: {function}{when}: {cause}")
 
 
 class SimulationError(RuntimeError):
