@@ -239,9 +239,11 @@ class IsolatedFMUComponent:
         lim = self.limits
         if code == -signal.SIGXCPU and lim.cpu_s:
             return f": CPU-time limit cpu_limit_s = {lim.cpu_s:g} s reached"
-        if lim.memory_mb and code in (-signal.SIGABRT, -signal.SIGSEGV, -signal.SIGKILL,
-                                      -signal.SIGBUS):
-            return f" (address-space limit memory_limit_mb = {lim.memory_mb:g} in force)"
+        if code == -signal.SIGABRT and lim.memory_mb:
+            return (f" (with memory_limit_mb = {lim.memory_mb:g}: an allocation may have "
+                    "failed)")
+        if code == -signal.SIGKILL:
+            return " (not by exocosim: the kernel's OOM killer or another process)"
         return ""
 
     def _last_log_line(self) -> str:

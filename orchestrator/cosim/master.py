@@ -392,7 +392,8 @@ class Master:
                 if progress is not None and (k + 1) % progress_every == 0:
                     progress(k + 1)
         except KeyboardInterrupt as exc:
-            status, reason, err = "interrupted", f"interrupted at t = {t:.6f} s", exc
+            by = f" by {stop_request.signal_name}" if stop_request and stop_request.signal_name else ""
+            status, reason, err = "interrupted", f"interrupted{by} at t = {t:.6f} s", exc
         except Exception as exc:  # noqa: BLE001 (any failure ends the run with its status)
             if not isinstance(exc, (FMIStatusError, ComponentError)):
                 name = current.name if current is not None else "master"

@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.interrupt import StopRequest
+from orchestrator.cosim.isolated import ChildLimits
 from orchestrator.cosim.master import Master, MasterConfig, RunResult
 
 __all__ = ["default_experiment", "simulate_single_fmu"]
@@ -28,7 +29,9 @@ def default_experiment(fmu: FMUComponent) -> tuple[float, float | None, float | 
 def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None = None,
                         step: float | None = None, start_values: Mapping[str, object] = {},
                         record: Sequence[str] | None = None, algorithm: str = "gauss-seidel",
-                        name: str = "fmu", stop_request: StopRequest | None = None
+                        name: str = "fmu", stop_request: StopRequest | None = None,
+                        isolate: bool | None = False, trusted: Collection[str] = (),
+                        limits: ChildLimits = ChildLimits(), step_timeout: float = 60.0
                         ) -> RunResult:
     """Simulate a single FMU with constant inputs and record its outputs.
 
@@ -49,6 +52,9 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
         Instance name; recorded columns are named ``<name>.<variable>``.
     stop_request : StopRequest, optional
         Ends the run as ``interrupted`` when set.
+    isolate, trusted, limits, step_timeout
+        In process or in a child process: see :func:`orchestrator.cosim.open_fmu.open_fmu`
+        (default: in process).
 
     Returns
     -------
@@ -63,7 +69,9 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
     orchestrator.cosim.fmu_archive.FMUArchiveError, ComponentError, ConnectionCheckError
         Not a usable FMU, or unknown start-value / record names.
     """
-    fmu = FMUComponent(name, path)
+    from orchestrator.cosim.open_fmu import open_fmu
+    fmu = open_fmu(name, path, isolate=isolate, trusted=trusted, limits=limits,
+                   step_timeout=step_timeout)
     try:
         t0, de_stop, de_step = default_experiment(fmu)
         stop = stop_time if stop_time is not None else (de_stop if de_stop is not None

@@ -139,3 +139,48 @@ def error_at_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
         z.writestr("modelDescription.xml", _ERROR_AT_XML)
         z.write(so, "binaries/linux64/ErrorAt.so")
     return fmu
+
+
+_CRASH_AT_PARAMETERS = ("segfault_at", "exit_at", "hang_at", "alloc_at")
+
+
+def _crash_at_xml() -> str:
+    """``_ERROR_AT_XML`` renamed, with one Real parameter per fault (value references 8-11)."""
+    xml = _ERROR_AT_XML.replace('modelName="ErrorAt"', 'modelName="CrashAt"').replace(
+        'modelIdentifier="ErrorAt"', 'modelIdentifier="CrashAt"').replace(
+        "{8c4e810f-3df3-4a00-8276-176fa3c9f000}", "{8c4e810f-3df3-4a00-8276-176fa3c9f001}")
+    old = ('    <ScalarVariable name="error_at" valueReference="8" causality="parameter" '
+           'variability="fixed" initial="exact"><Real start="-1"/></ScalarVariable>\n')
+    assert old in xml
+    new = "".join(f'    <ScalarVariable name="{n}" valueReference="{8 + i}" '
+                  'causality="parameter" variability="fixed" initial="exact">'
+                  '<Real start="-1"/></ScalarVariable>\n'
+                  for i, n in enumerate(_CRASH_AT_PARAMETERS))
+    return xml.replace(old, new)
+
+
+@pytest.fixture(scope="session")
+def crash_at_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """``CrashAt.fmu``: ``fmus/crash_at.c`` (segfault, ``_exit``, endless loop, unbounded
+    allocation in fmi2DoStep) compiled with gcc for this session."""
+    return _build_c_fmu(tmp_path_factory.mktemp("crash_at_fmu"), "crash_at.c", "CrashAt",
+                        _crash_at_xml())
+
+
+def _build_c_fmu(dest: Path, source: str, identifier: str, xml: str) -> Path:
+    import shutil
+    import zipfile
+
+    import fmpy
+
+    cc = shutil.which("gcc") or shutil.which("cc")
+    assert cc is not None, "gcc is required to build the C test FMUs"
+    so = dest / f"{identifier}.so"
+    headers = Path(fmpy.__file__).parent / "c-code"  # fmpy ships the FMI 2.0 headers
+    subprocess.run([cc, "-shared", "-fPIC", "-O1", "-I", str(headers), "-o", str(so),
+                    str(FMU_SCRIPTS / source)], check=True, capture_output=True)
+    fmu = dest / f"{identifier}.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.writestr("modelDescription.xml", xml)
+        z.write(so, f"binaries/linux64/{identifier}.so")
+    return fmu

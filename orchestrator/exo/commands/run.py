@@ -10,7 +10,8 @@ from typing import Any
 from orchestrator.cosim.interrupt import deferred_interrupts
 from orchestrator.exo.commands._common import raise_for_result
 
-__all__ = ["add_scenario_options", "register", "run", "scenario_overrides"]
+__all__ = ["add_isolation_option", "add_scenario_options", "register", "run",
+           "scenario_overrides"]
 
 
 def add_scenario_options(p: argparse.ArgumentParser) -> None:
@@ -37,6 +38,18 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
                    help="comp.var names or patterns to record, e.g. 'plant.q[*]' "
                         "(overrides [output] record; default: every output)")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
+    add_isolation_option(p)
+
+
+def add_isolation_option(p: argparse.ArgumentParser) -> None:
+    """``--isolate`` / ``--no-isolate`` (shared with ``simulate``)."""
+    p.add_argument("--isolate", action=argparse.BooleanOptionalAction, default=None,
+                   help="run the plant FMU in a child process, so that a crash, hang or "
+                        "runaway allocation ends the run with status error and partial "
+                        "results instead of killing exocosim (overrides [plant] isolate; "
+                        "default: isolated unless the FMU's modelIdentifier is ExoPlant, "
+                        "this project's plant, which runs in process). Not a sandbox: "
+                        "see docs/isolation.md")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -66,6 +79,7 @@ def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
     put("gait", "steps", args.steps)
     put("master", "step", args.step)
     put("master", "stop_time", args.stop)
+    put("plant", "isolate", getattr(args, "isolate", None))
     put("output", "dir", str(args.out) if args.out is not None else None)
     if getattr(args, "animate", False):
         put("output", "animate", True)

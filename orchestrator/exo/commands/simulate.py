@@ -8,8 +8,11 @@ from pathlib import Path
 
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.interrupt import deferred_interrupts
+from orchestrator.cosim.isolated import ChildLimits
 from orchestrator.cosim.single_fmu import simulate_single_fmu
 from orchestrator.exo.commands._common import raise_for_result, write_run_outputs
+from orchestrator.exo.commands.run import add_isolation_option
+from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIER
 
 __all__ = ["register", "run"]
 
@@ -41,6 +44,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="coupling order (irrelevant for one FMU)")
     p.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
                    help="output directory (default: ./results)")
+    add_isolation_option(p)
+    p.add_argument("--step-timeout", type=float, default=60.0, metavar="S",
+                   help="isolated: longest FMI call [s] before the FMU's process is killed "
+                        "(0 = none; default 60)")
+    p.add_argument("--memory-limit-mb", type=float, default=4096.0, metavar="MB",
+                   help="isolated: address-space limit of the FMU's process [MiB] "
+                        "(0 = none; default 4096)")
+    p.add_argument("--cpu-limit-s", type=float, default=0.0, metavar="S",
+                   help="isolated: CPU-time limit of the FMU's process [s] (0 = none)")
     p.set_defaults(func=run)
 
 
@@ -55,7 +67,11 @@ def run(args: argparse.Namespace) -> int:
     with deferred_interrupts() as stop:
         result = simulate_single_fmu(args.fmu, stop_time=args.stop, step=args.step,
                                      start_values=dict(args.start), record=args.record,
-                                     algorithm=args.algorithm, stop_request=stop)
+                                     algorithm=args.algorithm, stop_request=stop,
+                                     isolate=args.isolate, trusted=(EXO_MODEL_IDENTIFIER,),
+                                     limits=ChildLimits(memory_mb=args.memory_limit_mb,
+                                                        cpu_s=args.cpu_limit_s),
+                                     step_timeout=args.step_timeout)
         summary = {"status": result.status, "reason": result.reason, "fmu": str(args.fmu),
                    "comm_step_s": result.comm_step,
                    "n_comm_steps": result.n_steps, "sim_time_s": result.end_time,

@@ -22,6 +22,8 @@ import numpy as np
 
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
+from orchestrator.cosim.isolated import ChildLimits
+from orchestrator.cosim.open_fmu import open_fmu
 from orchestrator.cosim.master import MasterConfig
 from orchestrator.exo.scenario.blocks import ControllerBlock, NoisySensor, PushDisturbance, ReferenceSource
 from orchestrator.exo.scenario.config import Scenario
@@ -29,7 +31,12 @@ from orchestrator.exo.scenario.extensions import BuildContext, extensions
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder
 
-__all__ = ["EXO_PARAM_KEYS", "Built", "build_system", "ensure_exo_fmu", "exo_fmu_path"]
+__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "Built", "build_system", "ensure_exo_fmu",
+           "exo_fmu_path", "open_plant"]
+
+EXO_MODEL_IDENTIFIER = "ExoPlant"
+"""``plant_fmu.fmu.MODEL_NAME`` (not imported: that loads DART): our FMU, run in process by
+default; every other FMU runs isolated unless ``[plant] isolate = false``."""
 
 EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction", "foot_width")
 """``[plant] parameters`` that also shape the nominal model (planner, controller α)."""
@@ -124,7 +131,7 @@ def build_system(scenario: Scenario) -> Built:
     path = pl.fmu if pl.fmu is not None else ensure_exo_fmu()
     system = SystemBuilder()
     try:
-        plant = FMUComponent("plant", path)
+        plant = open_plant(scenario, path)
         law = make_controller(scenario.controller.type, dt=h, n_joints=n,
                               overrides=scenario.controller.overrides, params=params)
         system.add(ReferenceSource("reference", t0=t0, h=h, q=ref_grid[1], dq=ref_grid[2],
@@ -158,6 +165,15 @@ def build_system(scenario: Scenario) -> Built:
         raise
     return Built(system=system, config=config, params=params, plan=plan,
                  reference=ref_grid, plant_path=Path(path))
+
+
+def open_plant(scenario: Scenario, path: str | Path) -> Any:
+    """The plant component: in process or isolated as ``[plant] isolate`` says (see
+    :func:`orchestrator.cosim.open_fmu.open_fmu`), with the scenario's limits."""
+    pl = scenario.plant
+    return open_fmu("plant", path, isolate=pl.isolate, trusted=(EXO_MODEL_IDENTIFIER,),
+                    limits=ChildLimits(memory_mb=pl.memory_limit_mb, cpu_s=pl.cpu_limit_s),
+                    step_timeout=scenario.master.step_timeout)
 
 
 def _metric_columns(scenario: Scenario, plant: FMUComponent) -> list[str]:

@@ -64,6 +64,11 @@ class PlantSection:
         Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
     terrain : {"flat", "stairs"}
         Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
+    isolate : bool or None
+        Run the FMU in a child process (:mod:`orchestrator.cosim.isolated`); ``None`` =
+        isolated unless its modelIdentifier is this project's ``ExoPlant``.
+    memory_limit_mb, cpu_limit_s : float
+        Address-space [MiB] and CPU-time [s] limits of that child (0 = none).
     """
 
     fmu: Path | None = None
@@ -75,8 +80,15 @@ class PlantSection:
     torque: str = "tau[{i}]"
     base: str = "floating"
     terrain: str = "flat"
+    isolate: bool | None = None
+    memory_limit_mb: float = 4096.0
+    cpu_limit_s: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.isolate is not None:
+            chk.boolean("plant.isolate", self.isolate)
+        chk.number("plant.memory_limit_mb", self.memory_limit_mb, lower=0.0)
+        chk.number("plant.cpu_limit_s", self.cpu_limit_s, lower=0.0)
         chk.integer("plant.n_joints", self.n_joints, lower=1, upper=MAX_JOINTS)
         for key in ("position", "velocity", "acceleration", "torque"):
             pattern = chk.string(f"plant.{key}", getattr(self, key))
@@ -130,17 +142,20 @@ class ControllerSection:
 @dataclass(frozen=True, kw_only=True)
 class MasterSection:
     """``[master]``: ``step`` h [s], ``stop_time`` [s] (``None`` = end of the reference),
-    ``algorithm`` (``gauss-seidel`` | ``jacobi``)."""
+    ``algorithm`` (``gauss-seidel`` | ``jacobi``), ``step_timeout`` [s] (longest FMI call
+    of an isolated FMU before its process is killed; 0 = none)."""
 
     step: float = 1e-3
     stop_time: float | None = None
     algorithm: str = "gauss-seidel"
+    step_timeout: float = 60.0
 
     def __post_init__(self) -> None:
         chk.number("master.step", self.step, lower=0.0, strict=True)
         chk.number("master.stop_time", self.stop_time, lower=0.0, strict=True,
                    allow_none=True)
         chk.choice("master.algorithm", self.algorithm, ALGORITHMS)
+        chk.number("master.step_timeout", self.step_timeout, lower=0.0)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -282,7 +297,8 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
         raise ConfigError("reference", "give either [gait] or [reference], not both")
     p = dict(sec["plant"])
     chk.reject_unknown("plant", p, ("fmu", "parameters", "n_joints", "position", "velocity",
-                                    "acceleration", "torque", "base", "terrain"))
+                                    "acceleration", "torque", "base", "terrain",
+                                    "isolate", "memory_limit_mb", "cpu_limit_s"))
     if "fmu" in p:
         p["fmu"] = _path("plant.fmu", p["fmu"], base)
     plant = PlantSection(**p)
@@ -307,7 +323,7 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
     kind = c.pop("type", "tde-ipidesmc")
     controller = ControllerSection(type=kind, overrides=c)
     m = dict(sec["master"])
-    chk.reject_unknown("master", m, ("step", "stop_time", "algorithm"))
+    chk.reject_unknown("master", m, ("step", "stop_time", "algorithm", "step_timeout"))
     master = MasterSection(**m)
     try:  # validates the overrides now
         make_config(controller.type, dt=master.step, n_joints=plant.n_joints,

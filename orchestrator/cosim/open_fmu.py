@@ -1,0 +1,69 @@
+"""Open an FMU in process or isolated in a child process, by an explicit choice or by trust.
+
+The default policy: an FMU runs isolated (:class:`~.isolated.IsolatedFMUComponent`) unless
+its ``modelIdentifier`` (read from ``modelDescription.xml`` after the archive checks, never
+from the file name) is one the caller trusts; trusted FMUs load in this process
+(:class:`~.fmu_component.FMUComponent`), which is faster.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from collections.abc import Collection
+from pathlib import Path
+
+from orchestrator.cosim.fmu_archive import extract_fmu
+from orchestrator.cosim.fmu_component import FMUComponent
+from orchestrator.cosim.isolated import ChildLimits, IsolatedFMUComponent
+
+__all__ = ["model_identifier", "open_fmu"]
+
+
+def model_identifier(path: str | os.PathLike[str]) -> str:
+    """The Co-Simulation ``modelIdentifier`` of an FMU, after the full archive checks.
+
+    Raises
+    ------
+    orchestrator.cosim.fmu_archive.FMUArchiveError
+        The archive is unsafe or not an FMI 2.0 Co-Simulation FMU for this platform.
+    """
+    d = tempfile.mkdtemp(prefix="exocosim-fmu-")
+    try:
+        return str(extract_fmu(path, Path(d)).coSimulation.modelIdentifier)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def open_fmu(name: str, path: str | os.PathLike[str], *, isolate: bool | None = None,
+             trusted: Collection[str] = (), limits: ChildLimits = ChildLimits(),
+             step_timeout: float = 60.0) -> FMUComponent | IsolatedFMUComponent:
+    """Load an FMU as a master component, isolated or not.
+
+    Parameters
+    ----------
+    name : str
+        Instance name.
+    path : str or os.PathLike
+        The ``.fmu`` archive.
+    isolate : bool or None
+        ``True``/``False`` decide; ``None`` isolates unless the FMU's modelIdentifier is in
+        ``trusted``.
+    trusted : collection of str
+        Model identifiers that run in process by default.
+    limits : ChildLimits
+        Memory and CPU-time limits of the child (isolated only).
+    step_timeout : float
+        Longest FMI call [s] before the child is killed (isolated only; 0 = none).
+
+    Raises
+    ------
+    orchestrator.cosim.fmu_archive.FMUArchiveError, ComponentError
+        As the two component classes.
+    """
+    if isolate is None:  # a missing file: FMUComponent names it
+        isolate = Path(path).is_file() and model_identifier(path) not in set(trusted)
+    if isolate:
+        return IsolatedFMUComponent(name, path, limits=limits, step_timeout=step_timeout)
+    return FMUComponent(name, path)
