@@ -123,7 +123,7 @@ class IsolatedFMUComponent:
     in_process = False
 
     def __init__(self, name: str, path: str | os.PathLike[str], *,
-                 limits: ChildLimits = ChildLimits(), step_timeout: float = 60.0,
+                 limits: ChildLimits | None = None, step_timeout: float = 60.0,
                  transport: str = "shm") -> None:
         if transport not in wire.TRANSPORTS:
             raise ConfigError("transport", f"{transport!r} is not one of {wire.TRANSPORTS}")
@@ -132,7 +132,7 @@ class IsolatedFMUComponent:
             raise ConfigError("master.step_timeout", f"must be >= 0 s, got {step_timeout!r}")
         self.name = name
         self.path = Path(path)
-        self.limits = limits
+        self.limits = limits if limits is not None else ChildLimits()
         self.step_timeout = float(step_timeout)
         self.transport = transport
         self.time: float | None = None  # [s] time of the FMI call in progress

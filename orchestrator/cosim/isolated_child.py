@@ -14,8 +14,8 @@ from __future__ import annotations
 import argparse
 import ctypes
 import os
-import resource
 import pickle
+import resource
 import signal
 import sys
 from collections.abc import Sequence

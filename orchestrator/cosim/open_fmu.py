@@ -37,7 +37,7 @@ def model_identifier(path: str | os.PathLike[str]) -> str:
 
 
 def open_fmu(name: str, path: str | os.PathLike[str], *, isolate: bool | None = None,
-             trusted: Collection[str] = (), limits: ChildLimits = ChildLimits(),
+             trusted: Collection[str] = (), limits: ChildLimits | None = None,
              step_timeout: float = 60.0) -> FMUComponent | IsolatedFMUComponent:
     """Load an FMU as a master component, isolated or not.
 
@@ -52,8 +52,8 @@ def open_fmu(name: str, path: str | os.PathLike[str], *, isolate: bool | None = 
         ``trusted``.
     trusted : collection of str
         Model identifiers that run in process by default.
-    limits : ChildLimits
-        Memory and CPU-time limits of the child (isolated only).
+    limits : ChildLimits, optional
+        Memory and CPU-time limits of the child (isolated only; default none).
     step_timeout : float
         Longest FMI call [s] before the child is killed (isolated only; 0 = none).
 

@@ -31,7 +31,7 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
                         record: Sequence[str] | None = None, algorithm: str = "gauss-seidel",
                         name: str = "fmu", stop_request: StopRequest | None = None,
                         isolate: bool | None = False, trusted: Collection[str] = (),
-                        limits: ChildLimits = ChildLimits(), step_timeout: float = 60.0
+                        limits: ChildLimits | None = None, step_timeout: float = 60.0
                         ) -> RunResult:
     """Simulate a single FMU with constant inputs and record its outputs.
 

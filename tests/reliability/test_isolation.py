@@ -70,11 +70,11 @@ def fault_free(crash_at_fmu, tmp_path_factory) -> CliRun:
 @pytest.mark.parametrize("fault, plant, cause", [
     ("segfault_at", "", "the FMU's process was killed by SIGSEGV"),
     ("exit_at", "", "the FMU's process exited with status 3"),
-    ("hang_at", "", f"no answer within step_timeout = {STEP_TIMEOUT:g} s; the FMU's process "
-                    "was killed"),
-    ("alloc_at", "memory_limit_mb = 512", "the FMU's process was killed by SIGABRT (with "
-                                          "memory_limit_mb = 512: an allocation may have "
-                                          "failed)"),
+    ("hang_at", "", (f"no answer within step_timeout = {STEP_TIMEOUT:g} s; the FMU's "
+                     "process was killed")),
+    ("alloc_at", "memory_limit_mb = 512", ("the FMU's process was killed by SIGABRT (with "
+                                           "memory_limit_mb = 512: an allocation may have "
+                                           "failed)")),
 ], ids=["segfault", "_exit", "endless-loop", "unbounded-allocation"])
 def test_a_dying_or_hung_fmu_ends_the_run_with_partial_results(
         crash_at_fmu, fault_free, tmp_path, fault, plant, cause):

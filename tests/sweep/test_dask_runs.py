@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 from orchestrator.cli import main
@@ -69,8 +70,9 @@ def test_sweep_rows_equal_in_process_runs(sweep_fmu, tmp_path, client):
 
 def test_failures_and_a_killed_worker_are_recorded_and_resume_finishes_them(
         sweep_fmu, tmp_path, client):
-    """A raising run is 'failed', a worker killed by os._exit is 'crashed', the others
-    complete; --resume reruns only those two and leaves finished runs untouched."""
+    """A raising run is 'failed', a worker killed by os._exit is 'crashed' (the FMU runs in
+    the worker's process: isolate = false), the others complete; --resume reruns only those
+    two and leaves finished runs untouched."""
     write_base(tmp_path, sweep_fmu)
     (tmp_path / "broken.csv").write_text("time,q[1]\n0.0,not-a-number\n")
     flag = tmp_path / "crash.flag"
@@ -78,6 +80,7 @@ def test_failures_and_a_killed_worker_are_recorded_and_resume_finishes_them(
     spec = load_sweep_spec(_spec(tmp_path, f"""
 [set]
 "plant.parameters.crash_at" = 0.1
+"plant.isolate" = false
 [grid]
 "plant.parameters.crash_flag" = ["{tmp_path / 'absent.flag'}", "{flag}"]
 "reference.csv" = ["ref.csv", "broken.csv"]
@@ -114,6 +117,32 @@ def test_failures_and_a_killed_worker_are_recorded_and_resume_finishes_them(
     assert sorted(r["status"] for r in rows.values()) == ["completed"] * 4 + ["failed"] * 4
     for rid, stamp in stamps.items():
         assert (out / "runs" / rid / "summary.json").stat().st_mtime_ns == stamp
+
+
+def test_an_isolated_crash_costs_one_run_not_the_worker(sweep_fmu, tmp_path, client):
+    """Isolated (the default for a foreign FMU), the run whose FMU calls os._exit at
+    t = 0.1 s is a row with status 'error' naming the call and time, with its summary; the
+    worker survives (same worker pids before and after) and the other run completes."""
+    write_base(tmp_path, sweep_fmu)
+    flag = tmp_path / "crash.flag"
+    flag.write_text("crash once")
+    spec = load_sweep_spec(_spec(tmp_path, f"""
+[set]
+"plant.parameters.crash_at" = 0.1
+"plant.parameters.crash_flag" = "{flag}"
+[grid]
+"controller.type" = ["pid", "tde-ipid"]
+"""))
+    tasks = plan_runs(spec)
+    pids = set(client.run(os.getpid).values())
+    outcome = run_sweep(client, tasks, tmp_path / "out", spec.varied)
+    statuses = sorted(r["status"] for r in outcome.rows)
+    assert statuses == ["completed", "error"], outcome.rows
+    bad = next(r for r in outcome.rows if r["status"] == "error")
+    assert "plant: fmi2DoStep at t = 0.100000 s: the FMU's process exited with status 3" \
+        in bad["error"]
+    assert bad["summary"]["status"] == "error" and bad["summary"]["sim_time_s"] == 0.1
+    assert set(client.run(os.getpid).values()) == pids
 
 
 def test_a_row_reruns_alone_from_its_run_toml(sweep_fmu, tmp_path, client):

@@ -23,8 +23,8 @@ import numpy as np
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.isolated import ChildLimits
-from orchestrator.cosim.open_fmu import open_fmu
 from orchestrator.cosim.master import MasterConfig
+from orchestrator.cosim.open_fmu import open_fmu
 from orchestrator.exo.scenario.blocks import ControllerBlock, NoisySensor, PushDisturbance, ReferenceSource
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import BuildContext, extensions
