@@ -1,6 +1,8 @@
 """Cost of running an FMU isolated (child process) vs in process, µs per communication step.
 
-Three measurements, each variant interleaved with the others ``--repeat`` times (median):
+Three measurements, each variant interleaved with the others ``--repeat`` times (median),
+after the floor: a bare pipe ping-pong between two processes (one wake-up each way, what
+any isolation pays per step on this machine at this load):
 
 1. ``Gain.fmu``, the tiny test FMU: the round trip itself (the FMU does almost nothing);
 2. ``ExoPlant.fmu`` alone, fixed base, zero torques, every output read each step;
@@ -85,6 +87,31 @@ def _walk(variant: str, stop: float, warm: int) -> float:
     return _per_step(stamps, warm)
 
 
+def _ping_pong(n: int = 5000) -> float:
+    """The floor: µs per 20-byte round trip between this process and a fork of it."""
+    import os
+    r1, w1 = os.pipe()
+    r2, w2 = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(w1)
+        os.close(r2)
+        while (b := os.read(r1, 64)):
+            os.write(w2, b)
+        os._exit(0)
+    os.close(r1)
+    os.close(w2)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        os.write(w1, b"x" * 20)
+        os.read(r2, 64)
+    us = (time.perf_counter() - t0) / n * 1e6
+    os.close(w1)
+    os.close(r2)
+    os.waitpid(pid, 0)
+    return us
+
+
 def _measure(label: str, fn: Callable[[str], float], repeat: int) -> dict[str, Any]:
     samples: dict[str, list[float]] = {v: [] for v in VARIANTS}
     for _ in range(repeat):
@@ -120,6 +147,8 @@ def main(argv: list[str] | None = None) -> int:
     tmp = Path(tempfile.mkdtemp(prefix="bench-isolation-"))
     script = Path(__file__).resolve().parents[1] / "tests/orchestrator/fmus/Gain.py"
     gain = Path(FmuBuilder.build_FMU(script, dest=tmp))
+    floor = statistics.median(_ping_pong() for _ in range(args.repeat))
+    print(f"pipe ping-pong between two processes: {floor:.1f} µs per round trip")
     results = [
         _measure(f"Gain.fmu (round trip only), h = 1 ms, {args.steps} steps",
                  lambda v: _alone(v, gain, {}, args.warm, args.steps), args.repeat),
@@ -133,7 +162,9 @@ def main(argv: list[str] | None = None) -> int:
         args.json.write_text(json.dumps({
             "benchmark": "benchmarks/bench_isolation.py", "argv": argv or [],
             "python": platform.python_version(), "machine": platform.machine(),
-            "when": time.strftime("%Y-%m-%d %H:%M:%S %Z"), "results": results},
+            "when": time.strftime("%Y-%m-%d %H:%M:%S %Z"),
+            "load_average": list(__import__("os").getloadavg()),
+            "ping_pong_us": floor, "results": results},
             indent=2) + "\n")
     return 0
 

@@ -130,3 +130,39 @@ def test_isolated_walk_equals_in_process_walk(tmp_path):
     a = (runs["--isolate"].out / "results.csv").read_bytes()
     b = (runs["--no-isolate"].out / "results.csv").read_bytes()
     assert len(a) > 100_000 and a == b
+
+
+def test_a_child_killed_from_outside_ends_the_run_at_once(crash_at_fmu, tmp_path):
+    """SIGKILL to the FMU's process while it hangs (what the OOM killer does), with a 60 s
+    step timeout: the run ends within seconds, not at the timeout, saying who did not
+    kill it."""
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    from .conftest import cli_env
+
+    marker = tmp_path / "marker.txt"
+    toml = write_two_joint_scenario(
+        tmp_path, crash_at_fmu, extra=f'parameters = {{ marker = "{marker}", hang_at = 0.3 }}',
+        master="step = 0.001\nstop_time = 1.0\nstep_timeout = 60")
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", "--config",
+                             str(toml), "--out", str(tmp_path / "out")], cwd=tmp_path,
+                            env=cli_env(tmp_path / "tmp"), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60.0
+    while not (marker.exists() and "hang" in marker.read_text()):
+        assert proc.poll() is None and time.monotonic() < deadline, proc.communicate()
+        time.sleep(0.05)
+    t0 = time.monotonic()
+    os.kill(_child_pid(marker), signal.SIGKILL)
+    _, err = proc.communicate(timeout=30)
+    assert time.monotonic() - t0 < 10.0
+    assert proc.returncode == 1
+    assert err.strip() == ("exocosim run: error: plant: fmi2DoStep at t = 0.300000 s: the "
+                           "FMU's process was killed by SIGKILL (not by exocosim: the "
+                           "kernel's OOM killer or another process)")
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["status"] == "error" and s["n_comm_steps"] == 300

@@ -110,8 +110,10 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
     """Run ``task`` to the end (in whichever process calls it) and return its row.
 
     Never raises for a failing run: an exception while building or running gives a row
-    with ``status = "failed"`` and the error's first line. Only the death of the process
-    (a crashing FMU) escapes, which Dask reports as ``KilledWorker``. Writes nothing
+    with ``status = "failed"`` and the error's first line. An isolated FMU (``[plant]
+    isolate``, the default for FMUs other than ExoPlant) that crashes or hangs costs only
+    its run: ``status = "error"`` with the summary so far. Only the death of this process
+    (an in-process FMU crashing) escapes, which Dask reports as ``KilledWorker``. Writes nothing
     itself except, with ``results = "all"``, ``results.csv`` and figures into
     ``DIR/runs/<id>`` (which must then be on a file system the workers share).
 
