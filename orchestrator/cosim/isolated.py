@@ -291,11 +291,7 @@ class IsolatedFMUComponent:
             raise ComponentError(self.name, f"cannot call {op}: the FMU's process is "
                                             f"{self._state}", time=self.time)
         self._state = "busy"
-        phase = {"setup": "fmi2Instantiate/fmi2SetupExperiment",
-                 "set_start": "fmi2Set* (start values)",
-                 "initialize": "fmi2EnterInitializationMode/fmi2ExitInitializationMode",
-                 "terminate": "fmi2Terminate", "free": "fmi2FreeInstance",
-                 "read_outputs": "fmi2Get* (outputs)"}.get(op, op)
+        phase = wire.CONTROL_CALLS.get(op, op)
         try:
             wire.send_pickle(self._req, wire.KIND_CALL, (op, args))
         except (BrokenPipeError, OSError):

@@ -29,11 +29,6 @@ from orchestrator.cosim.fmu_component import FMUComponent
 __all__ = ["main"]
 
 _PR_SET_PDEATHSIG = 1
-_CONTROL_PHASE = {"setup": "fmi2Instantiate/fmi2SetupExperiment",
-                  "set_start": "fmi2Set* (start values)",
-                  "initialize": "fmi2EnterInitializationMode/fmi2ExitInitializationMode",
-                  "terminate": "fmi2Terminate", "free": "fmi2FreeInstance",
-                  "read_outputs": "fmi2Get* (outputs)", "bind": ""}
 
 
 def _die_with_parent(parent: int) -> None:
@@ -78,7 +73,7 @@ class _Server:
 
     def control(self, op: str, args: tuple) -> object:
         c = self.comp
-        self.phase(_CONTROL_PHASE.get(op, ""))
+        self.phase(wire.CONTROL_CALLS.get(op, ""))
         if op == "bind":
             c.bind(*args)
             if self.shm:

@@ -27,6 +27,7 @@ import numpy as np
 
 __all__ = [
     "CALLS",
+    "CONTROL_CALLS",
     "GET",
     "HEADER",
     "SET",
@@ -45,6 +46,12 @@ CALLS = ("", "loading the FMU (fmi2Instantiate not yet called)",
          "fmi2DoStep", "fmi2Get* (outputs)", "fmi2Terminate", "fmi2FreeInstance")
 """FMI call names by the phase code the child writes before making the call."""
 PHASE = {name: i for i, name in enumerate(CALLS)}
+CONTROL_CALLS = {"setup": "fmi2Instantiate/fmi2SetupExperiment",
+                 "set_start": "fmi2Set* (start values)",
+                 "initialize": "fmi2EnterInitializationMode/fmi2ExitInitializationMode",
+                 "terminate": "fmi2Terminate", "free": "fmi2FreeInstance",
+                 "read_outputs": "fmi2Get* (outputs)"}
+"""The FMI calls each control request makes (requests not listed make none)."""
 SET, STEP, GET = 1, 2, 4  # flags of a step request
 HEADER = struct.Struct("<IB")  # frame length (kind + payload), kind
 STEP_REQ = struct.Struct("<Bdd")  # flags, t [s], h [s]

@@ -166,3 +166,35 @@ def test_a_child_killed_from_outside_ends_the_run_at_once(crash_at_fmu, tmp_path
                            "kernel's OOM killer or another process)")
     s = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert s["status"] == "error" and s["n_comm_steps"] == 300
+
+
+def test_killing_the_tool_kills_the_fmu_process(crash_at_fmu, tmp_path):
+    """SIGKILL to exocosim itself while the isolated FMU hangs: the child (asked for
+    PR_SET_PDEATHSIG) is gone within 10 s, no orphan keeps looping."""
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    from .conftest import cli_env
+
+    marker = tmp_path / "marker.txt"
+    toml = write_two_joint_scenario(
+        tmp_path, crash_at_fmu, extra=f'parameters = {{ marker = "{marker}", hang_at = 0.3 }}',
+        master="step = 0.001\nstop_time = 1.0\nstep_timeout = 60")
+    proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", "--config",
+                             str(toml), "--out", str(tmp_path / "out")], cwd=tmp_path,
+                            env=cli_env(tmp_path / "tmp"), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60.0
+    while not (marker.exists() and "hang" in marker.read_text()):
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.05)
+    child = _child_pid(marker)
+    assert not _gone(child)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    deadline = time.monotonic() + 10.0
+    while not _gone(child):
+        assert time.monotonic() < deadline, "the FMU's process outlived the tool"
+        time.sleep(0.05)
