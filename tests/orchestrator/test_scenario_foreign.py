@@ -146,7 +146,9 @@ def test_signal_interrupts_with_partial_results(test_fmus, tmp_path, sig):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "TMPDIR": str(private_tmp)})
     deadline = time.monotonic() + 60.0
-    while not list(private_tmp.glob("exocosim-fmu-*")) and time.monotonic() < deadline:
+    # a foreign FMU runs isolated: wait until its child process has extracted it too
+    while not list(private_tmp.glob("exocosim-fmu-*/work/exocosim-fmu-*")) \
+            and time.monotonic() < deadline:
         assert proc.poll() is None, proc.communicate()[1]
         time.sleep(0.05)
     time.sleep(1.5)  # well inside the 600 s loop
