@@ -231,7 +231,8 @@ class Master:
             if run.ending is not None:
                 status, reason, signal = run.ending.status, run.ending.reason, run.ending.signal
         except KeyboardInterrupt as exc:
-            status, reason, err = "interrupted", f"interrupted at t = {t:.6f} s", exc
+            by = f" by {stop_request.signal_name}" if stop_request and stop_request.signal_name else ""
+            status, reason, err = "interrupted", f"interrupted{by} at t = {t:.6f} s", exc
         except Exception as exc:  # noqa: BLE001 (any failure ends the run with its status)
             if not isinstance(exc, (FMIStatusError, ComponentError)):
                 name = run.current.name if run.current is not None else "master"

@@ -61,6 +61,11 @@ def test_fmu_lifecycles_free_every_plant(cycles):
     assert per_cycle < 0.3 * MB, f"{per_cycle / MB:.3f} MB per lifecycle"
 
 
+@pytest.mark.xfail(strict=True, reason="native memory per in-process plant FMU lifecycle "
+                   "(pythonfmu 0.7's load/instantiate path) is not released: 14.9 MB per 100 "
+                   "lifecycles at the isolation merge, and the amount depends on what the "
+                   "process imported before; isolate = true keeps it out of the master's "
+                   "process (docs/reliability.md, 'Long runs and memory')")
 def test_fmu_lifecycles_grow_memory_by_a_few_mb_at_most(cycles):
     """100 plant FMU lifecycles in one process grow RSS by less than 5 MB after warm-up."""
     rss = cycles["rss"]

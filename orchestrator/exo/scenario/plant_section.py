@@ -90,6 +90,11 @@ class PlantSection:
         Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
     terrain : {"flat", "stairs"}
         Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
+    isolate : bool or None
+        Run the FMU in a child process (:mod:`orchestrator.cosim.isolated`); ``None`` =
+        isolated unless its modelIdentifier is this project's ``ExoPlant``.
+    memory_limit_mb, cpu_limit_s : float
+        Address-space [MiB] and CPU-time [s] limits of that child (0 = none).
     """
 
     fmu: Path | None = None
@@ -102,8 +107,16 @@ class PlantSection:
     torque: str = "tau[{i}]"
     base: str = "floating"
     terrain: str = "flat"
+    isolate: bool | None = None
+    memory_limit_mb: float = 4096.0
+    cpu_limit_s: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.isolate is not None:
+            checks.boolean("plant.isolate", self.isolate)
+        for key in ("memory_limit_mb", "cpu_limit_s"):
+            object.__setattr__(self, key, checks.number(f"plant.{key}", getattr(self, key),
+                                                        lower=0.0))
         if self.fmu is not None and not isinstance(self.fmu, Path):
             raise ConfigError("plant.fmu", f"must be a path, got {checks.shown(self.fmu)}")
         model = model_of_fmu(self.fmu) if self.model is None else self.model
@@ -136,7 +149,8 @@ class PlantSection:
         """Build from the ``[plant]`` table; a relative ``fmu`` is relative to ``base_dir``."""
         table = dict(checks.table("plant", value))
         checks.reject_unknown("plant", table, ("fmu", "model", "parameters", "n_joints",
-                                               *_PATTERNS, "base", "terrain"))
+                                               *_PATTERNS, "base", "terrain", "isolate",
+                                               "memory_limit_mb", "cpu_limit_s"))
         if "fmu" in table:
             table["fmu"] = checks.path("plant.fmu", table["fmu"], base_dir)
         return cls(**table)

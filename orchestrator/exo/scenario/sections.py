@@ -71,11 +71,13 @@ class ControllerSection:
 @dataclass(frozen=True, kw_only=True)
 class MasterSection:
     """``[master]``: ``step`` h [s], ``stop_time`` [s] (``None`` = end of the reference),
-    ``algorithm`` (``gauss-seidel`` | ``jacobi``)."""
+    ``algorithm`` (``gauss-seidel`` | ``jacobi``), ``step_timeout`` [s] (longest FMI call
+    of an isolated FMU before its process is killed; 0 = none)."""
 
     step: float = 1e-3
     stop_time: float | None = None
     algorithm: str = "gauss-seidel"
+    step_timeout: float = 60.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "step", checks.number("master.step", self.step, lower=0.0,
@@ -83,6 +85,8 @@ class MasterSection:
         object.__setattr__(self, "stop_time", checks.number(
             "master.stop_time", self.stop_time, lower=0.0, strict=True, allow_none=True))
         checks.choice("master.algorithm", self.algorithm, ALGORITHMS)
+        object.__setattr__(self, "step_timeout", checks.number(
+            "master.step_timeout", self.step_timeout, lower=0.0))
 
     @classmethod
     def from_table(cls, value: Any) -> MasterSection:
