@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from controller.stabilizer._kernels import estimate_com
 from plant_fmu.kinematics import (
     R_WORLD_FRAME0,
     chain_transforms,
@@ -76,6 +77,13 @@ class ComEstimator:
         """World rotations of the right and left foot from the last :meth:`estimate`."""
         self.feet_vector = np.zeros(3)
         """Left ankle minus right ankle in world axes [m] from the last :meth:`estimate`."""
+        # constants and buffers of the compiled estimate (controller.stabilizer._kernels)
+        self._k_dh = np.array(self._dh)
+        self._k_C = np.ascontiguousarray(C)
+        self._k_frames = self._frames.astype(np.int64)
+        self._k_work = np.zeros((15, 4, 4))
+        self._k_R_feet = np.zeros((2, 3, 3))
+        self._k_R_views = (self._k_R_feet[0], self._k_R_feet[1])
 
     def frames(self, q: NDArray[np.float64]) -> dict[int, NDArray[np.float64]]:
         """Body transforms of :func:`plant_fmu.kinematics.body_frames_from_right_foot` for
@@ -123,7 +131,23 @@ class ComEstimator:
     def estimate(self, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
                  ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
                  weights: tuple[float, float]) -> NDArray[np.float64]:
-        """World CoM estimate [m].
+        """World CoM estimate [m]: :meth:`estimate_numpy` compiled (same bits, ~1 µs).
+
+        :attr:`R_feet` and :attr:`feet_vector` are overwritten in place by the next call.
+        """
+        if self.feet_vector.base is not None:  # after estimate_numpy: own buffer again
+            self.feet_vector = np.zeros(3)
+        c = estimate_com(q, pelvis_rpy, ankles[0], ankles[1], float(weights[0]),
+                         float(weights[1]), self._k_dh, self._k_C, R_WORLD_FRAME0,
+                         self._k_frames, self._local, self._m, self._m_total, self._k_work,
+                         self._k_R_feet, self.feet_vector)
+        self.R_feet = self._k_R_views
+        return c
+
+    def estimate_numpy(self, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
+                       ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
+                       weights: tuple[float, float]) -> NDArray[np.float64]:
+        """World CoM estimate [m] (the numpy reference of :meth:`estimate`).
 
         Parameters
         ----------

@@ -1,0 +1,53 @@
+"""numba helpers of the compiled kernels (private): ``njit`` with a disk cache, and ``fma``.
+
+The kernels reproduce numpy's arithmetic operation by operation, so that the compiled path
+gives the same bits as the numpy reference it replaces (a walk is chaotic: a difference of
+one unit in the last place of the CoM estimate changes the joint angles by ~0.1 rad after
+12 s). Elementwise numpy arithmetic is IEEE arithmetic, the same in numba (no ``fastmath``,
+so LLVM fuses no multiply-add by itself). The products that numpy hands to OpenBLAS are
+rounded differently: its Haswell kernels (the ones numpy's OpenBLAS selects on this machine)
+accumulate with fused multiply-adds, in an order fixed per routine. :func:`fma` (LLVM's
+``llvm.fma.f64``, one rounding) lets a kernel write the same sums:
+
+- ``A @ B`` (gemm): ``c_ij = fma(a_i2, b_2j, fma(a_i1, b_1j, fma(a_i0, b_0j, 0)))``;
+- ``A @ x`` (gemv, 3 × 3): ``y_i = 0 + fma(a_i2, x_2, fma(a_i0, x_0, a_i1 x_1))``;
+- ``np.dot(u, v)`` (ddot, 2 entries): ``u_0 v_0 + u_1 v_1`` (no fusion);
+- ``np.einsum("nij,nj->ni")`` over 3 entries (numpy's SSE2 loop, two lanes):
+  ``0 + ((0 + p_0 + p_2) + (0 + p_1 + 0))``.
+
+``tests/controller/test_kernels.py`` checks every kernel against its numpy reference bit
+for bit on random inputs.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numba
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
+
+__all__ = ["fma", "njit"]
+
+
+def njit(*args: Any, **kwargs: Any) -> Any:
+    """``numba.njit`` with ``cache=True`` (compiled once per machine, then loaded from
+    ``__pycache__``) and no ``fastmath`` (IEEE results, see the module docstring)."""
+    kwargs.setdefault("cache", True)
+    return numba.njit(*args, **kwargs)
+
+
+@intrinsic
+def fma(typingctx: Any, a: Any, b: Any, c: Any) -> Any:  # noqa: ARG001
+    """``a * b + c`` with one rounding (float64) [same unit as ``c``]."""
+    if not all(x == types.float64 for x in (a, b, c)):
+        return None
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:  # noqa: ARG001
+        d = ir.DoubleType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [d], ir.FunctionType(d, [d, d, d]))
+        return builder.call(fn, args)
+
+    return sig, codegen
