@@ -181,3 +181,170 @@ def reanchor_ik(hip: NDArray[np.float64], hip_shift: NDArray[np.float64],
         x = x if (math.isnan(x) or x < max_delta) else max_delta
         delta[j] = x
     return 0
+
+
+@njit
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one float (NaN-propagating max, then min)."""
+    x = x if (math.isnan(x) or x > lo) else lo
+    return x if (math.isnan(x) or x < hi) else hi
+
+
+# Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch).
+# tab (N, T_WIDTH): one row per reference sample
+T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM = 0, 10, 20, 30, 33, 36, 39, 41, 43
+T_STANCE, T_Q_IK, T_WIDTH = 45, 47, 57
+# cf: float constants (parameters P_*, signs, geometry, the estimator's model)
+P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS = range(8)
+P_MAX_OFFSET, P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT = 8, 9, 10, 11, 12, 16
+P_L2, P_L3, P_MAX_IK, P_REANCHOR, P_STAIRS = 17, 18, 19, 20, 21
+C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C, C_R0, C_LOCAL, C_M, C_M_TOTAL = (
+    22, 34, 37, 47, 57, 87, 186, 195, 216, 223)
+C_WIDTH = 224
+# ci: int constants: ankle and hip joint indices (2, 2, 2), the estimator's frames (7,)
+I_IDX, I_FRAMES, I_WIDTH = 0, 8, 15
+# st: state (views of it are the Stabilizer's and the estimator's attributes)
+S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA = 0, 4, 8, 12, 14, 16
+S_DCOM, S_C_LAST, S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_WIDTH = 26, 29, 32, 33, 36, 54
+
+
+@njit
+def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
+                    F_r: float, F_l: float, cop_r: NDArray[np.float64],
+                    cop_l: NDArray[np.float64], tab: NDArray[np.float64],
+                    cf: NDArray[np.float64], ci: NDArray[np.int64], st: NDArray[np.float64],
+                    work: NDArray[np.float64]) -> tuple:
+    """One enabled step of :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
+    at reference sample ``k`` (same operations in the same order: the same bits).
+
+    Measured: ``q`` (10,) [rad], ``rpy`` (3,) [rad], foot loads ``F_r``, ``F_l`` [N], CoPs
+    (2,) [m]. ``tab`` (N, T_WIDTH): the reference per sample (``T_*`` columns); ``cf``,
+    ``ci``: constants (``P_*``, ``C_*``, ``I_*``); ``st`` (S_WIDTH,): the state, updated in
+    place (``S_*``); ``work`` (15, 4, 4): scratch of :func:`estimate_com`.
+
+    Returns ``(q_ref, dq_ref, ddq_ref, com, zmp_target)``, new arrays [rad, rad/s, rad/s²,
+    m, m].
+    """
+    prm = cf
+    row = tab[k]
+    signs = cf[C_SIGNS:C_SIGNS + 12].reshape((3, 2, 2))
+    idx = ci[I_IDX:I_IDX + 8].reshape((2, 2, 2))
+    offset = st[S_OFFSET:S_OFFSET + 4].reshape((2, 2))
+    hip_offset = st[S_HIP_OFFSET:S_HIP_OFFSET + 4].reshape((2, 2))
+    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
+    hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
+    ik_delta = st[S_IK_DELTA:S_IK_DELTA + 10]
+    dcom = st[S_DCOM:S_DCOM + 3]
+    feet_vector = st[S_FEET_VECTOR:S_FEET_VECTOR + 3]
+    R_feet = st[S_R_FEET:S_R_FEET + 18].reshape((2, 3, 3))
+    plan_r = row[T_PLAN_R:T_PLAN_R + 3]
+    plan_l = row[T_PLAN_L:T_PLAN_L + 3]
+    dt = prm[P_DT]
+    f_min = prm[P_F_MIN]
+    q_ref = row[T_Q:T_Q + 10].copy()
+    dq_ref = row[T_DQ:T_DQ + 10].copy()
+    ddq_ref = row[T_DDQ:T_DDQ + 10].copy()
+    ank = np.empty((2, 3))
+    for i in range(2):
+        ank[0, i] = plan_r[i] + sh[0, i]
+        ank[1, i] = plan_l[i] + sh[1, i]
+    ank[0, 2] = plan_r[2] + 0.0
+    ank[1, 2] = plan_l[2] + 0.0
+    c = estimate_com(q, rpy, ank[0], ank[1], F_r, F_l, cf[C_DH:C_DH + 30].reshape((10, 3)),
+                     cf[C_C:C_C + 99].reshape((11, 3, 3)), cf[C_R0:C_R0 + 9].reshape((3, 3)),
+                     ci[I_FRAMES:I_FRAMES + 7], cf[C_LOCAL:C_LOCAL + 21].reshape((7, 3)),
+                     cf[C_M:C_M + 7], cf[C_M_TOTAL], work, R_feet, feet_vector)
+    F = (F_r, F_l)
+    if prm[P_REANCHOR] != 0.0:  # Stabilizer._reanchor
+        ld = (F_r > f_min, F_l > f_min)
+        for f in range(2):
+            if ld[f] and st[S_LOADED + f] == 0.0 and ld[1 - f]:
+                for i in range(2):
+                    err = feet_vector[i] - (ank[1, i] - ank[0, i])
+                    sh[f, i] += err if f == 1 else -err
+        stairs = prm[P_STAIRS] != 0.0
+        for f in range(2):
+            if row[T_STANCE + f] == 0.0 and not ld[f]:
+                t0 = 0.0 if stairs else sh[1 - f, 0]
+                t1 = 0.0 if stairs else sh[1 - f, 1]
+                sh[f, 0] += (t0 - sh[f, 0]) * dt / prm[P_T_REANCHOR]
+                sh[f, 1] += (t1 - sh[f, 1]) * dt / prm[P_T_REANCHOR]
+        mr = prm[P_MAX_REANCHOR]
+        for f in range(2):
+            for i in range(2):
+                sh[f, i] = _clip(sh[f, i], -mr, mr)
+        st[S_LOADED] = 1.0 if ld[0] else 0.0
+        st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
+        d0 = plan_l[0] - plan_r[0]
+        d1 = plan_l[1] - plan_r[1]
+        zr = row[T_ZMP:T_ZMP + 2]
+        num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
+        dd = d0 * d0 + d1 * d1
+        w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)
+        hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
+        hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
+        if sh[0, 0] != 0.0 or sh[0, 1] != 0.0 or sh[1, 0] != 0.0 or sh[1, 1] != 0.0:
+            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, cf[C_HALF:C_HALF + 3], plan_r,
+                        plan_l, sh, prm[P_L2], prm[P_L3], row[T_Q_IK:T_Q_IK + 10],
+                        prm[P_MAX_IK], ik_delta)
+            for j in range(10):
+                q_ref[j] = q_ref[j] + ik_delta[j]
+        for i in range(2):
+            ank[0, i] = plan_r[i] + sh[0, i]
+            ank[1, i] = plan_l[i] + sh[1, i]
+    if st[S_HAS_C_LAST] != 0.0:
+        a = dt / (prm[P_T_VEL] + dt)
+        for i in range(3):
+            dcom[i] += a * ((c[i] - st[S_C_LAST + i]) / dt - dcom[i])
+    st[S_C_LAST:S_C_LAST + 3] = c
+    st[S_HAS_C_LAST] = 1.0
+    zmp_ref = np.empty(2)
+    p = np.empty(2)
+    for i in range(2):
+        zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
+        p[i] = (zmp_ref[i] + prm[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
+                + prm[P_K2] * (dcom[i] - row[T_DCOM + i]))
+    rate = np.zeros((2, 2))
+    for f in range(2):
+        if F[f] > f_min:
+            cop = cop_r if f == 0 else cop_l
+            want0 = (ank[f, 0] + prm[P_C_OFF]) + (p[0] - zmp_ref[0])
+            want1 = ank[f, 1] + (p[1] - zmp_ref[1])
+            tg0 = ank[f, 0] + _clip(want0 - ank[f, 0], prm[P_BOX], prm[P_BOX + 1])
+            tg1 = ank[f, 1] + _clip(want1 - ank[f, 1], prm[P_BOX + 2], prm[P_BOX + 3])
+            rate[f, 0] = signs[0, f, 0] * prm[P_K_ANKLE] * F[f] * (cop[0] - tg0)
+            rate[f, 1] = signs[0, f, 1] * prm[P_K_ANKLE] * F[f] * (cop[1] - tg1)
+            rate[f, 0] -= offset[f, 0] / prm[P_T_ANKLE]
+            rate[f, 1] -= offset[f, 1] / prm[P_T_ANKLE]
+        elif prm[P_T_LEVEL] > 0.0:  # unloaded: keep the sole parallel to the ground
+            R = R_feet[f]
+            tilt0 = math.asin(-_clip(R[2, 0], -1.0, 1.0))
+            tilt1 = math.atan2(R[2, 1], R[2, 2])
+            rate[f, 0] = signs[1, f, 0] * tilt0 / prm[P_T_LEVEL]
+            rate[f, 1] = signs[1, f, 1] * tilt1 / prm[P_T_LEVEL]
+        else:
+            rate[f, 0] -= offset[f, 0] / prm[P_T_ANKLE]
+            rate[f, 1] -= offset[f, 1] / prm[P_T_ANKLE]
+    mo = prm[P_MAX_OFFSET]
+    for f in range(2):
+        for i in range(2):
+            new = _clip(offset[f, i] + dt * rate[f, i], -mo, mo)
+            r = (new - offset[f, i]) / dt
+            offset[f, i] = new
+            q_ref[idx[0, f, i]] += new
+            dq_ref[idx[0, f, i]] += r
+    tilt = (rpy[1], rpy[0])  # pelvis (pitch, roll) [rad]
+    for f in range(2):
+        for i in range(2):
+            if prm[P_T_PELVIS] > 0.0 and F[f] > f_min:
+                hr = signs[2, f, i] * tilt[i] / prm[P_T_PELVIS]
+            else:
+                hr = -hip_offset[f, i] / prm[P_T_ANKLE]
+            new = _clip(hip_offset[f, i] + dt * hr, -mo, mo)
+            hr = (new - hip_offset[f, i]) / dt
+            hip_offset[f, i] = new
+            q_ref[idx[1, f, i]] += new
+            dq_ref[idx[1, f, i]] += hr
+    for j in range(10):
+        q_ref[j] = _clip(q_ref[j], cf[C_Q_LO + j], cf[C_Q_HI + j])
+    return q_ref, dq_ref, ddq_ref, c, p

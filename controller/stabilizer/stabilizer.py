@@ -32,7 +32,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from controller.stabilizer._kernels import reanchor_ik
+from controller.errors import PlanningError
+from controller.stabilizer._fast import FastStep
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.reference import WalkingReference
@@ -99,7 +100,7 @@ class Stabilizer:
         self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
                             plan.ankle_right, plan.ankle_left)
         self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
-        self._l2, self._l3 = float(params.l_2), float(params.l_3)
+        self._fast = FastStep(self, ANKLE_SIGN, LEVEL_SIGN, HIP_SIGN, MAX_IK_DELTA)
         self.reset()
 
     def reset(self) -> None:
@@ -114,11 +115,22 @@ class Stabilizer:
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
         self._c_last: NDArray[np.float64] | None = None
+        self._fast.pull()
 
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
              F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Joint references for sample ``k``.
+        """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same bits
+        (:mod:`controller.stabilizer._fast`); arguments and results as there. The state
+        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``dcom``) are
+        updated in place."""
+        return self._fast.step(k, q, pelvis_rpy, F_z, cop)
+
+    def step_numpy(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
+                   F_z: tuple[float, float],
+                   cop: tuple[NDArray[np.float64], NDArray[np.float64]]
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Joint references for sample ``k`` (numpy reference of :meth:`step`).
 
         Parameters
         ----------
@@ -144,7 +156,7 @@ class Stabilizer:
         plan_ankles = (self._ankles[0][k], self._ankles[1][k])
         sh = self.foot_shift
         ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
-        c = self._est.estimate(q, pelvis_rpy, ankles, F_z)
+        c = self._est.estimate_numpy(q, pelvis_rpy, ankles, F_z)
         if cfg.reanchor:
             q_ref = self._reanchor(k, F_z, ankles, q_ref)
             ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
@@ -212,6 +224,7 @@ class Stabilizer:
         feet, weighted by where the ZMP reference lies between them. The joint reference
         gets the difference of the leg IK (Eq. 2-3) with and without the shifts.
         """
+        from controller.gait.kinematics import leg_ik
         cfg, dt, r = self.config, self.dt, self.ref
         sh = self.foot_shift
         loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
@@ -237,10 +250,14 @@ class Stabilizer:
         self.hip_shift = (1.0 - w) * sh[0] + w * sh[1]
         if not np.any(sh):
             return q_ref
-        # leg_ik of the shifted hip and feet minus the unshifted one, clipped to
-        # ±MAX_IK_DELTA per joint (near a stretched knee the IK is steep), compiled; a
-        # shifted foot out of reach keeps the last correction
-        reanchor_ik(r.hip[k], self.hip_shift, self._half, r.plan.ankle_right[k],
-                    r.plan.ankle_left[k], sh, self._l2, self._l3, self._q_ik[k],
-                    MAX_IK_DELTA, self._ik_delta)
+        hip = r.hip[k]
+        a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
+        hs = np.append(self.hip_shift, 0.0)
+        try:
+            q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
+                        a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
+        except PlanningError:  # a shifted foot out of reach: keep the last correction
+            return q_ref + self._ik_delta
+        # near a stretched knee the IK is steep: bound the correction per joint
+        self._ik_delta = np.clip(q1 - self._q_ik[k], -MAX_IK_DELTA, MAX_IK_DELTA)
         return q_ref + self._ik_delta
