@@ -9,12 +9,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controller._checks import check_joint_array
+from controller._law_kernels import G_ROWS
 from controller.config import PIDConfig
 from controller.errors import ControllerError
 
 __all__ = ["Inputs", "LawBase"]
 
 _DT_RTOL = 1e-6  # relative tolerance on the sample spacing t_k - t_{k-1} = dt
+_ND, _F8 = np.ndarray, np.dtype(np.float64)
 
 
 class Inputs:
@@ -47,6 +49,7 @@ class LawBase:
     """
 
     _uses_ddy: bool = False
+    _compiled: bool = False  # the subclass has a compiled _kernel_step
 
     def __init__(self, config: PIDConfig) -> None:
         self.config = config
@@ -56,6 +59,7 @@ class LawBase:
         self._t_last: float | None = None
         self._integral = np.zeros(self.n_joints)  # ∫e dt [rad·s]
         self.u_last: NDArray[np.float64] = np.zeros(self.n_joints)
+        self._G: NDArray[np.float64] | None = None  # gains of the compiled law, built lazily
         self._reset_law()
 
     # ------------------------------------------------------------------ interface
@@ -68,7 +72,30 @@ class LawBase:
 
     def step(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike, y_ref: ArrayLike,
              dy_ref: ArrayLike, ddy_ref: ArrayLike) -> NDArray[np.float64]:
-        """Torque for sample time ``t`` [N·m]; see :class:`controller.JointController`."""
+        """Torque for sample time ``t`` [N·m]; see :class:`controller.JointController`.
+
+        The compiled law (:mod:`controller._law_kernels`, the same bits as
+        :meth:`step_numpy`) when all six inputs are float64 arrays; :meth:`step_numpy`
+        otherwise and whenever an input or the torque is not finite (it raises the error).
+        """
+        if (self._compiled and type(y) is _ND and type(dy) is _ND and type(ddy) is _ND
+                and type(y_ref) is _ND and type(dy_ref) is _ND and type(ddy_ref) is _ND
+                and y.dtype is _F8 and dy.dtype is _F8 and ddy.dtype is _F8
+                and y_ref.dtype is _F8 and dy_ref.dtype is _F8 and ddy_ref.dtype is _F8):
+            tf = self._check_time(t)
+            if self._G is None:
+                self._G = self._gain_matrix()
+            u = self._kernel_step(y, dy, ddy, y_ref, dy_ref, ddy_ref)
+            if u.size:
+                self._t_last = tf
+                self.u_last = u
+                return u.copy()
+        return self.step_numpy(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
+
+    def step_numpy(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike,
+                   y_ref: ArrayLike, dy_ref: ArrayLike, ddy_ref: ArrayLike
+                   ) -> NDArray[np.float64]:
+        """Torque for sample time ``t`` [N·m] (numpy reference of :meth:`step`)."""
         inp = self._check(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
         with np.errstate(over="ignore", invalid="ignore"):  # checked just below
             u = self._law(inp)
@@ -87,8 +114,23 @@ class LawBase:
         return self._integral.copy()
 
     # ------------------------------------------------------------------ helpers
-    def _check(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike,
-               y_ref: ArrayLike, dy_ref: ArrayLike, ddy_ref: ArrayLike) -> Inputs:
+    def _gain_matrix(self) -> NDArray[np.float64]:
+        """Gains ``G`` (8, n) of the compiled law (rows ``_law_kernels.G_ROWS``)."""
+        G = np.zeros((8, self.n_joints))
+        for i, name in enumerate(G_ROWS):
+            v = getattr(self, f"_{name}", None)
+            if v is not None:
+                G[i] = v
+        return G
+
+    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
+                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
+                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
+                     ) -> NDArray[np.float64]:  # pragma: no cover - set when _compiled
+        raise NotImplementedError
+
+    def _check_time(self, t: float) -> float:
+        """``t`` as a float [s], checked against the previous sample (see :meth:`_check`)."""
         try:
             tf = float(t)
         except (TypeError, ValueError) as exc:
@@ -103,6 +145,11 @@ class LawBase:
             if abs(h - self.dt) > _DT_RTOL * self.dt:
                 raise ControllerError(f"time advanced by {h:.9g} s, the configured sample "
                                       f"period is dt = {self.dt:.9g} s", time=tf)
+        return tf
+
+    def _check(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike,
+               y_ref: ArrayLike, dy_ref: ArrayLike, ddy_ref: ArrayLike) -> Inputs:
+        tf = self._check_time(t)
         n = self.n_joints
         names = ("y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
         arrs = []

@@ -7,6 +7,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from controller._base import Inputs, LawBase
 from controller._checks import check_joint_array
+from controller._law_kernels import pid_step
 from controller.config import PIDConfig
 from controller.errors import ControllerError
 
@@ -32,6 +33,7 @@ class PIDController(LawBase):
     """
 
     _uses_ddy = False
+    _compiled = True
 
     def __init__(self, config: PIDConfig) -> None:
         self._Kp = np.asarray(config.Kp, dtype=float)
@@ -57,6 +59,7 @@ class PIDController(LawBase):
         self._Kp = k * np.asarray(cfg.Kp, dtype=float)
         self._Ki = k * np.asarray(cfg.Ki, dtype=float)
         self._Kd = k * np.asarray(cfg.Kd, dtype=float)
+        self._G = None  # the compiled law's gains: rebuilt at the next step
         nz = self._Ki > 0.0
         self._integral = np.where(nz, self._integral * Ki_old / np.where(nz, self._Ki, 1.0),
                                   self._integral)
@@ -65,6 +68,12 @@ class PIDController(LawBase):
     def gains(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Current torque gains ``(Kp, Ki, Kd)`` [N·m/rad, N·m/(rad·s), N·m·s/rad] (copies)."""
         return self._Kp.copy(), self._Ki.copy(), self._Kd.copy()
+
+    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
+                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
+                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
+                     ) -> NDArray[np.float64]:
+        return pid_step(y, dy, ddy, y_ref, dy_ref, ddy_ref, self._G, self.dt, self._integral)
 
     def _law(self, inp: Inputs) -> NDArray[np.float64]:
         e, de = inp.e, inp.de

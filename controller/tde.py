@@ -17,8 +17,6 @@ as the first one. With ``estimate_ddy`` the acceleration is the backward differe
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -50,8 +48,13 @@ class TimeDelayEstimator:
 
     def reset(self) -> None:
         """Empty the delay line."""
-        self._acc: deque[NDArray[np.float64]] = deque(maxlen=self.eps_steps)
-        self._tau: deque[NDArray[np.float64]] = deque(maxlen=self.eps_steps)
+        m, n = self.eps_steps, self.alpha.shape[0] if self.alpha.ndim else 1
+        # ring buffers of the last m accelerations / applied torques; meta = [index of the
+        # oldest acceleration, index of the oldest torque, 1 once filled] (shared with the
+        # compiled laws, controller._law_kernels)
+        self.acc_line = np.zeros((m, n))
+        self.tau_line = np.zeros((m, n))
+        self.meta = np.zeros(3, dtype=np.int64)
         self._dy_last: NDArray[np.float64] | None = None
         self.F_hat: NDArray[np.float64] = np.zeros(self.alpha.shape)
         self.acc: NDArray[np.float64] = np.zeros(self.alpha.shape)
@@ -73,17 +76,21 @@ class TimeDelayEstimator:
             self._dy_last = dy.copy()
         else:
             acc = ddy.copy()
-        if not self._acc:  # first sample: fill the line
-            for _ in range(self.eps_steps):
-                self._acc.append(acc)
-                self._tau.append(np.zeros_like(acc))
-        else:
-            self._acc.append(acc)
-        # _acc[0] = a_{k-m+1}; _tau[0] = u_{k-m}
+        meta = self.meta
+        if not meta[2]:  # first sample: fill the line
+            self.acc_line[:] = acc
+            self.tau_line[:] = 0.0
+            meta[2] = 1
+        else:  # overwrite the oldest
+            self.acc_line[meta[0]] = acc
+            meta[0] = (meta[0] + 1) % self.eps_steps
+        # oldest entries: a_{k-m+1} and u_{k-m}
         self.acc = acc
-        self.F_hat = self._acc[0] - self.alpha * self._tau[0]
+        self.F_hat = self.acc_line[meta[0]] - self.alpha * self.tau_line[meta[1]]
         return self.F_hat
 
     def record(self, u_applied: NDArray[np.float64]) -> None:
         """Store the torque actually applied at this sample [N·m] (after saturation)."""
-        self._tau.append(np.array(u_applied, dtype=float))
+        meta = self.meta
+        self.tau_line[meta[1]] = u_applied
+        meta[1] = (meta[1] + 1) % self.eps_steps

@@ -6,6 +6,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controller._base import Inputs
+from controller._law_kernels import tde_ipidesmc_step
 from controller.config import TDEiPIDESMCConfig
 from controller.tde_law import TDELawBase
 
@@ -63,6 +64,15 @@ class TDEiPIDESMCController(TDELawBase):
     def _reset_law(self) -> None:
         super()._reset_law()
         self.s = np.zeros(self.n_joints)
+
+    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
+                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
+                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
+                     ) -> NDArray[np.float64]:
+        d = self._tde
+        return tde_ipidesmc_step(y, dy, ddy, y_ref, dy_ref, ddy_ref, self._G, self.dt,
+                                 self._integral, d.acc_line, d.tau_line, d.meta, d.F_hat,
+                                 d.acc, self.s)
 
     def _law(self, inp: Inputs) -> NDArray[np.float64]:
         e, de = inp.e, inp.de

@@ -33,6 +33,7 @@ class TDELawBase(LawBase):
         self._tde = TimeDelayEstimator(self._alpha, config.eps_steps, config.dt,
                                        config.estimate_ddy)
         self._uses_ddy = not config.estimate_ddy
+        self._compiled = not config.estimate_ddy  # the kernels read the measured ddy
         super().__init__(config)
 
     @property
@@ -55,6 +56,7 @@ class TDELawBase(LawBase):
                                   time=t, joint=j + 1)
         self._alpha = a.copy()
         self._tde.alpha = self._alpha
+        self._G = None  # the compiled law's gains: rebuilt at the next step
 
     @property
     def alpha(self) -> NDArray[np.float64]:
