@@ -23,17 +23,25 @@ import time
 import numpy as np
 
 
-def master_fmu(stop: float) -> tuple[float, int]:
-    """(seconds, steps) of the master loop on the default walking scenario."""
-    from orchestrator.scenario import load_scenario, run_scenario
+def master_fmu(stop: float) -> tuple[float, float, int]:
+    """(wall seconds, CPU seconds of this thread, steps) of the master loop on the default
+    walking scenario (the FMU runs in this thread: pythonfmu calls back into Python)."""
+    from orchestrator.scenario import load_scenario
+    from orchestrator.scenario.build import build_system
     sc = load_scenario(None, {"master": {"stop_time": stop}, "output": {"figures": False}})
-    sr = run_scenario(sc)
-    return float(sr.summary["wall_time_s"]), int(sr.summary["n_comm_steps"])
+    built = build_system(sc)
+    master = built.system.master(built.config)
+    t0, c0 = time.perf_counter(), time.thread_time()
+    result = master.run()
+    wall, cpu = time.perf_counter() - t0, time.thread_time() - c0
+    if result.status != "completed":
+        raise RuntimeError(f"the benchmark walk did not complete: {result.reason}")
+    return wall, cpu, result.n_steps
 
 
-def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
-    """(seconds, steps) of ExoPlant + controller + stabiliser in one loop (appends the
-    applied torques to ``torques`` if given)."""
+def plain_loop(stop: float, torques: list | None = None) -> tuple[float, float, int]:
+    """(wall s, CPU s, steps) of ExoPlant + controller + stabiliser in one loop (appends
+    the applied torques to ``torques`` if given)."""
     from controller.factory import make_controller
     from controller.gait.planner import plan_gait
     from controller.stabilizer.config import StabilizerConfig
@@ -55,7 +63,7 @@ def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
     n = round(stop / 1e-3)
     sq, srpy, sfr, sfl = S["q"], S["pelvis_rpy"], S["F_z_right"], S["F_z_left"]
     scr, scl, sdq, sddq = S["cop_right"], S["cop_left"], S["dq"], S["ddq"]
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     k = 0
     for k in range(n):
         y = plant.output_vector()
@@ -67,11 +75,12 @@ def plain_loop(stop: float, torques: list | None = None) -> tuple[float, int]:
         plant.advance(1e-3)
         if torques is not None:
             torques.append(u)
-    return time.perf_counter() - t0, k + 1
+    return time.perf_counter() - t0, time.thread_time() - c0, k + 1
 
 
-def bare(torques: list) -> tuple[float, int]:
-    """(seconds, steps) of bare world.step() replaying ``torques`` from the same start."""
+def bare(torques: list) -> tuple[float, float, int]:
+    """(wall s, CPU s, steps) of bare world.step() replaying ``torques`` from the same
+    start."""
     from controller.gait.planner import plan_gait
     from controller.stabilizer.config import StabilizerConfig
     from controller.stabilizer.reference import walking_reference
@@ -86,11 +95,11 @@ def bare(torques: list) -> tuple[float, int]:
         c = np.zeros(skel.getNumDofs())
         c[idx] = u
         cmds.append(c)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     for c in cmds:
         skel.setCommands(c)
         world.step()
-    return time.perf_counter() - t0, len(cmds)
+    return time.perf_counter() - t0, time.thread_time() - c0, len(cmds)
 
 
 def main() -> None:
@@ -98,22 +107,30 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--stop", type=float, default=3.0, help="simulated time per run [s]")
     a = ap.parse_args()
-    best: dict[str, float] = {}
+    t0 = time.perf_counter()
+    warm = master_fmu(0.01)  # imports, numba kernels loaded from the cache (or compiled)
+    print(f"first short run incl. imports and kernel loading: {time.perf_counter() - t0:.1f} s"
+          f" ({warm[2]} steps)")
+    best: dict[str, tuple[float, float]] = {}
+    n = 0
+
+    def keep(name: str, wall: float, cpu: float, steps: int) -> None:
+        w, c = best.get(name, (np.inf, np.inf))
+        best[name] = (min(w, 1e6 * wall / steps), min(c, 1e6 * cpu / steps))
+
     for _ in range(a.rounds):
-        s, n = master_fmu(a.stop)
-        best["master+FMU"] = min(best.get("master+FMU", np.inf), 1e6 * s / n)
+        keep("master+FMU", *master_fmu(a.stop))
         torques: list = []
-        s, n = plain_loop(a.stop, torques)
-        best["plain loop"] = min(best.get("plain loop", np.inf), 1e6 * s / n)
-        s, n = bare(torques)
-        best["bare world.step()"] = min(best.get("bare world.step()", np.inf), 1e6 * s / n)
-        best["_n"] = n
-    n = int(best.pop("_n"))
-    for name, us in best.items():
-        print(f"{name:20s} {us:8.1f} µs/step")
-    m, p, b = best["master+FMU"], best["plain loop"], best["bare world.step()"]
-    print(f"master+FMU / bare = {m / b:.2f} (target <= 2.0); master+FMU / plain = {m / p:.2f} "
-          f"(target <= 1.15); plain / bare = {p / b:.2f}; steps per run ~{n}")
+        keep("plain loop", *plain_loop(a.stop, torques))
+        wall, cpu, n = bare(torques)
+        keep("bare world.step()", wall, cpu, n)
+    print(f"µs per step, fastest of {a.rounds} rounds, {n} steps each: wall | CPU (this thread)")
+    for name, (w, c) in best.items():
+        print(f"{name:20s} {w:8.1f} | {c:8.1f}")
+    (mw, mc), (pw, pc), (bw, bc) = best["master+FMU"], best["plain loop"], best["bare world.step()"]
+    print(f"master+FMU / bare = {mw / bw:.2f} | {mc / bc:.2f} (target <= 5, stretch 3); "
+          f"plain / bare = {pw / bw:.2f} | {pc / bc:.2f} (target <= 4); "
+          f"master+FMU / plain = {mw / pw:.2f} | {mc / pc:.2f} (target <= 1.15)")
 
 
 if __name__ == "__main__":

@@ -80,8 +80,8 @@ class LawBase:
         """
         if (self._compiled and type(y) is _ND and type(dy) is _ND and type(ddy) is _ND
                 and type(y_ref) is _ND and type(dy_ref) is _ND and type(ddy_ref) is _ND
-                and y.dtype is _F8 and dy.dtype is _F8 and ddy.dtype is _F8
-                and y_ref.dtype is _F8 and dy_ref.dtype is _F8 and ddy_ref.dtype is _F8):
+                and y.dtype == _F8 and dy.dtype == _F8 and ddy.dtype == _F8
+                and y_ref.dtype == _F8 and dy_ref.dtype == _F8 and ddy_ref.dtype == _F8):
             tf = self._check_time(t)
             if self._G is None:
                 self._G = self._gain_matrix()
