@@ -85,6 +85,7 @@ _VR_STR = _VR_INT + 1
 _PARAM_SLICE = slice(_VR_PARAM, _VR_PARAM + len(REAL_PARAMETERS))
 _OUTPUT_VRS = list(range(N_REAL_OUTPUTS))
 _INPUT_VRS = list(range(_VR_TAU, _VR_PARAM))
+_TAU_VRS = list(range(_VR_TAU, _VR_FEXT))
 _BOOL_VRS = list(range(_VR_BOOL, _VR_BOOL + _N_BOOL))
 
 
@@ -220,6 +221,10 @@ class ExoPlantSlave(Fmi2Slave):
     def set_real(self, vrs: list[int], values: list[float]) -> None:
         if vrs == _INPUT_VRS:  # the common request: all inputs
             self._real[_VR_TAU:_VR_PARAM] = values
+            self._inputs_dirty = True
+            return
+        if vrs == _TAU_VRS:  # the other common one: the torques alone (F_ext unconnected)
+            self._real[_VR_TAU:_VR_FEXT] = values
             self._inputs_dirty = True
             return
         if not vrs:
