@@ -74,6 +74,7 @@ class FastStep:
         self.ci = ci
         self.st = np.zeros(K.S_WIDTH)
         self.work = np.zeros((15, 4, 4))
+        self.out = np.zeros(K.O_WIDTH)
         self._last = n - 1
 
     def _view(self, start: int, shape: tuple[int, ...]) -> NDArray[np.float64]:
@@ -116,13 +117,15 @@ class FastStep:
                     row[K.T_DDQ:K.T_DDQ + 10].copy())
         if s.offset.base is not self.st or s.foot_shift.base is not self.st:
             self.pull()  # the state attributes were replaced (step_numpy, a caller)
-        q_ref, dq_ref, ddq_ref, c, p = K.stabilizer_step(
-            k, _f64(q), _f64(pelvis_rpy), float(F_z[0]), float(F_z[1]), _f64(cop[0]),
-            _f64(cop[1]), self.tab, self.cf, self.ci, self.st, self.work)
-        s.com = s._c_last = c
-        s.zmp_target = p
+        out = self.out
+        K.stabilizer_step(k, _f64(q), _f64(pelvis_rpy), float(F_z[0]), float(F_z[1]),
+                          _f64(cop[0]), _f64(cop[1]), self.tab, self.cf, self.ci, self.st,
+                          self.work, out)
+        s.com = s._c_last = out[K.O_COM:K.O_COM + 3].copy()
+        s.zmp_target = out[K.O_ZMP_TARGET:K.O_ZMP_TARGET + 2].copy()
         s._loaded = self.st[K.S_LOADED:K.S_LOADED + 2] != 0.0
-        return q_ref, dq_ref, ddq_ref
+        return (out[K.O_Q_REF:K.O_Q_REF + 10].copy(), out[K.O_DQ_REF:K.O_DQ_REF + 10].copy(),
+                out[K.O_DDQ_REF:K.O_DDQ_REF + 10].copy())
 
 
 def _f64(a: object) -> NDArray[np.float64]:

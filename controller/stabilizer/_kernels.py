@@ -206,6 +206,8 @@ I_IDX, I_FRAMES, I_WIDTH = 0, 8, 15
 # st: state (views of it are the Stabilizer's and the estimator's attributes)
 S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA = 0, 4, 8, 12, 14, 16
 S_DCOM, S_C_LAST, S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_WIDTH = 26, 29, 32, 33, 36, 54
+# out: the step's results
+O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET, O_WIDTH = 0, 10, 20, 30, 33, 35
 
 
 @njit
@@ -213,7 +215,7 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                     F_r: float, F_l: float, cop_r: NDArray[np.float64],
                     cop_l: NDArray[np.float64], tab: NDArray[np.float64],
                     cf: NDArray[np.float64], ci: NDArray[np.int64], st: NDArray[np.float64],
-                    work: NDArray[np.float64]) -> tuple:
+                    work: NDArray[np.float64], out: NDArray[np.float64]) -> None:
     """One enabled step of :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
     at reference sample ``k`` (same operations in the same order: the same bits).
 
@@ -222,8 +224,9 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
     ``ci``: constants (``P_*``, ``C_*``, ``I_*``); ``st`` (S_WIDTH,): the state, updated in
     place (``S_*``); ``work`` (15, 4, 4): scratch of :func:`estimate_com`.
 
-    Returns ``(q_ref, dq_ref, ddq_ref, com, zmp_target)``, new arrays [rad, rad/s, rad/s²,
-    m, m].
+    Writes ``out`` (O_WIDTH,): ``q_ref``, ``dq_ref``, ``ddq_ref`` (10,) [rad, rad/s, rad/s²],
+    the CoM estimate (3,) [m] and the ZMP target (2,) [m] (``O_*`` offsets; filling
+    preallocated memory is cheaper than returning new arrays to Python).
     """
     prm = cf
     row = tab[k]
@@ -241,9 +244,11 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
     plan_l = row[T_PLAN_L:T_PLAN_L + 3]
     dt = prm[P_DT]
     f_min = prm[P_F_MIN]
-    q_ref = row[T_Q:T_Q + 10].copy()
-    dq_ref = row[T_DQ:T_DQ + 10].copy()
-    ddq_ref = row[T_DDQ:T_DDQ + 10].copy()
+    q_ref = out[O_Q_REF:O_Q_REF + 10]
+    dq_ref = out[O_DQ_REF:O_DQ_REF + 10]
+    q_ref[:] = row[T_Q:T_Q + 10]
+    dq_ref[:] = row[T_DQ:T_DQ + 10]
+    out[O_DDQ_REF:O_DDQ_REF + 10] = row[T_DDQ:T_DDQ + 10]
     ank = np.empty((2, 3))
     for i in range(2):
         ank[0, i] = plan_r[i] + sh[0, i]
@@ -298,8 +303,9 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
             dcom[i] += a * ((c[i] - st[S_C_LAST + i]) / dt - dcom[i])
     st[S_C_LAST:S_C_LAST + 3] = c
     st[S_HAS_C_LAST] = 1.0
+    out[O_COM:O_COM + 3] = c
     zmp_ref = np.empty(2)
-    p = np.empty(2)
+    p = out[O_ZMP_TARGET:O_ZMP_TARGET + 2]
     for i in range(2):
         zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
         p[i] = (zmp_ref[i] + prm[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
@@ -347,4 +353,3 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
             dq_ref[idx[1, f, i]] += hr
     for j in range(10):
         q_ref[j] = _clip(q_ref[j], cf[C_Q_LO + j], cf[C_Q_HI + j])
-    return q_ref, dq_ref, ddq_ref, c, p
