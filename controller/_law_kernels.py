@@ -57,7 +57,7 @@ def _max(a: float, b: float) -> float:
     """``np.maximum`` of two floats (NaN-propagating)."""
     if math.isnan(a) or math.isnan(b):
         return math.nan
-    return a if a >= b else b
+    return a if a >= b else b  # noqa: FURB136 - explicit: the kernels spell every comparison
 
 
 @njit
@@ -65,7 +65,7 @@ def _min(a: float, b: float) -> float:
     """``np.minimum`` of two floats (NaN-propagating)."""
     if math.isnan(a) or math.isnan(b):
         return math.nan
-    return a if a <= b else b
+    return a if a <= b else b  # noqa: FURB136 - explicit: the kernels spell every comparison
 
 
 @njit

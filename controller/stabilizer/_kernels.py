@@ -112,8 +112,9 @@ def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
     _gemm(Rp, R_model, Rw, True)
     _gemm(Rw, work[10][:3, :3], R_feet[1], False)
     _gemv3(Rw, a_left[0], a_left[1], a_left[2], feet_vector)
-    wr = 0.0 if 0.0 > w_r else w_r
-    wl = 0.0 if 0.0 > w_l else w_l
+    # Python's max(w, 0.0) in the numpy path: the first argument unless the second is larger
+    wr = 0.0 if 0.0 > w_r else w_r  # noqa: FURB136
+    wl = 0.0 if 0.0 > w_l else w_l  # noqa: FURB136
     if wr + wl <= 0.0:
         wr = wl = 1.0
     est_r = np.empty(3)
@@ -285,7 +286,7 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
         zr = row[T_ZMP:T_ZMP + 2]
         num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
         dd = d0 * d0 + d1 * d1
-        w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)
+        w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (as max)
         hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
         hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
         if sh[0, 0] != 0.0 or sh[0, 1] != 0.0 or sh[1, 0] != 0.0 or sh[1, 1] != 0.0:

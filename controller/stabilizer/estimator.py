@@ -135,8 +135,6 @@ class ComEstimator:
 
         :attr:`R_feet` and :attr:`feet_vector` are overwritten in place by the next call.
         """
-        if self.feet_vector.base is not None:  # after estimate_numpy: own buffer again
-            self.feet_vector = np.zeros(3)
         c = estimate_com(q, pelvis_rpy, ankles[0], ankles[1], float(weights[0]),
                          float(weights[1]), self._k_dh, self._k_C, R_WORLD_FRAME0,
                          self._k_frames, self._local, self._m, self._m_total, self._k_work,
