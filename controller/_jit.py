@@ -33,8 +33,12 @@ __all__ = ["fma", "njit"]
 
 def njit(*args: Any, **kwargs: Any) -> Any:
     """``numba.njit`` with ``cache=True`` (compiled once per machine, then loaded from
-    ``__pycache__``) and no ``fastmath`` (IEEE results, see the module docstring)."""
+    ``__pycache__``), no ``fastmath`` (IEEE results, see the module docstring) and numpy's
+    error model (a float division by zero gives inf/NaN as in numpy, not an exception)."""
+    # numba keys its cache on the text of the file that defines each kernel, not on these
+    # options: after changing them, delete the kernels' *.nbi / *.nbc files in __pycache__
     kwargs.setdefault("cache", True)
+    kwargs.setdefault("error_model", "numpy")
     return numba.njit(*args, **kwargs)
 
 

@@ -12,3 +12,13 @@ def plant_fmu_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
     from plant_fmu.build import build_fmu
 
     return build_fmu(tmp_path_factory.mktemp("fmu"))
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels() -> None:
+    """The controller's numba kernels compiled (or loaded from numba's cache) before any
+    test runs: a cold first call takes a minute or more, far beyond what timing-based tests
+    (a signal sent 1.5 s into a run in a subprocess) allow."""
+    from controller._warmup import warm_up
+
+    warm_up()
