@@ -1,4 +1,4 @@
-"""Compiled kernels of the stabiliser: nominal FK + CoM estimate, one-sample leg IK (private).
+"""Compiled kernels of the stabiliser: CoM estimate, re-anchoring IK, the whole step (private).
 
 Each kernel is the scalar form of a numpy reference kept in the code, written operation by
 operation so that it gives the same bits (:mod:`controller._jit`):
@@ -7,7 +7,10 @@ operation so that it gives the same bits (:mod:`controller._jit`):
   (D-H chain of Eq. 1 from the right ankle, seven segment CoMs, anchoring at the feet);
 - :func:`reanchor_ik` ↔ :func:`controller.gait.kinematics.leg_ik` (Eq. 2-3) for one sample,
   plus the bounded difference to the unshifted reference IK of
-  :meth:`controller.stabilizer.stabilizer.Stabilizer._reanchor`.
+  :meth:`controller.stabilizer.stabilizer.Stabilizer._reanchor`;
+- :func:`stabilizer_step` ↔ :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
+  (both of the above, the ZMP target, the ankle admittance, sole and pelvis levelling, the
+  limits), on packed arguments (:mod:`controller.stabilizer._fast`).
 
 Units: SI (m, rad); shapes in each docstring.
 """
@@ -21,7 +24,7 @@ from numpy.typing import NDArray
 
 from controller._jit import fma, njit
 
-__all__ = ["estimate_com", "reanchor_ik"]
+__all__ = ["estimate_com", "reanchor_ik", "stabilizer_step"]
 
 
 @njit
