@@ -31,6 +31,7 @@ class TDELawBase(LawBase):
         self._tde = TimeDelayEstimator(self._alpha, config.eps_steps, config.dt,
                                        config.estimate_ddy)
         self._uses_ddy = not config.estimate_ddy
+        self._compiled = not config.estimate_ddy  # the kernels read the measured ddy
         super().__init__(config)
 
     @property

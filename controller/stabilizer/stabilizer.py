@@ -34,6 +34,7 @@ from numpy.typing import NDArray
 
 from controller.errors import PlanningError
 from controller.gait.kinematics import leg_ik
+from controller.stabilizer._fast import FastStep
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.reference import WalkingReference
@@ -99,6 +100,7 @@ class Stabilizer:
         self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
                             plan.ankle_right, plan.ankle_left)
         self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
+        self._fast = FastStep(self, ANKLE_SIGN, LEVEL_SIGN, HIP_SIGN, MAX_IK_DELTA)
         self.reset()
 
     def reset(self) -> None:
@@ -113,11 +115,22 @@ class Stabilizer:
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
         self._c_last: NDArray[np.float64] | None = None
+        self._fast.pull()
 
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
              F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Joint references for sample ``k``.
+        """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same bits
+        (:mod:`controller.stabilizer._fast`); arguments and results as there. The state
+        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``dcom``) are
+        updated in place."""
+        return self._fast.step(k, q, pelvis_rpy, F_z, cop)
+
+    def step_numpy(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
+                   F_z: tuple[float, float],
+                   cop: tuple[NDArray[np.float64], NDArray[np.float64]]
+                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """Joint references for sample ``k`` (numpy reference of :meth:`step`).
 
         Parameters
         ----------
@@ -143,7 +156,7 @@ class Stabilizer:
         plan_ankles = (self._ankles[0][k], self._ankles[1][k])
         sh = self.foot_shift
         ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
-        c = self._est.estimate(q, pelvis_rpy, ankles, F_z)
+        c = self._est.estimate_numpy(q, pelvis_rpy, ankles, F_z)
         if cfg.reanchor:
             q_ref = self._reanchor(k, F_z, ankles, q_ref)
             ankles = (plan_ankles[0] + np.append(sh[0], 0.0),

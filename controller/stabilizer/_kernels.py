@@ -1,0 +1,359 @@
+"""Compiled kernels of the stabiliser: CoM estimate, re-anchoring IK, the whole step (private).
+
+Each kernel is the scalar form of a numpy reference kept in the code, written operation by
+operation so that it gives the same bits (:mod:`controller._jit`):
+
+- :func:`estimate_com` ↔ :meth:`controller.stabilizer.estimator.ComEstimator.estimate_numpy`
+  (D-H chain of Eq. 1 from the right ankle, seven segment CoMs, anchoring at the feet);
+- :func:`reanchor_ik` ↔ :func:`controller.gait.kinematics.leg_ik` (Eq. 2-3) for one sample,
+  plus the bounded difference to the unshifted reference IK of
+  :meth:`controller.stabilizer.stabilizer.Stabilizer._reanchor`;
+- :func:`stabilizer_step` ↔ :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
+  (both of the above, the ZMP target, the ankle admittance, sole and pelvis levelling, the
+  limits), on packed arguments (:mod:`controller.stabilizer._fast`).
+
+Units: SI (m, rad); shapes in each docstring.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller._jit import fma, njit
+
+__all__ = ["estimate_com", "reanchor_ik", "stabilizer_step"]
+
+
+@njit
+def _gemm(A: NDArray[np.float64], B: NDArray[np.float64], out: NDArray[np.float64],
+          transpose_b: bool) -> None:
+    """``out = A @ B`` (or ``A @ B.T``) as OpenBLAS's dgemm rounds it (square, n ≤ 4)."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            s = 0.0
+            for k in range(n):
+                s = fma(A[i, k], B[j, k] if transpose_b else B[k, j], s)
+            out[i, j] = s
+
+
+@njit
+def _gemv3(A: NDArray[np.float64], x0: float, x1: float, x2: float,
+           out: NDArray[np.float64]) -> None:
+    """``out = A @ x`` for a 3 × 3 ``A``, as OpenBLAS's dgemv rounds it."""
+    for i in range(3):
+        out[i] = 0.0 + fma(A[i, 2], x2, fma(A[i, 0], x0, A[i, 1] * x1))
+
+
+@njit
+def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
+                 ankle_r: NDArray[np.float64], ankle_l: NDArray[np.float64],
+                 w_r: float, w_l: float, dh: NDArray[np.float64], C: NDArray[np.float64],
+                 R0: NDArray[np.float64], frames: NDArray[np.int64],
+                 local: NDArray[np.float64], m: NDArray[np.float64], m_total: float,
+                 work: NDArray[np.float64], R_feet: NDArray[np.float64],
+                 feet_vector: NDArray[np.float64]) -> NDArray[np.float64]:
+    """World CoM estimate (3,) [m] from ``q`` (10,) [rad], pelvis ``rpy`` (3,) [rad], the
+    resting ankles (3,) [m] and the anchoring weights [N].
+
+    ``dh`` (10, 3): α, a, offset of Table 1; ``C`` (11, 3, 3) D-H frame → body axes; ``R0``
+    (3, 3) frame 0 → world; ``frames`` (7,), ``local`` (7, 3) [m], ``m`` (7,) [kg]: the
+    segments. Writes ``R_feet`` (2, 3, 3) (world rotations of the right and left foot) and
+    ``feet_vector`` (3,) [m]; ``work`` (15, 4, 4) is scratch.
+    """
+    T, A, P, S = work[11], work[12], work[13], work[14]
+    T[:, :] = 0.0
+    for i in range(4):
+        T[i, i] = 1.0
+    for f in range(11):
+        if f > 0:  # T = T · (i-1)T_i, Eq. (1)
+            i = f - 1
+            al, a = dh[i, 0], dh[i, 1]
+            th = q[i] + dh[i, 2]
+            ca, sa, ct, st = math.cos(al), math.sin(al), math.cos(th), math.sin(th)
+            A[0, 0], A[0, 1], A[0, 2], A[0, 3] = ct, -st, 0.0, a
+            A[1, 0], A[1, 1], A[1, 2], A[1, 3] = st * ca, ct * ca, -sa, 0.0
+            A[2, 0], A[2, 1], A[2, 2], A[2, 3] = st * sa, ct * sa, ca, 0.0
+            A[3, 0], A[3, 1], A[3, 2], A[3, 3] = 0.0, 0.0, 0.0, 1.0
+            _gemm(T, A, P, False)
+            T[:, :] = P
+        # body transform of frame f: rotation R0 · R_f · C_f, origin R0 · p_f
+        B = work[f]
+        _gemm(R0, T[:3, :3], S[:3, :3], False)
+        _gemm(S[:3, :3], C[f], B[:3, :3], False)
+        _gemv3(R0, T[0, 3], T[1, 3], T[2, 3], S[3, :3])
+        B[:3, 3] = S[3, :3]
+        B[3, :3] = 0.0
+        B[3, 3] = 1.0
+    # segment CoMs (np.einsum's two-lane sum) and their mass-weighted sum
+    com = np.empty(3)
+    for n in range(frames.shape[0]):
+        Tn = work[frames[n]]
+        for i in range(3):
+            p0 = Tn[i, 0] * local[n, 0]
+            p1 = Tn[i, 1] * local[n, 1]
+            p2 = Tn[i, 2] * local[n, 2]
+            e = 0.0 + (((0.0 + p0) + p2) + ((0.0 + p1) + 0.0))
+            v = m[n] * (Tn[i, 3] + e)
+            com[i] = v if n == 0 else com[i] + v
+    for i in range(3):
+        com[i] = com[i] / m_total
+    a_left = work[10][:3, 3].copy()
+    R_model = work[5][:3, :3]
+    # pelvis attitude: model (right foot flat) -> world
+    roll, pitch, yaw = rpy[0], rpy[1], rpy[2]
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
+                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
+    Rp = S[:3, :3]
+    Rp[0, 0], Rp[0, 1], Rp[0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
+    Rp[1, 0], Rp[1, 1], Rp[1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
+    Rp[2, 0], Rp[2, 1], Rp[2, 2] = -sp, cp * sr, cp * cr
+    Rw = R_feet[0]
+    _gemm(Rp, R_model, Rw, True)
+    _gemm(Rw, work[10][:3, :3], R_feet[1], False)
+    _gemv3(Rw, a_left[0], a_left[1], a_left[2], feet_vector)
+    # Python's max(w, 0.0) in the numpy path: the first argument unless the second is larger
+    wr = 0.0 if 0.0 > w_r else w_r  # noqa: FURB136
+    wl = 0.0 if 0.0 > w_l else w_l  # noqa: FURB136
+    if wr + wl <= 0.0:
+        wr = wl = 1.0
+    est_r = np.empty(3)
+    est_l = np.empty(3)
+    _gemv3(Rw, com[0], com[1], com[2], est_r)
+    _gemv3(Rw, com[0] - a_left[0], com[1] - a_left[1], com[2] - a_left[2], est_l)
+    out = np.empty(3)
+    for i in range(3):
+        out[i] = (wr * (ankle_r[i] + est_r[i]) + wl * (ankle_l[i] + est_l[i])) / (wr + wl)
+    return out
+
+
+@njit
+def _two_link(fwd: float, rho: float, l_a: float, l_b: float) -> float:
+    """Cosine of the knee's deviation angle (as ``controller.gait.kinematics._two_link``);
+    NaN when out of reach."""
+    r2 = fwd * fwd + rho * rho
+    c = (r2 - l_a * l_a - l_b * l_b) / (2.0 * l_a * l_b)
+    if not (c <= 1.0 - 1e-12) or not (c >= -1.0):
+        return math.nan
+    return c
+
+
+@njit
+def reanchor_ik(hip: NDArray[np.float64], hip_shift: NDArray[np.float64],
+                half: NDArray[np.float64], ankle_r: NDArray[np.float64],
+                ankle_l: NDArray[np.float64], shift: NDArray[np.float64], l2: float,
+                l3: float, q_ik: NDArray[np.float64], max_delta: float,
+                delta: NDArray[np.float64]) -> int:
+    """Leg IK (Eq. 2-3, level pelvis, flat feet) of the shifted hip and footprints, minus
+    the unshifted IK ``q_ik`` (10,) [rad], clipped to ± ``max_delta`` [rad] into ``delta``.
+
+    ``hip`` (3,) [m] hip midpoint, ``hip_shift`` (2,) [m], ``half`` (3,) [m] hip midpoint →
+    left hip, ``ankle_r``, ``ankle_l`` (3,) [m] planned ankles, ``shift`` (2, 2) [m] their
+    x, y shifts. Returns 0, or 1 / 2 when the right / left ankle is out of reach (``delta``
+    then unchanged).
+    """
+    hx, hy, hz = hip[0] + hip_shift[0], hip[1] + hip_shift[1], hip[2] + 0.0
+    # d = hip_right - ankle_right, e = ankle_left - hip_left
+    d0 = (hx - half[0]) - (ankle_r[0] + shift[0, 0])
+    d1 = (hy - half[1]) - (ankle_r[1] + shift[0, 1])
+    d2 = (hz - half[2]) - (ankle_r[2] + 0.0)
+    e0 = (ankle_l[0] + shift[1, 0]) - (hx + half[0])
+    e1 = (ankle_l[1] + shift[1, 1]) - (hy + half[1])
+    e2 = (ankle_l[2] + 0.0) - (hz + half[2])
+    q1 = math.atan2(-d1, d2)
+    rho = math.hypot(d1, d2)
+    c3 = _two_link(d0, rho, l3, l2)
+    if math.isnan(c3):
+        return 1
+    q3 = -math.acos(c3)
+    q2 = math.atan2(d0, rho) - math.atan2(l2 * math.sin(q3), l3 + l2 * math.cos(q3))
+    q6 = math.atan2(e1, -e2)
+    rho_l = math.hypot(e1, e2)
+    c8 = _two_link(e0, rho_l, l2, l3)
+    if math.isnan(c8):
+        return 2
+    q8 = math.acos(c8)
+    q7 = -math.atan2(e0, rho_l) - math.atan2(l3 * math.sin(q8), l2 + l3 * math.cos(q8))
+    qs = (q1, q2 - 0.0, q3, -q2 - q3, -q1, q6, q7, q8, -q7 - q8 + 0.0, -q6)
+    for j in range(10):
+        x = qs[j] - q_ik[j]
+        # np.clip: NaN-propagating max, then min
+        x = x if (math.isnan(x) or x > -max_delta) else -max_delta
+        x = x if (math.isnan(x) or x < max_delta) else max_delta
+        delta[j] = x
+    return 0
+
+
+@njit
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one float (NaN-propagating max, then min)."""
+    x = x if (math.isnan(x) or x > lo) else lo
+    return x if (math.isnan(x) or x < hi) else hi
+
+
+# Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch).
+# tab (N, T_WIDTH): one row per reference sample
+T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM = 0, 10, 20, 30, 33, 36, 39, 41, 43
+T_STANCE, T_Q_IK, T_WIDTH = 45, 47, 57
+# cf: float constants (parameters P_*, signs, geometry, the estimator's model)
+P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS = range(8)
+P_MAX_OFFSET, P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT = 8, 9, 10, 11, 12, 16
+P_L2, P_L3, P_MAX_IK, P_REANCHOR, P_STAIRS = 17, 18, 19, 20, 21
+C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C, C_R0, C_LOCAL, C_M, C_M_TOTAL = (
+    22, 34, 37, 47, 57, 87, 186, 195, 216, 223)
+C_WIDTH = 224
+# ci: int constants: ankle and hip joint indices (2, 2, 2), the estimator's frames (7,)
+I_IDX, I_FRAMES, I_WIDTH = 0, 8, 15
+# st: state (views of it are the Stabilizer's and the estimator's attributes)
+S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA = 0, 4, 8, 12, 14, 16
+S_DCOM, S_C_LAST, S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_WIDTH = 26, 29, 32, 33, 36, 54
+# out: the step's results
+O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET, O_WIDTH = 0, 10, 20, 30, 33, 35
+
+
+@njit
+def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
+                    F_r: float, F_l: float, cop_r: NDArray[np.float64],
+                    cop_l: NDArray[np.float64], tab: NDArray[np.float64],
+                    cf: NDArray[np.float64], ci: NDArray[np.int64], st: NDArray[np.float64],
+                    work: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+    """One enabled step of :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
+    at reference sample ``k`` (same operations in the same order: the same bits).
+
+    Measured: ``q`` (10,) [rad], ``rpy`` (3,) [rad], foot loads ``F_r``, ``F_l`` [N], CoPs
+    (2,) [m]. ``tab`` (N, T_WIDTH): the reference per sample (``T_*`` columns); ``cf``,
+    ``ci``: constants (``P_*``, ``C_*``, ``I_*``); ``st`` (S_WIDTH,): the state, updated in
+    place (``S_*``); ``work`` (15, 4, 4): scratch of :func:`estimate_com`.
+
+    Writes ``out`` (O_WIDTH,): ``q_ref``, ``dq_ref``, ``ddq_ref`` (10,) [rad, rad/s, rad/s²],
+    the CoM estimate (3,) [m] and the ZMP target (2,) [m] (``O_*`` offsets; filling
+    preallocated memory is cheaper than returning new arrays to Python).
+    """
+    prm = cf
+    row = tab[k]
+    signs = cf[C_SIGNS:C_SIGNS + 12].reshape((3, 2, 2))
+    idx = ci[I_IDX:I_IDX + 8].reshape((2, 2, 2))
+    offset = st[S_OFFSET:S_OFFSET + 4].reshape((2, 2))
+    hip_offset = st[S_HIP_OFFSET:S_HIP_OFFSET + 4].reshape((2, 2))
+    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
+    hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
+    ik_delta = st[S_IK_DELTA:S_IK_DELTA + 10]
+    dcom = st[S_DCOM:S_DCOM + 3]
+    feet_vector = st[S_FEET_VECTOR:S_FEET_VECTOR + 3]
+    R_feet = st[S_R_FEET:S_R_FEET + 18].reshape((2, 3, 3))
+    plan_r = row[T_PLAN_R:T_PLAN_R + 3]
+    plan_l = row[T_PLAN_L:T_PLAN_L + 3]
+    dt = prm[P_DT]
+    f_min = prm[P_F_MIN]
+    q_ref = out[O_Q_REF:O_Q_REF + 10]
+    dq_ref = out[O_DQ_REF:O_DQ_REF + 10]
+    q_ref[:] = row[T_Q:T_Q + 10]
+    dq_ref[:] = row[T_DQ:T_DQ + 10]
+    out[O_DDQ_REF:O_DDQ_REF + 10] = row[T_DDQ:T_DDQ + 10]
+    ank = np.empty((2, 3))
+    for i in range(2):
+        ank[0, i] = plan_r[i] + sh[0, i]
+        ank[1, i] = plan_l[i] + sh[1, i]
+    ank[0, 2] = plan_r[2] + 0.0
+    ank[1, 2] = plan_l[2] + 0.0
+    c = estimate_com(q, rpy, ank[0], ank[1], F_r, F_l, cf[C_DH:C_DH + 30].reshape((10, 3)),
+                     cf[C_C:C_C + 99].reshape((11, 3, 3)), cf[C_R0:C_R0 + 9].reshape((3, 3)),
+                     ci[I_FRAMES:I_FRAMES + 7], cf[C_LOCAL:C_LOCAL + 21].reshape((7, 3)),
+                     cf[C_M:C_M + 7], cf[C_M_TOTAL], work, R_feet, feet_vector)
+    F = (F_r, F_l)
+    if prm[P_REANCHOR] != 0.0:  # Stabilizer._reanchor
+        ld = (F_r > f_min, F_l > f_min)
+        for f in range(2):
+            if ld[f] and st[S_LOADED + f] == 0.0 and ld[1 - f]:
+                for i in range(2):
+                    err = feet_vector[i] - (ank[1, i] - ank[0, i])
+                    sh[f, i] += err if f == 1 else -err
+        stairs = prm[P_STAIRS] != 0.0
+        for f in range(2):
+            if row[T_STANCE + f] == 0.0 and not ld[f]:
+                t0 = 0.0 if stairs else sh[1 - f, 0]
+                t1 = 0.0 if stairs else sh[1 - f, 1]
+                sh[f, 0] += (t0 - sh[f, 0]) * dt / prm[P_T_REANCHOR]
+                sh[f, 1] += (t1 - sh[f, 1]) * dt / prm[P_T_REANCHOR]
+        mr = prm[P_MAX_REANCHOR]
+        for f in range(2):
+            for i in range(2):
+                sh[f, i] = _clip(sh[f, i], -mr, mr)
+        st[S_LOADED] = 1.0 if ld[0] else 0.0
+        st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
+        d0 = plan_l[0] - plan_r[0]
+        d1 = plan_l[1] - plan_r[1]
+        zr = row[T_ZMP:T_ZMP + 2]
+        num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
+        dd = d0 * d0 + d1 * d1
+        w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (as max)
+        hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
+        hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
+        if sh[0, 0] != 0.0 or sh[0, 1] != 0.0 or sh[1, 0] != 0.0 or sh[1, 1] != 0.0:
+            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, cf[C_HALF:C_HALF + 3], plan_r,
+                        plan_l, sh, prm[P_L2], prm[P_L3], row[T_Q_IK:T_Q_IK + 10],
+                        prm[P_MAX_IK], ik_delta)
+            for j in range(10):
+                q_ref[j] = q_ref[j] + ik_delta[j]
+        for i in range(2):
+            ank[0, i] = plan_r[i] + sh[0, i]
+            ank[1, i] = plan_l[i] + sh[1, i]
+    if st[S_HAS_C_LAST] != 0.0:
+        a = dt / (prm[P_T_VEL] + dt)
+        for i in range(3):
+            dcom[i] += a * ((c[i] - st[S_C_LAST + i]) / dt - dcom[i])
+    st[S_C_LAST:S_C_LAST + 3] = c
+    st[S_HAS_C_LAST] = 1.0
+    out[O_COM:O_COM + 3] = c
+    zmp_ref = np.empty(2)
+    p = out[O_ZMP_TARGET:O_ZMP_TARGET + 2]
+    for i in range(2):
+        zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
+        p[i] = (zmp_ref[i] + prm[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
+                + prm[P_K2] * (dcom[i] - row[T_DCOM + i]))
+    rate = np.zeros((2, 2))
+    for f in range(2):
+        if F[f] > f_min:
+            cop = cop_r if f == 0 else cop_l
+            want0 = (ank[f, 0] + prm[P_C_OFF]) + (p[0] - zmp_ref[0])
+            want1 = ank[f, 1] + (p[1] - zmp_ref[1])
+            tg0 = ank[f, 0] + _clip(want0 - ank[f, 0], prm[P_BOX], prm[P_BOX + 1])
+            tg1 = ank[f, 1] + _clip(want1 - ank[f, 1], prm[P_BOX + 2], prm[P_BOX + 3])
+            rate[f, 0] = signs[0, f, 0] * prm[P_K_ANKLE] * F[f] * (cop[0] - tg0)
+            rate[f, 1] = signs[0, f, 1] * prm[P_K_ANKLE] * F[f] * (cop[1] - tg1)
+            rate[f, 0] -= offset[f, 0] / prm[P_T_ANKLE]
+            rate[f, 1] -= offset[f, 1] / prm[P_T_ANKLE]
+        elif prm[P_T_LEVEL] > 0.0:  # unloaded: keep the sole parallel to the ground
+            R = R_feet[f]
+            tilt0 = math.asin(-_clip(R[2, 0], -1.0, 1.0))
+            tilt1 = math.atan2(R[2, 1], R[2, 2])
+            rate[f, 0] = signs[1, f, 0] * tilt0 / prm[P_T_LEVEL]
+            rate[f, 1] = signs[1, f, 1] * tilt1 / prm[P_T_LEVEL]
+        else:
+            rate[f, 0] -= offset[f, 0] / prm[P_T_ANKLE]
+            rate[f, 1] -= offset[f, 1] / prm[P_T_ANKLE]
+    mo = prm[P_MAX_OFFSET]
+    for f in range(2):
+        for i in range(2):
+            new = _clip(offset[f, i] + dt * rate[f, i], -mo, mo)
+            r = (new - offset[f, i]) / dt
+            offset[f, i] = new
+            q_ref[idx[0, f, i]] += new
+            dq_ref[idx[0, f, i]] += r
+    tilt = (rpy[1], rpy[0])  # pelvis (pitch, roll) [rad]
+    for f in range(2):
+        for i in range(2):
+            if prm[P_T_PELVIS] > 0.0 and F[f] > f_min:
+                hr = signs[2, f, i] * tilt[i] / prm[P_T_PELVIS]
+            else:
+                hr = -hip_offset[f, i] / prm[P_T_ANKLE]
+            new = _clip(hip_offset[f, i] + dt * hr, -mo, mo)
+            hr = (new - hip_offset[f, i]) / dt
+            hip_offset[f, i] = new
+            q_ref[idx[1, f, i]] += new
+            dq_ref[idx[1, f, i]] += hr
+    for j in range(10):
+        q_ref[j] = _clip(q_ref[j], cf[C_Q_LO + j], cf[C_Q_HI + j])
