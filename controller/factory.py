@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +12,7 @@ from numpy.typing import NDArray
 from controller._checks import joint_tuple
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
+from controller.law_tables import law_overrides
 from controller.nominal import min_joint_inertia, tde_coupling_number
 from controller.pid import PIDController
 from controller.protocol import JointController
@@ -77,7 +79,7 @@ def _exo_mbar(section: dict[str, object], ov: dict[str, object],
 
 def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
                 overrides: Mapping[str, object] | None = None,
-                params: ExoParams | None = None
+                params: ExoParams | None = None, tuning: str | Path | None = None
                 ) -> PIDConfig | TDEiPIDConfig | TDEiPIDESMCConfig:
     """The validated configuration :func:`make_controller` would use (same arguments)."""
     if kind not in KINDS:
@@ -97,8 +99,11 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         raise ConfigError("controller.n_joints", f"a nominal ExoParams model has {N_JOINTS} "
                                                  f"joints, n_joints = {n_joints}")
     section_name = "exoskeleton" if exo else "generic"
-    section = load_tuning()[section_name]
+    section = load_tuning(tuning)[section_name]
     where = f"tuning.{section_name}"
+    # a tuning file's per-law table ([exoskeleton.<kind>]) lies beneath the scenario's values
+    ov = {**law_overrides(section, kind, n_joints, f"{tuning or 'tuning'}:{section_name}"),
+          **ov}
 
     def value(key: str) -> object:
         return ov[key] if key in ov else section_value(section, key, where)
@@ -149,7 +154,8 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
 
 def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
                     overrides: Mapping[str, object] | None = None,
-                    params: ExoParams | None = None) -> JointController:
+                    params: ExoParams | None = None,
+                    tuning: str | Path | None = None) -> JointController:
     """Build one of the three joint controllers with the default tuning.
 
     Parameters
@@ -171,6 +177,11 @@ def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         Nominal model for the 10-joint defaults (default ``ExoParams()``): torque limits,
         and for a model other than ``ExoParams()`` a check that the stored Mbar still meets
         ``alpha > 1/(2 min M_ii)`` and the coupled κ < 2 on its swing legs.
+    tuning : str or pathlib.Path, optional
+        A tuning file in the format of ``controller/tuning.toml`` (default: the packaged
+        one), e.g. the ``tuned.toml`` of ``exocosim tune``; its per-law table
+        ``[exoskeleton.<kind>]`` (:mod:`controller.law_tables`) replaces derived gains
+        beneath ``overrides``.
 
     Returns
     -------
@@ -183,7 +194,8 @@ def make_controller(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         names it, e.g. ``controller.Kp[3]``); ``controller.alpha`` when the default Mbar
         fails the stability checks on ``params``.
     """
-    config = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides, params=params)
+    config = make_config(kind, dt=dt, n_joints=n_joints, overrides=overrides, params=params,
+                         tuning=tuning)
     if isinstance(config, TDEiPIDESMCConfig):
         return TDEiPIDESMCController(config)
     if isinstance(config, TDEiPIDConfig):

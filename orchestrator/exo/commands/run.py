@@ -36,6 +36,10 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--record", nargs="+", default=None, metavar="VAR",
                    help="comp.var names or patterns to record, e.g. 'plant.q[*]' "
                         "(overrides [output] record; default: every output)")
+    p.add_argument("--tuning", default=None, metavar="FILE|common",
+                   help="controller tuning file, e.g. DIR/tuned.toml of 'exocosim tune' "
+                        "(overrides [controller] tuning; 'common' = the packaged default "
+                        "procedure)")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
 
 
@@ -61,6 +65,10 @@ def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
             o.setdefault(section, {})[key] = value
 
     put("controller", "type", args.controller)
+    tuning = getattr(args, "tuning", None)
+    if tuning is not None and tuning != "common":  # a path given here is relative to the cwd
+        tuning = str(Path(tuning).expanduser().resolve())
+    put("controller", "tuning", tuning)
     put("plant", "terrain", args.terrain)
     put("plant", "base", args.base)
     put("gait", "steps", args.steps)

@@ -126,7 +126,8 @@ def build_system(scenario: Scenario) -> Built:
     try:
         plant = FMUComponent("plant", path)
         law = make_controller(scenario.controller.type, dt=h, n_joints=n,
-                              overrides=scenario.controller.overrides, params=params)
+                              overrides=scenario.controller.overrides, params=params,
+                              tuning=scenario.controller.tuning)
         system.add(ReferenceSource("reference", t0=t0, h=h, q=ref_grid[1], dq=ref_grid[2],
                                    ddq=ref_grid[3]))
         _wire_measurements(system, scenario, n)

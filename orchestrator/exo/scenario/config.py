@@ -25,6 +25,7 @@ from orchestrator.exo.scenario.extensions import extensions
 
 __all__ = [
     "BASES",
+    "COMMON_TUNING",
     "SECTIONS",
     "TERRAINS",
     "ControllerSection",
@@ -40,6 +41,8 @@ __all__ = [
 
 BASES = ("floating", "fixed")
 TERRAINS = ("flat", "stairs")
+COMMON_TUNING = "common"
+"""``[controller] tuning`` value (and ``--tuning`` argument) for the packaged procedure."""
 MAX_JOINTS = 1000
 """Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
@@ -116,10 +119,14 @@ class ReferenceSection:
 class ControllerSection:
     """``[controller]``: ``type`` and parameter overrides by their paper names (``Kp``,
     ``Ki``, ``Kd``, ``alpha``, ``c``, ``E``, ``eta``, ``delta``, ``tau_max`` …), each a scalar
-    or a per-joint list; validated by :func:`controller.factory.make_config`."""
+    or a per-joint list; validated by :func:`controller.factory.make_config`.
+    ``tuning``: a tuning file (format of ``controller/tuning.toml``, e.g. the ``tuned.toml``
+    of ``exocosim tune``; relative to the scenario file) or ``None`` = the packaged default
+    procedure (written ``"common"`` in a file)."""
 
     type: str = "tde-ipidesmc"
     overrides: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
+    tuning: Path | None = None
 
     def __post_init__(self) -> None:
         from controller.factory import KINDS
@@ -305,15 +312,20 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
             plant = PlantSection(**{**p, "terrain": gait.terrain})
     c = dict(sec["controller"])
     kind = c.pop("type", "tde-ipidesmc")
-    controller = ControllerSection(type=kind, overrides=c)
+    tuning = c.pop("tuning", COMMON_TUNING)
+    tuning = None if tuning == COMMON_TUNING else _path("controller.tuning", tuning, base)
+    controller = ControllerSection(type=kind, overrides=c, tuning=tuning)
     m = dict(sec["master"])
     chk.reject_unknown("master", m, ("step", "stop_time", "algorithm"))
     master = MasterSection(**m)
-    try:  # validates the overrides now
+    try:  # validates the overrides (and the tuning file) now
         make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
-                    overrides=controller.overrides)
+                    overrides=controller.overrides, tuning=controller.tuning)
     except (OverflowError, TypeError) as exc:
         raise ConfigError("controller", f"bad parameter value: {exc}") from None
+    except OSError as exc:
+        raise ConfigError("controller.tuning", f"cannot read the tuning file {str(tuning)!r}: "
+                                               f"{exc.strerror or exc}") from None
     d = dict(sec["disturbance"])
     chk.reject_unknown("disturbance", d, ("push_force", "push_direction", "push_time",
                                           "push_duration", "noise_q", "noise_ddq", "seed"))

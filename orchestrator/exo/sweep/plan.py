@@ -40,7 +40,7 @@ NOISE_SEED_PATH = "disturbance.seed"
 """With ``[random]`` draws, draw ``j`` also gets its own measurement-noise seed here (unless
 the spec sets or varies it), the same at every grid point (common random numbers)."""
 
-PATH_KEYS: tuple[str, ...] = ("plant.fmu", "reference.csv")
+PATH_KEYS: tuple[str, ...] = ("plant.fmu", "reference.csv", "controller.tuning")
 """Scenario keys holding file names, made absolute so a run's scenario works anywhere."""
 
 
@@ -104,7 +104,7 @@ def base_document(spec: SweepSpec) -> dict[str, Any]:
         raise ConfigError("base", f"{spec.base}: malformed TOML: {exc}", source=spec.source) from None
     for key in PATH_KEYS:
         value = get_path(doc, key)
-        if isinstance(value, str):
+        if isinstance(value, str) and value != "common":  # "common": the packaged tuning
             p = Path(value).expanduser()
             set_path(doc, key, str(p if p.is_absolute() else (spec.base.parent / p).resolve()))
     return doc
@@ -152,7 +152,8 @@ def plan_runs(spec: SweepSpec) -> list[RunTask]:
 
 
 def _set(spec: SweepSpec, doc: dict[str, Any], key: str, path: str, value: Any) -> None:
-    if path in PATH_KEYS and isinstance(value, str) and not Path(value).is_absolute():
+    if path in PATH_KEYS and isinstance(value, str) and value != "common" \
+            and not Path(value).is_absolute():
         here = spec.source.parent if spec.source is not None else Path(".")
         value = str((here / Path(value).expanduser()).resolve())
     try:
