@@ -31,6 +31,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Run the scenario with each controller and write DIR/comparison.json, "
                     "DIR/comparison.md and overlaid tracking/torque figures.")
     add_scenario_options(p)
+    from orchestrator.exo.commands._heldout import add_heldout_options
+    add_heldout_options(p)
     p.set_defaults(func=compare)
 
 
@@ -81,6 +83,9 @@ def compare(args: argparse.Namespace) -> int:
     from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
     from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
+    if getattr(args, "heldout", False):
+        from orchestrator.exo.commands._heldout import heldout_compare
+        return heldout_compare(args)
     base = scenario_overrides(args)
     out = Path(args.out) if args.out is not None else Path("results") / "compare"
     out.mkdir(parents=True, exist_ok=True)
@@ -99,7 +104,8 @@ def compare(args: argparse.Namespace) -> int:
     (out / "comparison.json").write_text(json.dumps(summaries, indent=2, default=str)
                                          + "\n", encoding="utf-8")
     title = (f"# Controller comparison ({summaries[CONTROLLERS[-1]].get('terrain')}, "
-             f"{summaries[CONTROLLERS[-1]].get('base')} base)\n\n")
+             f"{summaries[CONTROLLERS[-1]].get('base')} base, tuning: "
+             f"{base.get('controller', {}).get('tuning') or 'common'})\n\n")
     (out / "comparison.md").write_text(title + comparison_table(summaries), encoding="utf-8")
     if not args.no_figures and all(len(r) > 1 for r in records.values()):
         plot_tracking_overlay(records, out / "compare_tracking.png")

@@ -1,0 +1,99 @@
+"""``exocosim compare --heldout``: the three laws on the held-out scenarios, on Dask
+(:mod:`orchestrator.exo.tuning.heldout`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+__all__ = ["add_heldout_options", "heldout_compare"]
+
+
+def add_heldout_options(p: argparse.ArgumentParser) -> None:
+    """Options of ``compare --heldout``."""
+    p.add_argument("--heldout", action="store_true",
+                   help="run the three laws on the held-out scenarios (10 kg payload, forward "
+                        "push, 0.15 m stairs, 90 kg wearer; none used by 'exocosim tune') over "
+                        "--seeds noise seeds each, on Dask; writes DIR/heldout.md, "
+                        "DIR/heldout.json with mean ± std and a paired Wilcoxon test")
+    p.add_argument("--seeds", type=int, default=5, metavar="N",
+                   help="noise seeds per held-out scenario (default 5, at least 2)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="--heldout: worker processes of the local cluster (default: cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="--heldout: existing Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
+                   help="--heldout: seconds to wait for --scheduler (default 5)")
+    p.add_argument("--resume", action="store_true",
+                   help="--heldout: keep the walks already finished in DIR")
+
+
+def _progress(total: int) -> tuple[Any, Any]:
+    if not sys.stderr.isatty():
+        return None, None
+    from tqdm import tqdm
+    bar = tqdm(total=total, unit="walk", desc="compare --heldout", file=sys.stderr)
+
+    def update(row: dict[str, Any], skipped: bool) -> None:
+        bar.update(1)
+        bar.set_postfix_str(f"{row['values'].get('controller.type')} "
+                            f"{row['values'].get('case')} {row['status']}")
+    return bar, update
+
+
+def heldout_compare(args: argparse.Namespace) -> int:
+    """Validate every walk, run them, write the tables; 0 when every walk has a summary."""
+    from orchestrator.exo.commands.compare import CONTROLLERS
+    from orchestrator.exo.scenario import scenario_from_mapping
+    from orchestrator.exo.scenario.build import ensure_exo_fmu
+    from orchestrator.exo.sweep import dask_client, run_sweep
+    from orchestrator.exo.sweep.worker import write_json
+    from orchestrator.exo.tuning.heldout import (heldout_stats, heldout_table, heldout_tasks,
+                                                 wilcoxon_esmc)
+    from orchestrator.exo.tuning.scenarios import (HELDOUT_SEEDS, TRAINING, TRAINING_SEED,
+                                                   case_documents, check_disjoint)
+    from orchestrator.exo.tuning.setup import base_of, center_tuning
+
+    if args.seeds < 2:
+        raise ValueError(f"--seeds must be >= 2 (a test needs pairs), got {args.seeds}")
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    base, base_dir = base_of(args.config)
+    for section, key, value in (("master", "step", args.step),
+                                ("master", "stop_time", args.stop)):
+        if value is not None:
+            base.setdefault(section, {})[key] = value
+    tuning = center_tuning(args.tuning, base)
+    seeds = list(HELDOUT_SEEDS[:args.seeds]) + [HELDOUT_SEEDS[-1] + k for k in
+                                                range(1, args.seeds - len(HELDOUT_SEEDS) + 1)]
+    tasks = heldout_tasks(base, base_dir, CONTROLLERS, seeds, tuning)
+    check_disjoint(list(case_documents(base, TRAINING, TRAINING_SEED).values()),
+                   [t.document for t in tasks])
+    for t in tasks:  # every walk validates before the first runs
+        scenario_from_mapping(t.document, base_dir=Path(base_dir))
+    out = Path(args.out) if args.out is not None else Path("results") / "compare-heldout"
+    if base.get("plant", {}).get("fmu") is None:
+        ensure_exo_fmu()
+    bar, update = _progress(len(tasks))
+    try:
+        with dask_client(workers=args.workers, scheduler=args.scheduler,
+                         connect_timeout=args.connect_timeout) as client:
+            outcome = run_sweep(client, tasks, out / "heldout",
+                                ["controller.type", "case", "disturbance.seed",
+                                 "controller.tuning"], resume=args.resume, on_row=update)
+    finally:
+        if bar is not None:
+            bar.close()
+    stats = heldout_stats(outcome.rows)
+    test = wilcoxon_esmc(outcome.rows)
+    label = tuning if tuning is not None else "common"
+    write_json(out / "heldout.json", {"tuning": label, "seeds": seeds, "stats": stats,
+                                      "wilcoxon": test})
+    text = heldout_table(stats, test, label, seeds)
+    (out / "heldout.md").write_text(text, encoding="utf-8")
+    print(text)
+    bad = outcome.count("failed") + outcome.count("crashed")
+    print(f"{len(outcome.rows)} held-out walks ({bad} without results) -> {out}")
+    return 0 if bad == 0 else 1

@@ -1,0 +1,111 @@
+"""`compare --tuning FILE` builds its controllers from the file; held-out sets and statistics."""
+
+from __future__ import annotations
+
+import math
+from importlib import resources
+
+import numpy as np
+import pytest
+
+from orchestrator.cli import main
+
+
+def _tuned_file(tmp_path):
+    from controller.tuning import TUNING_FILE
+    text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
+    kp = [float(100 + j) for j in range(10)]
+    c = [float(5 + j) for j in range(10)]
+    path = tmp_path / "tuned.toml"
+    path.write_text(text + f"\n[exoskeleton.pid]\nKp = {kp}\n\n[exoskeleton.tde-ipid]\n"
+                           f"Kd = {[150.0] * 10}\n\n[exoskeleton.tde-ipidesmc]\nc = {c}\n")
+    return path, kp, c
+
+
+def test_compare_tuning_builds_the_laws_from_the_file(plant_fmu_path, tmp_path, monkeypatch):
+    """compare --tuning FILE: the controller objects make_controller builds carry the file's
+    per-law gains (PID Kp, TDE-iPID Kd, ESMC c), and the rest keeps the common procedure."""
+    import controller.factory as factory
+    path, kp, c = _tuned_file(tmp_path)
+    built = {}
+    real = factory.make_controller
+
+    def spy(kind, **kw):
+        law = real(kind, **kw)
+        built[kind] = law
+        return law
+
+    monkeypatch.setattr(factory, "make_controller", spy)
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\n')
+    out = tmp_path / "cmp"
+    assert main(["compare", "--config", str(cfg), "--tuning", str(path), "--stop", "0.02",
+                 "--no-figures", "--out", str(out)]) == 0
+    assert set(built) == {"pid", "tde-ipid", "tde-ipidesmc"}
+    assert np.array_equal(built["pid"].gains[0], kp)
+    assert np.array_equal(built["tde-ipid"]._Kd, [150.0] * 10)
+    assert np.array_equal(built["tde-ipidesmc"]._c, c)
+    common = factory.make_config("tde-ipid", dt=1e-3)
+    assert np.array_equal(built["tde-ipid"]._Kp, common.Kp)  # not in the file: unchanged
+    assert f"tuning: {path}" in (out / "comparison.md").read_text()
+
+
+def test_packaged_tuning_file_is_unchanged_by_law_tables():
+    """Without a tuning file, and with the packaged one given explicitly, the configs are
+    the common procedure's (the packaged file has no per-law tables)."""
+    from controller.factory import make_config
+    from controller.tuning import TUNING_FILE
+    packaged = resources.files("controller").joinpath(TUNING_FILE)
+    for kind in ("pid", "tde-ipid", "tde-ipidesmc"):
+        assert make_config(kind, dt=1e-3) == make_config(kind, dt=1e-3, tuning=str(packaged))
+
+
+def test_scenario_overrides_win_over_the_files_law_table(tmp_path):
+    """A [controller] value lies above the tuning file's table: Kp = 3 replaces the file's."""
+    from controller.factory import make_config
+    path, kp, _ = _tuned_file(tmp_path)
+    assert list(make_config("pid", dt=1e-3, tuning=path).Kp) == kp
+    assert make_config("pid", dt=1e-3, tuning=path, overrides={"Kp": 3.0}).Kp == (3.0,) * 10
+
+
+def test_training_and_heldout_sets_are_disjoint():
+    """No held-out walk (any seed) has the conditions of a training walk, the noise seeds
+    differ, and the check catches a held-out set that repeats a training case."""
+    from orchestrator.exo.tuning.scenarios import (HELDOUT, HELDOUT_SEEDS, TRAINING,
+                                                   TRAINING_SEED, case_documents,
+                                                   check_disjoint, condition_key)
+    train = list(case_documents({}, TRAINING, TRAINING_SEED).values())
+    held = [d for s in HELDOUT_SEEDS for d in case_documents({}, HELDOUT, s).values()]
+    check_disjoint(train, held)
+    assert TRAINING_SEED not in HELDOUT_SEEDS and len(HELDOUT_SEEDS) >= 5
+    assert len({condition_key(d) for d in train}) == len(TRAINING) >= 4
+    assert len({condition_key(d) for d in held}) == len(HELDOUT) >= 4
+    with pytest.raises(ValueError, match="equals a training scenario"):
+        check_disjoint(train, held + list(case_documents({}, TRAINING, 7).values())[:1])
+
+
+def _row(kind, case, seed, err, ok=True):
+    return {"values": {"controller.type": kind, "case": case, "disturbance.seed": seed},
+            "status": "completed",
+            "summary": {"rms_error_rad": [err] * 10, "peak_torque_Nm": [10.0] * 10,
+                        "walk_success": ok}}
+
+
+def test_heldout_statistics_and_wilcoxon_on_hand_made_rows():
+    """ESMC lower than TDE-iPID in all 8 pairs: one-sided Wilcoxon p = 1/2^8 (exact),
+    significant; mean ± std per joint and success rates as computed by hand."""
+    from orchestrator.exo.tuning.heldout import heldout_stats, heldout_table, wilcoxon_esmc
+    rows = []
+    for k, (case, seed) in enumerate([(c, s) for c in ("a", "b") for s in (1, 2, 3, 4)]):
+        rows.append(_row("tde-ipid", case, seed, 0.02 + 0.001 * k, ok=k % 2 == 0))
+        rows.append(_row("tde-ipidesmc", case, seed, 0.01 + 0.0005 * k))
+    test = wilcoxon_esmc(rows)
+    assert test["pairs"] == 8 and test["esmc_lower_in"] == 8
+    assert math.isclose(test["p_value"], 1.0 / 2 ** 8) and test["significant"]
+    stats = heldout_stats(rows)
+    ipid = np.array([0.02 + 0.001 * k for k in range(8)])
+    assert np.allclose(stats["tde-ipid"]["rms_error_mean_rad"], ipid.mean())
+    assert np.allclose(stats["tde-ipid"]["rms_error_std_rad"], ipid.std(ddof=1))
+    assert stats["tde-ipid"]["success_rate"] == 0.5
+    assert stats["tde-ipidesmc"]["success_rate"] == 1.0
+    assert "significant at 0.05" in heldout_table(stats, test, "common", [1, 2, 3, 4])
