@@ -25,7 +25,7 @@ def _tuned_file(tmp_path):
 def test_compare_tuning_builds_the_laws_from_the_file(plant_fmu_path, tmp_path, monkeypatch):
     """compare --tuning FILE: the controller objects make_controller builds carry the file's
     per-law gains (PID Kp, TDE-iPID Kd, ESMC c), and the rest keeps the common procedure."""
-    import controller.factory as factory
+    from controller import factory
     path, kp, c = _tuned_file(tmp_path)
     built = {}
     real = factory.make_controller
@@ -71,9 +71,15 @@ def test_scenario_overrides_win_over_the_files_law_table(tmp_path):
 def test_training_and_heldout_sets_are_disjoint():
     """No held-out walk (any seed) has the conditions of a training walk, the noise seeds
     differ, and the check catches a held-out set that repeats a training case."""
-    from orchestrator.exo.tuning.scenarios import (HELDOUT, HELDOUT_SEEDS, TRAINING,
-                                                   TRAINING_SEED, case_documents,
-                                                   check_disjoint, condition_key)
+    from orchestrator.exo.tuning.scenarios import (
+        HELDOUT,
+        HELDOUT_SEEDS,
+        TRAINING,
+        TRAINING_SEED,
+        case_documents,
+        check_disjoint,
+        condition_key,
+    )
     train = list(case_documents({}, TRAINING, TRAINING_SEED).values())
     held = [d for s in HELDOUT_SEEDS for d in case_documents({}, HELDOUT, s).values()]
     check_disjoint(train, held)

@@ -25,6 +25,7 @@ def _tune(cfg: Path, out: Path, budget: int, *extra: str) -> None:
 
 def _trials(out: Path) -> list:
     import optuna
+
     from orchestrator.exo.tuning.study import open_storage
     return optuna.load_study(study_name="tune-pid", storage=open_storage(out)).trials
 
@@ -34,8 +35,9 @@ def test_tune_writes_its_files_same_seed_same_file_and_resumes(plant_fmu_path, t
     (one row per trial) and the convergence plot are written; the same seed gives a
     byte-identical tuned.toml; --resume after a stopped trial reaches the larger budget
     walking only the new trials (stored walks untouched)."""
-    from controller.factory import make_config
     from optuna.trial import TrialState
+
+    from controller.factory import make_config
 
     cfg = _config(tmp_path, plant_fmu_path)
     a, b = tmp_path / "a", tmp_path / "b"
@@ -47,12 +49,14 @@ def test_tune_writes_its_files_same_seed_same_file_and_resumes(plant_fmu_path, t
     kp = tuned["exoskeleton"]["pid"]["Kp"]
     assert len(kp) == 10
     assert list(make_config("pid", dt=1e-3, tuning=a / "tuned.toml").Kp) == kp
-    rows = list(csv.DictReader(open(a / "tune.csv")))
+    with open(a / "tune.csv", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
     assert [r["trial"] for r in rows] == ["0", "1"] and rows[0]["factor.Kp_knee"] == "1.0"
     assert (a / "convergence_pid.png").stat().st_size > 0
 
     # a stopped tuning: one trial asked and never told
     import optuna
+
     from orchestrator.exo.tuning.study import open_storage
     study = optuna.load_study(study_name="tune-pid", storage=open_storage(a))
     stale = study.ask({k: optuna.distributions.FloatDistribution(0.1, 10.0, log=True)
@@ -81,8 +85,9 @@ def test_tune_writes_its_files_same_seed_same_file_and_resumes(plant_fmu_path, t
 def test_bad_input_is_one_line_before_any_walk(tmp_path, capsys, argv, message):
     """Unknown law, budget < 1 or < one trial, an unreadable tuning file, one for another
     joint count or not TOML: exit 1 with one line on stderr, nothing written to DIR."""
-    from controller.tuning import TUNING_FILE
     from importlib import resources
+
+    from controller.tuning import TUNING_FILE
     text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
     short = tmp_path / "short.toml"
     short.write_text(text + "\n[exoskeleton.pid]\nKp = [1.0, 2.0, 3.0]\n")

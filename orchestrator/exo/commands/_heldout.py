@@ -50,10 +50,19 @@ def heldout_compare(args: argparse.Namespace) -> int:
     from orchestrator.exo.scenario.build import ensure_exo_fmu
     from orchestrator.exo.sweep import dask_client, run_sweep
     from orchestrator.exo.sweep.worker import write_json
-    from orchestrator.exo.tuning.heldout import (heldout_stats, heldout_table, heldout_tasks,
-                                                 wilcoxon_esmc)
-    from orchestrator.exo.tuning.scenarios import (HELDOUT_SEEDS, TRAINING, TRAINING_SEED,
-                                                   case_documents, check_disjoint)
+    from orchestrator.exo.tuning.heldout import (
+        heldout_stats,
+        heldout_table,
+        heldout_tasks,
+        wilcoxon_esmc,
+    )
+    from orchestrator.exo.tuning.scenarios import (
+        HELDOUT_SEEDS,
+        TRAINING,
+        TRAINING_SEED,
+        case_documents,
+        check_disjoint,
+    )
     from orchestrator.exo.tuning.setup import base_of, center_tuning
 
     if args.seeds < 2:

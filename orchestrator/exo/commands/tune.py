@@ -74,11 +74,13 @@ def _bar(kind: str, total: int, initial: int) -> tuple[Any, Any]:
 def tune_command(args: argparse.Namespace) -> int:
     """Validate everything, then tune each law in turn; 0 when every law has its trials."""
     from controller.tuning import load_tuning
-
     from orchestrator.exo.scenario.build import ensure_exo_fmu
     from orchestrator.exo.sweep import dask_client
-    from orchestrator.exo.tuning.report import (write_convergence_plot, write_trials_csv,
-                                                write_tuned_toml)
+    from orchestrator.exo.tuning.report import (
+        write_convergence_plot,
+        write_trials_csv,
+        write_tuned_toml,
+    )
     from orchestrator.exo.tuning.setup import base_of, center_tuning, law_setups, parse_laws
     from orchestrator.exo.tuning.study import open_storage, study_name, tune_law
 

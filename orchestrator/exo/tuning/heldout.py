@@ -119,8 +119,8 @@ def heldout_table(stats: Mapping[str, Mapping[str, Any]], test: Mapping[str, Any
     """Markdown: per-law table (mean ± std over walks) and the test's verdict."""
     deg = 180.0 / math.pi
     lines = [f"# Held-out comparison (tuning: {tuning})", "",
-             f"Cases: {', '.join(HELDOUT)}; noise seeds {', '.join(map(str, seeds))}. "
-             "Mean ± std over the walks of each law.", ""]
+             (f"Cases: {', '.join(HELDOUT)}; noise seeds {', '.join(map(str, seeds))}. "
+              "Mean ± std over the walks of each law."), ""]
     for lo, hi in ((1, 5), (6, 10)):
         lines += ["| controller | walks | success | " + " | ".join(
             f"RMS e{j} [deg]" for j in range(lo, hi + 1)) + " | peak τ [N·m] |",
@@ -141,7 +141,7 @@ def heldout_table(stats: Mapping[str, Mapping[str, Any]], test: Mapping[str, Any
     verdict = ("not testable (fewer than 2 pairs or no difference)" if p is None else
                f"p = {p:.3g}: {'significant' if test['significant'] else 'not significant'} "
                f"at {test['alpha']}")
-    lines += ["", f"Wilcoxon signed-rank, paired by (case, seed), mean RMS e1…e10, "
-                  f"H1: TDE-iPIDESMC < TDE-iPID: {test['pairs']} pairs, ESMC lower in "
-                  f"{test['esmc_lower_in']}, {verdict}.", ""]
+    lines += ["", (f"Wilcoxon signed-rank, paired by (case, seed), mean RMS e1…e10, "
+                   f"H1: TDE-iPIDESMC < TDE-iPID: {test['pairs']} pairs, ESMC lower in "
+                   f"{test['esmc_lower_in']}, {verdict}."), ""]
     return "\n".join(lines)

@@ -39,7 +39,7 @@ def write_convergence_plot(study: Any, kind: str, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    numbers, costs, best = convergence(study)
+    _, costs, best = convergence(study)
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(range(1, len(costs) + 1), costs, "o", ms=4, label="trial")
     ax.step(range(1, len(best) + 1), best, where="post", label="best so far")
@@ -86,8 +86,8 @@ def write_tuned_toml(studies: Mapping[str, Any], center: Mapping[str, Mapping[st
     """``tuned.toml``: the tuning file ``center`` plus ``[exoskeleton.<law>]`` = each law's
     best trial's gains (laws without a complete trial keep ``center``'s table, if any)."""
     doc = {s: copy.deepcopy(dict(v)) for s, v in center.items()}
-    lines = ["# exocosim tune: per-law gains of the best trial (the rest of the procedure is "
-             "the file tuned from).",
+    lines = [("# exocosim tune: per-law gains of the best trial (the rest of the procedure "
+              "is the file tuned from)."),
              f"# Budget {budget} walks per law; training cases: {', '.join(cases)}.",
              "# Use: exocosim run --tuning tuned.toml, or [controller] tuning = \"tuned.toml\"."]
     for kind, study in studies.items():

@@ -65,9 +65,8 @@ def law_setups(laws: Sequence[str], *, base: dict[str, Any], base_dir: str,
         Bad budget, case, tuning file or scenario.
     """
     from controller.factory import make_config
-    from plant_fmu.params import ExoParams
-
     from orchestrator.exo.scenario import scenario_from_mapping
+    from plant_fmu.params import ExoParams
 
     names = list(TRAINING) if not cases else list(cases)
     unknown = [c for c in names if c not in TRAINING]
@@ -92,7 +91,7 @@ def law_setups(laws: Sequence[str], *, base: dict[str, Any], base_dir: str,
     setups = []
     for kind in laws:
         scen = None
-        for name, doc in docs.items():  # every training walk validates before any runs
+        for doc in docs.values():  # every training walk validates before any runs
             d = copy.deepcopy(doc)
             d["controller"] = {**ctrl, "type": kind}
             scen = scenario_from_mapping(d, base_dir=Path(base_dir))

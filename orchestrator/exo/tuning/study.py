@@ -188,7 +188,7 @@ def tune_law(client: Any, setup: LawSetup, out_dir: Path, *, resume: bool = Fals
         ids = {t.run_id for t in batch}
         everything = [replace(t, index=i) for i, t in enumerate(history + batch)]
 
-        def report(row: dict[str, Any], cached: bool) -> None:
+        def report(row: dict[str, Any], cached: bool, ids: set[str] = ids) -> None:
             if on_walk is not None and row["run_id"] in ids:
                 on_walk(row, cached)
 
