@@ -13,9 +13,10 @@ from typing import Any
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
 
-DEFAULT_BUDGET = 24
-"""Walks per law by default: 6 trials × 4 training walks (sized in docs/tuning.md so that
-``--controller all`` takes <= 30 min on the 2-core development machine)."""
+DEFAULT_BUDGET = 20
+"""Walks per law by default: 5 trials × 4 training walks (sized in docs/tuning.md so that
+``--controller all`` takes <= 30 min on the shared 2-core development machine even when
+every walk of every law completes)."""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
