@@ -1,4 +1,4 @@
-"""The README's commands are real: the Quick start holds two commands, and every concrete
+"""The README's (and docs/*.md's) commands are real: the Quick start holds two commands, and every concrete
 ``exocosim …`` command line in a shell block parses with the real command-line parser."""
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ import pytest
 from orchestrator.cli import build_parser
 
 README = Path(__file__).resolve().parents[1] / "README.md"
+DOCS = Path(__file__).resolve().parents[1] / "docs"
 
 
 def _shell_blocks(text: str) -> list[str]:
@@ -20,7 +21,8 @@ def _shell_blocks(text: str) -> list[str]:
 
 def _command_lines() -> list[str]:
     lines = []
-    for block in _shell_blocks(README.read_text()):
+    text = "\n".join(p.read_text() for p in (README, *sorted(DOCS.glob("*.md"))))
+    for block in _shell_blocks(text):
         rows = [ln.strip() for ln in block.splitlines()]
         if any(ln.startswith("$ ") for ln in rows):  # a console transcript: prompts only
             rows = [ln[2:] for ln in rows if ln.startswith("$ ")]
@@ -46,7 +48,7 @@ def test_quick_start_holds_exactly_two_commands():
 
 
 def test_readme_has_command_examples():
-    """The README shows at least one concrete example of every sub-command."""
+    """The README (or a page of docs/) shows a concrete example of every sub-command."""
     shown = {shlex.split(line)[1] for line in _command_lines()}
     commands = set(build_parser()._subparsers._group_actions[0].choices)  # noqa: SLF001
     assert commands <= shown, f"commands without an example: {sorted(commands - shown)}"
