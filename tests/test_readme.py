@@ -1,5 +1,6 @@
-"""The README's (and docs/*.md's) commands are real: the Quick start holds two commands, and every concrete
-``exocosim …`` command line in a shell block parses with the real command-line parser."""
+"""The README's (and docs/*.md's) commands are real: the Quick start holds two commands,
+and every concrete ``exocosim …`` command line in a shell block parses with the real
+command-line parser."""
 
 from __future__ import annotations
 
