@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,6 +12,7 @@ from numpy.typing import NDArray
 from confcheck.checks import choice, integer, joint_tuple, per_joint, reject_unknown
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
 from controller.errors import ConfigError
+from controller.law_tables import law_overrides
 from controller.nominal import min_joint_inertia, tde_coupling_number
 from controller.pid import PIDController
 from controller.protocol import JointController
@@ -98,7 +100,7 @@ def _model_and_joints(model: str | None, n_joints: int | None) -> tuple[str, int
 
 def make_config(kind: str, *, dt: float, n_joints: int | None = None, model: str | None = None,
                 overrides: Mapping[str, object] | None = None,
-                params: ExoParams | None = None
+                params: ExoParams | None = None, tuning: str | Path | None = None
                 ) -> PIDConfig | TDEiPIDConfig | TDEiPIDESMCConfig:
     """The validated configuration :func:`make_controller` would use (same arguments)."""
     choice("controller.type", kind, KINDS)
@@ -111,8 +113,10 @@ def make_config(kind: str, *, dt: float, n_joints: int | None = None, model: str
     if params is not None and not exo:
         raise ConfigError("controller.model", "a nominal ExoParams model is the exoskeleton's; "
                                               f"model = {model!r}")
-    section = load_tuning()[model]
+    section = load_tuning(tuning)[model]
     where = f"tuning.{model}"
+    # a tuning file's per-law table ([exoskeleton.<kind>]) lies beneath the scenario's values
+    ov = {**law_overrides(section, kind, n, f"{tuning or 'tuning'}:{model}"), **ov}
 
     def value(key: str) -> object:
         return ov[key] if key in ov else section_value(section, key, where)
@@ -165,7 +169,8 @@ def make_config(kind: str, *, dt: float, n_joints: int | None = None, model: str
 
 def make_controller(kind: str, *, dt: float, n_joints: int | None = None,
                     model: str | None = None, overrides: Mapping[str, object] | None = None,
-                    params: ExoParams | None = None) -> JointController:
+                    params: ExoParams | None = None,
+                    tuning: str | Path | None = None) -> JointController:
     """Build one of the three joint controllers with the default tuning.
 
     Parameters
@@ -190,6 +195,11 @@ def make_controller(kind: str, *, dt: float, n_joints: int | None = None,
         Nominal model for the 10-joint defaults (default ``ExoParams()``): torque limits,
         and for a model other than ``ExoParams()`` a check that the stored Mbar still meets
         ``alpha > 1/(2 min M_ii)`` and the coupled κ < 2 on its swing legs.
+    tuning : str or pathlib.Path, optional
+        A tuning file in the format of ``controller/tuning.toml`` (default: the packaged
+        one), e.g. the ``tuned.toml`` of ``exocosim tune``; its per-law table
+        ``[exoskeleton.<kind>]`` (:mod:`controller.law_tables`) replaces derived gains
+        beneath ``overrides``.
 
     Returns
     -------
@@ -204,7 +214,7 @@ def make_controller(kind: str, *, dt: float, n_joints: int | None = None,
         stability checks on ``params``.
     """
     config = make_config(kind, dt=dt, n_joints=n_joints, model=model, overrides=overrides,
-                         params=params)
+                         params=params, tuning=tuning)
     if isinstance(config, TDEiPIDESMCConfig):
         return TDEiPIDESMCController(config)
     if isinstance(config, TDEiPIDConfig):

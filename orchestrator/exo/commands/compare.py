@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.cosim.files import write_json, write_text
+from orchestrator.exo.commands._heldout import heldout_compare
 from orchestrator.exo.commands.run import add_scenario_options, scenario_overrides
 from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
 from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
@@ -33,6 +34,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Run the scenario with each controller and write DIR/comparison.json, "
                     "DIR/comparison.md and overlaid tracking/torque figures.")
     add_scenario_options(p)
+    from orchestrator.exo.commands._heldout import add_heldout_options
+    add_heldout_options(p)
     p.set_defaults(func=compare)
 
 
@@ -80,6 +83,8 @@ def comparison_table(summaries: dict[str, dict[str, Any]], joints: int = 5) -> s
 
 def compare(args: argparse.Namespace) -> int:
     """Run the three controllers and write the comparison (see the module docstring)."""
+    if getattr(args, "heldout", False):
+        return heldout_compare(args)
     base = scenario_overrides(args)
     out = Path(args.out) if args.out is not None else Path("results") / "compare"
     out.mkdir(parents=True, exist_ok=True)
@@ -97,7 +102,8 @@ def compare(args: argparse.Namespace) -> int:
               f"{sr.summary['sim_time_s']:.3f} s")
     write_json(out / "comparison.json", summaries)
     title = (f"# Controller comparison ({summaries[CONTROLLERS[-1]].get('terrain')}, "
-             f"{summaries[CONTROLLERS[-1]].get('base')} base)\n\n")
+             f"{summaries[CONTROLLERS[-1]].get('base')} base, tuning: "
+             f"{base.get('controller', {}).get('tuning') or 'common'})\n\n")
     write_text(out / "comparison.md", title + comparison_table(summaries))
     if not args.no_figures and all(len(r) > 1 for r in records.values()):
         plot_tracking_overlay(records, out / "compare_tracking.png")

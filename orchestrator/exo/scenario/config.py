@@ -107,13 +107,18 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
                      terrain_given="terrain" in plant_table)
         if gait.terrain != plant.terrain:
             plant = dataclasses.replace(plant, terrain=gait.terrain)
-    controller = ControllerSection.from_table(data.get("controller", {}))
+    controller = ControllerSection.from_table(data.get("controller", {}), base)
     master = MasterSection.from_table(data.get("master", {}))
-    try:  # validates the overrides now
+    try:  # validates the overrides (and the tuning file) now
         make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
-                    model=plant.model, overrides=controller.overrides)
+                    model=plant.model, overrides=controller.overrides,
+                    tuning=controller.tuning)
     except (OverflowError, TypeError) as exc:
         raise ConfigError("controller", f"bad parameter value: {exc}") from None
+    except OSError as exc:
+        raise ConfigError("controller.tuning", f"cannot read the tuning file "
+                                               f"{str(controller.tuning)!r}: "
+                                               f"{exc.strerror or exc}") from None
     disturbance = DisturbanceSection.from_table(data.get("disturbance", {}))
     output = OutputSection.from_table(data.get("output", {}))
     extras = {name: e.parse(checks.table(name, data.get(name, {})), name)

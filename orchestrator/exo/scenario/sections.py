@@ -18,7 +18,10 @@ from confcheck import ConfigError, checks
 from controller.factory import KINDS
 from orchestrator.cosim.master import ALGORITHMS
 
-__all__ = ["ControllerSection", "DisturbanceSection", "MasterSection", "OutputSection",
+COMMON_TUNING = "common"
+"""``[controller] tuning`` value (and ``--tuning`` argument) for the packaged procedure."""
+
+__all__ = ["COMMON_TUNING", "ControllerSection", "DisturbanceSection", "MasterSection", "OutputSection",
            "ReferenceSection"]
 
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
@@ -51,21 +54,28 @@ class ControllerSection:
     """``[controller]``: ``type`` and parameter overrides by their paper names (``Kp``,
     ``Ki``, ``Kd``, ``alpha``, ``c``, ``E``, ``eta``, ``delta``, ``tau_max`` …), each a scalar
     or a per-joint list; validated by :func:`controller.factory.make_config` once the plant
-    and the step are known."""
+    and the step are known. ``tuning``: a tuning file (format of ``controller/tuning.toml``,
+    e.g. the ``tuned.toml`` of ``exocosim tune``; relative to the scenario file) or ``None``
+    = the packaged default procedure (written ``"common"`` in a file)."""
 
     type: str = "tde-ipidesmc"
     overrides: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
+    tuning: Path | None = None
 
     def __post_init__(self) -> None:
         checks.choice("controller.type", self.type, KINDS)
         object.__setattr__(self, "overrides", MappingProxyType(dict(self.overrides)))
 
     @classmethod
-    def from_table(cls, value: Any) -> ControllerSection:
-        """Build from the ``[controller]`` table (``type`` + overrides)."""
+    def from_table(cls, value: Any, base_dir: Path) -> ControllerSection:
+        """Build from the ``[controller]`` table (``type``, ``tuning`` + overrides); a
+        relative ``tuning`` file is relative to ``base_dir``."""
         table = dict(checks.table("controller", value))
         kind = table.pop("type", cls.type)
-        return cls(type=kind, overrides=table)
+        tuning = table.pop("tuning", COMMON_TUNING)
+        path = None if tuning == COMMON_TUNING else checks.path("controller.tuning", tuning,
+                                                                 base_dir)
+        return cls(type=kind, overrides=table, tuning=path)
 
 
 @dataclass(frozen=True, kw_only=True)
