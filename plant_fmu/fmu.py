@@ -16,20 +16,18 @@ its C++ ``findClass`` calls
 it drops its references to the instance, class and log queue and drops them again in
 ``fmi2FreeInstance``. Both leave reference counts one below the number of real references,
 so the cycle collector or interpreter shutdown frees live objects (heap corruption, crash at
-exit). :func:`_balance_decref` adds the missing count back with ``Py_IncRef`` (an ownerless
-reference, which the collector treats as external: the object is leaked, never freed early);
-a reference held in a Python container would not do, because the collector sees it. The
+exit). :func:`~plant_fmu.pythonfmu_workarounds.balance_decref` adds the missing count back
+with ``Py_IncRef`` (an ownerless reference, which the collector treats as external: the
+object is leaked, never freed early); a reference held in a Python container would not do,
+because the collector sees it. The
 module dict is balanced by the FMU's slave module, :mod:`plant_fmu.slave_module`, which
 imports this class (so that pythonfmu's per-instance re-execution creates no new class).
 """
 
 from __future__ import annotations
 
-import ctypes
-import functools
 import json
-from collections.abc import Callable
-from typing import Any, TypeVar
+from typing import Any
 
 import numpy as np
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
@@ -40,38 +38,14 @@ from plant_fmu.fmu_variables import REAL_PARAMETERS, VARIABLES, Variable
 from plant_fmu.outputs import N_REAL_OUTPUTS
 from plant_fmu.params import N_JOINTS, ExoParams
 from plant_fmu.plant import ExoPlant
+from plant_fmu.pythonfmu_workarounds import balance_decref as _balance_decref
+from plant_fmu.pythonfmu_workarounds import guarded as _guarded
 from plant_fmu.state import PlantState
 
 __all__ = ["MODEL_NAME", "ExoPlantSlave"]
 
-_F = TypeVar("_F", bound=Callable[..., Any])
-
-
-def _guarded(method: _F) -> _F:
-    """Route any exception of an FMI entry point through ``ExoPlantSlave._on_error``."""
-
-    @functools.wraps(method)
-    def wrapper(self: ExoPlantSlave, *args: Any) -> Any:
-        try:
-            return method(self, *args)
-        except BaseException as exc:
-            self._on_error(exc)
-            raise
-
-    return wrapper  # type: ignore[return-value]
-
 MODEL_NAME = "ExoPlant"
 """FMI model name and model identifier (``ExoPlant.fmu``, ``binaries/*/ExoPlant.so``)."""
-
-_Py_IncRef = ctypes.pythonapi.Py_IncRef
-_Py_IncRef.argtypes = [ctypes.py_object]
-_Py_IncRef.restype = None
-
-
-def _balance_decref(*objects: object) -> None:
-    """Add one ownerless reference to each object (balances a surplus C++ Py_DECREF)."""
-    for obj in objects:
-        _Py_IncRef(obj)
 
 _REALS = [v for v in VARIABLES if v.type == "Real"]
 _N_REAL = len(_REALS)

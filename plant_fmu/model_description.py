@@ -11,13 +11,17 @@ InitialUnknowns. :func:`complete_model_description` adds
 - ``InitialUnknowns``: every output, depending on the parameters only (the initial posture,
   placement and model), not on the inputs;
 - a ``DefaultExperiment`` (0 … 5 s, 1 ms) if missing.
+
+The function is generic over the variable table and the unit table, so the controller FMU
+(:mod:`controller_fmu.build`) completes its modelDescription with the same code.
 """
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
 
-from plant_fmu.fmu_variables import VARIABLES
+from plant_fmu.fmu_variables import VARIABLES, Variable
 
 __all__ = ["UNITS", "complete_model_description"]
 
@@ -50,32 +54,45 @@ def _insert_ordered(root: ET.Element, elem: ET.Element) -> None:
     root.append(elem)
 
 
-def complete_model_description(xml: bytes) -> bytes:
+def complete_model_description(xml: bytes, variables: Sequence[Variable] = VARIABLES,
+                               units: Mapping[str, Mapping[str, int]] = UNITS) -> bytes:
     """Return ``xml`` (pythonfmu's modelDescription) completed as described above.
+
+    Parameters
+    ----------
+    xml : bytes
+    variables : sequence of Variable
+        The FMU's variable table, in value-reference order (default: the plant's).
+    units : mapping
+        Unit name -> SI base-unit exponents; must cover every Real's unit.
 
     Raises
     ------
     ValueError
-        The variables in ``xml`` do not match :data:`plant_fmu.fmu_variables.VARIABLES`.
+        The variables in ``xml`` do not match ``variables``, or a unit is not in ``units``.
     """
     root = ET.fromstring(xml)
     for tag in ("UnitDefinitions", "ModelStructure"):
         for old in root.findall(tag):
             root.remove(old)
-    units = ET.Element("UnitDefinitions")
-    for name, exps in UNITS.items():
-        u = ET.SubElement(units, "Unit", {"name": name})
+    missing = sorted({v.unit for v in variables if v.type == "Real"} - set(units),
+                     key=str)
+    if missing:
+        raise ValueError(f"units {missing} are not in the unit table")
+    unit_defs = ET.Element("UnitDefinitions")
+    for name, exps in units.items():
+        u = ET.SubElement(unit_defs, "Unit", {"name": name})
         ET.SubElement(u, "BaseUnit", {k: str(v) for k, v in exps.items()})
-    _insert_ordered(root, units)
+    _insert_ordered(root, unit_defs)
     if root.find("DefaultExperiment") is None:
         _insert_ordered(root, ET.Element("DefaultExperiment", {
             "startTime": "0.0", "stopTime": "5.0", "stepSize": "0.001"}))
 
     scalars = root.find("ModelVariables").findall("ScalarVariable")  # type: ignore[union-attr]
-    if [s.get("name") for s in scalars] != [v.name for v in VARIABLES]:
-        raise ValueError("modelDescription variables differ from plant_fmu.fmu_variables")
+    if [s.get("name") for s in scalars] != [v.name for v in variables]:
+        raise ValueError("modelDescription variables differ from the variable table")
     outputs, params = [], []
-    for i, (sv, v) in enumerate(zip(scalars, VARIABLES), start=1):
+    for i, (sv, v) in enumerate(zip(scalars, variables), start=1):
         if v.type == "Real":
             sv.find("Real").set("unit", v.unit)  # type: ignore[union-attr,arg-type]
         if v.causality == "output":

@@ -1,0 +1,133 @@
+"""The controller FMU's variables (public contract): inputs, outputs, parameters.
+
+Inputs carry the names and units of the plant outputs the in-process controller reads, so
+that every connection plant → controller is name-to-name; outputs are the joint torques
+``tau[1..10]`` (the plant's input names) and the stabilised reference ``q_ref[1..10]``.
+Parameters: ``controller_type``, the sample period ``dt``, the nominal model
+(:data:`NOMINAL_KEYS`), every :class:`~controller.gait.config.GaitConfig` field as
+``gait.<name>`` and every :class:`~controller.stabilizer.config.StabilizerConfig` field as
+``stabilizer.<name>``. Value references: Reals first (inputs, outputs, parameters), then
+Booleans, Integers, Strings, in table order.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from controller.gait.config import GaitConfig
+from controller.stabilizer.config import StabilizerConfig
+from plant_fmu.fmu_variables import Variable, indexed
+from plant_fmu.params import N_JOINTS, ExoParams
+
+__all__ = ["GAIT_UNITS", "INPUTS", "NOMINAL_KEYS", "OPTIONAL_ZERO", "STABILIZER_UNITS",
+           "VARIABLES", "by_name", "parameter_names"]
+
+INPUTS: tuple[tuple[str, str], ...] = tuple(
+    [(n, "rad") for n in indexed("q", N_JOINTS)]
+    + [(n, "rad/s") for n in indexed("dq", N_JOINTS)]
+    + [(n, "rad/s2") for n in indexed("ddq", N_JOINTS)]
+    + [(n, "rad") for n in indexed("pelvis_rpy", 3)]
+    + [("F_z_right", "N"), ("F_z_left", "N")]
+    + [(n, "m") for n in indexed("cop_right", 2) + indexed("cop_left", 2)])
+"""(name, unit) of the inputs, in value-reference order: the plant outputs read by the
+joint law (``q``, ``dq``, ``ddq``) and by the stabiliser (``q``, pelvis attitude, foot loads
+and CoPs)."""
+
+NOMINAL_KEYS: tuple[tuple[str, str, str], ...] = (
+    ("body_mass", "kg", "wearer body mass M of the nominal model"),
+    ("body_height", "m", "wearer height H of the nominal model"),
+    ("payload_mass", "kg", "payload on the pelvis of the nominal model"),
+    ("friction", "1", "foot-ground friction of the nominal model"),
+    ("foot_width", "m", "foot plate width of the nominal model"),
+)
+"""The nominal-model parameters (:class:`~plant_fmu.params.ExoParams` fields)."""
+
+_S, _M, _RAD, _ONE = "s", "m", "rad", "1"
+GAIT_UNITS: dict[str, str] = {
+    "T_c": _S, "T_d": _S, "T_o": _S, "D_s": _M, "L": _M, "H": _M, "z_h": _M, "x_sd": _M,
+    "x_ed": _M, "y_sd": _M, "y_ed": _M, "x_start": _M, "x_stop": _M, "y_start": _M,
+    "y_stop": _M, "stair_rise": _M, "stair_run": _M, "stair_start": _M, "stair_H": _M,
+    "stair_hip_lead": _ONE, "stair_foot_pitch": _RAD, "t_rest": _S, "T_start": _S,
+    "T_stop": _S, "dt": _S, "dt_opt": _S}
+"""Unit of every Real :class:`GaitConfig` field."""
+
+OPTIONAL_ZERO: tuple[str, ...] = ("T_o", "L")
+"""Gait fields that may be ``None`` (derived); the FMU parameter 0.0 stands for ``None``."""
+
+STABILIZER_UNITS: dict[str, str] = {
+    "preview_horizon": _S, "zmp_inset_y": _M, "K1": _ONE, "K2": _S, "k_ankle": "rad/(s.N.m)",
+    "T_ankle": _S, "max_ankle_offset": _RAD, "cop_margin": _M, "T_level": _S,
+    "T_pelvis": _S, "landing_depth": _M, "T_landing": _S, "T_reanchor": _S,
+    "max_reanchor": _M, "f_min": "N", "T_vel": _S}
+"""Unit of every Real :class:`StabilizerConfig` field."""
+
+
+def _build() -> tuple[Variable, ...]:
+    reals: list[Variable] = []
+    for name, unit in INPUTS:
+        reals.append(Variable(name, "Real", "input", unit,
+                              f"measured plant output {name} [{unit}]", 0.0))
+    for j, name in enumerate(indexed("tau", N_JOINTS), start=1):
+        reals.append(Variable(name, "Real", "output", "N.m",
+                              f"joint torque command of joint {j}, computed from the inputs "
+                              "at the start of the step and held over it [N.m]"))
+    for j, name in enumerate(indexed("q_ref", N_JOINTS), start=1):
+        reals.append(Variable(name, "Real", "output", "rad",
+                              f"stabilised reference of joint {j} tracked over the step [rad]"))
+    p = ExoParams()
+    reals.append(Variable("dt", "Real", "parameter", "s",
+                          "sample period = communication step size [s]", 1e-3))
+    for key, unit, desc in NOMINAL_KEYS:
+        reals.append(Variable(key, "Real", "parameter", unit, f"{desc} [{unit}]",
+                              float(getattr(p, key))))
+    g, s = GaitConfig(), StabilizerConfig()
+    bools, ints, strings = [], [], [Variable("controller_type", "String", "parameter", None,
+                                             "joint law: pid, tde-ipid or tde-ipidesmc",
+                                             "tde-ipidesmc")]
+    for f in dataclasses.fields(GaitConfig):
+        v = getattr(g, f.name)
+        name = f"gait.{f.name}"
+        if f.name in GAIT_UNITS:
+            unit = GAIT_UNITS[f.name]
+            extra = " (0 = derived default)" if f.name in OPTIONAL_ZERO else ""
+            reals.append(Variable(name, "Real", "parameter", unit,
+                                  f"gait planner {f.name}{extra} [{unit}]",
+                                  0.0 if v is None else float(v)))
+        elif isinstance(v, int):
+            ints.append(Variable(name, "Integer", "parameter", None, f"gait planner {f.name}",
+                                 v))
+        else:
+            strings.append(Variable(name, "String", "parameter", None,
+                                    f"gait planner {f.name}", v))
+    for key, unit in (("bandwidth", "rad/s"), ("alpha_margin", "1"), ("s_pole_ratio", "1")):
+        reals.append(Variable(f"controller.{key}", "Real", "parameter", unit,
+                              f"joint-law tuning override {key}, 0 = tuning default [{unit}]",
+                              0.0))
+    for f in dataclasses.fields(StabilizerConfig):
+        v = getattr(s, f.name)
+        name = f"stabilizer.{f.name}"
+        if isinstance(v, bool):
+            bools.append(Variable(name, "Boolean", "parameter", None, f"stabiliser {f.name}",
+                                  v))
+        elif isinstance(v, int):
+            ints.append(Variable(name, "Integer", "parameter", None, f"stabiliser {f.name}",
+                                 v))
+        else:
+            unit = STABILIZER_UNITS[f.name]
+            reals.append(Variable(name, "Real", "parameter", unit,
+                                  f"stabiliser {f.name} [{unit}]", float(v)))
+    return tuple(reals + bools + ints + strings)
+
+
+VARIABLES: tuple[Variable, ...] = _build()
+"""All variables; the value reference of ``VARIABLES[i]`` is ``i``."""
+
+
+def by_name() -> dict[str, int]:
+    """Value reference of every variable by name."""
+    return {v.name: i for i, v in enumerate(VARIABLES)}
+
+
+def parameter_names() -> tuple[str, ...]:
+    """Names of all parameters, in value-reference order."""
+    return tuple(v.name for v in VARIABLES if v.causality == "parameter")

@@ -1,0 +1,140 @@
+"""ExoController.fmu: a clean FMU whose outputs and state equal the plain class's."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+from controller_fmu.core import N_INPUTS, ExoController
+from controller_fmu.settings import ControllerSettings
+from controller_fmu.variables import INPUTS
+
+H = 1e-3
+
+
+def _inputs(k: int, q0: np.ndarray) -> np.ndarray:
+    """A deterministic, slowly varying measurement vector for sample k."""
+    x = np.zeros(N_INPUTS)
+    x[:10] = q0 + 0.01 * np.sin(0.01 * k + np.arange(10))
+    x[10:20] = 0.1 * np.cos(0.01 * k + np.arange(10))
+    x[20:30] = 0.5 * np.sin(0.02 * k)
+    x[33], x[34] = 450.0 + 10 * np.sin(0.01 * k), 400.0
+    x[35:37] = (0.03, -0.1)
+    x[37:39] = (0.02, 0.1)
+    return x
+
+
+class _Fmu:
+    def __init__(self, path: Path, start: dict[str, object] | None = None) -> None:
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName="ctrl")
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        for name, v in (start or {}).items():
+            if isinstance(v, str):
+                self.fmu.setString([self.vr[name]], [v])
+            else:
+                self.fmu.setReal([self.vr[name]], [float(v)])
+        self.fmu.exitInitializationMode()
+        self.inp = [self.vr[n] for n, _ in INPUTS]
+        self.out = [self.vr[f"tau[{i}]"] for i in range(1, 11)] + [
+            self.vr[f"q_ref[{i}]"] for i in range(1, 11)]
+
+    def step(self, k: int, x: np.ndarray) -> list[float]:
+        self.fmu.setReal(self.inp, x.tolist())
+        self.fmu.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        return self.fmu.getReal(self.out)
+
+    def close(self) -> None:
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+@pytest.fixture(scope="module")
+def core() -> ExoController:
+    return ExoController(ControllerSettings())
+
+
+def test_validates_clean_with_units(controller_fmu_path: Path) -> None:
+    """fmpy validation reports nothing; every Real has a unit; outputs have no feedthrough."""
+    assert validate_fmu(str(controller_fmu_path)) == []
+    md = read_model_description(str(controller_fmu_path))
+    reals = [v for v in md.modelVariables if v.type == "Real"]
+    assert all(v.unit for v in reals)
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    assert len(md.outputs) == 20 and all(u.dependencies == [] for u in md.outputs)
+
+
+def test_inputs_are_plant_outputs(controller_fmu_path: Path, plant_fmu_path: Path) -> None:
+    """Every input is a plant output of the same name and unit; tau[i] are plant inputs."""
+    plant = {v.name: v for v in read_model_description(str(plant_fmu_path)).modelVariables}
+    md = read_model_description(str(controller_fmu_path))
+    for v in md.modelVariables:
+        if v.causality == "input":
+            assert plant[v.name].causality == "output" and plant[v.name].unit == v.unit
+        if v.name.startswith("tau["):
+            assert plant[v.name].causality == "input" and plant[v.name].unit == v.unit
+
+
+def test_fmu_equals_plain_class(controller_fmu_path: Path, core: ExoController) -> None:
+    """50 samples through fmpy give bit-identically the plain class's torques and q_ref."""
+    core.reset()
+    q0 = core.reference.q[0]
+    f = _Fmu(controller_fmu_path)
+    try:
+        for k in range(50):
+            x = _inputs(k, q0)
+            got = f.step(k, x)
+            tau = core.step(k * H, x)
+            assert got == tau.tolist() + core.q_ref.tolist()
+    finally:
+        f.close()
+
+
+def test_state_get_set_serialize_bit_identical(controller_fmu_path: Path,
+                                               core: ExoController) -> None:
+    """Restoring a got or a (de)serialised state continues bit-identically."""
+    q0 = core.reference.q[0]
+    f = _Fmu(controller_fmu_path, {"controller_type": "tde-ipid"})
+    g = _Fmu(controller_fmu_path, {"controller_type": "tde-ipid"})
+    try:
+        for k in range(30):
+            f.step(k, _inputs(k, q0))
+        state = f.fmu.getFMUstate()
+        data = f.fmu.serializeFMUstate(state)
+        first = [f.step(k, _inputs(k, q0)) for k in range(30, 60)]
+        f.fmu.setFMUstate(state)
+        again = [f.step(k, _inputs(k, q0)) for k in range(30, 60)]
+        g.fmu.setFMUstate(g.fmu.deSerializeFMUstate(data))
+        other = [g.step(k, _inputs(k, q0)) for k in range(30, 60)]
+        assert first == again == other
+        f.fmu.freeFMUstate(state)
+    finally:
+        f.close()
+        g.close()
+
+
+def test_settings_round_trip() -> None:
+    """to_parameters and from_parameters are inverse (stairs gait, PID, overrides)."""
+    from controller.gait.config import GaitConfig
+    s = ControllerSettings(controller_type="pid", gait=GaitConfig(steps=4, T_o=0.5),
+                           overrides={"bandwidth": 15.0})
+    assert ControllerSettings.from_parameters(s.to_parameters()) == s
+
+
+def test_bad_parameter_is_an_fmi_error(controller_fmu_path: Path) -> None:
+    """An unknown controller_type fails fmi2ExitInitializationMode, naming the parameter."""
+    with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
+        _Fmu(controller_fmu_path, {"controller_type": "lqr"})
