@@ -25,6 +25,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "compare",
     "optimize_gait",
     "plan",
+    "export_ssp",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,

@@ -45,6 +45,7 @@ __all__ = [
     "ArchiveLimits",
     "FMUArchiveError",
     "binary_entry_name",
+    "extract_archive",
     "extract_fmu",
 ]
 
@@ -438,6 +439,52 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
         _empty(dest)
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise FMUArchiveError(path, [(_XML, f"rejected by fmpy: {first}")]) from None
+
+
+def extract_archive(archive_path: str | os.PathLike[str], dest: Path, *,
+                    limits: ArchiveLimits = DEFAULT_LIMITS) -> None:
+    """Check any untrusted zip archive (e.g. an SSP) entry by entry and extract it into ``dest``.
+
+    The same entry checks, extraction and tree verification as :func:`extract_fmu` (steps
+    1, 3 and 4 of the module docstring), without the model-description checks.
+
+    Raises
+    ------
+    FMUArchiveError
+        The archive is unsafe or not a zip archive (``dest`` is left empty).
+    """
+    path = os.fspath(archive_path)
+    dest = Path(dest)
+    try:
+        size = os.stat(path).st_size
+    except OSError as exc:
+        raise FMUArchiveError(path, [(None, f"cannot open: {exc.strerror or exc}")]) from None
+    if not os.path.isfile(path):
+        raise FMUArchiveError(path, [(None, "not a regular file")])
+    try:
+        zf = zipfile.ZipFile(path, "r")
+    except _READ_ERRORS as exc:
+        raise FMUArchiveError(path, [(None, f"not a zip archive: {exc}")]) from None
+    with zf:
+        infos = zf.infolist()
+        _check_entries(path, infos, size, limits)
+        _check_dest(dest)
+        root_fd = os.open(dest, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
+        current: zipfile.ZipInfo | None = None
+        try:
+            for current in infos:
+                _write_entry(zf, current, root_fd)
+        except _READ_ERRORS as exc:
+            _empty(dest)
+            entry = current.filename if current is not None else None
+            raise FMUArchiveError(path, [(entry, f"cannot unpack: {exc}")]) from None
+        finally:
+            os.close(root_fd)
+    try:
+        _verify_tree(path, dest, infos)
+    except FMUArchiveError:
+        _empty(dest)
+        raise
 
 
 def _empty(dest: Path) -> None:

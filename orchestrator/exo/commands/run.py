@@ -49,6 +49,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_scenario_options(p)
     p.add_argument("--animate", action="store_true",
                    help="also write the walking animation (GIF), where available")
+    p.add_argument("--ssp", type=Path, default=None, metavar="FILE.ssp",
+                   help="run this SSP 1.0 archive (e.g. from export-ssp) instead of a "
+                        "scenario; --step, --stop, --record and --out apply")
+    p.add_argument("--algorithm", choices=("gauss-seidel", "jacobi"), default=None,
+                   help="coupling order of --ssp (default gauss-seidel)")
     p.set_defaults(func=run)
 
 
@@ -94,6 +99,16 @@ def run(args: argparse.Namespace) -> int:
     """Run the scenario; 0 when completed, else raises after writing what was recorded."""
     from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
+    if getattr(args, "ssp", None) is not None:
+        given = [f"--{k}" for k in ("config", "controller", "terrain", "base", "steps")
+                 if getattr(args, k) is not None] + (["--animate"] if args.animate else [])
+        if given:
+            raise ValueError(f"--ssp runs the archive as it is; {', '.join(given)} do not "
+                             "apply (export a new archive instead)")
+        from orchestrator.exo.commands.ssp_run import run_ssp_command
+        return run_ssp_command(args.ssp, args)
+    if getattr(args, "algorithm", None) is not None:
+        raise ValueError("--algorithm applies to --ssp only (scenarios: [master] algorithm)")
     scenario = load_scenario(args.config, scenario_overrides(args))
     bar, update = _progress_bar("exocosim run")
     with deferred_interrupts() as stop:

@@ -28,7 +28,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Simulate one FMI 2.0 Co-Simulation FMU under exocosim's master with "
                     "constant inputs; all outputs go to DIR/results.csv, the run's status "
                     "to DIR/summary.json.")
-    p.add_argument("fmu", metavar="FMU", help="path of the .fmu file")
+    p.add_argument("fmu", metavar="FMU", help="path of the .fmu file, or of an SSP 1.0 "
+                                              "archive (.ssp) to run as it is")
     p.add_argument("--stop", type=float, default=None, metavar="T",
                    help="stop time [s] (default: the FMU's default experiment, else 1 s)")
     p.add_argument("--step", type=float, default=None, metavar="H",
@@ -52,6 +53,11 @@ def run(args: argparse.Namespace) -> int:
             raise ConfigError(key, f"must be finite, got {v!r}")
     if args.step is not None and args.step <= 0:
         raise ConfigError("step", f"must be > 0 s, got {args.step!r}")
+    if str(args.fmu).lower().endswith(".ssp"):
+        if args.start:
+            raise ConfigError("start", "an SSP archive carries its own parameter sets")
+        from orchestrator.exo.commands.ssp_run import run_ssp_command
+        return run_ssp_command(Path(args.fmu), args)
     with deferred_interrupts() as stop:
         result = simulate_single_fmu(args.fmu, stop_time=args.stop, step=args.step,
                                      start_values=dict(args.start), record=args.record,

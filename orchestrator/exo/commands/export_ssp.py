@@ -1,0 +1,46 @@
+"""``exocosim export-ssp``: a walking scenario as an SSP 1.0 archive (plant + controller FMU)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+__all__ = ["register", "run"]
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``export-ssp`` parser."""
+    p = subparsers.add_parser(
+        "export-ssp", help="write a walking scenario as SSP 1.0 (ExoPlant + ExoController)",
+        description="Write FILE.ssp: SystemStructure.ssd with the plant and controller FMUs, "
+                    "every connection, units, one .ssv parameter set per FMU and the default "
+                    "experiment. Runs in exocosim (run --ssp, simulate), libcosim and "
+                    "OMSimulator. Builds dist/ExoController.fmu if it is missing.")
+    p.add_argument("--config", type=Path, default=None, metavar="SCENARIO.toml",
+                   help="scenario file (default: the default walk)")
+    p.add_argument("--controller", choices=("pid", "tde-ipid", "tde-ipidesmc"), default=None,
+                   help="joint controller (overrides [controller] type)")
+    p.add_argument("--steps", type=int, default=None, metavar="N",
+                   help="number of walking steps (overrides [gait] steps)")
+    p.add_argument("--stop", type=float, default=None, metavar="T",
+                   help="stop time [s] (overrides [master] stop_time)")
+    p.add_argument("--out", type=Path, required=True, metavar="FILE.ssp",
+                   help="the archive to write")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Export; prints the archive's path."""
+    from orchestrator.exo.scenario import load_scenario
+    from orchestrator.exo.ssp_export import export_ssp
+
+    overrides: dict[str, dict[str, object]] = {}
+    if args.controller is not None:
+        overrides.setdefault("controller", {})["type"] = args.controller
+    if args.steps is not None:
+        overrides.setdefault("gait", {})["steps"] = args.steps
+    if args.stop is not None:
+        overrides.setdefault("master", {})["stop_time"] = args.stop
+    scenario = load_scenario(args.config, overrides)
+    print(export_ssp(scenario, args.out))
+    return 0
