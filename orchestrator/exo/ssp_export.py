@@ -82,10 +82,15 @@ def _refuse(scenario: Scenario) -> None:
     if scenario.reference is not None:
         raise ConfigError("reference.csv", "the controller FMU plans its gait; a CSV "
                                            "reference cannot be exported")
-    if scenario.plant.fmu is not None and Path(scenario.plant.fmu).resolve() != \
-            exo_fmu_path().resolve():
-        raise ConfigError("plant.fmu", "only the exoskeleton plant (dist/ExoPlant.fmu) can "
-                                       "be exported with the controller FMU")
+    if scenario.plant.fmu is not None:
+        import fmpy
+        try:
+            model = fmpy.read_model_description(str(scenario.plant.fmu)).modelName
+        except Exception:  # noqa: BLE001 - fmpy raises bare Exception; reported just below
+            model = None
+        if model != "ExoPlant":
+            raise ConfigError("plant.fmu", "only the exoskeleton plant (ExoPlant.fmu) can be "
+                                           "exported with the controller FMU")
     if scenario.plant.base != "floating":
         raise ConfigError("plant.base", "the controller FMU walks; a fixed base cannot be "
                                         "exported")
@@ -116,8 +121,12 @@ def settings_of(scenario: Scenario) -> ControllerSettings:
                               overrides=overrides)
 
 
-def export_ssp(scenario: Scenario, out: str | os.PathLike[str]) -> Path:
+def export_ssp(scenario: Scenario, out: str | os.PathLike[str], *,
+               controller_fmu: str | os.PathLike[str] | None = None) -> Path:
     """Write ``scenario`` as an SSP archive ``out`` and return its path.
+
+    ``controller_fmu`` defaults to ``dist/ExoController.fmu`` (built if missing); the plant
+    is the scenario's (``[plant] fmu``, default ``dist/ExoPlant.fmu``).
 
     Raises
     ------
@@ -135,7 +144,7 @@ def export_ssp(scenario: Scenario, out: str | os.PathLike[str]) -> Path:
         plant_path = built.plant_path
     finally:
         built.system.free()
-    controller = ensure_controller_fmu()
+    controller = Path(controller_fmu) if controller_fmu is not None else ensure_controller_fmu()
     components = [ComponentSpec(CONTROLLER, controller, settings.to_parameters()),
                   ComponentSpec(PLANT, plant_path, plant_values)]
     return write_ssp(out, "ExoWalk", components, ssp_connections(),

@@ -38,9 +38,12 @@ class ComponentSpec:
 def _e(parent: etree._Element | None, prefix: str, tag: str,
        attrib: Mapping[str, str] | None = None) -> etree._Element:
     name = f"{{{NS[prefix]}}}{tag}"
-    if parent is None:
+    if parent is None:  # every namespace on the root: libcosim 0.10 reads an xmlns
+        # attribute on osp:Algorithm as an unknown algorithm
+        prefixes = ("ssd", "ssc", "ssv", "osp", "oms") if tag == "SystemStructureDescription" \
+            else ("ssv",)
         return etree.Element(name, attrib=dict(attrib or {}),
-                             nsmap={k: NS[k] for k in ("ssd", "ssc", "ssv")})
+                             nsmap={k: NS[k] for k in prefixes})
     return etree.SubElement(parent, name, attrib=dict(attrib or {}))
 
 
@@ -114,7 +117,7 @@ def ssd_document(name: str, components: Sequence[ComponentSpec],
                                             "endElement": ee, "endConnector": ec})
     anns = _e(system, "ssd", "Annotations")
     ann = _e(anns, "ssc", "Annotation", {"type": "org.openmodelica"})
-    oms = etree.SubElement(ann, f"{{{NS['oms']}}}Annotations", nsmap={"oms": NS["oms"]})
+    oms = etree.SubElement(ann, f"{{{NS['oms']}}}Annotations")
     info = etree.SubElement(oms, f"{{{NS['oms']}}}SimulationInformation")
     etree.SubElement(info, f"{{{NS['oms']}}}FixedStepMaster",
                      {"description": "oms-ma", "stepSize": repr(float(step))})
@@ -132,7 +135,7 @@ def ssd_document(name: str, components: Sequence[ComponentSpec],
                                                "stopTime": repr(float(stop_time))})
     de_anns = _e(de, "ssd", "Annotations")
     osp_ann = _e(de_anns, "ssc", "Annotation", {"type": "com.opensimulationplatform"})
-    alg = etree.SubElement(osp_ann, f"{{{NS['osp']}}}Algorithm", nsmap={"osp": NS["osp"]})
+    alg = etree.SubElement(osp_ann, f"{{{NS['osp']}}}Algorithm")
     etree.SubElement(alg, f"{{{NS['osp']}}}FixedStepAlgorithm",
                      {"baseStepSize": repr(float(step))})
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
