@@ -154,3 +154,12 @@ def test_cli_runs_ssp_and_writes_results(tmp_path, test_fmus):
     assert "integrator.x" in text.splitlines()[0]
     assert '"completed"' in (tmp_path / "o" / "summary.json").read_text()
     assert math.isfinite(float(text.splitlines()[-1].split(",")[0]))
+
+
+def test_ssp_error_pickles_with_its_problems():
+    """SSPError survives pickling (errors cross process boundaries) with path and problems."""
+    import pickle
+    e = SSPError("a.ssp", ["first", "second"])
+    back = pickle.loads(pickle.dumps(e))
+    assert type(back) is SSPError and str(back) == str(e) == "a.ssp: first (and 1 more problem)"
+    assert vars(back) == vars(e)
