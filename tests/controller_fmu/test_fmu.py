@@ -138,3 +138,52 @@ def test_bad_parameter_is_an_fmi_error(controller_fmu_path: Path) -> None:
     """An unknown controller_type fails fmi2ExitInitializationMode, naming the parameter."""
     with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
         _Fmu(controller_fmu_path, {"controller_type": "lqr"})
+
+
+_EXIT_SCRIPT = """
+import sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+path, mode = sys.argv[1], sys.argv[2]
+md = read_model_description(path)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+for i in range(3):
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
+                    modelIdentifier="ExoController", instanceName=f"c{i}")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    if mode == "bad":
+        fmu.setString([vr["controller_type"]], ["lqr"])
+    try:
+        fmu.exitInitializationMode()
+        for k in range(5):
+            fmu.doStep(k * 1e-3, 1e-3)
+        s = fmu.getFMUState()
+        fmu.setFMUState(s)
+        fmu.freeFMUState(s)
+        fmu.terminate()
+    except Exception:
+        pass
+    fmu.freeInstance()
+import controller_fmu
+print(controller_fmu.__file__)
+"""
+
+
+@pytest.mark.xfail(strict=False, reason=(
+    "open: some processes abort at interpreter exit with glibc 'corrupted double-linked "
+    "list' (heap corruption after the script finished; 6 of ~40 processes in one hour "
+    "under load, 0 of 50 in other runs, also 0 with -X faulthandler); cause not found, "
+    "the plant FMU in the same harness did not show it"))
+@pytest.mark.parametrize("mode", ["ok", "bad"])
+def test_processes_using_the_fmu_exit_cleanly(controller_fmu_path, tmp_path, mode):
+    """Three fmpy processes (3 instances each, normal or failing initialisation) exit 0 and
+    run the FMU's bundled controller_fmu copy (the pythonfmu 0.7 reference workarounds)."""
+    import subprocess
+    import sys
+    for _ in range(3):
+        r = subprocess.run([sys.executable, "-c", _EXIT_SCRIPT, str(controller_fmu_path),
+                            mode], capture_output=True, text=True, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr[-2000:]
+        assert "resources" in r.stdout.strip().splitlines()[-1]
