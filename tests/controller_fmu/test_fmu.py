@@ -184,6 +184,6 @@ def test_processes_using_the_fmu_exit_cleanly(controller_fmu_path, tmp_path, mod
     import sys
     for _ in range(3):
         r = subprocess.run([sys.executable, "-c", _EXIT_SCRIPT, str(controller_fmu_path),
-                            mode], capture_output=True, text=True, cwd=tmp_path)
+                            mode], capture_output=True, text=True, cwd=tmp_path, check=False)
         assert r.returncode == 0, r.stderr[-2000:]
         assert "resources" in r.stdout.strip().splitlines()[-1]
