@@ -172,10 +172,11 @@ print(controller_fmu.__file__)
 
 
 @pytest.mark.xfail(strict=False, reason=(
-    "open: some processes abort at interpreter exit with glibc 'corrupted double-linked "
-    "list' (heap corruption after the script finished; 6 of ~40 processes in one hour "
-    "under load, 0 of 50 in other runs, also 0 with -X faulthandler); cause not found, "
-    "the plant FMU in the same harness did not show it"))
+    "pythonfmu 0.7 binary: at process exit its C++ static PyState (allocated in "
+    "createInstance) is destroyed by the exit handlers before its ELF destructor "
+    "finalizePythonInterpreter reads it (valgrind: invalid read inside a freed 128-byte "
+    "block; the same in ExoPlant.fmu); depending on the heap this aborts with 'corrupted "
+    "double-linked list' (6 of ~40 processes in one hour under load, 0 of 50 otherwise)"))
 @pytest.mark.parametrize("mode", ["ok", "bad"])
 def test_processes_using_the_fmu_exit_cleanly(controller_fmu_path, tmp_path, mode):
     """Three fmpy processes (3 instances each, normal or failing initialisation) exit 0 and
