@@ -26,6 +26,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "optimize_gait",
     "plan",
     "tune",
+    "export_ssp",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,

@@ -31,7 +31,7 @@ from orchestrator.cosim.fmu_archive.model_description import (
     check_model_description,
 )
 
-__all__ = ["extract_fmu"]
+__all__ = ["extract_archive", "extract_fmu"]
 
 _CHUNK = 1024**2  # [byte] copy buffer
 _READ_ERRORS = (  # what zipfile and its decompressors raise on a corrupt archive
@@ -140,6 +140,42 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
     """
     path = os.fspath(fmu_path)
     dest = Path(dest)
+
+    def check_inside(zf: zipfile.ZipFile, infos: list[zipfile.ZipInfo]) -> None:
+        try:
+            check_model_description(path, zf, {info.filename for info in infos})
+        except _READ_ERRORS as exc:
+            if isinstance(exc, FMUArchiveError):
+                raise
+            raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"unreadable: {exc}")]) from None
+
+    _unpack(path, dest, limits, "an FMU is one", check_inside)
+    try:
+        return fmpy.read_model_description(dest)
+    except Exception as exc:  # noqa: BLE001 - fmpy raises bare Exception, ValidationError …
+        _empty(dest)
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"rejected by fmpy: {first}")]) from None
+
+
+def extract_archive(archive_path: str | os.PathLike[str], dest: Path, *,
+                    limits: ArchiveLimits = DEFAULT_LIMITS) -> None:
+    """Check any untrusted zip archive (e.g. an SSP) entry by entry and extract it into
+    ``dest``: the entry checks, extraction and tree verification of :func:`extract_fmu`,
+    without the model-description checks.
+
+    Raises
+    ------
+    FMUArchiveError
+        The archive is unsafe or not a zip archive (``dest`` is left empty).
+    """
+    _unpack(os.fspath(archive_path), Path(dest), limits, "", None)
+
+
+def _unpack(path: str, dest: Path, limits: ArchiveLimits, hint: str, check_inside) -> None:
+    """Open ``path``, check every entry (and, with ``check_inside(zf, infos)``, what the
+    archive holds) before anything is written, extract into ``dest`` without following
+    links, and verify the written tree; ``dest`` is left empty on any failure."""
     try:
         size = os.stat(path).st_size
     except OSError as exc:
@@ -149,17 +185,13 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
     try:
         zf = zipfile.ZipFile(path, "r")
     except _READ_ERRORS as exc:
-        raise FMUArchiveError(path, [(None, f"not a zip archive (an FMU is one): {exc}")]) \
-            from None
+        why = f" ({hint})" if hint else ""
+        raise FMUArchiveError(path, [(None, f"not a zip archive{why}: {exc}")]) from None
     with zf:
         infos = zf.infolist()
         check_entries(path, infos, size, limits)
-        try:
-            check_model_description(path, zf, {info.filename for info in infos})
-        except _READ_ERRORS as exc:
-            if isinstance(exc, FMUArchiveError):
-                raise
-            raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"unreadable: {exc}")]) from None
+        if check_inside is not None:
+            check_inside(zf, infos)
         _check_dest(dest)
         root_fd = os.open(dest, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
         current: zipfile.ZipInfo | None = None
@@ -174,14 +206,9 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
             os.close(root_fd)
     try:
         _verify_tree(path, dest, infos)
-        return fmpy.read_model_description(dest)
     except FMUArchiveError:
         _empty(dest)
         raise
-    except Exception as exc:  # noqa: BLE001 - fmpy raises bare Exception, ValidationError …
-        _empty(dest)
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"rejected by fmpy: {first}")]) from None
 
 
 def _empty(dest: Path) -> None:
