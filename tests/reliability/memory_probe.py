@@ -4,10 +4,10 @@ they print one JSON object with resident-set-size (RSS) checkpoints [bytes].
 ``long FMU STEPS OUT``
     A fixed-base exoskeleton run tracking the planned walk of ``STEPS`` steps to its end,
     RSS sampled every simulated 10 s through the progress callback.
-``instances FMU N``
+``instances FMU N [isolate]``
     ``N`` complete FMU lifecycles of the plant in one process (archive check and
     extraction, library load, instantiate, initialise, 10 steps, terminate, free, unload),
-    RSS after each.
+    RSS after each; with ``isolate`` each lifecycle runs in a child process.
 
 RSS is read from ``/proc/self/status`` (``VmRSS``, Linux).
 """
@@ -61,7 +61,7 @@ def long_run(fmu: str, steps: int, out: str) -> dict:
             "checkpoints": checkpoints}
 
 
-def instance_cycles(fmu: str, n: int) -> dict:
+def instance_cycles(fmu: str, n: int, isolate: bool = False) -> dict:
     """``n`` complete lifecycles of the plant FMU in a process that imported what an
     ``exocosim`` process imports (the command line and every command); RSS after each
     [bytes]. The native memory a lifecycle leaves behind depends on what the host process
@@ -75,7 +75,8 @@ def instance_cycles(fmu: str, n: int) -> dict:
     rss = []
     wall0 = time.perf_counter()
     for _ in range(n):
-        r = simulate_single_fmu(fmu, stop_time=0.01, step=1e-3, record=["q[*]"])
+        r = simulate_single_fmu(fmu, stop_time=0.01, step=1e-3, record=["q[*]"],
+                                isolate=isolate)
         if r.status != "completed":
             raise RuntimeError(r.reason)
         rss.append(rss_bytes())
@@ -94,7 +95,7 @@ def main(argv: list[str]) -> int:
     if argv[0] == "long":
         result = long_run(argv[1], int(argv[2]), argv[3])
     elif argv[0] == "instances":
-        result = instance_cycles(argv[1], int(argv[2]))
+        result = instance_cycles(argv[1], int(argv[2]), isolate=argv[3:4] == ["isolate"])
     else:
         raise SystemExit(f"unknown probe {argv[0]!r}")
     print(json.dumps(result))

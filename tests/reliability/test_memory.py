@@ -1,6 +1,7 @@
 """Long runs and memory, measured in fresh processes by :mod:`.memory_probe` (RSS from
-``/proc/self/status``): RSS grows with simulated time only by the recorded rows, and plant
-FMU lifecycles in one process leave no plant behind."""
+``/proc/self/status``): RSS grows with simulated time only by the recorded rows, plant
+FMU lifecycles in one process leave no plant behind, and isolated lifecycles leave the
+master's memory flat."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from .conftest import REPO, cli_env
 
 MB = 2 ** 20
 N_CYCLES = 100
+N_ISOLATED = 40
 WARM_UP = 10
 LONG_STEPS = 145  # the planned walk then lasts 120.04 s (0.8 s per step + start/stop)
 
@@ -61,13 +63,21 @@ def test_fmu_lifecycles_free_every_plant(cycles):
     assert per_cycle < 0.3 * MB, f"{per_cycle / MB:.3f} MB per lifecycle"
 
 
-@pytest.mark.xfail(strict=True, reason="native memory per in-process plant FMU lifecycle "
-                   "(pythonfmu 0.7's load/instantiate path) is not released: 14.9 MB per 100 "
-                   "lifecycles at the isolation merge, and the amount depends on what the "
-                   "process imported before; isolate = true keeps it out of the master's "
-                   "process (docs/reliability.md, 'Long runs and memory')")
-def test_fmu_lifecycles_grow_memory_by_a_few_mb_at_most(cycles):
-    """100 plant FMU lifecycles in one process grow RSS by less than 5 MB after warm-up."""
-    rss = cycles["rss"]
-    assert rss[-1] - rss[WARM_UP - 1] < 5 * MB, f"{(rss[-1] - rss[WARM_UP - 1]) / MB:.1f} MB"
+def test_fmu_lifecycles_keep_one_slave_class(cycles):
+    """However many in-process lifecycles ran, at most two ExoPlantSlave classes exist."""
     assert cycles["slave_classes"] <= 2
+
+
+@pytest.fixture(scope="module")
+def isolated_cycles(plant_fmu_path, tmp_path_factory) -> dict:
+    """RSS of the master's process after each of 40 isolated plant FMU lifecycles."""
+    return _probe(tmp_path_factory.mktemp("isolated"), "instances", str(plant_fmu_path),
+                  str(N_ISOLATED), "isolate")
+
+
+def test_isolated_fmu_lifecycles_leave_the_master_flat(isolated_cycles):
+    """40 plant FMU lifecycles, each in its own child process (isolate = true): the
+    master's RSS grows by less than 1 MB after warm-up (the in-process growth, which depends
+    on what the process imported, stays in the children)."""
+    rss = isolated_cycles["rss"]
+    assert rss[-1] - rss[WARM_UP - 1] < 1 * MB, f"{(rss[-1] - rss[WARM_UP - 1]) / MB:.2f} MB"
