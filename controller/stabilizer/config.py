@@ -37,10 +37,16 @@ class StabilizerConfig:
         body's midline [m].
     com_iterations : int
         Fixed-point iterations matching the multi-mass CoM to the preview CoM [-].
-    K1 : float
-        ZMP target shift per metre of CoM error, p = p_ref + K1 (c - c_ref) + … [-].
-    K2 : float
-        ZMP target shift per m/s of CoM velocity error [s].
+    K1 : float or None
+        ZMP target shift per metre of CoM error, p = p_ref + K1 (c - c_ref) + … [-];
+        ``None``: derived from ``dcm_gain`` (``1 + dcm_gain / ω``).
+    K2 : float or None
+        ZMP target shift per m/s of CoM velocity error [s]; ``None``: ``K1 / ω``.
+    dcm_gain : float
+        Convergence rate ``k`` of the divergent component of motion ξ = c + ċ/ω (Englsberger
+        2015) when ``K1``/``K2`` are not given: p = p_ref + (1 + k/ω)(ξ - ξ_ref), so that
+        ξ - ξ_ref decays as exp(-k t); ω = sqrt(g / z_c) from the reference's CoM height
+        [1/s]. ``K1 = 1`` (k = 0) leaves the DCM error undamped.
     k_ankle : float
         Ankle admittance gain: angle rate per N·m of CoP torque error [rad/(s·N·m)].
     T_ankle : float
@@ -78,8 +84,9 @@ class StabilizerConfig:
     preview_horizon: float = 1.6  # [s]
     zmp_inset_y: float = 0.0  # [m]
     com_iterations: int = 3
-    K1: float = 1.0  # [-]
-    K2: float = 0.3  # [s]
+    K1: float | None = None  # [-]
+    K2: float | None = None  # [s]
+    dcm_gain: float = 3.0  # [1/s]
     k_ankle: float = 0.005  # [rad/(s·N·m)]
     T_ankle: float = 0.3  # [s]
     max_ankle_offset: float = 0.25  # [rad]
@@ -102,6 +109,8 @@ class StabilizerConfig:
                 if not isinstance(v, bool):
                     raise ConfigError(key, f"must be true or false, got {_short(v)}")
                 continue
+            if f.name in ("K1", "K2") and v is None:
+                continue
             if f.name == "com_iterations":
                 if isinstance(v, bool) or not isinstance(v, int) or v < 0:
                     raise ConfigError(key, f"must be a whole number >= 0, got {_short(v)}")
@@ -118,7 +127,7 @@ class StabilizerConfig:
             if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset",
                           "T_reanchor", "max_reanchor") and v <= 0:
                 raise ConfigError(key, f"must be > 0, got {v}")
-            if f.name in ("K1", "K2", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
+            if f.name in ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
                           "landing_depth", "T_landing") and v < 0:
                 raise ConfigError(key, f"must be >= 0, got {v}")
 

@@ -7,6 +7,10 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 
    .. math:: p = p_{ref} + K_1 (c - c_{ref}) + K_2 (\\dot c - \\dot c_{ref})
 
+   by default the DCM law (Englsberger 2015) ``K1 = 1 + k/ω``, ``K2 = K1/ω``, i.e.
+   ``p = p_ref + (1 + k/ω)(ξ - ξ_ref)`` with ξ = c + ċ/ω, ω = sqrt(g / z_c)
+   (:attr:`StabilizerConfig.dcm_gain` = k).
+
 3. Each loaded foot's CoP target is its sole centre moved by the correction
    ``p - p_ref``, clipped to its sole (``cop_margin`` inside). In single support this is
    ``p`` clipped to the stance sole; in double support each foot keeps its own share (a
@@ -35,6 +39,7 @@ from numpy.typing import NDArray
 from controller.errors import PlanningError
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
+from controller.stabilizer.preview import GRAVITY
 from controller.stabilizer.reference import WalkingReference
 from plant_fmu.params import ExoParams
 
@@ -99,6 +104,12 @@ class Stabilizer:
         self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
                             plan.ankle_right, plan.ankle_left)
         self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
+        ground = np.minimum(plan.ankle_right[:, 2], plan.ankle_left[:, 2]) - params.l_fh
+        z_c = float(np.median(reference.com[:, 2] - ground))  # [m]
+        self.omega = float(np.sqrt(GRAVITY / z_c))  # LIPM natural frequency [1/s]
+        K1 = config.K1 if config.K1 is not None else 1.0 + config.dcm_gain / self.omega
+        self.K1 = float(K1)  # [-]
+        self.K2 = float(config.K2 if config.K2 is not None else K1 / self.omega)  # [s]
         self.reset()
 
     def reset(self) -> None:
@@ -154,8 +165,8 @@ class Stabilizer:
         self._c_last = c
         self.com = c
         zmp_ref = r.zmp[k] + self.hip_shift
-        p = (zmp_ref + cfg.K1 * (c[:2] - r.com[k, :2] - self.hip_shift)
-             + cfg.K2 * (self.dcom[:2] - r.dcom[k, :2]))
+        p = (zmp_ref + self.K1 * (c[:2] - r.com[k, :2] - self.hip_shift)
+             + self.K2 * (self.dcom[:2] - r.dcom[k, :2]))
         self.zmp_target = p
         x0, x1, y0, y1 = self._box
         rate = np.zeros((2, 2))
