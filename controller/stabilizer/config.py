@@ -73,6 +73,15 @@ class StabilizerConfig:
         Time constant with which a swinging foot's shift follows the stance foot's [s].
     max_reanchor : float
         Bound on each footprint shift per axis [m].
+    T_swing : float
+        Time constant of the swing-foot correction [s]: while one foot is loaded and the
+        other not, the unloaded foot's IK target is moved so that, with the measured pelvis
+        roll/pitch and joint angles (nominal FK from the loaded foot), it follows its planned
+        position relative to the loaded foot (height and landing point corrected for body
+        tilt and pelvis error); 0 disables it. After touchdown the correction fades with
+        ``T_reanchor``.
+    max_swing_correction : float
+        Bound on each axis of the swing-foot correction [m].
     f_min : float
         Vertical foot force below which a foot is not regulated [N].
     T_vel : float
@@ -98,6 +107,8 @@ class StabilizerConfig:
     reanchor: bool = True
     T_reanchor: float = 0.2  # [s]
     max_reanchor: float = 0.15  # [m]
+    T_swing: float = 0.02  # [s]
+    max_swing_correction: float = 0.08  # [m]
     f_min: float = 50.0  # [N]
     T_vel: float = 0.02  # [s]
 
@@ -125,9 +136,10 @@ class StabilizerConfig:
             object.__setattr__(self, f.name, fv)
             v = fv
             if f.name in ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset",
-                          "T_reanchor", "max_reanchor") and v <= 0:
+                          "T_reanchor", "max_reanchor", "max_swing_correction") and v <= 0:
                 raise ConfigError(key, f"must be > 0, got {v}")
-            if f.name in ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
+            if f.name in ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
+                          "T_pelvis", "T_swing",
                           "landing_depth", "T_landing") and v < 0:
                 raise ConfigError(key, f"must be >= 0, got {v}")
 

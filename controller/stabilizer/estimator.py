@@ -76,6 +76,14 @@ class ComEstimator:
         """World rotations of the right and left foot from the last :meth:`estimate`."""
         self.feet_vector = np.zeros(3)
         """Left ankle minus right ankle in world axes [m] from the last :meth:`estimate`."""
+        self._half = np.array([0.0, 0.5 * p.l_1, 0.0])
+        self.pelvis_model = np.zeros(3)
+        """Pelvis origin (hip midpoint) with the right foot flat at the origin [m] (last
+        :meth:`shape`)."""
+        self.a_left_model = np.zeros(3)
+        """Left ankle with the right foot flat at the origin [m] (last :meth:`shape`)."""
+        self.R_model = np.eye(3)
+        """Pelvis rotation with the right foot flat (last :meth:`shape`)."""
 
     def frames(self, q: NDArray[np.float64]) -> dict[int, NDArray[np.float64]]:
         """Body transforms of :func:`plant_fmu.kinematics.body_frames_from_right_foot` for
@@ -115,6 +123,7 @@ class ComEstimator:
         """
         F = self.frames(q)
         self.R_left_model = F[10][:3, :3].copy()
+        self.pelvis_model = F[5][:3, 3] + F[5][:3, :3] @ self._half
         Tf = np.array([F[int(i)] for i in self._frames])
         pts = Tf[:, :3, 3] + np.einsum("nij,nj->ni", Tf[:, :3, :3], self._local)
         com = (self._m[:, None] * pts).sum(axis=0) / self._m_total
@@ -138,6 +147,7 @@ class ComEstimator:
             falls back to equal weights.
         """
         com, a_left, R_model = self.shape(q)
+        self.a_left_model, self.R_model = a_left, R_model
         R = rpy_matrix(*pelvis_rpy) @ R_model.T  # model (right foot flat) -> world
         self.R_feet = (R, R @ self.R_left_model)  # world rotations of the right, left foot
         self.feet_vector = R @ a_left  # left ankle minus right ankle, world axes [m]

@@ -27,6 +27,9 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 6. Optional (``T_pelvis`` > 0): the loaded legs' hip offsets keep the pelvis level.
 7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
    (:meth:`Stabilizer._reanchor`).
+7b. Swing-foot correction (``T_swing``): an unloaded foot follows its planned position
+   relative to the loaded one, measured through the pelvis IMU and the nominal FK
+   (:meth:`Stabilizer._swing_correction`), so a tilted body does not land it high or late.
 8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
@@ -38,7 +41,7 @@ from numpy.typing import NDArray
 
 from controller.errors import PlanningError
 from controller.stabilizer.config import StabilizerConfig
-from controller.stabilizer.estimator import ComEstimator
+from controller.stabilizer.estimator import ComEstimator, rpy_matrix
 from controller.stabilizer.preview import GRAVITY
 from controller.stabilizer.reference import WalkingReference
 from plant_fmu.params import ExoParams
@@ -118,6 +121,7 @@ class Stabilizer:
         self.hip_offset = np.zeros((2, 2))  # [leg, (pitch, roll)] [rad]
         self.foot_shift = np.zeros((2, 2))  # [foot, (x, y)] re-anchored footprints [m]
         self.hip_shift = np.zeros(2)  # [m]
+        self.swing_corr = np.zeros((2, 3))  # [foot, (x, y, z)] swing-foot IK correction [m]
         self._loaded = np.array([True, True])
         self._ik_delta = np.zeros(10)
         self.com = self.ref.com[0].copy()
@@ -155,7 +159,9 @@ class Stabilizer:
         sh = self.foot_shift
         ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
         c = self._est.estimate(q, pelvis_rpy, ankles, F_z)
-        if cfg.reanchor:
+        if cfg.T_swing > 0.0:
+            self._swing_correction(k, pelvis_rpy, F_z, ankles)
+        if cfg.reanchor or cfg.T_swing > 0.0:
             q_ref = self._reanchor(k, F_z, ankles, q_ref)
             ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
                       plan_ankles[1] + np.append(sh[1], 0.0))
@@ -208,6 +214,37 @@ class Stabilizer:
         np.clip(q_ref, self._q_lo, self._q_hi, out=q_ref)  # never command past a limit
         return q_ref, dq_ref, ddq_ref
 
+    def _swing_correction(self, k: int, pelvis_rpy: NDArray[np.float64],
+                          F_z: tuple[float, float],
+                          ankles: tuple[NDArray[np.float64], NDArray[np.float64]]) -> None:
+        """Update :attr:`swing_corr`: the unloaded foot's IK-target correction [m].
+
+        With foot ``s`` loaded and foot ``f`` not, the measured vector from ``s``'s ankle to
+        the pelvis origin (nominal FK of ``q``, rotated by the measured pelvis roll and
+        pitch; yaw is left out, the legs cannot steer it) gives where ``f``'s ankle must be
+        relative to the pelvis to sit at its planned place relative to ``s``; expressed in
+        the pelvis frame (the IK's frame, level pelvis at the planned hip) that is the IK
+        target, and the correction is its difference to the planned one, low-passed with
+        ``T_swing`` and bounded by ``max_swing_correction``. Otherwise it fades with
+        ``T_reanchor``.
+        """
+        cfg, dt, est = self.config, self.dt, self._est
+        loaded = (F_z[0] > cfg.f_min, F_z[1] > cfg.f_min)
+        Rp = rpy_matrix(float(pelvis_rpy[0]), float(pelvis_rpy[1]), 0.0)
+        Rh = Rp @ est.R_model.T  # model (right foot flat at the origin) -> level world
+        hip = self.ref.hip[k] + np.append(self.hip_shift, 0.0)
+        lim = cfg.max_swing_correction
+        for f in (0, 1):
+            s = 1 - f
+            if loaded[s] and not loaded[f]:
+                anchor = est.a_left_model if s == 1 else 0.0
+                v = Rh @ (est.pelvis_model - anchor)  # stance ankle -> pelvis, world [m]
+                d = ankles[f] - ankles[s]  # planned stance ankle -> swing ankle [m]
+                corr = np.clip(hip + Rp.T @ (d - v) - ankles[f], -lim, lim)
+                self.swing_corr[f] += (corr - self.swing_corr[f]) * dt / (cfg.T_swing + dt)
+            else:
+                self.swing_corr[f] -= self.swing_corr[f] * dt / cfg.T_reanchor
+
     def _reanchor(self, k: int, F_z: tuple[float, float],
                   ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
                   q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -222,9 +259,10 @@ class Stabilizer:
         feet, weighted by where the ZMP reference lies between them. The joint reference
         gets the difference of the leg IK (Eq. 2-3) with and without the shifts.
         """
-        from controller.gait.kinematics import leg_ik
         cfg, dt, r = self.config, self.dt, self.ref
         sh = self.foot_shift
+        if not cfg.reanchor:
+            return self._ik(k, q_ref)
         loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
         for f in (0, 1):
             if loaded[f] and not self._loaded[f] and loaded[1 - f]:
@@ -246,14 +284,22 @@ class Stabilizer:
         w = float(np.clip(np.dot(r.zmp[k] - c_r, d) / max(float(np.dot(d, d)), 1e-12),
                           0.0, 1.0))
         self.hip_shift = (1.0 - w) * sh[0] + w * sh[1]
-        if not np.any(sh):
+        return self._ik(k, q_ref)
+
+    def _ik(self, k: int, q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``q_ref`` plus the leg-IK difference of the footprint/hip shifts and the
+        swing-foot correction (bounded by :data:`MAX_IK_DELTA` per joint)."""
+        from controller.gait.kinematics import leg_ik
+        r, sh, sc = self.ref, self.foot_shift, self.swing_corr
+        if not np.any(sh) and not np.any(sc):
             return q_ref
         hip = r.hip[k]
         a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
         hs = np.append(self.hip_shift, 0.0)
         try:
             q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
-                        a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
+                        a_r + np.append(sh[0], 0.0) + sc[0],
+                        a_l + np.append(sh[1], 0.0) + sc[1])
         except PlanningError:  # a shifted foot out of reach: keep the last correction
             return q_ref + self._ik_delta
         # near a stretched knee the IK is steep: bound the correction per joint
