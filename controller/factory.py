@@ -37,6 +37,33 @@ accepted and have no effect (so one ``[controller]`` table serves all three kind
 
 
 @lru_cache(maxsize=8)
+def _kappa(params: ExoParams, mbar: tuple[float, ...]) -> float:
+    """Coupled TDE number κ of ``mbar`` on the nominal swing model of ``params`` (cached)."""
+    return tde_coupling_number(params, 1.0 / np.asarray(mbar))
+
+
+def step_scales(dt: float, tuned_step: float, kappa_max: float, kappa: float
+                ) -> tuple[float, float]:
+    """(Mbar factor, pole factor) for sample period ``dt`` (see ``tuning.toml``).
+
+    On a stance leg the TDE laws act like a PID with P = Mbar·Kd/dt, I = Mbar·Kp/dt,
+    D = Mbar/dt (stable only if Kp/Kd < Mbar/(J·dt)): Mbar grows with ``dt / tuned_step``
+    as far as the coupled number allows (``kappa`` · factor ≤ ``kappa_max``), and the
+    error-dynamics poles shrink by what Mbar could not follow. ``dt <= tuned_step``: (1, 1).
+
+    Parameters
+    ----------
+    dt, tuned_step : float [s]
+    kappa_max : float [-]
+    kappa : float [-]
+        κ of the unscaled Mbar on the nominal model.
+    """
+    ratio = max(float(dt) / float(tuned_step), 1.0)
+    m = min(ratio, max(float(kappa_max) / float(kappa), 1.0))
+    return m, m / ratio
+
+
+@lru_cache(maxsize=8)
 def _model_checks(params: ExoParams, mbar: tuple[float, ...]) -> tuple[float, float]:
     """(min over joints of 2 min M_ii / Mbar_i, κ) of ``mbar`` on the nominal swing model.
 
@@ -47,8 +74,13 @@ def _model_checks(params: ExoParams, mbar: tuple[float, ...]) -> tuple[float, fl
 
 
 def _exo_mbar(section: dict[str, object], ov: dict[str, object],
-              params: ExoParams | None, where: str) -> NDArray[np.float64]:
-    """Nominal inertia [kg·m²] of the ``[exoskeleton]`` section, scaled by ``alpha_margin``.
+              params: ExoParams | None, where: str, dt: float = 1e-3
+              ) -> tuple[NDArray[np.float64], float]:
+    """Nominal inertia [kg·m²] of the ``[exoskeleton]`` section and the pole factor.
+
+    Mbar: the stored one scaled by ``alpha_margin``, by κ(default)/κ(model) for a nominal
+    model other than ``ExoParams()`` (the wearer's legs), and by the sample-period factor
+    of :func:`step_scales` (poles: the returned factor).
 
     Raises
     ------
@@ -65,6 +97,14 @@ def _exo_mbar(section: dict[str, object], ov: dict[str, object],
         if not margin > 1.0:
             raise ConfigError("controller.alpha_margin", f"must be > 1, got {margin!r}")
         mbar = mbar * (sized / margin)
+    kappa_max = float(per_joint("kappa_max", section.get("kappa_max", 2.0 / sized), 1)[0])
+    tuned = float(per_joint("tuned_step", section.get("tuned_step", dt), 1)[0])
+    kappa = 2.0 / sized if "alpha_margin" not in ov else 2.0 / margin
+    if params is not None and params != ExoParams():
+        stored = tuple(mbar)
+        mbar = mbar * (_kappa(ExoParams(), stored) / _kappa(params, stored))
+    m, pole = step_scales(dt, tuned, kappa_max, kappa)
+    mbar = mbar * m
     if params is not None and params != ExoParams():
         ratio, kappa = _model_checks(params, tuple(mbar))
         if not (ratio > 1.0 and kappa < 2.0):
@@ -72,7 +112,7 @@ def _exo_mbar(section: dict[str, object], ov: dict[str, object],
                                                   f"nominal model (2 min M_ii / Mbar = "
                                                   f"{ratio:.3g} must be > 1, coupled kappa = "
                                                   f"{kappa:.3g} must be < 2); give alpha")
-    return mbar
+    return mbar, pole
 
 
 def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
@@ -105,6 +145,7 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
 
     n = n_joints
     lam = per_joint("bandwidth", value("bandwidth"), n)
+    pole = 1.0
     r_slow = per_joint("slow_pole_ratio", section_value(section, "slow_pole_ratio", where), n)
     r_int = per_joint("integral_pole_ratio",
                       section_value(section, "integral_pole_ratio", where), n)
@@ -113,8 +154,10 @@ def make_config(kind: str, *, dt: float, n_joints: int = N_JOINTS,
         with np.errstate(divide="ignore"):  # alpha <= 0 is refused below
             m_bar = 1.0 / alpha  # [kg·m²]
     else:
-        m_bar = _exo_mbar(section, ov, params, where)
+        m_bar, pole = _exo_mbar(section, ov, params, where, dt)
         alpha = 1.0 / m_bar
+        if "bandwidth" not in ov:
+            lam = lam * pole
     if "tau_max" in ov or not exo:
         tau_max = per_joint("tau_max", value("tau_max"), n)
     else:
