@@ -73,6 +73,9 @@ class StabilizerConfig:
         Time constant with which a swinging foot's shift follows the stance foot's [s].
     max_reanchor : float
         Bound on each footprint shift per axis [m].
+    T_settle : float
+        In double support the footprint of the foot that touched down last keeps following
+        the measured foot-to-foot vector with this time constant [s]; 0 disables it.
     T_swing : float
         Time constant of the swing-foot correction [s]: while one foot is loaded and the
         other not, the unloaded foot's IK target is moved so that, with the measured pelvis
@@ -107,6 +110,7 @@ class StabilizerConfig:
     reanchor: bool = True
     T_reanchor: float = 0.2  # [s]
     max_reanchor: float = 0.15  # [m]
+    T_settle: float = 0.05  # [s]
     T_swing: float = 0.02  # [s]
     max_swing_correction: float = 0.08  # [m]
     f_min: float = 50.0  # [N]
@@ -139,7 +143,7 @@ class StabilizerConfig:
                           "T_reanchor", "max_reanchor", "max_swing_correction") and v <= 0:
                 raise ConfigError(key, f"must be > 0, got {v}")
             if f.name in ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
-                          "T_pelvis", "T_swing",
+                          "T_pelvis", "T_swing", "T_settle",
                           "landing_depth", "T_landing") and v < 0:
                 raise ConfigError(key, f"must be >= 0, got {v}")
 

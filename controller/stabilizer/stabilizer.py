@@ -123,6 +123,7 @@ class Stabilizer:
         self.hip_shift = np.zeros(2)  # [m]
         self.swing_corr = np.zeros((2, 3))  # [foot, (x, y, z)] swing-foot IK correction [m]
         self._loaded = np.array([True, True])
+        self._newest = -1  # foot that touched down last (-1: none yet)
         self._ik_delta = np.zeros(10)
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
@@ -268,6 +269,13 @@ class Stabilizer:
             if loaded[f] and not self._loaded[f] and loaded[1 - f]:
                 err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2]
                 sh[f] += err if f == 1 else -err
+                self._newest = f
+        if cfg.T_settle > 0.0 and loaded[0] and loaded[1] and self._newest >= 0:
+            # double support: the newest foot's footprint keeps following the measured
+            # foot-to-foot vector while it settles (a foot that slides after first contact)
+            f = self._newest
+            err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2] * (dt / cfg.T_settle)
+            sh[f] += err if f == 1 else -err
         swing = ~r.plan.stance_flags[k]
         stairs = r.plan.config.terrain == "stairs"
         for f in (0, 1):

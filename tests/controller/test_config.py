@@ -107,14 +107,31 @@ def test_default_alpha_satisfies_tde_stability_condition():
     assert tde_coupling_number(ExoParams(), cfg.alpha) <= 1.0
 
 
-def test_other_nominal_model_is_checked_for_stability():
-    """A nominal model without actuator armature (ankle inertia ~4x smaller than the one Mbar
-    was sized on) is refused (ConfigError naming controller.alpha); a heavier body is
-    accepted."""
-    with pytest.raises(ConfigError) as info:
-        make_config("tde-ipid", dt=1e-3, params=ExoParams(armature=(0.0,) * 10))
-    assert info.value.key == "controller.alpha"
-    assert make_config("tde-ipid", dt=1e-3, params=ExoParams(body_mass=90.0)).n_joints == 10
+def test_mbar_follows_the_nominal_model():
+    """For a nominal model other than the default (no actuator armature: ankle inertia ~4x
+    smaller; a 50 kg / 1.55 m wearer) the default Mbar is rescaled so that its coupled TDE
+    number on that model equals the default's on the default model, and the per-joint
+    condition alpha > 1/(2 min M_ii) still holds."""
+    k0 = tde_coupling_number(ExoParams(), make_config("tde-ipid", dt=1e-3).alpha)
+    for p in (ExoParams(armature=(0.0,) * 10), ExoParams(body_mass=50.0, body_height=1.55)):
+        cfg = make_config("tde-ipid", dt=1e-3, params=p)
+        assert tde_coupling_number(p, cfg.alpha) == pytest.approx(k0, rel=1e-9)
+        assert np.all(np.asarray(cfg.alpha) > 1.0 / (2.0 * min_joint_inertia(p)))
+
+
+def test_gains_follow_the_sample_period():
+    """At dt = 2 and 4 ms Mbar grows with dt up to coupled kappa 1.9 (kappa of the default is
+    1): x1.9 at both; the poles shrink by what Mbar could not follow (1.9/2, 1.9/4), so
+    Kp/Kd * dt / Mbar (the stance-leg Routh ratio) never exceeds the 1 ms value; at 0.5 ms
+    everything is as tuned."""
+    base = make_config("tde-ipidesmc", dt=1e-3)
+    assert make_config("tde-ipidesmc", dt=5e-4).alpha == base.alpha
+    r0 = base.Kp[0] / base.Kd[0] * 1e-3 * base.alpha[0]
+    for dt, pole in ((2e-3, 0.95), (4e-3, 0.475)):
+        cfg = make_config("tde-ipidesmc", dt=dt)
+        np.testing.assert_allclose(np.asarray(base.alpha) / np.asarray(cfg.alpha), 1.9)
+        np.testing.assert_allclose(cfg.Kd[0], 212.0 * pole)
+        assert cfg.Kp[0] / cfg.Kd[0] * dt * cfg.alpha[0] <= r0 * (1 + 1e-12)
 
 
 def test_overrides_scalar_broadcast_and_pid_torque_units():
