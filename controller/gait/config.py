@@ -56,6 +56,10 @@ class GaitConfig:
         ground [m] (must exceed the ankle height ``l_fh``).
     z_h : float
         Hip height above the ground under the feet [m] (constant on flat ground).
+    scale_to_body : bool
+        ``True``: ``z_h`` is the hip height for the default wearer (``ExoParams()``); the
+        planner scales its part above the ankle, ``z_h - l_fh``, by the nominal model's
+        shank + thigh length over the default's (same knee bend for every wearer).
     x_sd, x_ed : float
         Hip x ahead of the rear ankle at the start / end of double support [m] (Eq. 12).
     y_sd, y_ed : float
@@ -132,6 +136,7 @@ class GaitConfig:
     T_stop: float = 0.8  # [s]
     dt: float = 0.001  # [s]
     dt_opt: float = 0.01  # [s]
+    scale_to_body: bool = True
 
     def __post_init__(self) -> None:
         where = "gait"
@@ -141,6 +146,11 @@ class GaitConfig:
                 if value not in TERRAINS:
                     raise ConfigError(f"{where}.terrain",
                                       f"must be one of {', '.join(TERRAINS)}, got {value!r}")
+                continue
+            if f.name == "scale_to_body":
+                if not isinstance(value, bool):
+                    raise ConfigError(f"{where}.{f.name}", f"must be true or false, got "
+                                                          f"{value!r}")
                 continue
             if f.name in ("steps", "stair_count"):
                 if not isinstance(value, int) or isinstance(value, bool):

@@ -218,6 +218,19 @@ def zmp_and_margin(params: ExoParams, support: Support, coms3: tuple[NDArray[np.
     return zmp, signed_margin_edges(zmp, *edges)
 
 
+def body_scaled(config: GaitConfig, params: ExoParams) -> GaitConfig:
+    """``config`` with ``z_h`` for the wearer of ``params`` (``scale_to_body``, see
+    :class:`GaitConfig`): ``l_fh + (z_h - l_fh0) (l_2 + l_3) / (l_2 + l_3)_0``, the ``0``
+    values of ``ExoParams()``; unchanged for the default wearer or ``scale_to_body = false``.
+    """
+    ref = ExoParams()
+    if not config.scale_to_body or (params.l_2, params.l_3, params.l_fh) == (
+            ref.l_2, ref.l_3, ref.l_fh):
+        return config
+    s = (params.l_2 + params.l_3) / (ref.l_2 + ref.l_3)
+    return config.replace(z_h=params.l_fh + (config.z_h - ref.l_fh) * s)
+
+
 def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:
     """Plan a gait: footsteps, splines, IK, multi-mass ZMP, margins and cost J.
 
@@ -242,6 +255,7 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
     if config.H <= params.l_fh:
         raise ConfigError("gait.H", f"must be above the ankle height l_fh = "
                           f"{params.l_fh:.4f} m, got {config.H}")
+    config = body_scaled(config, params)
     timeline = build_timeline(config, params)
     t = sample_times(timeline.t_end, config.dt)
     knots = hip_knots(config, timeline, config.x_sd, config.x_ed, config.y_sd, config.y_ed)
