@@ -53,6 +53,7 @@ from controller.gait.trajectories import (
     hip_trajectory,
 )
 from controller.gait.zmp import (
+    GRAVITY,
     cost_J,
     cost_weights,
     foot_rectangle,
@@ -65,12 +66,15 @@ from plant_fmu.params import ExoParams
 
 __all__ = [
     "H_DIFF",
+    "KNEE_STATIC_SHARE",
     "Footstep",
     "GaitPlan",
     "Support",
     "plan_gait",
     "sample_times",
     "support_of",
+    "body_scaled",
+    "static_knee_torque",
 ]
 
 H_DIFF = 1e-4
@@ -218,17 +222,52 @@ def zmp_and_margin(params: ExoParams, support: Support, coms3: tuple[NDArray[np.
     return zmp, signed_margin_edges(zmp, *edges)
 
 
-def body_scaled(config: GaitConfig, params: ExoParams) -> GaitConfig:
-    """``config`` with ``z_h`` for the wearer of ``params`` (``scale_to_body``, see
-    :class:`GaitConfig`): ``l_fh + (z_h - l_fh0) (l_2 + l_3) / (l_2 + l_3)_0``, the ``0``
-    values of ``ExoParams()``; unchanged for the default wearer or ``scale_to_body = false``.
+KNEE_STATIC_SHARE = 0.85
+"""Largest share of the knee's torque limit the static single-support knee torque may take
+(the rest is left for the dynamics: the default walk peaks ~17 % above its static value)."""
+
+
+def static_knee_torque(params: ExoParams, d: float) -> float:
+    """Static knee torque [N·m] of a stance leg with hip-ankle distance ``d`` [m].
+
+    The weight above the knee (everything but one shank and foot) acts along the hip-ankle
+    line; its lever about the knee is the knee's distance from that line.
     """
-    ref = ExoParams()
-    if not config.scale_to_body or (params.l_2, params.l_3, params.l_fh) == (
-            ref.l_2, ref.l_3, ref.l_fh):
+    segs = {sg.name: sg for sg in params.segments()}
+    m = sum(sg.mass for sg in params.segments()) - segs["right_shank"].mass \
+        - segs["right_foot"].mass
+    l2, l3 = params.l_2, params.l_3
+    a = (d * d + l2 * l2 - l3 * l3) / (2.0 * d)
+    return m * GRAVITY * float(np.sqrt(max(l2 * l2 - a * a, 0.0)))
+
+
+def body_scaled(config: GaitConfig, params: ExoParams) -> GaitConfig:
+    """``config`` with ``z_h`` for the wearer and load of ``params`` (``scale_to_body``).
+
+    1. Leg length: ``l_fh + (z_h - l_fh0)·(l_2 + l_3)/(l_2 + l_3)_0`` (``0``: the values of
+       ``ExoParams()``), the same knee bend for every wearer.
+    2. Load: if the static single-support knee torque (:func:`static_knee_torque`) would
+       exceed :data:`KNEE_STATIC_SHARE` of the knee's limit, the knee straightens (z_h rises)
+       until it does not.
+
+    Unchanged with ``scale_to_body = false``, and for the default wearer and load.
+    """
+    if not config.scale_to_body:
         return config
-    s = (params.l_2 + params.l_3) / (ref.l_2 + ref.l_3)
-    return config.replace(z_h=params.l_fh + (config.z_h - ref.l_fh) * s)
+    ref = ExoParams()
+    z_h = config.z_h
+    if (params.l_2, params.l_3, params.l_fh) != (ref.l_2, ref.l_3, ref.l_fh):
+        z_h = params.l_fh + (z_h - ref.l_fh) * (params.l_2 + params.l_3) / (ref.l_2 + ref.l_3)
+    d_max = 0.98 * (params.l_2 + params.l_3)  # keep off the stretched-knee singularity
+    limit = KNEE_STATIC_SHARE * params.tau_max[2]
+    d = z_h - params.l_fh
+    if static_knee_torque(params, d) > limit:
+        lo, hi = d, d_max
+        for _ in range(40):  # bisection: the lever shrinks as the knee straightens
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if static_knee_torque(params, mid) > limit else (lo, mid)
+        z_h = params.l_fh + hi
+    return config if z_h == config.z_h else config.replace(z_h=z_h)
 
 
 def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:
