@@ -60,7 +60,7 @@ LANDING_LENGTH = 1.0
 _GROUND_SIZE = (20.0, 6.0, 0.2)  # [m] ground box (top face at z = 0)
 _STAIR_WIDTH = 3.0  # [m]
 BASES = ("floating", "fixed")
-TERRAINS = ("flat", "stairs")
+TERRAINS = ("flat", "stairs", "stairs_down")
 
 # DART tree order; each entry: (paper joint, child body, parent body, child origin key)
 _RIGHT = ((5, "right_hip_link", "pelvis"), (4, "right_thigh", "right_hip_link"),
@@ -78,7 +78,9 @@ class TerrainSpec:
     Parameters
     ----------
     kind : str
-        ``"flat"`` or ``"stairs"``.
+        ``"flat"``, ``"stairs"`` (up) or ``"stairs_down"``: the walk starts on a platform at
+        z = 0 whose edge is at ``stair_start``; tread ``i = 1..N`` has its top at
+        ``-i·stair_rise`` and the last one continues as the ground.
     stair_count : int
         Number of steps (stairs only).
     stair_rise : float
@@ -98,7 +100,7 @@ class TerrainSpec:
     def __post_init__(self) -> None:
         if self.kind not in TERRAINS:
             raise ParameterError("terrain", self.kind, f"must be one of {TERRAINS}")
-        if self.kind != "stairs":
+        if self.kind == "flat":
             return
         if isinstance(self.stair_count, bool) or not isinstance(self.stair_count, int) \
                 or self.stair_count < 1:
@@ -112,14 +114,29 @@ class TerrainSpec:
 
     def height_at(self, x: float) -> float:
         """Terrain height at world ``x`` [m] (the top of the step there)."""
-        if self.kind != "stairs" or x < self.stair_start:
+        if self.kind == "flat" or x < self.stair_start:
             return 0.0
         k = int((x - self.stair_start) // self.stair_run) + 1
-        return min(k, self.stair_count) * self.stair_rise
+        h = min(k, self.stair_count) * self.stair_rise
+        return -h if self.kind == "stairs_down" else h
+
+    def ground_height(self) -> float:
+        """Top of the ground box [m]: 0, or ``-N·stair_rise`` below stairs going down."""
+        return -self.stair_count * self.stair_rise if self.kind == "stairs_down" else 0.0
 
     def step_boxes(self) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
         """Boxes of the stairs as (size, centre) pairs [m], first step first."""
         out = []
+        if self.kind == "stairs_down":  # platform, then treads down to the ground
+            n, rise, run = self.stair_count, self.stair_rise, self.stair_run
+            x_back = -5.0
+            for k in range(0, n):
+                x0 = x_back if k == 0 else self.stair_start + (k - 1) * run
+                x1 = self.stair_start + k * run
+                h = (n - k) * rise
+                out.append((np.array([x1 - x0, _STAIR_WIDTH, h]),
+                            np.array([0.5 * (x0 + x1), 0.0, -n * rise + h / 2])))
+            return out
         for k in range(1, self.stair_count + 1 if self.kind == "stairs" else 1):
             run = self.stair_run if k < self.stair_count else LANDING_LENGTH
             x0 = self.stair_start + (k - 1) * self.stair_run
@@ -228,7 +245,8 @@ def _build_terrain(terrain: TerrainSpec, friction: float) -> dart.dynamics.Skele
     _, body = ground.createWeldJointAndBodyNodePair()
     body.setName("ground")
     size = np.array(_GROUND_SIZE)
-    _add_box(body, size, np.array([size[0] / 2 - 5.0, 0.0, -size[2] / 2]), friction)
+    z_top = terrain.ground_height()
+    _add_box(body, size, np.array([size[0] / 2 - 5.0, 0.0, z_top - size[2] / 2]), friction)
     for k, (sz, c) in enumerate(terrain.step_boxes(), start=1):
         weld, step = ground.createWeldJointAndBodyNodePair(body)
         weld.setName(f"stair_{k}_weld")

@@ -78,7 +78,7 @@ class ExoPlant:
     base : str
         ``"floating"`` (walks on its feet) or ``"fixed"`` (pelvis welded, feet hanging).
     terrain : str
-        ``"flat"`` or ``"stairs"``.
+        ``"flat"``, ``"stairs"`` or ``"stairs_down"``.
     stair_count : int
         Number of steps (stairs).
     stair_rise, stair_run : float
@@ -133,7 +133,7 @@ class ExoPlant:
         self._limb_contact = False
         # joint-order view of a DOF-order list, e.g. q = self._joint_order(pos.tolist())
         self._joint_order = operator.itemgetter(*self._idx.tolist())
-        self._flat = spec.kind != "stairs"  # terrain height 0 everywhere
+        self._flat = spec.kind == "flat"  # terrain height 0 everywhere
         self._res: dart.collision.CollisionResult | None = None  # last DART step's contacts
         self._vl: list[float] | None = None  # velocities after the last DART step
         self._t = 0.0

@@ -26,7 +26,7 @@ from controller.errors import ConfigError
 
 __all__ = ["MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config"]
 
-TERRAINS: tuple[str, ...] = ("flat", "stairs")
+TERRAINS: tuple[str, ...] = ("flat", "stairs", "stairs_down")
 """Terrains the planner knows."""
 
 MAX_COUNT = 1000
@@ -79,7 +79,7 @@ class GaitConfig:
         Full walking steps between the start half step and the closing half step (flat
         terrain; on stairs the footprints follow the stairs).
     terrain : str
-        ``"flat"`` or ``"stairs"``.
+        ``"flat"``, ``"stairs"`` (up) or ``"stairs_down"`` (the same treads going down).
     stair_count : int
         Number of stairs (risers).
     stair_rise, stair_run : float

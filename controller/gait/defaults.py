@@ -34,7 +34,8 @@ def terrain_overrides(terrain: str) -> dict[str, Any]:
 
 
 def default_config(terrain: str = "flat", **overrides: Any) -> GaitConfig:
-    """The default plan's configuration for ``terrain`` (``"flat"`` or ``"stairs"``).
+    """The default plan's configuration for ``terrain`` (``"flat"``, ``"stairs"``,
+    ``"stairs_down"``).
 
     ``overrides`` are applied last (validated like any key, e.g. ``steps=4``).
     """

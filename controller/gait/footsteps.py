@@ -18,7 +18,8 @@ brings the trailing foot beside the leading one.
 Stairs (assumed geometry, shared with the plant): the first riser's front edge at
 ``x = stair_start``; stair ``i = 1..N`` has its tread top at ``z = i·stair_rise`` for
 ``stair_start + (i-1)·stair_run <= x < stair_start + i·stair_run``; the top of stair ``N``
-extends forward as a landing. Each tread gets one footprint (alternating feet), the sole
+extends forward as a landing. Stairs down (``stairs_down``): the same treads with
+their tops at ``z = -i·stair_rise`` below the starting floor. Each tread gets one footprint (alternating feet), the sole
 centred on the tread; the approach uses equal steps ``<= D_s`` with the last ground
 footprint's toe at least ``TOE_GAP`` behind the first riser; a closing half step brings the
 trailing foot onto the top tread.
@@ -109,7 +110,8 @@ def terrain_height(config: GaitConfig, x: ArrayLike) -> NDArray[np.float64]:
     if config.terrain == "flat":
         return np.zeros_like(x)
     i = np.floor((x - config.stair_start) / config.stair_run) + 1.0
-    return np.clip(i, 0.0, float(config.stair_count)) * config.stair_rise
+    h = np.clip(i, 0.0, float(config.stair_count)) * config.stair_rise
+    return -h if config.terrain == "stairs_down" else h
 
 
 def _footprints(config: GaitConfig, params: ExoParams) -> list[float]:

@@ -67,6 +67,7 @@ from plant_fmu.params import ExoParams
 __all__ = [
     "H_DIFF",
     "KNEE_STATIC_SHARE",
+    "STAIR_MAX_STRETCH",
     "Footstep",
     "GaitPlan",
     "Support",
@@ -74,6 +75,7 @@ __all__ = [
     "sample_times",
     "support_of",
     "body_scaled",
+    "max_stretch",
     "static_knee_torque",
 ]
 
@@ -267,7 +269,41 @@ def body_scaled(config: GaitConfig, params: ExoParams) -> GaitConfig:
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if static_knee_torque(params, mid) > limit else (lo, mid)
         z_h = params.l_fh + hi
+    if config.terrain != "flat":
+        z_h = _stair_hip_height(config.replace(z_h=z_h), params)
     return config if z_h == config.z_h else config.replace(z_h=z_h)
+
+
+STAIR_MAX_STRETCH = 0.975
+"""Largest planned hip-ankle distance on stairs, in units of thigh + shank [-] (the default
+0.10 m stairs plan reaches 0.972; flat ground 0.923)."""
+
+
+def max_stretch(config: GaitConfig, params: ExoParams) -> float:
+    """Largest hip-ankle distance of either leg over the plan / (l_2 + l_3) [-], sampled at
+    ``dt_opt`` (no IK, so also for unreachable plans)."""
+    timeline = build_timeline(config, params)
+    t = sample_times(timeline.t_end, config.dt_opt)
+    knots = hip_knots(config, timeline, config.x_sd, config.x_ed, config.y_sd, config.y_ed)
+    hip = hip_trajectory(knots, t)
+    half = np.array([0.0, 0.5 * params.l_1, 0.0])
+    d = max(float(np.linalg.norm(hip - half - ankle_trajectory(config, params, timeline,
+                                                                 "right", t), axis=1).max()),
+            float(np.linalg.norm(hip + half - ankle_trajectory(config, params, timeline,
+                                                                 "left", t), axis=1).max()))
+    return d / (params.l_2 + params.l_3)
+
+
+def _stair_hip_height(config: GaitConfig, params: ExoParams) -> float:
+    """``z_h``, lowered (more knee bend) until :func:`max_stretch` <= STAIR_MAX_STRETCH."""
+    if max_stretch(config, params) <= STAIR_MAX_STRETCH:
+        return config.z_h
+    lo, hi = config.z_h - 0.5 * (params.l_2 + params.l_3), config.z_h
+    for _ in range(20):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if max_stretch(config.replace(z_h=mid), params) > \
+            STAIR_MAX_STRETCH else (mid, hi)
+    return lo
 
 
 def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:

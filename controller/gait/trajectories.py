@@ -52,6 +52,10 @@ CLIMB_X: tuple[float, float] = (0.15, 0.8)
 CLIMB_TAU_Z: tuple[float, float] = (0.25, 0.65)
 """Times of the two inner z via-points of a stair swing, fractions of the swing time [-]."""
 
+DESCEND_X: tuple[float, float] = (0.4, 0.98)
+"""Swing-ankle x progress at the :data:`CLIMB_TAU` via-points of a swing down a stair:
+the foot moves out over the lower tread before it drops (the heel clears the edge) [-]."""
+
 
 def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
                 ) -> tuple[NDArray[np.float64], ...]:
@@ -65,7 +69,8 @@ def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
     # a stair swing lifts the foot before it moves forward, then sets it down from above
     sw, dx = s.t_land - s.t_lift, s.x_to - s.x_from
     t_x = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU) * sw, [s.t_land]])
-    x = np.concatenate([[s.x_from], s.x_from + np.asarray(CLIMB_X) * dx, [s.x_to]])
+    prog = DESCEND_X if s.g_to < s.g_from else CLIMB_X
+    x = np.concatenate([[s.x_from], s.x_from + np.asarray(prog) * dx, [s.x_to]])
     t_z = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU_Z) * sw, [s.t_land]])
     spans = ((s.x_from - params.l_fb, s.x_from + 0.5 * dx + params.l_ff),
              (s.x_from + 0.3 * dx - params.l_fb, s.x_to + params.l_ff))

@@ -277,7 +277,7 @@ class Stabilizer:
             err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2] * (dt / cfg.T_settle)
             sh[f] += err if f == 1 else -err
         swing = ~r.plan.stance_flags[k]
-        stairs = r.plan.config.terrain == "stairs"
+        stairs = r.plan.config.terrain != "flat"
         for f in (0, 1):
             if swing[f] and not loaded[f]:
                 # flat: keep the step length from the stance foot; stairs: the treads are

@@ -27,7 +27,8 @@ def register(subparsers: Any) -> None:
     p = subparsers.add_parser("plan", help="plan a ZMP gait (paper §3) and write CSV, JSON, "
                               "figures", description=__doc__.splitlines()[0])
     p.add_argument("--config", type=Path, help="TOML file with a [gait] table")
-    p.add_argument("--terrain", choices=("flat", "stairs"), help="terrain (default flat)")
+    p.add_argument("--terrain", choices=("flat", "stairs", "stairs_down"),
+                   help="terrain (default flat)")
     p.add_argument("--steps", type=int,
                    help=f"full walking steps on flat ground (default {DEFAULT_STEPS}); "
                         "on stairs the footprints follow the stairs")

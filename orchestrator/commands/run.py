@@ -20,7 +20,7 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
                         "planned gait, h = 1 ms)")
     p.add_argument("--controller", choices=("pid", "tde-ipid", "tde-ipidesmc"), default=None,
                    help="joint controller (overrides [controller] type)")
-    p.add_argument("--terrain", choices=("flat", "stairs"), default=None,
+    p.add_argument("--terrain", choices=("flat", "stairs", "stairs_down"), default=None,
                    help="terrain (overrides [plant] terrain)")
     p.add_argument("--base", choices=("floating", "fixed"), default=None,
                    help="floating (walks) or fixed pelvis (overrides [plant] base)")

@@ -39,7 +39,7 @@ __all__ = [
 ]
 
 BASES = ("floating", "fixed")
-TERRAINS = ("flat", "stairs")
+TERRAINS = ("flat", "stairs", "stairs_down")
 MAX_JOINTS = 1000
 """Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
@@ -62,7 +62,7 @@ class PlantSection:
         ``ddq[{i}]``, ``tau[{i}]``).
     base : {"floating", "fixed"}
         Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
-    terrain : {"flat", "stairs"}
+    terrain : {"flat", "stairs", "stairs_down"}
         Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
     """
 
