@@ -103,7 +103,11 @@ def _exo_mbar(section: dict[str, object], ov: dict[str, object],
     if params is not None and params != ExoParams():
         stored = tuple(mbar)
         mbar = mbar * (_kappa(ExoParams(), stored) / _kappa(params, stored))
-    m, pole = step_scales(dt, tuned, kappa_max, kappa)
+    try:  # a bad dt is refused later by the law's config, naming controller.dt
+        h = float(dt)
+    except (TypeError, ValueError, OverflowError):
+        h = tuned
+    m, pole = step_scales(h if np.isfinite(h) and h > 0.0 else tuned, tuned, kappa_max, kappa)
     mbar = mbar * m
     if params is not None and params != ExoParams():
         ratio, kappa = _model_checks(params, tuple(mbar))

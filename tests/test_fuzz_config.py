@@ -122,6 +122,9 @@ def check_gait(cfg: GaitConfig) -> None:
         value = getattr(cfg, name)
         if name in ("steps", "stair_count", "terrain") or value is None:
             continue
+        if name == "scale_to_body":
+            assert isinstance(value, bool)
+            continue
         assert type(value) is float and math.isfinite(value), name
     assert 0.0 < cfg.T_d < cfg.T_c and 0.0 < cfg.dt <= cfg.T_d / 4.0
     assert cfg.T_o is None or cfg.T_d < cfg.T_o < cfg.T_c
