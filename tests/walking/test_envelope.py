@@ -110,3 +110,12 @@ def test_hip_height_follows_the_wearer_and_the_load():
     z = body_scaled(g, big).z_h
     assert static_knee_torque(big, z - big.l_fh) == pytest.approx(0.85 * big.tau_max[2],
                                                                   rel=1e-6)
+
+
+@pytest.mark.slow
+def test_climbs_four_stairs_of_0_15_m(plant_fmu_path, tmp_path):
+    """Building-stair rise 0.15 m (run 0.30 m), TDE-iPIDESMC: all 4 stairs climbed (highest
+    tread a foot stood on in contact, from the plant's ankle height) without a fall."""
+    body = 'terrain = "stairs"\n[gait]\nstair_rise = 0.15\n'
+    s, rec = _walk(tmp_path, plant_fmu_path, body, [])
+    assert s["status"] == "completed" and s["stairs_climbed"] == 4
