@@ -45,14 +45,15 @@ def _walk(tmp_path, fmu, body: str, args: list[str]) -> tuple[dict, np.ndarray]:
 def test_walks_four_steps_with_20_kg_on_the_pelvis(plant_fmu_path, tmp_path, controller):
     """With 20 kg on the pelvis (the nominal model knows it) the 4-step flat plan (start +
     4 + stop = 6 swings) is walked through the FMU without a fall: 6 touchdowns counted
-    from the plant's foot contacts and the pelvis 1.2 m further (4 steps of 0.3 m)."""
+    from the plant's foot contacts and the pelvis 1.5 m further (the feet end side by side
+    at (steps + 1) D_s = 5 x 0.3 m)."""
     body = ('parameters = { payload_mass = 20.0 }\n[gait]\nsteps = 4\n'
             f'[controller]\ntype = "{controller}"\n')
     s, rec = _walk(tmp_path, plant_fmu_path, body, [])
     assert s["status"] == "completed" and s["fallen"] is False
     assert _touchdowns(rec, "right") + _touchdowns(rec, "left") == 6
     assert rec["plant.pelvis_pos[1]"][-1] - rec["plant.pelvis_pos[1]"][0] == pytest.approx(
-        1.2, abs=0.05)
+        1.5, abs=0.05)
 
 
 @pytest.mark.slow
