@@ -29,7 +29,7 @@ from plant_fmu.params import STAIR_START
 __all__ = ["DEFAULTS_FILE", "MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config",
            "terrain_overrides"]
 
-TERRAINS: tuple[str, ...] = ("flat", "stairs")
+TERRAINS: tuple[str, ...] = ("flat", "stairs", "stairs_down")
 """Terrains the planner knows."""
 
 MAX_COUNT = 1000
@@ -82,6 +82,10 @@ class GaitConfig:
         ground [m] (must exceed the ankle height ``l_fh``).
     z_h : float
         Hip height above the ground under the feet [m] (constant on flat ground).
+    scale_to_body : bool
+        ``True``: ``z_h`` is the hip height for the default wearer (``ExoParams()``); the
+        planner scales its part above the ankle, ``z_h - l_fh``, by the nominal model's
+        shank + thigh length over the default's (same knee bend for every wearer).
     x_sd, x_ed : float
         Hip x ahead of the rear ankle at the start / end of double support [m] (Eq. 12).
     y_sd, y_ed : float
@@ -101,7 +105,7 @@ class GaitConfig:
         Full walking steps between the start half step and the closing half step (flat
         terrain; on stairs the footprints follow the stairs).
     terrain : str
-        ``"flat"`` or ``"stairs"``.
+        ``"flat"``, ``"stairs"`` (up) or ``"stairs_down"`` (the same treads going down).
     stair_count : int
         Number of stairs (risers).
     stair_rise, stair_run : float
@@ -158,6 +162,7 @@ class GaitConfig:
     T_stop: float = 0.8  # [s]
     dt: float = 0.001  # [s]
     dt_opt: float = 0.01  # [s]
+    scale_to_body: bool = True
 
     def __post_init__(self) -> None:
         where = "gait"
@@ -165,6 +170,8 @@ class GaitConfig:
             key, value = f"{where}.{f.name}", getattr(self, f.name)
             if f.name == "terrain":
                 checks.choice(key, value, TERRAINS)
+            elif f.name == "scale_to_body":
+                checks.boolean(key, value)
             elif f.name in _COUNTS:
                 object.__setattr__(self, f.name, checks.integer(
                     key, value, lower=_COUNTS[f.name], upper=MAX_COUNT))
@@ -211,7 +218,7 @@ class GaitConfig:
         """Build a config from a mapping (e.g. a TOML table), validating every key.
 
         Keys not given take the terrain's defaults: the dataclass defaults on flat ground,
-        plus the ``[stairs]`` table of ``default_gait.toml`` when ``terrain = "stairs"``
+        plus the terrain's table of ``default_gait.toml`` (``[stairs]``, ``[stairs_down]``)
         (so ``{"terrain": "stairs"}`` is the default stair plan; ``GaitConfig(terrain=
         "stairs")`` alone is not).
 

@@ -54,6 +54,7 @@ from controller.gait.trajectories import (
     hip_trajectory,
 )
 from controller.gait.zmp import (
+    GRAVITY,
     cost_J,
     cost_weights,
     foot_rectangle,
@@ -66,12 +67,17 @@ from plant_fmu.params import ExoParams
 
 __all__ = [
     "H_DIFF",
+    "KNEE_STATIC_SHARE",
+    "STAIR_MAX_STRETCH",
     "Footstep",
     "GaitPlan",
     "Support",
     "plan_gait",
     "sample_times",
     "support_of",
+    "body_scaled",
+    "max_stretch",
+    "static_knee_torque",
 ]
 
 H_DIFF = 1e-4
@@ -219,6 +225,88 @@ def zmp_and_margin(params: ExoParams, support: Support, coms3: tuple[NDArray[np.
     return zmp, signed_margin_edges(zmp, *edges)
 
 
+KNEE_STATIC_SHARE = 0.85
+"""Largest share of the knee's torque limit the static single-support knee torque may take
+(the rest is left for the dynamics: the default walk peaks ~17 % above its static value)."""
+
+
+def static_knee_torque(params: ExoParams, d: float) -> float:
+    """Static knee torque [N·m] of a stance leg with hip-ankle distance ``d`` [m].
+
+    The weight above the knee (everything but one shank and foot) acts along the hip-ankle
+    line; its lever about the knee is the knee's distance from that line.
+    """
+    segs = {sg.name: sg for sg in params.segments()}
+    m = sum(sg.mass for sg in params.segments()) - segs["right_shank"].mass \
+        - segs["right_foot"].mass
+    l2, l3 = params.l_2, params.l_3
+    a = (d * d + l2 * l2 - l3 * l3) / (2.0 * d)
+    return m * GRAVITY * float(np.sqrt(max(l2 * l2 - a * a, 0.0)))
+
+
+def body_scaled(config: GaitConfig, params: ExoParams) -> GaitConfig:
+    """``config`` with ``z_h`` for the wearer and load of ``params`` (``scale_to_body``).
+
+    1. Leg length: ``l_fh + (z_h - l_fh0)·(l_2 + l_3)/(l_2 + l_3)_0`` (``0``: the values of
+       ``ExoParams()``), the same knee bend for every wearer.
+    2. Load: if the static single-support knee torque (:func:`static_knee_torque`) would
+       exceed :data:`KNEE_STATIC_SHARE` of the knee's limit, the knee straightens (z_h rises)
+       until it does not.
+
+    Unchanged with ``scale_to_body = false``, and for the default wearer and load.
+    """
+    if not config.scale_to_body:
+        return config
+    ref = ExoParams()
+    z_h = config.z_h
+    if (params.l_2, params.l_3, params.l_fh) != (ref.l_2, ref.l_3, ref.l_fh):
+        z_h = params.l_fh + (z_h - ref.l_fh) * (params.l_2 + params.l_3) / (ref.l_2 + ref.l_3)
+    d_max = 0.98 * (params.l_2 + params.l_3)  # keep off the stretched-knee singularity
+    limit = KNEE_STATIC_SHARE * params.tau_max[2]
+    d = z_h - params.l_fh
+    if static_knee_torque(params, d) > limit:
+        lo, hi = d, d_max
+        for _ in range(40):  # bisection: the lever shrinks as the knee straightens
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if static_knee_torque(params, mid) > limit else (lo, mid)
+        z_h = params.l_fh + hi
+    if config.terrain != "flat":
+        z_h = _stair_hip_height(config.replace(z_h=z_h), params)
+    return config if z_h == config.z_h else config.replace(z_h=z_h)
+
+
+STAIR_MAX_STRETCH = 0.975
+"""Largest planned hip-ankle distance on stairs, in units of thigh + shank [-] (the default
+0.10 m stairs plan reaches 0.972; flat ground 0.923)."""
+
+
+def max_stretch(config: GaitConfig, params: ExoParams) -> float:
+    """Largest hip-ankle distance of either leg over the plan / (l_2 + l_3) [-], sampled at
+    ``dt_opt`` (no IK, so also for unreachable plans)."""
+    timeline = build_timeline(config, params)
+    t = sample_times(timeline.t_end, config.dt_opt)
+    knots = hip_knots(config, timeline, config.x_sd, config.x_ed, config.y_sd, config.y_ed)
+    hip = hip_trajectory(knots, t)
+    half = np.array([0.0, 0.5 * params.l_1, 0.0])
+    d = max(float(np.linalg.norm(hip - half - ankle_trajectory(config, params, timeline,
+                                                                 "right", t), axis=1).max()),
+            float(np.linalg.norm(hip + half - ankle_trajectory(config, params, timeline,
+                                                                 "left", t), axis=1).max()))
+    return d / (params.l_2 + params.l_3)
+
+
+def _stair_hip_height(config: GaitConfig, params: ExoParams) -> float:
+    """``z_h``, lowered (more knee bend) until :func:`max_stretch` <= STAIR_MAX_STRETCH."""
+    if max_stretch(config, params) <= STAIR_MAX_STRETCH:
+        return config.z_h
+    lo, hi = config.z_h - 0.5 * (params.l_2 + params.l_3), config.z_h
+    for _ in range(20):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if max_stretch(config.replace(z_h=mid), params) > \
+            STAIR_MAX_STRETCH else (mid, hi)
+    return lo
+
+
 def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:
     """Plan a gait: footsteps, splines, IK, multi-mass ZMP, margins and cost J.
 
@@ -241,6 +329,7 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
     if config.H <= params.l_fh:
         raise ConfigError("gait.H", f"must be above the ankle height l_fh = "
                           f"{params.l_fh:.4f} m, got {config.H}")
+    config = body_scaled(config, params)
     timeline = build_timeline(config, params)
     t = sample_times(timeline.t_end, config.dt)
     knots = hip_knots(config, timeline, config.x_sd, config.x_ed, config.y_sd, config.y_ed)

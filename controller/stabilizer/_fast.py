@@ -55,10 +55,10 @@ class FastStep:
         self.tab = tab
         cf = np.zeros(K.C_WIDTH)
         cf[:K.P_STAIRS + 1] = (
-            cfg.f_min, cfg.T_vel, cfg.K1, cfg.K2, cfg.k_ankle, cfg.T_ankle, cfg.T_level,
+            cfg.f_min, cfg.T_vel, stab.K1, stab.K2, cfg.k_ankle, cfg.T_ankle, cfg.T_level,
             cfg.T_pelvis, cfg.max_ankle_offset, cfg.T_reanchor, cfg.max_reanchor,
             stab._c_off, *stab._box, stab.dt, p.l_2, p.l_3, max_ik_delta,
-            1.0 if cfg.reanchor else 0.0, 1.0 if r.plan.config.terrain == "stairs" else 0.0)
+            1.0 if cfg.reanchor else 0.0, 1.0 if r.plan.config.terrain != "flat" else 0.0)
         signs = np.stack([ankle_sign, np.repeat(level_sign[:, None], 2, axis=1),
                           np.repeat(hip_sign[:, None], 2, axis=1)])
         for off, a in ((K.C_SIGNS, signs), (K.C_HALF, stab._half), (K.C_Q_LO, stab._q_lo),

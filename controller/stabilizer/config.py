@@ -13,9 +13,10 @@ __all__ = ["StabilizerConfig"]
 
 _SWITCHES = ("enabled", "replan_com", "reanchor")
 _POSITIVE = ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset", "T_reanchor",
-             "max_reanchor")
-_NON_NEGATIVE = ("K1", "K2", "k_ankle", "cop_margin", "f_min", "T_level", "T_pelvis",
-                 "landing_depth", "T_landing")
+             "max_reanchor", "max_swing_correction")
+_NON_NEGATIVE = ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
+                 "T_pelvis", "T_swing", "T_settle", "landing_depth", "T_landing")
+_OPTIONAL = ("K1", "K2")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -36,10 +37,16 @@ class StabilizerConfig:
         body's midline [m].
     com_iterations : int
         Fixed-point iterations matching the multi-mass CoM to the preview CoM [-].
-    K1 : float
-        ZMP target shift per metre of CoM error, p = p_ref + K1 (c - c_ref) + … [-].
-    K2 : float
-        ZMP target shift per m/s of CoM velocity error [s].
+    K1 : float or None
+        ZMP target shift per metre of CoM error, p = p_ref + K1 (c - c_ref) + … [-];
+        ``None``: derived from ``dcm_gain`` (``1 + dcm_gain / ω``).
+    K2 : float or None
+        ZMP target shift per m/s of CoM velocity error [s]; ``None``: ``K1 / ω``.
+    dcm_gain : float
+        Convergence rate ``k`` of the divergent component of motion ξ = c + ċ/ω (Englsberger
+        2015) when ``K1``/``K2`` are not given: p = p_ref + (1 + k/ω)(ξ - ξ_ref), so that
+        ξ - ξ_ref decays as exp(-k t); ω = sqrt(g / z_c) from the reference's CoM height
+        [1/s]. ``K1 = 1`` (k = 0) leaves the DCM error undamped.
     k_ankle : float
         Ankle admittance gain: angle rate per N·m of CoP torque error [rad/(s·N·m)].
     T_ankle : float
@@ -66,6 +73,18 @@ class StabilizerConfig:
         Time constant with which a swinging foot's shift follows the stance foot's [s].
     max_reanchor : float
         Bound on each footprint shift per axis [m].
+    T_settle : float
+        In double support the footprint of the foot that touched down last keeps following
+        the measured foot-to-foot vector with this time constant [s]; 0 disables it.
+    T_swing : float
+        Time constant of the swing-foot correction [s]: while one foot is loaded and the
+        other not, the unloaded foot's IK target is moved so that, with the measured pelvis
+        roll/pitch and joint angles (nominal FK from the loaded foot), it follows its planned
+        position relative to the loaded foot (height and landing point corrected for body
+        tilt and pelvis error); 0 disables it. After touchdown the correction fades with
+        ``T_reanchor``.
+    max_swing_correction : float
+        Bound on each axis of the swing-foot correction [m].
     f_min : float
         Vertical foot force below which a foot is not regulated [N].
     T_vel : float
@@ -77,8 +96,9 @@ class StabilizerConfig:
     preview_horizon: float = 1.6  # [s]
     zmp_inset_y: float = 0.0  # [m]
     com_iterations: int = 3
-    K1: float = 1.0  # [-]
-    K2: float = 0.3  # [s]
+    K1: float | None = None  # [-]
+    K2: float | None = None  # [s]
+    dcm_gain: float = 3.0  # [1/s]
     k_ankle: float = 0.005  # [rad/(s·N·m)]
     T_ankle: float = 0.3  # [s]
     max_ankle_offset: float = 0.25  # [rad]
@@ -90,6 +110,9 @@ class StabilizerConfig:
     reanchor: bool = True
     T_reanchor: float = 0.2  # [s]
     max_reanchor: float = 0.15  # [m]
+    T_settle: float = 0.05  # [s]
+    T_swing: float = 0.02  # [s]
+    max_swing_correction: float = 0.08  # [m]
     f_min: float = 50.0  # [N]
     T_vel: float = 0.02  # [s]
 
@@ -103,7 +126,8 @@ class StabilizerConfig:
             else:
                 bounded = f.name in _POSITIVE or f.name in _NON_NEGATIVE
                 object.__setattr__(self, f.name, number(key, v, lower=0.0 if bounded else None,
-                                                        strict=f.name in _POSITIVE))
+                                                        strict=f.name in _POSITIVE,
+                                                        allow_none=f.name in _OPTIONAL))
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> StabilizerConfig:
