@@ -25,8 +25,8 @@ def warm_up() -> None:
         make_controller(law, dt=1e-3).step(0.0, z, z, z, z, z, z)
     z3 = np.zeros(3)
     ComEstimator(ExoParams()).estimate(z, z3, (z3, z3.copy()), (1.0, 1.0))
-    K.reanchor_ik(z3, np.zeros(2), z3, z3, z3, np.zeros((2, 2)), 0.4, 0.4, z, 0.2,
-                  np.zeros(10))
+    K.reanchor_ik(z3, np.zeros(2), z3, z3, z3, np.zeros((2, 2)), np.zeros((2, 3)), 0.4, 0.4, z,
+                  0.2, np.zeros(10))
     cf = np.ones(K.C_WIDTH)
     K.stabilizer_step(0, z, z3, 1.0, 1.0, np.zeros(2), np.zeros(2), np.zeros((1, K.T_WIDTH)),
                       cf, np.zeros(K.I_WIDTH, dtype=np.int64), np.zeros(K.S_WIDTH),

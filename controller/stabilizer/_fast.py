@@ -4,7 +4,8 @@
 :func:`controller.stabilizer._kernels.stabilizer_step` reads (the reference as one table
 with a row per sample, the constants) and one state vector whose views *are* the
 stabiliser's state attributes (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``,
-``dcom``) and the estimator's ``R_feet`` and ``feet_vector``. A step then costs one kernel
+``swing_corr``, ``dcom``) and the estimator's ``R_feet``, ``feet_vector`` and
+``pelvis_model`` (its ``a_left_model`` and ``R_model`` are views of the kernel's scratch). A step then costs one kernel
 call (≈ 3 µs) instead of ≈ 80 small numpy calls, with the same bits as
 :meth:`Stabilizer.step_numpy`.
 """
@@ -54,11 +55,12 @@ class FastStep:
             tab[:, col:col + a.shape[1]] = a
         self.tab = tab
         cf = np.zeros(K.C_WIDTH)
-        cf[:K.P_STAIRS + 1] = (
+        cf[:K.P_T_SETTLE + 1] = (
             cfg.f_min, cfg.T_vel, stab.K1, stab.K2, cfg.k_ankle, cfg.T_ankle, cfg.T_level,
             cfg.T_pelvis, cfg.max_ankle_offset, cfg.T_reanchor, cfg.max_reanchor,
             stab._c_off, *stab._box, stab.dt, p.l_2, p.l_3, max_ik_delta,
-            1.0 if cfg.reanchor else 0.0, 1.0 if r.plan.config.terrain != "flat" else 0.0)
+            1.0 if cfg.reanchor else 0.0, 1.0 if r.plan.config.terrain != "flat" else 0.0,
+            cfg.T_swing, cfg.max_swing_correction, cfg.T_settle)
         signs = np.stack([ankle_sign, np.repeat(level_sign[:, None], 2, axis=1),
                           np.repeat(hip_sign[:, None], 2, axis=1)])
         for off, a in ((K.C_SIGNS, signs), (K.C_HALF, stab._half), (K.C_Q_LO, stab._q_lo),
@@ -90,11 +92,13 @@ class FastStep:
                                    (K.S_FOOT_SHIFT, "foot_shift", (2, 2)),
                                    (K.S_HIP_SHIFT, "hip_shift", (2,)),
                                    (K.S_IK_DELTA, "_ik_delta", (10,)),
+                                   (K.S_SWING_CORR, "swing_corr", (2, 3)),
                                    (K.S_DCOM, "dcom", (3,))):
             v = self._view(start, shape)
             v[...] = getattr(s, name)
             setattr(s, name, v)
         st[K.S_LOADED:K.S_LOADED + 2] = s._loaded
+        st[K.S_NEWEST] = s._newest
         st[K.S_HAS_C_LAST] = 0.0 if s._c_last is None else 1.0
         if s._c_last is not None:
             st[K.S_C_LAST:K.S_C_LAST + 3] = s._c_last
@@ -104,6 +108,10 @@ class FastStep:
         R = self._view(K.S_R_FEET, (2, 3, 3))
         R[0], R[1] = est.R_feet
         est.R_feet = (R[0], R[1])
+        pm = self._view(K.S_PELVIS_MODEL, (3,))
+        pm[...] = est.pelvis_model
+        est.pelvis_model = pm
+        self._est_views = (self.work[10][:3, 3], self.work[5][:3, :3])
 
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
              F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
@@ -124,6 +132,9 @@ class FastStep:
         s.com = s._c_last = out[K.O_COM:K.O_COM + 3].copy()
         s.zmp_target = out[K.O_ZMP_TARGET:K.O_ZMP_TARGET + 2].copy()
         s._loaded = self.st[K.S_LOADED:K.S_LOADED + 2] != 0.0
+        s._newest = int(self.st[K.S_NEWEST])
+        est = s._est
+        est.a_left_model, est.R_model = self._est_views
         return (out[K.O_Q_REF:K.O_Q_REF + 10].copy(), out[K.O_DQ_REF:K.O_DQ_REF + 10].copy(),
                 out[K.O_DDQ_REF:K.O_DDQ_REF + 10].copy())
 

@@ -7,9 +7,10 @@ operation so that it gives the same bits (:mod:`controller._jit`):
   (D-H chain of Eq. 1 from the right ankle, seven segment CoMs, anchoring at the feet);
 - :func:`reanchor_ik` ↔ :func:`controller.gait.kinematics.leg_ik` (Eq. 2-3) for one sample,
   plus the bounded difference to the unshifted reference IK of
-  :meth:`controller.stabilizer.stabilizer.Stabilizer._reanchor`;
+  :meth:`controller.stabilizer.stabilizer.Stabilizer._ik`;
 - :func:`stabilizer_step` ↔ :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
-  (both of the above, the ZMP target, the ankle admittance, sole and pelvis levelling, the
+  (both of the above, the swing-foot correction, re-anchoring with the double-support
+  settling, the ZMP target (DCM gains), the ankle admittance, sole and pelvis levelling, the
   limits), on packed arguments (:mod:`controller.stabilizer._fast`).
 
 Units: SI (m, rad); shapes in each docstring.
@@ -46,6 +47,17 @@ def _gemv3(A: NDArray[np.float64], x0: float, x1: float, x2: float,
     """``out = A @ x`` for a 3 × 3 ``A``, as OpenBLAS's dgemv rounds it."""
     for i in range(3):
         out[i] = 0.0 + fma(A[i, 2], x2, fma(A[i, 0], x0, A[i, 1] * x1))
+
+
+@njit
+def _rpy(roll: float, pitch: float, yaw: float, R: NDArray[np.float64]) -> None:
+    """``R`` (3, 3) = ``Rz(yaw) Ry(pitch) Rx(roll)``, as
+    :func:`controller.stabilizer.estimator.rpy_matrix` rounds it."""
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
+                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
+    R[0, 0], R[0, 1], R[0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
+    R[1, 0], R[1, 1], R[1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
+    R[2, 0], R[2, 1], R[2, 2] = -sp, cp * sr, cp * cr
 
 
 @njit
@@ -104,13 +116,8 @@ def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
     a_left = work[10][:3, 3].copy()
     R_model = work[5][:3, :3]
     # pelvis attitude: model (right foot flat) -> world
-    roll, pitch, yaw = rpy[0], rpy[1], rpy[2]
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
-                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
     Rp = S[:3, :3]
-    Rp[0, 0], Rp[0, 1], Rp[0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
-    Rp[1, 0], Rp[1, 1], Rp[1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
-    Rp[2, 0], Rp[2, 1], Rp[2, 2] = -sp, cp * sr, cp * cr
+    _rpy(rpy[0], rpy[1], rpy[2], Rp)
     Rw = R_feet[0]
     _gemm(Rp, R_model, Rw, True)
     _gemm(Rw, work[10][:3, :3], R_feet[1], False)
@@ -144,25 +151,26 @@ def _two_link(fwd: float, rho: float, l_a: float, l_b: float) -> float:
 @njit
 def reanchor_ik(hip: NDArray[np.float64], hip_shift: NDArray[np.float64],
                 half: NDArray[np.float64], ankle_r: NDArray[np.float64],
-                ankle_l: NDArray[np.float64], shift: NDArray[np.float64], l2: float,
-                l3: float, q_ik: NDArray[np.float64], max_delta: float,
-                delta: NDArray[np.float64]) -> int:
+                ankle_l: NDArray[np.float64], shift: NDArray[np.float64],
+                corr: NDArray[np.float64], l2: float, l3: float, q_ik: NDArray[np.float64],
+                max_delta: float, delta: NDArray[np.float64]) -> int:
     """Leg IK (Eq. 2-3, level pelvis, flat feet) of the shifted hip and footprints, minus
     the unshifted IK ``q_ik`` (10,) [rad], clipped to ± ``max_delta`` [rad] into ``delta``.
 
     ``hip`` (3,) [m] hip midpoint, ``hip_shift`` (2,) [m], ``half`` (3,) [m] hip midpoint →
     left hip, ``ankle_r``, ``ankle_l`` (3,) [m] planned ankles, ``shift`` (2, 2) [m] their
-    x, y shifts. Returns 0, or 1 / 2 when the right / left ankle is out of reach (``delta``
-    then unchanged).
+    x, y shifts, ``corr`` (2, 3) [m] the swing-foot corrections added to the shifted ankles.
+    Returns 0, or 1 / 2 when the right / left ankle is out of reach (``delta`` then
+    unchanged).
     """
     hx, hy, hz = hip[0] + hip_shift[0], hip[1] + hip_shift[1], hip[2] + 0.0
     # d = hip_right - ankle_right, e = ankle_left - hip_left
-    d0 = (hx - half[0]) - (ankle_r[0] + shift[0, 0])
-    d1 = (hy - half[1]) - (ankle_r[1] + shift[0, 1])
-    d2 = (hz - half[2]) - (ankle_r[2] + 0.0)
-    e0 = (ankle_l[0] + shift[1, 0]) - (hx + half[0])
-    e1 = (ankle_l[1] + shift[1, 1]) - (hy + half[1])
-    e2 = (ankle_l[2] + 0.0) - (hz + half[2])
+    d0 = (hx - half[0]) - ((ankle_r[0] + shift[0, 0]) + corr[0, 0])
+    d1 = (hy - half[1]) - ((ankle_r[1] + shift[0, 1]) + corr[0, 1])
+    d2 = (hz - half[2]) - ((ankle_r[2] + 0.0) + corr[0, 2])
+    e0 = ((ankle_l[0] + shift[1, 0]) + corr[1, 0]) - (hx + half[0])
+    e1 = ((ankle_l[1] + shift[1, 1]) + corr[1, 1]) - (hy + half[1])
+    e2 = ((ankle_l[2] + 0.0) + corr[1, 2]) - (hz + half[2])
     q1 = math.atan2(-d1, d2)
     rho = math.hypot(d1, d2)
     c3 = _two_link(d0, rho, l3, l2)
@@ -194,6 +202,52 @@ def _clip(x: float, lo: float, hi: float) -> float:
     return x if (math.isnan(x) or x < hi) else hi
 
 
+@njit
+def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
+                      ank: NDArray[np.float64], hip_ref: NDArray[np.float64],
+                      hip_shift: NDArray[np.float64], pelvis: NDArray[np.float64],
+                      a_left: NDArray[np.float64], R_model: NDArray[np.float64],
+                      T_swing: float, lim: float, T_reanchor: float, dt: float,
+                      scratch: NDArray[np.float64], sc: NDArray[np.float64]) -> None:
+    """:meth:`controller.stabilizer.stabilizer.Stabilizer._swing_correction`: update the
+    swing-foot corrections ``sc`` (2, 3) [m] in place.
+
+    ``rpy`` (3,) [rad] measured pelvis attitude (yaw unused), ``ld`` the loaded feet,
+    ``ank`` (2, 3) [m] the re-anchored ankles before this sample's re-anchoring,
+    ``hip_ref`` (3,) [m] planned hip midpoint, ``hip_shift`` (2,) [m], ``pelvis`` (3,) [m],
+    ``a_left`` (3,) [m] and ``R_model`` (3, 3): the estimator's pelvis origin, left ankle and
+    pelvis rotation with the right foot flat at the origin; ``scratch`` (4, 4).
+    """
+    Rp = scratch[0:3, 0:3]
+    _rpy(rpy[0], rpy[1], 0.0, Rp)
+    Rh = np.empty((3, 3))
+    _gemm(Rp, R_model, Rh, True)  # model (right foot flat) -> level world
+    hip = np.empty(3)
+    hip[0] = hip_ref[0] + hip_shift[0]
+    hip[1] = hip_ref[1] + hip_shift[1]
+    hip[2] = hip_ref[2] + 0.0
+    v = np.empty(3)
+    for f in range(2):
+        s = 1 - f
+        if ld[s] and not ld[f]:
+            if s == 1:
+                _gemv3(Rh, pelvis[0] - a_left[0], pelvis[1] - a_left[1],
+                       pelvis[2] - a_left[2], v)
+            else:
+                _gemv3(Rh, pelvis[0] - 0.0, pelvis[1] - 0.0, pelvis[2] - 0.0, v)
+            w0 = (ank[f, 0] - ank[s, 0]) - v[0]
+            w1 = (ank[f, 1] - ank[s, 1]) - v[1]
+            w2 = (ank[f, 2] - ank[s, 2]) - v[2]
+            for i in range(3):
+                # Rp.T @ w: numpy's own loop (not BLAS) for the transposed view
+                m = ((0.0 + Rp[0, i] * w0) + Rp[1, i] * w1) + Rp[2, i] * w2
+                corr = _clip((hip[i] + m) - ank[f, i], -lim, lim)
+                sc[f, i] += (corr - sc[f, i]) * dt / (T_swing + dt)
+        else:
+            for i in range(3):
+                sc[f, i] -= sc[f, i] * dt / T_reanchor
+
+
 # Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch).
 # tab (N, T_WIDTH): one row per reference sample
 T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM = 0, 10, 20, 30, 33, 36, 39, 41, 43
@@ -202,14 +256,16 @@ T_STANCE, T_Q_IK, T_WIDTH = 45, 47, 57
 P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS = range(8)
 P_MAX_OFFSET, P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT = 8, 9, 10, 11, 12, 16
 P_L2, P_L3, P_MAX_IK, P_REANCHOR, P_STAIRS = 17, 18, 19, 20, 21
+P_T_SWING, P_MAX_SWING, P_T_SETTLE = 22, 23, 24
 C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C, C_R0, C_LOCAL, C_M, C_M_TOTAL = (
-    22, 34, 37, 47, 57, 87, 186, 195, 216, 223)
-C_WIDTH = 224
+    25, 37, 40, 50, 60, 90, 189, 198, 219, 226)
+C_WIDTH = 227
 # ci: int constants: ankle and hip joint indices (2, 2, 2), the estimator's frames (7,)
 I_IDX, I_FRAMES, I_WIDTH = 0, 8, 15
 # st: state (views of it are the Stabilizer's and the estimator's attributes)
 S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA = 0, 4, 8, 12, 14, 16
-S_DCOM, S_C_LAST, S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_WIDTH = 26, 29, 32, 33, 36, 54
+S_DCOM, S_C_LAST, S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET = 26, 29, 32, 33, 36
+S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL, S_WIDTH = 54, 60, 61, 64
 # out: the step's results
 O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET, O_WIDTH = 0, 10, 20, 30, 33, 35
 
@@ -244,6 +300,8 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
     dcom = st[S_DCOM:S_DCOM + 3]
     feet_vector = st[S_FEET_VECTOR:S_FEET_VECTOR + 3]
     R_feet = st[S_R_FEET:S_R_FEET + 18].reshape((2, 3, 3))
+    sc = st[S_SWING_CORR:S_SWING_CORR + 6].reshape((2, 3))
+    pelvis = st[S_PELVIS_MODEL:S_PELVIS_MODEL + 3]
     plan_r = row[T_PLAN_R:T_PLAN_R + 3]
     plan_l = row[T_PLAN_L:T_PLAN_L + 3]
     dt = prm[P_DT]
@@ -264,38 +322,62 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                      ci[I_FRAMES:I_FRAMES + 7], cf[C_LOCAL:C_LOCAL + 21].reshape((7, 3)),
                      cf[C_M:C_M + 7], cf[C_M_TOTAL], work, R_feet, feet_vector)
     F = (F_r, F_l)
-    if prm[P_REANCHOR] != 0.0:  # Stabilizer._reanchor
-        ld = (F_r > f_min, F_l > f_min)
-        for f in range(2):
-            if ld[f] and st[S_LOADED + f] == 0.0 and ld[1 - f]:
+    ld = (F_r > f_min, F_l > f_min)
+    # the estimator's pelvis origin with the right foot flat (ComEstimator.shape)
+    half = cf[C_HALF:C_HALF + 3]
+    _gemv3(work[5][:3, :3], half[0], half[1], half[2], pelvis)
+    for i in range(3):
+        pelvis[i] = work[5][i, 3] + pelvis[i]
+    swing = prm[P_T_SWING] > 0.0
+    if swing:  # Stabilizer._swing_correction
+        _swing_correction(rpy, ld, ank, row[T_HIP:T_HIP + 3], hip_shift, pelvis,
+                          work[10][:3, 3], work[5][:3, :3], prm[P_T_SWING],
+                          prm[P_MAX_SWING], prm[P_T_REANCHOR], dt, work[11], sc)
+    reanchor = prm[P_REANCHOR] != 0.0
+    if reanchor or swing:
+        if reanchor:  # Stabilizer._reanchor
+            for f in range(2):
+                if ld[f] and st[S_LOADED + f] == 0.0 and ld[1 - f]:
+                    for i in range(2):
+                        err = feet_vector[i] - (ank[1, i] - ank[0, i])
+                        sh[f, i] += err if f == 1 else -err
+                    st[S_NEWEST] = f
+            nw = int(st[S_NEWEST])
+            if prm[P_T_SETTLE] > 0.0 and ld[0] and ld[1] and nw >= 0:
+                g = dt / prm[P_T_SETTLE]
                 for i in range(2):
-                    err = feet_vector[i] - (ank[1, i] - ank[0, i])
-                    sh[f, i] += err if f == 1 else -err
-        stairs = prm[P_STAIRS] != 0.0
+                    err = (feet_vector[i] - (ank[1, i] - ank[0, i])) * g
+                    sh[nw, i] += err if nw == 1 else -err
+            stairs = prm[P_STAIRS] != 0.0
+            for f in range(2):
+                if row[T_STANCE + f] == 0.0 and not ld[f]:
+                    t0 = 0.0 if stairs else sh[1 - f, 0]
+                    t1 = 0.0 if stairs else sh[1 - f, 1]
+                    sh[f, 0] += (t0 - sh[f, 0]) * dt / prm[P_T_REANCHOR]
+                    sh[f, 1] += (t1 - sh[f, 1]) * dt / prm[P_T_REANCHOR]
+            mr = prm[P_MAX_REANCHOR]
+            for f in range(2):
+                for i in range(2):
+                    sh[f, i] = _clip(sh[f, i], -mr, mr)
+            st[S_LOADED] = 1.0 if ld[0] else 0.0
+            st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
+            d0 = plan_l[0] - plan_r[0]
+            d1 = plan_l[1] - plan_r[1]
+            zr = row[T_ZMP:T_ZMP + 2]
+            num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
+            dd = d0 * d0 + d1 * d1
+            w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (max)
+            hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
+            hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
+        shifted = False  # Stabilizer._ik: any footprint shift or swing correction
         for f in range(2):
-            if row[T_STANCE + f] == 0.0 and not ld[f]:
-                t0 = 0.0 if stairs else sh[1 - f, 0]
-                t1 = 0.0 if stairs else sh[1 - f, 1]
-                sh[f, 0] += (t0 - sh[f, 0]) * dt / prm[P_T_REANCHOR]
-                sh[f, 1] += (t1 - sh[f, 1]) * dt / prm[P_T_REANCHOR]
-        mr = prm[P_MAX_REANCHOR]
-        for f in range(2):
-            for i in range(2):
-                sh[f, i] = _clip(sh[f, i], -mr, mr)
-        st[S_LOADED] = 1.0 if ld[0] else 0.0
-        st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
-        d0 = plan_l[0] - plan_r[0]
-        d1 = plan_l[1] - plan_r[1]
-        zr = row[T_ZMP:T_ZMP + 2]
-        num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
-        dd = d0 * d0 + d1 * d1
-        w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (as max)
-        hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
-        hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
-        if sh[0, 0] != 0.0 or sh[0, 1] != 0.0 or sh[1, 0] != 0.0 or sh[1, 1] != 0.0:
-            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, cf[C_HALF:C_HALF + 3], plan_r,
-                        plan_l, sh, prm[P_L2], prm[P_L3], row[T_Q_IK:T_Q_IK + 10],
-                        prm[P_MAX_IK], ik_delta)
+            for i in range(3):
+                if (i < 2 and sh[f, i] != 0.0) or sc[f, i] != 0.0:
+                    shifted = True
+        if shifted:
+            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, sc,
+                        prm[P_L2], prm[P_L3], row[T_Q_IK:T_Q_IK + 10], prm[P_MAX_IK],
+                        ik_delta)
             for j in range(10):
                 q_ref[j] = q_ref[j] + ik_delta[j]
         for i in range(2):

@@ -86,6 +86,9 @@ class Stabilizer:
         Sample period [s] (the reference's grid step).
     """
 
+    _use_kernel: bool = True
+    """False: :meth:`step` runs :meth:`step_numpy` (a switch for checks of the kernel)."""
+
     def __init__(self, reference: WalkingReference, params: ExoParams,
                  config: StabilizerConfig, dt: float) -> None:
         self.ref = reference
@@ -115,9 +118,6 @@ class Stabilizer:
         self.K1 = float(K1)  # [-]
         self.K2 = float(config.K2 if config.K2 is not None else K1 / self.omega)  # [s]
         self._fast = FastStep(self, ANKLE_SIGN, LEVEL_SIGN, HIP_SIGN, MAX_IK_DELTA)
-        # the kernel implements neither the swing-foot correction nor the settling term
-        self._use_kernel = config.T_swing == 0.0 and (config.T_settle == 0.0
-                                                      or not config.reanchor)
         self.reset()
 
     def reset(self) -> None:
@@ -141,8 +141,8 @@ class Stabilizer:
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same bits
         (:mod:`controller.stabilizer._fast`); arguments and results as there. The state
-        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``dcom``) are
-        updated in place."""
+        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``swing_corr``,
+        ``dcom``) are updated in place."""
         if not self._use_kernel:
             return self.step_numpy(k, q, pelvis_rpy, F_z, cop)
         return self._fast.step(k, q, pelvis_rpy, F_z, cop)

@@ -92,8 +92,9 @@ def test_estimate_com_kernel_equals_numpy():
 
 
 def test_reanchor_ik_equals_leg_ik():
-    """reanchor_ik gives leg_ik(shifted hip and feet) - q_ik clipped to ± MAX_IK_DELTA, bit
-    for bit, and reports an unreachable right / left ankle (1 / 2) leaving delta as it was."""
+    """reanchor_ik gives leg_ik(shifted hip and feet + swing corrections) - q_ik clipped to
+    ± MAX_IK_DELTA, bit for bit (corrections random, zero or -0.0), and reports an
+    unreachable right / left ankle (1 / 2) leaving delta as it was."""
     p = ExoParams()
     rng = np.random.default_rng(RNG_SEED)
     half = np.array([0.0, 0.5 * p.l_1, 0.0])
@@ -104,14 +105,15 @@ def test_reanchor_ik_equals_leg_ik():
         a_r = np.array([rng.uniform(-0.3, 0.3), -half[1] + rng.uniform(-0.1, 0.1), 0.0])
         a_l = np.array([rng.uniform(-0.3, 0.3), half[1] + rng.uniform(-0.1, 0.1), 0.0])
         sh = rng.uniform(-0.15, 0.15, (2, 2))
+        sc = rng.uniform(-0.08, 0.08, (2, 3)) * rng.choice([0.0, -0.0, 1.0], (2, 3))
         q_ik = rng.uniform(-1.0, 1.0, 10)
         delta = np.full(10, 7.0)
-        status = K.reanchor_ik(hip, hs, half, a_r, a_l, sh, p.l_2, p.l_3, q_ik, MAX_IK_DELTA,
-                               delta)
+        status = K.reanchor_ik(hip, hs, half, a_r, a_l, sh, sc, p.l_2, p.l_3, q_ik,
+                               MAX_IK_DELTA, delta)
         hs3 = np.append(hs, 0.0)
         try:
-            q1 = leg_ik(p, hip + hs3 - half, hip + hs3 + half, a_r + np.append(sh[0], 0.0),
-                        a_l + np.append(sh[1], 0.0))
+            q1 = leg_ik(p, hip + hs3 - half, hip + hs3 + half,
+                        a_r + np.append(sh[0], 0.0) + sc[0], a_l + np.append(sh[1], 0.0) + sc[1])
         except Exception as exc:  # noqa: BLE001 - PlanningError: out of reach
             assert status in (1, 2), exc
             assert ("right" in str(exc)) == (status == 1)
@@ -129,33 +131,68 @@ def reference():
     return params, walking_reference(plan_gait(None, params), params, StabilizerConfig())
 
 
-@pytest.mark.parametrize("cfg", [StabilizerConfig(), StabilizerConfig(T_pelvis=0.2),
-                                 StabilizerConfig(reanchor=False, T_level=0.0)],
-                         ids=["default", "pelvis-levelling", "no-reanchor-no-level"])
-def test_stabilizer_step_kernel_equals_step_numpy(reference, cfg):
+STEP_CONFIGS = {
+    "default": StabilizerConfig(),  # DCM gains, swing correction, settling, re-anchoring
+    "pelvis-levelling": StabilizerConfig(T_pelvis=0.2),
+    "no-reanchor-no-level": StabilizerConfig(reanchor=False, T_level=0.0),
+    "swing-only": StabilizerConfig(reanchor=False, T_swing=0.05),
+    "no-swing-no-settle": StabilizerConfig(T_swing=0.0, T_settle=0.0),
+    "settle-no-swing": StabilizerConfig(T_swing=0.0, T_settle=0.02),
+    "fixed-K1-K2": StabilizerConfig(K1=1.0, K2=0.3),
+    "dcm-k0": StabilizerConfig(dcm_gain=0.0, max_swing_correction=0.01),
+    "nothing": StabilizerConfig(reanchor=False, T_swing=0.0, T_level=0.0),
+}
+
+
+def _measurements(ref, k, rng):
+    """Measurements around the reference at sample ``k``: loads from the planned stance
+    (swing foot unloaded) with random flips and dips below f_min, so that single support
+    with the swing correction, touchdowns, double-support settling and unloaded-foot
+    levelling all happen; random posture, attitude and CoP noise."""
+    q = ref.q[k] + rng.normal(0.0, 0.02, 10)
+    rpy = rng.normal(0.0, 0.05, 3)
+    stance = ref.plan.stance_flags[k]
+    F = np.where(stance, rng.uniform(100.0, 900.0, 2), rng.uniform(0.0, 40.0, 2))
+    flip = rng.random(2) < 0.03
+    F = np.where(flip, 900.0 - F, F)
+    cop = (ref.plan.ankle_right[k, :2] + rng.normal(0.0, 0.03, 2),
+           ref.plan.ankle_left[k, :2] + rng.normal(0.0, 0.03, 2))
+    return q, rpy, (float(F[0]), float(F[1])), cop
+
+
+STATE = ("offset", "hip_offset", "foot_shift", "hip_shift", "swing_corr", "com", "dcom",
+         "zmp_target", "_ik_delta", "_loaded", "_newest", "K1", "K2")
+
+
+@pytest.mark.parametrize("name", list(STEP_CONFIGS))
+def test_stabilizer_step_kernel_equals_step_numpy(reference, name):
     """Stabilizer.step (one compiled kernel) and step_numpy, fed the same random sequence
-    of measurements around the walking reference (loads switching on and off, so touchdowns,
-    re-anchoring and unloaded-foot levelling all happen), give the same references and the
-    same state, bit for bit, at every sample."""
+    of measurements around the walking reference at every sample of the default walk
+    (start, 10 steps, stop; loads following the planned stance with random flips, so
+    touchdowns, settling, re-anchoring, the swing-foot correction and unloaded-foot levelling
+    all happen), give the same references and the same state, bit for bit, at every
+    sample."""
     params, ref = reference
+    cfg = STEP_CONFIGS[name]
     fast = Stabilizer(ref, params, cfg, 1e-3)
     slow = Stabilizer(ref, params, cfg, 1e-3)
     rng = np.random.default_rng(RNG_SEED)
-    for k in range(1500, 3300):
-        q = ref.q[k] + rng.normal(0.0, 0.02, 10)
-        rpy = rng.normal(0.0, 0.05, 3)
-        F = tuple(float(x) for x in np.where(rng.random(2) < 0.3, 0.0,
-                                             rng.uniform(0.0, 900.0, 2)))
-        cop = (ref.plan.ankle_right[k, :2] + rng.normal(0.0, 0.03, 2),
-               ref.plan.ankle_left[k, :2] + rng.normal(0.0, 0.03, 2))
-        a = fast.step(k, q, rpy, F, cop)
-        b = slow.step_numpy(k, q, rpy, F, cop)
+    for k in range(ref.t.size):
+        args = (k, *_measurements(ref, k, rng))
+        a = fast.step(*args)
+        b = slow.step_numpy(*args)
         for x, y in zip(a, b, strict=True):
             assert np.array_equal(x, y), k
-        for name in ("offset", "hip_offset", "foot_shift", "hip_shift", "com", "dcom",
-                     "zmp_target", "_ik_delta", "_loaded"):
-            assert np.array_equal(getattr(fast, name), getattr(slow, name)), (k, name)
+        for attr in STATE:
+            assert np.array_equal(getattr(fast, attr), getattr(slow, attr)), (k, attr)
+        est_f, est_s = fast._est, slow._est
+        for attr in ("pelvis_model", "a_left_model", "R_model", "feet_vector"):
+            assert np.array_equal(getattr(est_f, attr), getattr(est_s, attr)), (k, attr)
     assert np.any(fast.foot_shift != 0.0) == cfg.reanchor
+    if cfg.T_swing > 0.0:
+        assert np.any(fast.swing_corr != 0.0)
+    if cfg.reanchor:
+        assert fast._newest >= 0
 
 
 def test_stabilizer_step_numpy_then_step_continues_the_same(reference):
@@ -164,13 +201,13 @@ def test_stabilizer_step_numpy_then_step_continues_the_same(reference):
     params, ref = reference
     mixed = Stabilizer(ref, params, StabilizerConfig(), 1e-3)
     slow = Stabilizer(ref, params, StabilizerConfig(), 1e-3)
-    for k in range(2000, 2400):
-        args = (k, ref.q[k] + 0.01, np.array([0.01, -0.02, 0.0]),
-                (600.0 if k % 50 < 30 else 0.0, 300.0), (ref.plan.ankle_right[k, :2],
-                                                         ref.plan.ankle_left[k, :2] + 0.01))
-        a = (mixed.step_numpy if k < 2200 else mixed.step)(*args)
+    rng = np.random.default_rng(RNG_SEED)
+    for k in range(2000, 2600):
+        args = (k, *_measurements(ref, k, rng))
+        a = (mixed.step_numpy if k < 2200 or 2400 <= k < 2450 else mixed.step)(*args)
         b = slow.step_numpy(*args)
         assert all(np.array_equal(x, y) for x, y in zip(a, b, strict=True)), k
+        assert all(np.array_equal(getattr(mixed, n), getattr(slow, n)) for n in STATE), k
 
 
 @pytest.mark.parametrize("law", ["pid", "tde-ipid", "tde-ipidesmc"])
