@@ -130,7 +130,7 @@ class TerrainSpec:
         if self.kind == "stairs_down":  # platform, then treads down to the ground
             n, rise, run = self.stair_count, self.stair_rise, self.stair_run
             x_back = -5.0
-            for k in range(0, n):
+            for k in range(n):
                 x0 = x_back if k == 0 else self.stair_start + (k - 1) * run
                 x1 = self.stair_start + k * run
                 h = (n - k) * rise

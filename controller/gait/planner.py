@@ -71,12 +71,12 @@ __all__ = [
     "Footstep",
     "GaitPlan",
     "Support",
-    "plan_gait",
-    "sample_times",
-    "support_of",
     "body_scaled",
     "max_stretch",
+    "plan_gait",
+    "sample_times",
     "static_knee_torque",
+    "support_of",
 ]
 
 H_DIFF = 1e-4

@@ -18,8 +18,8 @@ from controller import (
     make_controller,
     min_joint_inertia,
 )
-from controller.nominal import tde_coupling_number
 from controller.errors import ConfigError
+from controller.nominal import tde_coupling_number
 from controller.tuning import load_tuning
 from plant_fmu.params import ExoParams
 

@@ -118,5 +118,5 @@ def test_climbs_four_stairs_of_0_15_m(plant_fmu_path, tmp_path):
     """Building-stair rise 0.15 m (run 0.30 m), TDE-iPIDESMC: all 4 stairs climbed (highest
     tread a foot stood on in contact, from the plant's ankle height) without a fall."""
     body = 'terrain = "stairs"\n[gait]\nstair_rise = 0.15\n'
-    s, rec = _walk(tmp_path, plant_fmu_path, body, [])
+    s, _ = _walk(tmp_path, plant_fmu_path, body, [])
     assert s["status"] == "completed" and s["stairs_climbed"] == 4
