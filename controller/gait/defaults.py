@@ -16,7 +16,8 @@ from controller.gait.config import DEFAULTS_FILE, TERRAINS, GaitConfig, terrain_
 __all__ = ["DEFAULTS_FILE", "default_config", "terrain_overrides"]
 
 def default_config(terrain: str = "flat", **overrides: Any) -> GaitConfig:
-    """The default plan's configuration for ``terrain`` (``"flat"`` or ``"stairs"``).
+    """The default plan's configuration for ``terrain`` (``"flat"``, ``"stairs"``,
+    ``"stairs_down"``).
 
     ``overrides`` are applied last (validated like any key, e.g. ``steps=4``).
     """

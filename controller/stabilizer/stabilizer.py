@@ -7,6 +7,10 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 
    .. math:: p = p_{ref} + K_1 (c - c_{ref}) + K_2 (\\dot c - \\dot c_{ref})
 
+   by default the DCM law (Englsberger 2015) ``K1 = 1 + k/ω``, ``K2 = K1/ω``, i.e.
+   ``p = p_ref + (1 + k/ω)(ξ - ξ_ref)`` with ξ = c + ċ/ω, ω = sqrt(g / z_c)
+   (:attr:`StabilizerConfig.dcm_gain` = k).
+
 3. Each loaded foot's CoP target is its sole centre moved by the correction
    ``p - p_ref``, clipped to its sole (``cop_margin`` inside). In single support this is
    ``p`` clipped to the stance sole; in double support each foot keeps its own share (a
@@ -23,6 +27,9 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
 6. Optional (``T_pelvis`` > 0): the loaded legs' hip offsets keep the pelvis level.
 7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
    (:meth:`Stabilizer._reanchor`).
+7b. Swing-foot correction (``T_swing``): an unloaded foot follows its planned position
+   relative to the loaded one, measured through the pelvis IMU and the nominal FK
+   (:meth:`Stabilizer._swing_correction`), so a tilted body does not land it high or late.
 8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
@@ -36,7 +43,8 @@ from controller.errors import PlanningError
 from controller.gait.kinematics import leg_ik
 from controller.stabilizer._fast import FastStep
 from controller.stabilizer.config import StabilizerConfig
-from controller.stabilizer.estimator import ComEstimator
+from controller.stabilizer.estimator import ComEstimator, rpy_matrix
+from controller.stabilizer.preview import GRAVITY
 from controller.stabilizer.reference import WalkingReference
 from plant_fmu.params import ExoParams
 
@@ -78,6 +86,9 @@ class Stabilizer:
         Sample period [s] (the reference's grid step).
     """
 
+    _use_kernel: bool = True
+    """False: :meth:`step` runs :meth:`step_numpy` (a switch for checks of the kernel)."""
+
     def __init__(self, reference: WalkingReference, params: ExoParams,
                  config: StabilizerConfig, dt: float) -> None:
         self.ref = reference
@@ -100,6 +111,12 @@ class Stabilizer:
         self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
                             plan.ankle_right, plan.ankle_left)
         self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
+        ground = np.minimum(plan.ankle_right[:, 2], plan.ankle_left[:, 2]) - params.l_fh
+        z_c = float(np.median(reference.com[:, 2] - ground))  # [m]
+        self.omega = float(np.sqrt(GRAVITY / z_c))  # LIPM natural frequency [1/s]
+        K1 = config.K1 if config.K1 is not None else 1.0 + config.dcm_gain / self.omega
+        self.K1 = float(K1)  # [-]
+        self.K2 = float(config.K2 if config.K2 is not None else K1 / self.omega)  # [s]
         self._fast = FastStep(self, ANKLE_SIGN, LEVEL_SIGN, HIP_SIGN, MAX_IK_DELTA)
         self.reset()
 
@@ -109,7 +126,9 @@ class Stabilizer:
         self.hip_offset = np.zeros((2, 2))  # [leg, (pitch, roll)] [rad]
         self.foot_shift = np.zeros((2, 2))  # [foot, (x, y)] re-anchored footprints [m]
         self.hip_shift = np.zeros(2)  # [m]
+        self.swing_corr = np.zeros((2, 3))  # [foot, (x, y, z)] swing-foot IK correction [m]
         self._loaded = np.array([True, True])
+        self._newest = -1  # foot that touched down last (-1: none yet)
         self._ik_delta = np.zeros(10)
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
@@ -122,8 +141,10 @@ class Stabilizer:
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same bits
         (:mod:`controller.stabilizer._fast`); arguments and results as there. The state
-        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``dcom``) are
-        updated in place."""
+        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``swing_corr``,
+        ``dcom``) are updated in place."""
+        if not self._use_kernel:
+            return self.step_numpy(k, q, pelvis_rpy, F_z, cop)
         return self._fast.step(k, q, pelvis_rpy, F_z, cop)
 
     def step_numpy(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
@@ -157,7 +178,9 @@ class Stabilizer:
         sh = self.foot_shift
         ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
         c = self._est.estimate_numpy(q, pelvis_rpy, ankles, F_z)
-        if cfg.reanchor:
+        if cfg.T_swing > 0.0:
+            self._swing_correction(k, pelvis_rpy, F_z, ankles)
+        if cfg.reanchor or cfg.T_swing > 0.0:
             q_ref = self._reanchor(k, F_z, ankles, q_ref)
             ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
                       plan_ankles[1] + np.append(sh[1], 0.0))
@@ -167,8 +190,8 @@ class Stabilizer:
         self._c_last = c
         self.com = c
         zmp_ref = r.zmp[k] + self.hip_shift
-        p = (zmp_ref + cfg.K1 * (c[:2] - r.com[k, :2] - self.hip_shift)
-             + cfg.K2 * (self.dcom[:2] - r.dcom[k, :2]))
+        p = (zmp_ref + self.K1 * (c[:2] - r.com[k, :2] - self.hip_shift)
+             + self.K2 * (self.dcom[:2] - r.dcom[k, :2]))
         self.zmp_target = p
         x0, x1, y0, y1 = self._box
         rate = np.zeros((2, 2))
@@ -210,6 +233,37 @@ class Stabilizer:
         np.clip(q_ref, self._q_lo, self._q_hi, out=q_ref)  # never command past a limit
         return q_ref, dq_ref, ddq_ref
 
+    def _swing_correction(self, k: int, pelvis_rpy: NDArray[np.float64],
+                          F_z: tuple[float, float],
+                          ankles: tuple[NDArray[np.float64], NDArray[np.float64]]) -> None:
+        """Update :attr:`swing_corr`: the unloaded foot's IK-target correction [m].
+
+        With foot ``s`` loaded and foot ``f`` not, the measured vector from ``s``'s ankle to
+        the pelvis origin (nominal FK of ``q``, rotated by the measured pelvis roll and
+        pitch; yaw is left out, the legs cannot steer it) gives where ``f``'s ankle must be
+        relative to the pelvis to sit at its planned place relative to ``s``; expressed in
+        the pelvis frame (the IK's frame, level pelvis at the planned hip) that is the IK
+        target, and the correction is its difference to the planned one, low-passed with
+        ``T_swing`` and bounded by ``max_swing_correction``. Otherwise it fades with
+        ``T_reanchor``.
+        """
+        cfg, dt, est = self.config, self.dt, self._est
+        loaded = (F_z[0] > cfg.f_min, F_z[1] > cfg.f_min)
+        Rp = rpy_matrix(float(pelvis_rpy[0]), float(pelvis_rpy[1]), 0.0)
+        Rh = Rp @ est.R_model.T  # model (right foot flat at the origin) -> level world
+        hip = self.ref.hip[k] + np.append(self.hip_shift, 0.0)
+        lim = cfg.max_swing_correction
+        for f in (0, 1):
+            s = 1 - f
+            if loaded[s] and not loaded[f]:
+                anchor = est.a_left_model if s == 1 else 0.0
+                v = Rh @ (est.pelvis_model - anchor)  # stance ankle -> pelvis, world [m]
+                d = ankles[f] - ankles[s]  # planned stance ankle -> swing ankle [m]
+                corr = np.clip(hip + Rp.T @ (d - v) - ankles[f], -lim, lim)
+                self.swing_corr[f] += (corr - self.swing_corr[f]) * dt / (cfg.T_swing + dt)
+            else:
+                self.swing_corr[f] -= self.swing_corr[f] * dt / cfg.T_reanchor
+
     def _reanchor(self, k: int, F_z: tuple[float, float],
                   ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
                   q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -226,13 +280,22 @@ class Stabilizer:
         """
         cfg, dt, r = self.config, self.dt, self.ref
         sh = self.foot_shift
+        if not cfg.reanchor:
+            return self._ik(k, q_ref)
         loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
         for f in (0, 1):
             if loaded[f] and not self._loaded[f] and loaded[1 - f]:
                 err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2]
                 sh[f] += err if f == 1 else -err
+                self._newest = f
+        if cfg.T_settle > 0.0 and loaded[0] and loaded[1] and self._newest >= 0:
+            # double support: the newest foot's footprint keeps following the measured
+            # foot-to-foot vector while it settles (a foot that slides after first contact)
+            f = self._newest
+            err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2] * (dt / cfg.T_settle)
+            sh[f] += err if f == 1 else -err
         swing = ~r.plan.stance_flags[k]
-        stairs = r.plan.config.terrain == "stairs"
+        stairs = r.plan.config.terrain != "flat"
         for f in (0, 1):
             if swing[f] and not loaded[f]:
                 # flat: keep the step length from the stance foot; stairs: the treads are
@@ -247,14 +310,21 @@ class Stabilizer:
         w = float(np.clip(np.dot(r.zmp[k] - c_r, d) / max(float(np.dot(d, d)), 1e-12),
                           0.0, 1.0))
         self.hip_shift = (1.0 - w) * sh[0] + w * sh[1]
-        if not np.any(sh):
+        return self._ik(k, q_ref)
+
+    def _ik(self, k: int, q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``q_ref`` plus the leg-IK difference of the footprint/hip shifts and the
+        swing-foot correction (bounded by :data:`MAX_IK_DELTA` per joint)."""
+        r, sh, sc = self.ref, self.foot_shift, self.swing_corr
+        if not np.any(sh) and not np.any(sc):
             return q_ref
         hip = r.hip[k]
         a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
         hs = np.append(self.hip_shift, 0.0)
         try:
             q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
-                        a_r + np.append(sh[0], 0.0), a_l + np.append(sh[1], 0.0))
+                        a_r + np.append(sh[0], 0.0) + sc[0],
+                        a_l + np.append(sh[1], 0.0) + sc[1])
         except PlanningError:  # a shifted foot out of reach: keep the last correction
             return q_ref + self._ik_delta
         # near a stretched knee the IK is steep: bound the correction per joint

@@ -88,7 +88,7 @@ class PlantSection:
         ``ddq[{i}]``, ``tau[{i}]``).
     base : {"floating", "fixed"}
         Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
-    terrain : {"flat", "stairs"}
+    terrain : {"flat", "stairs", "stairs_down"}
         Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
     isolate : bool or None
         Run the FMU in a child process (:mod:`orchestrator.cosim.isolated`); ``None`` =
