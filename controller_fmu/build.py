@@ -32,7 +32,7 @@ PACKAGES = ("controller_fmu", "controller", "confcheck", "plant_fmu")
 """Our packages bundled as project files."""
 
 UNITS_CONTROLLER: dict[str, dict[str, int]] = {
-    **UNITS, "rad/(s.N.m)": {"kg": -1, "m": -2, "s": 1, "rad": 1}}
+    **UNITS, "rad/(s.N.m)": {"kg": -1, "m": -2, "s": 1, "rad": 1}, "1/s": {"s": -1}}
 """The plant's units plus the stabiliser's admittance gain."""
 
 _ROOT = Path(__file__).resolve().parents[1]

@@ -16,7 +16,12 @@ from controller.errors import ConfigError
 from controller.factory import KINDS
 from controller.gait.config import GaitConfig
 from controller.stabilizer.config import StabilizerConfig
-from controller_fmu.variables import NOMINAL_KEYS, OPTIONAL_ZERO, VARIABLES
+from controller_fmu.variables import (
+    NOMINAL_KEYS,
+    OPTIONAL_ZERO,
+    STABILIZER_OPTIONAL_ZERO,
+    VARIABLES,
+)
 from plant_fmu.params import ExoParams
 
 __all__ = ["OVERRIDE_PARAMETERS", "ControllerSettings"]
@@ -80,10 +85,14 @@ class ControllerSettings:
         gait: dict[str, Any] = {}
         for f in dataclasses.fields(GaitConfig):
             v = p[f"gait.{f.name}"]
+            if isinstance(GaitConfig.__dataclass_fields__[f.name].default, bool):
+                v = bool(v)
             gait[f.name] = None if f.name in OPTIONAL_ZERO and v == 0.0 else v
         stab = {f.name: p[f"stabilizer.{f.name}"] for f in dataclasses.fields(StabilizerConfig)}
         stab = {k: bool(v) if isinstance(StabilizerConfig.__dataclass_fields__[k].default,
                                           bool) else v for k, v in stab.items()}
+        stab = {k: None if k in STABILIZER_OPTIONAL_ZERO and v == 0.0 else v
+                for k, v in stab.items()}
         overrides = {k: float(p[f"controller.{k}"]) for k in OVERRIDE_PARAMETERS
                      if float(p[f"controller.{k}"]) != 0.0}
         return cls(controller_type=str(p["controller_type"]), dt=float(p["dt"]),
@@ -99,7 +108,8 @@ class ControllerSettings:
             v = getattr(self.gait, f.name)
             out[f"gait.{f.name}"] = 0.0 if v is None else v
         for f in dataclasses.fields(StabilizerConfig):
-            out[f"stabilizer.{f.name}"] = getattr(self.stabilizer, f.name)
+            v = getattr(self.stabilizer, f.name)
+            out[f"stabilizer.{f.name}"] = 0.0 if v is None else v
         for k in OVERRIDE_PARAMETERS:
             out[f"controller.{k}"] = float(self.overrides.get(k, 0.0))
         return out

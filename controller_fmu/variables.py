@@ -19,7 +19,8 @@ from controller.stabilizer.config import StabilizerConfig
 from plant_fmu.fmu_variables import Variable, indexed
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["GAIT_UNITS", "INPUTS", "NOMINAL_KEYS", "OPTIONAL_ZERO", "STABILIZER_UNITS",
+__all__ = ["GAIT_UNITS", "INPUTS", "NOMINAL_KEYS", "OPTIONAL_ZERO", "STABILIZER_OPTIONAL_ZERO",
+           "STABILIZER_UNITS",
            "VARIABLES", "by_name", "parameter_names"]
 
 INPUTS: tuple[tuple[str, str], ...] = tuple(
@@ -58,8 +59,13 @@ STABILIZER_UNITS: dict[str, str] = {
     "preview_horizon": _S, "zmp_inset_y": _M, "K1": _ONE, "K2": _S, "k_ankle": "rad/(s.N.m)",
     "T_ankle": _S, "max_ankle_offset": _RAD, "cop_margin": _M, "T_level": _S,
     "T_pelvis": _S, "landing_depth": _M, "T_landing": _S, "T_reanchor": _S,
-    "max_reanchor": _M, "f_min": "N", "T_vel": _S}
+    "max_reanchor": _M, "f_min": "N", "T_vel": _S, "dcm_gain": "1/s", "T_settle": _S,
+    "T_swing": _S, "max_swing_correction": _M}
 """Unit of every Real :class:`StabilizerConfig` field."""
+
+STABILIZER_OPTIONAL_ZERO: tuple[str, ...] = ("K1", "K2")
+"""Stabiliser fields that may be ``None`` (derived from ``dcm_gain``: the DCM law); the FMU
+parameter 0.0 stands for ``None``."""
 
 
 def _build() -> tuple[Variable, ...]:
@@ -93,6 +99,9 @@ def _build() -> tuple[Variable, ...]:
             reals.append(Variable(name, "Real", "parameter", unit,
                                   f"gait planner {f.name}{extra} [{unit}]",
                                   0.0 if v is None else float(v)))
+        elif isinstance(v, bool):
+            bools.append(Variable(name, "Boolean", "parameter", None, f"gait planner {f.name}",
+                                  v))
         elif isinstance(v, int):
             ints.append(Variable(name, "Integer", "parameter", None, f"gait planner {f.name}",
                                  v))
@@ -114,8 +123,11 @@ def _build() -> tuple[Variable, ...]:
                                  v))
         else:
             unit = STABILIZER_UNITS[f.name]
+            extra = (" (0 = derived from dcm_gain)" if f.name in STABILIZER_OPTIONAL_ZERO
+                     else "")
             reals.append(Variable(name, "Real", "parameter", unit,
-                                  f"stabiliser {f.name} [{unit}]", float(v)))
+                                  f"stabiliser {f.name}{extra} [{unit}]",
+                                  0.0 if v is None else float(v)))
     return tuple(reals + bools + ints + strings)
 
 
