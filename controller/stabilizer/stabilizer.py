@@ -26,10 +26,10 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    measured pelvis attitude and ``q`` through the nominal FK), ``T_level``.
 6. Optional (``T_pelvis`` > 0): the loaded legs' hip offsets keep the pelvis level.
 7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
-   (:meth:`Stabilizer._reanchor`).
-7b. Swing-foot correction (``T_swing``): an unloaded foot follows its planned position
-   relative to the loaded one, measured through the pelvis IMU and the nominal FK
-   (:meth:`Stabilizer._swing_correction`), so a tilted body does not land it high or late.
+   (:meth:`Stabilizer._reanchor`); with it the swing-foot correction (``T_swing``): an
+   unloaded foot follows its planned position relative to the loaded one, measured through
+   the pelvis IMU and the nominal FK (:meth:`Stabilizer._swing_correction`), so a tilted
+   body does not land it high or late.
 8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """

@@ -44,6 +44,9 @@ def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_pa
     esmc = np.asarray(data["tde-ipidesmc"]["rms_error_rad"][:5])
     assert data["tde-ipidesmc"]["status"] == "completed"
     assert data["tde-ipidesmc"]["steps_completed"] >= 12
+    for law in ("tde-ipid", "tde-ipidesmc"):  # both model-free laws walk the whole plan
+        assert data[law]["walk_success"] is True, (law, data[law]["fall_time_s"])
+    assert data["pid"]["walk_success"] is False  # the common procedure's PID falls (~2 s)
     assert np.all(esmc <= 0.5 * np.asarray(data["pid"]["rms_error_rad"][:5]))
     track = np.asarray(data["tde-ipidesmc"]["tracking_rms_error_rad"][:5])
     assert np.all(track <= np.asarray(data["tde-ipid"]["tracking_rms_error_rad"][:5]))

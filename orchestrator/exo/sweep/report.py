@@ -162,13 +162,15 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     text = markdown_table(stats, x, group)
     if x is not None and group is not None:  # totals per group over every x
         text += "\n" + markdown_table(aggregate(rows, None, group), None, group)
-    by_case = aggregate(rows, CASE_PATH, group) if spec.cases and x != CASE_PATH else []
-    if by_case:
+    by_case = aggregate(rows, CASE_PATH, group) if spec.cases else []
+    if by_case and x != CASE_PATH:
         text += "\n" + markdown_table(by_case, CASE_PATH, group)
     table.write_text(text, encoding="utf-8")
     written = [table]
     if by_case and any(s.n_summary for s in by_case):
         written.append(_plot_cases(by_case, group, out_dir / "sweep_cases.png"))
+    if x == CASE_PATH:  # categorical x: the bars of sweep_cases.png, no line plot
+        return written
     if x is None or not any(s.n_summary for s in stats):
         return written
     import matplotlib
@@ -222,7 +224,7 @@ def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Pa
     cases = list(dict.fromkeys(str(s.x) for s in stats))
     groups = list(dict.fromkeys(repr(s.group) for s in stats))
     width = 0.8 / max(1, len(groups))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(max(8.0, 1.1 * len(cases) * 2), 4))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(max(8.0, 1.1 * len(cases) * 2), 4.8))
     for i, g in enumerate(groups):
         ss = {str(s.x): s for s in stats if repr(s.group) == g}
         xs = np.arange(len(cases)) + (i - (len(groups) - 1) / 2) * width
@@ -236,7 +238,8 @@ def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Pa
         ax.set_ylabel(ylabel)
         ax.grid(True, axis="y", alpha=0.3)
         if group:
-            ax.legend(title=group, fontsize=8)
+            ax.legend(title=group, fontsize=8, ncol=len(groups), loc="lower center",
+                      bbox_to_anchor=(0.5, 1.0), frameon=False)
     ax1.set_ylim(0.0, 1.05)
     fig.suptitle(f"sweep by case: {sum(s.n for s in stats)} runs")
     fig.tight_layout()

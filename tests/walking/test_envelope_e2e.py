@@ -1,0 +1,66 @@
+"""The reduced walking envelope, end to end through the real plant FMU (issue-12 cells).
+
+Each walk is the default plan (start gait + 10 steps + stop on flat ground, 4 stairs on
+stairs) with TDE-iPIDESMC and one axis moved from the nominal point; each must be a
+measured ``walk_success`` (every planned swing a measured touchdown, no fall, >= 90 % of
+the planned distance). A cell the walk does not hold yet is an xfail(strict=True) whose
+reason gives the measured outcome, so it turns red the day it starts to pass.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from orchestrator.cli import main
+
+PUSH_MID_SINGLE_SUPPORT = 4.82  # [s] fifth single support (right foot) of the nominal plan
+
+CELLS = {
+    "payload 30 kg": "[plant]\nparameters = { payload_mass = 30.0 }\n",
+    "200 N lateral push at 20 kg": (
+        "[plant]\nparameters = { payload_mass = 20.0 }\n[disturbance]\npush_force = 200.0\n"
+        f"push_direction = [0.0, 1.0, 0.0]\npush_time = {PUSH_MID_SINGLE_SUPPORT}\n"
+        "push_duration = 0.1\n"),
+    "communication step 4 ms": "[master]\nstep = 0.004\n",
+    "stairs up 0.18 m": "[plant]\nterrain = \"stairs\"\n[gait]\nstair_rise = 0.18\n",
+    "stairs down 0.15 m": "[plant]\nterrain = \"stairs_down\"\n[gait]\nstair_rise = 0.15\n",
+    "wearer 100 kg 1.90 m": "[plant]\nparameters = { body_mass = 100.0, body_height = 1.90 }\n",
+}
+
+XFAIL: dict[str, str] = {
+    "communication step 4 ms": (
+        "measured: falls at 4.35 s after 5 of 12 swings (1.79 of 3.30 m); with a 4 ms hold "
+        "the stance-foot load oscillates, the foot slips in yaw and the ankles saturate"),
+    "stairs down 0.15 m": (
+        "measured: falls at 6.51 s after 4 of 7 swings; in double support the rear ankle "
+        "pitch saturates and the front foot on the lower tread unloads, then takes a "
+        "~2100 N impact"),
+}
+"""Cells that do not hold yet: name -> the measured outcome."""
+
+
+def _params(name: str):
+    marks = [pytest.mark.slow]
+    if name in XFAIL:
+        marks.append(pytest.mark.xfail(strict=True, reason=XFAIL[name]))
+    return pytest.param(name, marks=marks, id=name)
+
+
+@pytest.mark.parametrize("name", [_params(n) for n in CELLS])
+def test_envelope_cell_is_a_measured_walk_success(plant_fmu_path, tmp_path, name):
+    """The walk of this envelope cell completes every planned swing without a fall."""
+    cfg = tmp_path / "cell.toml"
+    body = CELLS[name]
+    fmu_line = f'fmu = "{plant_fmu_path}"\n'
+    body = body.replace("[plant]\n", "[plant]\n" + fmu_line, 1) if "[plant]" in body \
+        else "[plant]\n" + fmu_line + body
+    cfg.write_text(body + "[controller]\ntype = \"tde-ipidesmc\"\n[output]\nfigures = false\n")
+    out = tmp_path / "out"
+    main(["run", "--config", str(cfg), "--out", str(out)])
+    s = json.loads((out / "summary.json").read_text())
+    assert s["walk_success"] is True, (
+        f"{name}: status {s['status']}, fell at {s['fall_time_s']}, steps "
+        f"{s['steps_completed']}/{s['steps_planned']}, {s['distance_walked_m']:.2f} of "
+        f"{s['planned_distance_m']:.2f} m")
