@@ -14,11 +14,10 @@ import argparse
 import shutil
 import sys
 import tempfile
-import zipfile
 from pathlib import Path
 
 from controller_fmu.variables import VARIABLES
-from plant_fmu.model_description import UNITS, complete_model_description
+from plant_fmu.model_description import UNITS, build_with_pythonfmu
 
 __all__ = ["PACKAGES", "REQUIREMENTS", "SLAVE_MODULE", "UNITS_CONTROLLER", "build_fmu", "main"]
 
@@ -46,8 +45,6 @@ def build_fmu(dest: str | Path = "dist") -> Path:
     OSError
         ``dest`` cannot be written.
     """
-    from pythonfmu.builder import FmuBuilder
-
     dest = Path(dest)
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="exocontroller_build_") as tmp:
@@ -62,23 +59,8 @@ def build_fmu(dest: str | Path = "dist") -> Path:
             files.append(pkg)
         req = work / "requirements.txt"
         req.write_text(REQUIREMENTS)
-        raw = Path(FmuBuilder.build_FMU(
-            script, dest=work / "out", project_files=[*files, req],
-            needsExecutionTool=True, canHandleVariableCommunicationStepSize=False,
-            canInterpolateInputs=False, canBeInstantiatedOnlyOncePerProcess=False,
-            canGetAndSetFMUstate=True, canSerializeFMUstate=True))
-        sys.modules.pop(SLAVE_MODULE, None)
-        target = dest / raw.name
-        tmp_target = dest / (raw.name + ".part")
-        with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp_target, "w",
-                                                          zipfile.ZIP_DEFLATED) as zout:
-            for info in zin.infolist():
-                data = zin.read(info.filename)
-                if info.filename == "modelDescription.xml":
-                    data = complete_model_description(data, VARIABLES, UNITS_CONTROLLER)
-                zout.writestr(info.filename, data)
-        tmp_target.replace(target)
-    return target.resolve()
+        return build_with_pythonfmu(script, work, dest, [*files, req], variables=VARIABLES,
+                                    units=UNITS_CONTROLLER, variable_step=False)
 
 
 def main(argv: list[str] | None = None) -> int:

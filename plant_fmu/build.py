@@ -14,10 +14,9 @@ import argparse
 import shutil
 import sys
 import tempfile
-import zipfile
 from pathlib import Path
 
-from plant_fmu.model_description import complete_model_description
+from plant_fmu.model_description import build_with_pythonfmu
 
 __all__ = ["REQUIREMENTS", "SLAVE_MODULE", "build_fmu", "main"]
 
@@ -38,8 +37,6 @@ def build_fmu(dest: str | Path = "dist") -> Path:
     OSError
         ``dest`` cannot be written.
     """
-    from pythonfmu.builder import FmuBuilder
-
     dest = Path(dest)
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="exoplant_build_") as tmp:
@@ -50,23 +47,7 @@ def build_fmu(dest: str | Path = "dist") -> Path:
         shutil.copytree(_PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
         req = work / "requirements.txt"
         req.write_text(REQUIREMENTS)
-        raw = Path(FmuBuilder.build_FMU(
-            script, dest=work / "out", project_files=[pkg, req],
-            needsExecutionTool=True, canHandleVariableCommunicationStepSize=True,
-            canInterpolateInputs=False, canBeInstantiatedOnlyOncePerProcess=False,
-            canGetAndSetFMUstate=True, canSerializeFMUstate=True))
-        sys.modules.pop(SLAVE_MODULE, None)
-        target = dest / raw.name
-        tmp_target = dest / (raw.name + ".part")
-        with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp_target, "w",
-                                                          zipfile.ZIP_DEFLATED) as zout:
-            for info in zin.infolist():
-                data = zin.read(info.filename)
-                if info.filename == "modelDescription.xml":
-                    data = complete_model_description(data)
-                zout.writestr(info.filename, data)
-        tmp_target.replace(target)
-    return target.resolve()
+        return build_with_pythonfmu(script, work, dest, [pkg, req])
 
 
 def main(argv: list[str] | None = None) -> int:

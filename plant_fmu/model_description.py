@@ -18,12 +18,15 @@ The function is generic over the variable table and the unit table, so the contr
 
 from __future__ import annotations
 
+import sys
 import xml.etree.ElementTree as ET
+import zipfile
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 
 from plant_fmu.fmu_variables import VARIABLES, Variable
 
-__all__ = ["UNITS", "complete_model_description"]
+__all__ = ["UNITS", "build_with_pythonfmu", "complete_model_description"]
 
 UNITS: dict[str, dict[str, int]] = {
     "rad": {"rad": 1},
@@ -110,3 +113,45 @@ def complete_model_description(xml: bytes, variables: Sequence[Variable] = VARIA
                                              "dependenciesKind": kinds})
     ET.indent(root)
     return ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+
+
+def build_with_pythonfmu(script: Path, work: Path, dest: Path, project_files: Sequence[Path], *,
+                         variables: Sequence[Variable] = VARIABLES,
+                         units: Mapping[str, Mapping[str, int]] = UNITS,
+                         variable_step: bool = True) -> Path:
+    """Build an FMU with pythonfmu's builder in ``work`` and write it into ``dest`` with its
+    ``modelDescription.xml`` completed (:func:`complete_model_description`), atomically
+    (a ``.part`` file renamed); returns the FMU's path.
+
+    Parameters
+    ----------
+    script : pathlib.Path
+        The slave module (its stem is the module name pythonfmu executes).
+    work, dest : pathlib.Path
+        Scratch directory of the build and the output directory.
+    project_files : sequence of pathlib.Path
+        Packages and files put into the FMU's ``resources/``.
+    variables, units
+        The FMU's variable table and unit table.
+    variable_step : bool
+        ``canHandleVariableCommunicationStepSize``.
+    """
+    from pythonfmu.builder import FmuBuilder
+
+    raw = Path(FmuBuilder.build_FMU(
+        script, dest=work / "out", project_files=list(project_files),
+        needsExecutionTool=True, canHandleVariableCommunicationStepSize=variable_step,
+        canInterpolateInputs=False, canBeInstantiatedOnlyOncePerProcess=False,
+        canGetAndSetFMUstate=True, canSerializeFMUstate=True))
+    sys.modules.pop(script.stem, None)
+    target = dest / raw.name
+    tmp_target = dest / (raw.name + ".part")
+    with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp_target, "w",
+                                                      zipfile.ZIP_DEFLATED) as zout:
+        for info in zin.infolist():
+            data = zin.read(info.filename)
+            if info.filename == "modelDescription.xml":
+                data = complete_model_description(data, variables, units)
+            zout.writestr(info.filename, data)
+    tmp_target.replace(target)
+    return target.resolve()
