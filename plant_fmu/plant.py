@@ -32,6 +32,7 @@ from plant_fmu.errors import DivergenceError, ParameterError
 from plant_fmu.model import GRAVITY, ExoModel, TerrainSpec, build_model
 from plant_fmu.outputs import N_REAL_OUTPUTS, REAL_SLICES, PlantOutputs
 from plant_fmu.params import N_JOINTS, STAIR_START, ExoParams
+from plant_fmu.placement import pelvis_placement, pose_xyz_rpy
 from plant_fmu.state import PlantState
 
 __all__ = [
@@ -58,14 +59,6 @@ VELOCITY_LIMIT = 200.0
 
 _S = REAL_SLICES
 _I_FZR, _I_FZL = _S["F_z_right"].start, _S["F_z_left"].start
-
-
-def _pose(T: list[list[float]]) -> list[float]:
-    """``[x, y, z, roll, pitch, yaw]`` [m, rad] of a 4×4 pose (nested lists),
-    ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
-    (r00, _, _, x), (r10, _, _, y), (r20, r21, r22, z), _ = T
-    return [x, y, z, math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20))),
-            math.atan2(r10, r00)]
 
 
 class ExoPlant:
@@ -218,25 +211,13 @@ class ExoPlant:
 
     def _placement(self, x: float, y: float) -> NDArray[np.float64]:
         """Pelvis world pose (4, 4) for the current joint angles (see module docstring)."""
-        Tp = self._pelvis.getWorldTransform().matrix()  # identity at this point
-        Tr = np.linalg.inv(Tp) @ self._feet[0].getWorldTransform().matrix()
-        Tl = np.linalg.inv(Tp) @ self._feet[1].getWorldTransform().matrix()
-        T = np.linalg.inv(Tr)  # pelvis pose with the right foot flat at the origin
-        c, h = self._sole_c, self._sole_h
-        corners = np.array([[c[0] + sx * h[0], sy * h[1], -2 * h[2]]
-                            for sx in (-1, 1) for sy in (-1, 1)])
-        zmin = math.inf
-        ankles = []
-        for Tf in (Tr, Tl):
-            Tw = T @ Tf
-            ankles.append(Tw[:3, 3])
-            zmin = min(zmin, float((corners @ Tw[:3, :3].T + Tw[:3, 3])[:, 2].min()))
-        mid = 0.5 * (ankles[0] + ankles[1])
         z_ground = self.model.terrain.height_at(x)
         if self.base == "fixed":
             z_ground += FIXED_BASE_CLEARANCE
-        T[:3, 3] += np.array([x - mid[0], y - mid[1], z_ground - zmin])
-        return T
+        return pelvis_placement(self._pelvis.getWorldTransform().matrix(),
+                                self._feet[0].getWorldTransform().matrix(),
+                                self._feet[1].getWorldTransform().matrix(),
+                                self._sole_c, self._sole_h, x, y, z_ground)
 
     # ------------------------------------------------------------------ inputs
     def set_torques(self, tau: ArrayLike) -> None:
@@ -361,7 +342,7 @@ class ExoPlant:
                 fz_r, fz_l, cop_r, cop_l, zmp = foot_loads(
                     cs, self._sign(cs[0]), Tr, Tl, self._sole_c3, self._sole_h3, touching,
                     self._limb_contact)
-        pp, pr, pl = _pose(Tp), _pose(Tr), _pose(Tl)
+        pp, pr, pl = pose_xyz_rpy(Tp), pose_xyz_rpy(Tr), pose_xyz_rpy(Tl)
         vel = self._vl if self._vl is not None else s.getVelocities().tolist()
         order = self._joint_order
         # FreeJoint velocities 3:6 are the pelvis origin's world velocity (dartpy 6.20; a
