@@ -435,6 +435,9 @@ def test_stabilizer_from_mapping(table: dict[str, Any]) -> None:
     else:
         for name, default in STAB_DEFAULTS.items():
             value = getattr(cfg, name)
+            if default is None:  # optional (K1, K2: None = derived from dcm_gain)
+                assert value is None or type(value) is float, name
+                continue
             assert type(value) is type(default) or (type(default) is float
                                                     and type(value) is float), name
             assert not isinstance(value, float) or math.isfinite(value), name

@@ -35,7 +35,8 @@ def test_compare_tuning_builds_the_laws_from_the_file(plant_fmu_path, tmp_path, 
         built[kind] = law
         return law
 
-    monkeypatch.setattr(factory, "make_controller", spy)
+    from orchestrator.exo.scenario import build  # where the scenario builder looks it up
+    monkeypatch.setattr(build, "make_controller", spy)
     cfg = tmp_path / "c.toml"
     cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\n')
     out = tmp_path / "cmp"
