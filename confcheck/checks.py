@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import tomllib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import fields
 from pathlib import Path
@@ -33,6 +34,7 @@ __all__ = [
     "number",
     "path",
     "per_joint",
+    "read_toml",
     "reject_unknown",
     "shown",
     "string",
@@ -234,3 +236,35 @@ def from_table(cls: type[_T], value: Any, key: str, *, escape: bool = False) -> 
     reject_unknown(key, t, [f.name for f in fields(cls) if f.init],  # type: ignore[arg-type]
                    escape=escape)
     return cls(**t)
+
+
+def read_toml(path: Path, key: str, what: str) -> dict[str, Any]:
+    """Read a TOML configuration file.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file; named as the error's ``source``.
+    key : str
+        The key of the errors about the file as a whole (``scenario``, ``spec``).
+    what : str
+        What the file is, for the missing-file message (``scenario file``, ``sweep spec``).
+
+    Raises
+    ------
+    FileNotFoundError
+        ``path`` does not exist.
+    ConfigError
+        Not UTF-8 text, or malformed (or too deeply nested) TOML.
+    """
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"{what} {str(path)!r} does not exist") from None
+    except UnicodeDecodeError:
+        raise ConfigError(key, "not a UTF-8 text file", source=path) from None
+    try:
+        return tomllib.loads(text)
+    except (tomllib.TOMLDecodeError, RecursionError) as exc:
+        why = exc if isinstance(exc, tomllib.TOMLDecodeError) else "nested too deeply"
+        raise ConfigError(key, f"malformed TOML: {why}", source=path) from None

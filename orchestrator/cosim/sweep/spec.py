@@ -39,7 +39,6 @@ group by it. This is how an envelope varies each axis alone from the nominal poi
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -283,16 +282,7 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
         Malformed TOML or an invalid spec (the message starts with the file).
     """
     source = Path(path)
-    try:
-        text = source.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise FileNotFoundError(f"sweep spec {str(source)!r} does not exist") from None
-    except UnicodeDecodeError:
-        raise ConfigError("spec", "not a UTF-8 text file", source=source) from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("spec", f"malformed TOML: {exc}", source=source) from None
+    data = checks.read_toml(source, "spec", "sweep spec")
     return sweep_spec_from_mapping(data, base_dir=source.parent, source=source)
 
 

@@ -14,7 +14,6 @@ the working directory. TOML is read only here.
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -162,17 +161,7 @@ def load_scenario(path: str | Path | None = None,
     source = None
     if path is not None:
         source = Path(path)
-        try:
-            text = source.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise FileNotFoundError(f"scenario file {str(source)!r} does not exist") from None
-        except UnicodeDecodeError:
-            raise ConfigError("scenario", "not a UTF-8 text file", source=source) from None
-        try:
-            data = tomllib.loads(text)
-        except (tomllib.TOMLDecodeError, RecursionError) as exc:
-            why = exc if isinstance(exc, tomllib.TOMLDecodeError) else "nested too deeply"
-            raise ConfigError("scenario", f"malformed TOML: {why}", source=source) from None
+        data = checks.read_toml(source, "scenario", "scenario file")
         base = source.parent
     overrides = dict(overrides or {})
     if "terrain" in overrides.get("plant", {}) and isinstance(data.get("gait"), Mapping):
