@@ -1,7 +1,9 @@
-"""Helpers shared by the run-type commands: writing (partial) results, re-raising failures."""
+"""Helpers shared by the commands: the Dask cluster options, writing (partial) results,
+re-raising failures."""
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 from typing import Any
 
@@ -9,7 +11,20 @@ from orchestrator.cosim.files import write_json
 from orchestrator.cosim.master import RunResult
 from orchestrator.cosim.recording import write_csv
 
-__all__ = ["raise_for_result", "write_run_outputs"]
+__all__ = ["add_cluster_options", "raise_for_result", "write_run_outputs"]
+
+
+def add_cluster_options(p: argparse.ArgumentParser, prefix: str = "") -> None:
+    """``--workers``, ``--scheduler`` and ``--connect-timeout``: where a command's walks run
+    (a local Dask cluster or an existing scheduler); ``prefix`` starts each help text."""
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help=f"{prefix}worker processes of the local cluster (default: the core "
+                        "count)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help=f"{prefix}existing Dask scheduler, e.g. tcp://host:8786 (no local "
+                        "cluster)")
+    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
+                   help=f"{prefix}seconds to wait for --scheduler (default 5)")
 
 
 def write_run_outputs(out: Path, result: RunResult, summary: dict[str, Any]) -> None:

@@ -7,6 +7,7 @@ import argparse
 import sys
 from pathlib import Path
 from typing import Any
+from orchestrator.exo.commands._common import add_cluster_options
 
 __all__ = ["add_heldout_options", "heldout_compare"]
 
@@ -20,12 +21,7 @@ def add_heldout_options(p: argparse.ArgumentParser) -> None:
                         "DIR/heldout.json with mean ± std and a paired Wilcoxon test")
     p.add_argument("--seeds", type=int, default=5, metavar="N",
                    help="noise seeds per held-out scenario (default 5, at least 2)")
-    p.add_argument("--workers", type=int, default=None, metavar="N",
-                   help="--heldout: worker processes of the local cluster (default: cores)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="--heldout: existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
-                   help="--heldout: seconds to wait for --scheduler (default 5)")
+    add_cluster_options(p, "--heldout: ")
     p.add_argument("--resume", action="store_true",
                    help="--heldout: keep the walks already finished in DIR")
 

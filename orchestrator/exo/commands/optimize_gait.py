@@ -18,6 +18,7 @@ from orchestrator.exo.sweep import dask_client
 from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
 from orchestrator.exo.sweep.plan import base_document
 from plant_fmu.params import ExoParams
+from orchestrator.exo.commands._common import add_cluster_options
 
 __all__ = ["optimize_gait_command", "register"]
 
@@ -38,12 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "(default: the default scenario)")
     p.add_argument("--in-physics", action="store_true",
                    help="measure each candidate in the DART plant (slow: one walk each)")
-    p.add_argument("--workers", type=int, default=None, metavar="N",
-                   help="worker processes of the local cluster (default: the core count)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="existing Dask scheduler, e.g. tcp://host:8786")
-    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
-                   help="seconds to wait for --scheduler (default 5)")
+    add_cluster_options(p)
     p.add_argument("--maxiter", type=int, default=None, metavar="N",
                    help="generations (default 30 planned, 5 in physics)")
     p.add_argument("--popsize", type=int, default=None, metavar="N",

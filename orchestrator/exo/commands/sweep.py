@@ -9,6 +9,7 @@ from typing import Any
 
 from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
 from orchestrator.exo.sweep.report import write_sweep_report
+from orchestrator.exo.commands._common import add_cluster_options
 
 __all__ = ["register", "sweep"]
 
@@ -22,12 +23,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "existing scheduler. Writes DIR/sweep.csv, DIR/runs/<id>/summary.json "
                     "and plots. All runs are validated before the first one starts.")
     p.add_argument("spec", type=Path, metavar="SPEC.toml", help="sweep spec file")
-    p.add_argument("--workers", type=int, default=None, metavar="N",
-                   help="worker processes of the local cluster (default: the core count)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="existing Dask scheduler, e.g. tcp://host:8786 (no local cluster)")
-    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
-                   help="seconds to wait for --scheduler (default 5)")
+    add_cluster_options(p)
     p.add_argument("--out", type=Path, default=Path("sweep"), metavar="DIR",
                    help="results directory (default ./sweep)")
     p.add_argument("--resume", action="store_true",

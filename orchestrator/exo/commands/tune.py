@@ -10,6 +10,7 @@ import sys
 import time
 from pathlib import Path
 from typing import Any
+from orchestrator.exo.commands._common import add_cluster_options
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
 
@@ -43,12 +44,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--tuning", default=None, metavar="FILE",
                    help="tuning file whose gains the search is centred on (default: the "
                         "scenario's [controller] tuning, else the packaged procedure)")
-    p.add_argument("--workers", type=int, default=None, metavar="N",
-                   help="worker processes of the local cluster (default: the core count)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="existing Dask scheduler, e.g. tcp://host:8786 (no local cluster)")
-    p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
-                   help="seconds to wait for --scheduler (default 5)")
+    add_cluster_options(p)
     p.add_argument("--out", type=Path, default=Path("tune"), metavar="DIR",
                    help="output directory (default ./tune)")
     p.add_argument("--resume", action="store_true",
