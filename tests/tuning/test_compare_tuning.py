@@ -116,3 +116,28 @@ def test_heldout_statistics_and_wilcoxon_on_hand_made_rows():
     assert stats["tde-ipid"]["success_rate"] == 0.5
     assert stats["tde-ipidesmc"]["success_rate"] == 1.0
     assert "significant at 0.05" in heldout_table(stats, test, "common", [1, 2, 3, 4])
+
+
+def test_tune_centres_each_law_on_the_gains_the_walk_uses():
+    """The search's centre (trial 0, factor 1) is the exoskeleton's common procedure, not the
+    generic plant's: PID Kp = Mbar·(λμ + λλ_i + μλ_i) = Mbar·2420 N·m/rad with the packaged
+    poles (200, 10, 2) rad/s, TDE-iPID Kd = λ + μ + λ_i = 212 1/s, and every searched gain
+    equals the one the default walk's scenario builds its controller with."""
+    import tomllib
+
+    from controller.factory import make_config
+    from controller.tuning import TUNING_FILE
+    from orchestrator.exo.tuning.setup import law_setups
+    packaged = tomllib.loads(resources.files("controller").joinpath(TUNING_FILE)
+                             .read_text("utf-8"))["exoskeleton"]
+    setups = {s.kind: s for s in law_setups(["pid", "tde-ipid", "tde-ipidesmc"], base={},
+                                            base_dir=".", cases=None, tuning=None,
+                                            budget=4, seed=0)}
+    mbar = np.asarray(packaged["Mbar"])
+    assert np.allclose(setups["pid"].defaults["Kp"], mbar * 2420.0, rtol=1e-12)
+    assert np.allclose(setups["pid"].defaults["Kd"], mbar * 212.0, rtol=1e-12)
+    assert setups["tde-ipid"].defaults["Kd"] == [212.0] * 10
+    for kind, setup in setups.items():
+        walk = make_config(kind, dt=1e-3, model="exoskeleton")
+        for key, values in setup.defaults.items():
+            assert values == list(getattr(walk, key)), (kind, key)

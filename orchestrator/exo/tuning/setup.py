@@ -97,6 +97,7 @@ def law_setups(laws: Sequence[str], *, base: dict[str, Any], base_dir: str,
             scen = scenario_from_mapping(d, base_dir=Path(base_dir))
         assert scen is not None
         config = make_config(kind, dt=scen.master.step, n_joints=scen.plant.n_joints,
+                             model=scen.plant.model,
                              overrides={k: v for k, v in ctrl.items() if k != "tuning"},
                              tuning=tuning)
         if scen.plant.n_joints != 10:
