@@ -2,8 +2,10 @@
 
 Every law gets the same rule: three gain families (the gains that appear in its torque law),
 five joint types (left and right joints share a factor), each factor log-uniform over
-:data:`FACTOR_RANGE` (two decades centred on 1 = the current default), so 15 dimensions per
-law. A candidate's gain of joint ``j`` is ``default_j × factor[family, type(j)]``.
+:data:`FACTOR_RANGE` (one decade below the current default, factor 1, and two above), so 15
+dimensions per law. The range reaches two decades up because the common procedure is soft for
+a torque-gain PID (stance ``Kp`` ≈ 100 N·m/rad against m·g·h ≈ 700 N·m/rad; a walking PID
+needs ×10 or more); the same range is every law's. A candidate's gain of joint ``j`` is ``default_j × factor[family, type(j)]``.
 
 ======== ============================================================
 law      families (what the factor multiplies)
@@ -47,8 +49,8 @@ FAMILIES: dict[str, dict[str, tuple[str, ...]]] = {
 }
 """Law → gain family → the config keys its factor multiplies."""
 
-FACTOR_RANGE: tuple[float, float] = (0.1, 10.0)
-"""Bounds of every factor [-] (log-uniform; the default is 1)."""
+FACTOR_RANGE: tuple[float, float] = (0.1, 100.0)
+"""Bounds of every factor [-] (log-uniform; the default is 1; the same for every law)."""
 
 _SIGNIFICANT = 6  # digits kept in a candidate's gains (the same numbers go to tuned.toml)
 
