@@ -14,10 +14,9 @@ from orchestrator.exo.commands._common import add_cluster_options
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
 
-DEFAULT_BUDGET = 20
-"""Walks per law by default: 5 trials × 4 training walks (sized in docs/tuning.md so that
-``--controller all`` takes <= 30 min on the shared 2-core development machine even when
-every walk of every law completes)."""
+DEFAULT_BUDGET = 240
+"""Walks per law by default: 60 trials × 4 training walks (measured in docs/tuning.md:
+``--controller all`` takes under 30 min on the 2-core development machine)."""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -25,7 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "tune", help="tune the joint controllers' gains (Optuna TPE, walks on Dask)",
         description="Search each law's gains (one log-scale factor per gain family and joint "
-                    "type, 0.1-10 x the default) with Optuna's seeded TPE sampler; every "
+                    "type, 0.1-100 x the default; the first trials scale all gains by 1, 3, 10, 0.3, 30) with Optuna's seeded TPE sampler; every "
                     "candidate walks every training scenario on Dask. The same budget, seed "
                     "policy and search width for every law. Writes DIR/tuned.toml (use it as "
                     "'exocosim run --tuning DIR/tuned.toml'), DIR/tune.csv, "

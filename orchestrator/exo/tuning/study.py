@@ -9,8 +9,13 @@ co-simulation walk of each training case, run through the sweep machinery
 Determinism: trials are asked :data:`BATCH` at a time and told in trial order only when the
 whole batch has walked, and the TPE sampler of batch ``b`` is seeded from ``(seed, b)``; so
 the same seed and budget give the same trials whatever the number of workers, the order in
-which walks finish, or an interruption and ``--resume`` in between. The first trial of every
-law is its current default (all factors 1).
+which walks finish, or an interruption and ``--resume`` in between.
+
+Initial design, the same for every law: the first trials scale all of a law's gains
+together by :data:`INITIAL_DESIGN` (trial 0 is the current default, every factor 1), so the
+sampler starts from the default and from uniform scalings of it before it searches the 15
+factors one by one (in 15 dimensions over three decades, random start-up trials that raise
+every gain of a soft law together are rare).
 """
 
 from __future__ import annotations
@@ -29,11 +34,14 @@ from orchestrator.exo.sweep.plan import RunTask, run_id_of
 from orchestrator.exo.tuning.cost import trial_cost, walk_cost, walk_succeeded
 from orchestrator.exo.tuning.space import FACTOR_RANGE, gains_of, param_names
 
-__all__ = ["BATCH", "JOURNAL", "LawSetup", "open_storage", "study_name", "tune_law"]
+__all__ = ["BATCH", "INITIAL_DESIGN", "JOURNAL", "LawSetup", "open_storage", "study_name", "tune_law"]
 
 BATCH = 2
 """Trials asked (and walked in parallel) per batch [-]; fixed, so results do not depend on
 the cluster."""
+
+INITIAL_DESIGN: tuple[float, ...] = (1.0, 3.0, 10.0, 0.3, 30.0)
+"""Factors [-] of the first trials of every law, each applied to all its factors."""
 
 JOURNAL = "optuna.journal"
 """The study storage file in ``DIR``."""
@@ -114,6 +122,22 @@ def walk_tasks(setup: LawSetup, gains: Mapping[str, list[float]]) -> list[RunTas
     return tasks
 
 
+def _enqueue_design(study: Any, kind: str) -> None:
+    """Queue the next :data:`INITIAL_DESIGN` trial unless one is already waiting.
+
+    Its position is the number of trials that did not fail (a trial stopped by an
+    interruption is failed and queued again with its own factors, so it does not shift
+    the design).
+    """
+    from optuna.trial import TrialState
+    trials = study.get_trials(deepcopy=False)
+    if any(t.state == TrialState.WAITING for t in trials):
+        return
+    k = sum(t.state != TrialState.FAIL for t in trials)
+    if k < len(INITIAL_DESIGN):
+        study.enqueue_trial({p: INITIAL_DESIGN[k] for p in param_names(kind)})
+
+
 def _load_or_create(storage: Any, setup: LawSetup, resume: bool) -> Any:
     import optuna
     from optuna.trial import TrialState
@@ -127,7 +151,6 @@ def _load_or_create(storage: Any, setup: LawSetup, resume: bool) -> Any:
     if name not in existing:
         study.set_user_attr("seed", setup.seed)
         study.set_user_attr("cases", list(setup.cases))
-        study.enqueue_trial({p: 1.0 for p in param_names(setup.kind)})
         return study
     if study.user_attrs.get("seed") != setup.seed:
         raise ValueError(f"--resume: the stored {setup.kind} tuning used --seed "
@@ -178,6 +201,7 @@ def tune_law(client: Any, setup: LawSetup, out_dir: Path, *, resume: bool = Fals
         study.sampler = _sampler(setup, done // BATCH)
         trials = []
         for _ in range(min(BATCH, setup.n_trials - done)):
+            _enqueue_design(study, setup.kind)
             trial = study.ask(dists)
             gains = gains_of(setup.kind, setup.defaults, trial.params)
             trial.set_user_attr("gains", gains)
