@@ -29,11 +29,18 @@ from numpy.typing import ArrayLike, NDArray
 from confcheck.checks import number
 from controller.errors import ConfigError
 
-__all__ = ["MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains", "load_tuning",
+__all__ = ["COMMON", "LAW_TABLES", "MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains", "load_tuning",
            "section_value"]
 
 TUNING_FILE = "tuning.toml"
 """Name of the packaged default-tuning file (in the :mod:`controller` package)."""
+
+COMMON = "common"
+"""The ``tuning`` value naming the common procedure alone: the packaged file without its
+per-law gain tables (``[exoskeleton.pid]`` …), the same rule for all three laws."""
+
+LAW_TABLES: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
+"""Names of the per-law gain tables a section may hold (:mod:`controller.law_tables`)."""
 
 MODELS: tuple[str, ...] = ("exoskeleton", "generic")
 """The plant models, each with its section of the tuning file: ``exoskeleton`` (10 joints,
@@ -42,6 +49,9 @@ nominal model :class:`~plant_fmu.params.ExoParams`) and ``generic`` (any plant).
 
 def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     """Read the tuning TOML (default: the packaged ``controller/tuning.toml``).
+
+    ``path`` = :data:`COMMON` (``"common"``) reads the packaged file without its per-law gain
+    tables: the common pole-placement procedure of all three laws.
 
     Returns
     -------
@@ -55,7 +65,8 @@ def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     OSError
         The file cannot be read.
     """
-    if path is None:
+    common = isinstance(path, str) and path == COMMON
+    if path is None or common:
         text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
         where = f"controller/{TUNING_FILE}"
     else:
@@ -68,7 +79,8 @@ def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     for section in MODELS:
         if not isinstance(data.get(section), dict):
             raise ConfigError(f"tuning.{section}", "section missing", source=where)
-    return {s: dict(data[s]) for s in MODELS}
+    return {s: {k: v for k, v in data[s].items() if not (common and k in LAW_TABLES)}
+            for s in MODELS}
 
 
 def ipid_gains(bandwidth: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64],

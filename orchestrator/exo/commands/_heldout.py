@@ -18,7 +18,8 @@ def add_heldout_options(p: argparse.ArgumentParser) -> None:
                    help="run the three laws on the held-out scenarios (10 kg payload, forward "
                         "push, 0.15 m stairs, 90 kg wearer; none used by 'exocosim tune') over "
                         "--seeds noise seeds each, on Dask; writes DIR/heldout.md, "
-                        "DIR/heldout.json with mean ± std and a paired Wilcoxon test")
+                        "DIR/heldout.json with mean ± std and a paired Wilcoxon test, and the "
+                        "figure DIR/heldout.png")
     p.add_argument("--seeds", type=int, default=5, metavar="N",
                    help="noise seeds per held-out scenario (default 5, at least 2)")
     add_cluster_options(p, "--heldout: ")
@@ -51,6 +52,7 @@ def heldout_compare(args: argparse.Namespace) -> int:
         heldout_table,
         heldout_tasks,
         wilcoxon_esmc,
+        write_heldout_plot,
     )
     from orchestrator.exo.tuning.scenarios import (
         HELDOUT_SEEDS,
@@ -93,11 +95,13 @@ def heldout_compare(args: argparse.Namespace) -> int:
             bar.close()
     stats = heldout_stats(outcome.rows)
     test = wilcoxon_esmc(outcome.rows)
-    label = tuning if tuning is not None else "common"
+    label = tuning if tuning is not None else "default"
     write_json(out / "heldout.json", {"tuning": label, "seeds": seeds, "stats": stats,
                                       "wilcoxon": test})
     text = heldout_table(stats, test, label, seeds)
     (out / "heldout.md").write_text(text, encoding="utf-8")
+    if not args.no_figures:
+        write_heldout_plot(stats, out / "heldout.png", label)
     print(text)
     bad = outcome.count("failed") + outcome.count("crashed")
     print(f"{len(outcome.rows)} held-out walks ({bad} without results) -> {out}")

@@ -103,7 +103,7 @@ def compare(args: argparse.Namespace) -> int:
     write_json(out / "comparison.json", summaries)
     title = (f"# Controller comparison ({summaries[CONTROLLERS[-1]].get('terrain')}, "
              f"{summaries[CONTROLLERS[-1]].get('base')} base, tuning: "
-             f"{base.get('controller', {}).get('tuning') or 'common'})\n\n")
+             f"{base.get('controller', {}).get('tuning') or 'default'})\n\n")
     write_text(out / "comparison.md", title + comparison_table(summaries))
     if not args.no_figures and all(len(r) > 1 for r in records.values()):
         plot_tracking_overlay(records, out / "compare_tracking.png")

@@ -41,8 +41,9 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
                         "(overrides [output] record; default: every output)")
     p.add_argument("--tuning", default=None, metavar="FILE|common",
                    help="controller tuning file, e.g. DIR/tuned.toml of 'exocosim tune' "
-                        "(overrides [controller] tuning; 'common' = the packaged default "
-                        "procedure)")
+                        "(overrides [controller] tuning; default: the packaged one; "
+                        "'common' = its common pole-placement procedure alone, without the "
+                        "packaged per-law gains)")
     p.add_argument("--no-figures", action="store_true", help="write no figures")
     add_isolation_option(p)
 

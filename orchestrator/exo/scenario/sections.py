@@ -16,10 +16,12 @@ from typing import Any
 
 from confcheck import ConfigError, checks
 from controller.factory import KINDS
+from controller.tuning import COMMON
 from orchestrator.cosim.master import ALGORITHMS
 
-COMMON_TUNING = "common"
-"""``[controller] tuning`` value (and ``--tuning`` argument) for the packaged procedure."""
+COMMON_TUNING = COMMON
+"""``[controller] tuning`` value (and ``--tuning`` argument) for the common procedure alone
+(the packaged file without its per-law gain tables)."""
 
 __all__ = ["COMMON_TUNING", "ControllerSection", "DisturbanceSection", "MasterSection", "OutputSection",
            "ReferenceSection"]
@@ -55,12 +57,13 @@ class ControllerSection:
     ``Ki``, ``Kd``, ``alpha``, ``c``, ``E``, ``eta``, ``delta``, ``tau_max`` …), each a scalar
     or a per-joint list; validated by :func:`controller.factory.make_config` once the plant
     and the step are known. ``tuning``: a tuning file (format of ``controller/tuning.toml``,
-    e.g. the ``tuned.toml`` of ``exocosim tune``; relative to the scenario file) or ``None``
-    = the packaged default procedure (written ``"common"`` in a file)."""
+    e.g. the ``tuned.toml`` of ``exocosim tune``; relative to the scenario file), ``None``
+    (not given) = the packaged defaults, or ``"common"`` = the common procedure alone (the
+    packaged file without its per-law gain tables)."""
 
     type: str = "tde-ipidesmc"
     overrides: Mapping[str, Any] = field(default_factory=lambda: _EMPTY)
-    tuning: Path | None = None
+    tuning: Path | str | None = None
 
     def __post_init__(self) -> None:
         checks.choice("controller.type", self.type, KINDS)
@@ -72,10 +75,10 @@ class ControllerSection:
         relative ``tuning`` file is relative to ``base_dir``."""
         table = dict(checks.table("controller", value))
         kind = table.pop("type", cls.type)
-        tuning = table.pop("tuning", COMMON_TUNING)
-        path = None if tuning == COMMON_TUNING else checks.path("controller.tuning", tuning,
-                                                                 base_dir)
-        return cls(type=kind, overrides=table, tuning=path)
+        tuning = table.pop("tuning", None)
+        if tuning is not None and tuning != COMMON_TUNING:
+            tuning = checks.path("controller.tuning", tuning, base_dir)
+        return cls(type=kind, overrides=table, tuning=tuning)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -7,7 +7,8 @@ sweep machinery on Dask into ``DIR/heldout/`` (``sweep.csv``, ``runs/<id>/summar
 RMS error of each joint [deg], of the peak torque (max over joints) [N·m] and the success
 rate (``walk_success``). Test: for each (case, seed) pair the mean RMS error over joints
 1…10 of TDE-iPIDESMC and of TDE-iPID; ``scipy.stats.wilcoxon(esmc, ipid,
-alternative="less")`` — significant when p < :data:`ALPHA_TEST`.
+alternative="less")`` — significant when p < :data:`ALPHA_TEST`. Figure
+``DIR/heldout.png`` (:func:`write_heldout_plot`).
 """
 
 from __future__ import annotations
@@ -22,7 +23,8 @@ import numpy as np
 from orchestrator.exo.sweep.plan import RunTask, run_id_of
 from orchestrator.exo.tuning.scenarios import HELDOUT, case_documents
 
-__all__ = ["ALPHA_TEST", "heldout_stats", "heldout_table", "heldout_tasks", "wilcoxon_esmc"]
+__all__ = ["ALPHA_TEST", "heldout_stats", "heldout_table", "heldout_tasks", "wilcoxon_esmc",
+           "write_heldout_plot"]
 
 ALPHA_TEST = 0.05
 """Significance level of the Wilcoxon test [-]."""
@@ -30,18 +32,19 @@ ALPHA_TEST = 0.05
 
 def heldout_tasks(base: Mapping[str, Any], base_dir: str, laws: Sequence[str],
                   seeds: Sequence[int], tuning: str | None) -> list[RunTask]:
-    """One task per law × held-out case × seed (``[controller] tuning`` = ``tuning`` or
-    ``"common"``)."""
+    """One task per law × held-out case × seed (``[controller] tuning`` = ``tuning``; ``None``
+    = the packaged defaults, labelled ``default``)."""
     tasks = []
     for kind in laws:
         for seed in seeds:
             for case, doc in case_documents(base, HELDOUT, seed).items():
                 d = copy.deepcopy(doc)
                 ctrl = {k: v for k, v in d.get("controller", {}).items() if k != "tuning"}
-                d["controller"] = {**ctrl, "type": kind,
-                                   "tuning": tuning if tuning is not None else "common"}
+                d["controller"] = {**ctrl, "type": kind}
+                if tuning is not None:
+                    d["controller"]["tuning"] = tuning
                 values = [("controller.type", kind), ("case", case),
-                          ("disturbance.seed", seed), ("controller.tuning", tuning or "common")]
+                          ("disturbance.seed", seed), ("controller.tuning", tuning or "default")]
                 tasks.append(RunTask(run_id=run_id_of(values), index=len(tasks), grid_index=0,
                                      draw=0, seed=None, values=tuple(values), document=d,
                                      base_dir=base_dir))
@@ -145,3 +148,40 @@ def heldout_table(stats: Mapping[str, Mapping[str, Any]], test: Mapping[str, Any
                    f"H1: TDE-iPIDESMC < TDE-iPID: {test['pairs']} pairs, ESMC lower in "
                    f"{test['esmc_lower_in']}, {verdict}."), ""]
     return "\n".join(lines)
+
+
+def write_heldout_plot(stats: Mapping[str, Mapping[str, Any]], path: Any, tuning: str) -> None:
+    """``heldout.png``: RMS error per joint, mean ± std over each law's walks [deg] (left),
+    and the success rate per held-out case (right), grouped bars per law."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    deg = 180.0 / math.pi
+    laws = list(stats)
+    width = 0.8 / max(1, len(laws))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12.0, 4.2),
+                                   gridspec_kw={"width_ratios": [2.2, 1.0]})
+    for i, kind in enumerate(laws):
+        s = stats[kind]
+        off = (i - (len(laws) - 1) / 2) * width
+        m = np.asarray(s["rms_error_mean_rad"] or [np.nan] * 10, float) * deg
+        sd = np.asarray(s["rms_error_std_rad"] or [np.nan] * 10, float) * deg
+        ax1.bar(np.arange(1, len(m) + 1) + off, m, width, yerr=sd, capsize=2,
+                label=f"{kind} ({s['success_rate']:.0%} walk)")
+        cases = list(HELDOUT)
+        ax2.bar(np.arange(len(cases)) + off,
+                [s["per_case_success"].get(c, np.nan) for c in cases], width, label=kind)
+    ax1.set_xticks(np.arange(1, 11), [f"e{j}" for j in range(1, 11)])
+    ax1.set_ylabel("RMS tracking error [deg]")
+    ax1.set_title("held-out walks: RMS error per joint (mean ± std)", fontsize=10)
+    ax1.legend(fontsize=8)
+    ax2.set_xticks(np.arange(len(HELDOUT)), list(HELDOUT), rotation=25, ha="right")
+    ax2.set_ylim(0.0, 1.05)
+    ax2.set_ylabel("walk success rate [-]")
+    ax2.set_title("success per held-out case", fontsize=10)
+    for ax in (ax1, ax2):
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.suptitle(f"exocosim compare --heldout (tuning: {tuning})", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

@@ -44,10 +44,12 @@ def base_of(config: Path | None) -> tuple[dict[str, Any], str]:
 
 def center_tuning(tuning: str | None, base: dict[str, Any]) -> str | None:
     """The tuning file the search is centred on: ``--tuning``, else the base scenario's
-    ``[controller] tuning``, else ``None`` (the packaged procedure)."""
+    ``[controller] tuning``, else ``None`` (the packaged defaults); ``"common"`` stays
+    ``"common"`` (the common procedure alone, :data:`controller.tuning.COMMON`)."""
+    from controller.tuning import COMMON
     value = tuning if tuning is not None else base.get("controller", {}).get("tuning")
-    if value is None or value == "common":
-        return None
+    if value is None or value == COMMON:
+        return value
     path = Path(str(value)).expanduser().resolve()
     if not path.is_file():
         raise FileNotFoundError(f"tuning file {str(value)!r} cannot be read")
