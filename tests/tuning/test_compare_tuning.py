@@ -14,6 +14,7 @@ from orchestrator.cli import main
 def _tuned_file(tmp_path):
     from controller.tuning import TUNING_FILE
     text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
+    text = text[:text.index("[exoskeleton.pid]")] + text[text.index("[generic]"):]
     kp = [float(100 + j) for j in range(10)]
     c = [float(5 + j) for j in range(10)]
     path = tmp_path / "tuned.toml"
@@ -46,19 +47,34 @@ def test_compare_tuning_builds_the_laws_from_the_file(plant_fmu_path, tmp_path, 
     assert np.array_equal(built["pid"].gains[0], kp)
     assert np.array_equal(built["tde-ipid"]._Kd, [150.0] * 10)
     assert np.array_equal(built["tde-ipidesmc"]._c, c)
-    common = factory.make_config("tde-ipid", dt=1e-3)
-    assert np.array_equal(built["tde-ipid"]._Kp, common.Kp)  # not in the file: unchanged
+    common = factory.make_config("tde-ipid", dt=1e-3, tuning="common")
+    assert np.array_equal(built["tde-ipid"]._Kp, common.Kp)  # not in the file: procedure
     assert f"tuning: {path}" in (out / "comparison.md").read_text()
 
 
-def test_packaged_tuning_file_is_unchanged_by_law_tables():
-    """Without a tuning file, and with the packaged one given explicitly, the configs are
-    the common procedure's (the packaged file has no per-law tables)."""
+def test_packaged_tables_are_the_defaults_and_common_drops_them(tmp_path):
+    """Without a tuning file the configs are the packaged file's (its per-law tables
+    included); tuning = "common" equals the packaged file with the tables cut out (the
+    common procedure alone), and differs from the default in every searched gain."""
+    import tomllib
+
     from controller.factory import make_config
     from controller.tuning import TUNING_FILE
     packaged = resources.files("controller").joinpath(TUNING_FILE)
+    text = packaged.read_text("utf-8")
+    tables = tomllib.loads(text)["exoskeleton"]
+    assert {"pid", "tde-ipid", "tde-ipidesmc"} <= set(tables)
+    start, end = text.index("[exoskeleton.pid]"), text.index("[generic]")
+    cut = tmp_path / "procedure.toml"
+    cut.write_text(text[:start] + text[end:], encoding="utf-8")
     for kind in ("pid", "tde-ipid", "tde-ipidesmc"):
         assert make_config(kind, dt=1e-3) == make_config(kind, dt=1e-3, tuning=str(packaged))
+        common = make_config(kind, dt=1e-3, tuning="common")
+        assert common == make_config(kind, dt=1e-3, tuning=str(cut))
+        default = make_config(kind, dt=1e-3)
+        for key in tables[kind]:
+            assert list(getattr(default, key)) == tables[kind][key]
+            assert getattr(common, key) != getattr(default, key), (kind, key)
 
 
 def test_scenario_overrides_win_over_the_files_law_table(tmp_path):
@@ -119,10 +135,11 @@ def test_heldout_statistics_and_wilcoxon_on_hand_made_rows():
 
 
 def test_tune_centres_each_law_on_the_gains_the_walk_uses():
-    """The search's centre (trial 0, factor 1) is the exoskeleton's common procedure, not the
-    generic plant's: PID Kp = Mbar·(λμ + λλ_i + μλ_i) = Mbar·2420 N·m/rad with the packaged
-    poles (200, 10, 2) rad/s, TDE-iPID Kd = λ + μ + λ_i = 212 1/s, and every searched gain
-    equals the one the default walk's scenario builds its controller with."""
+    """The search's centre (trial 0, factor 1) is the exoskeleton's, not the generic plant's:
+    with --tuning common, PID Kp = Mbar·(λμ + λλ_i + μλ_i) = Mbar·2420 N·m/rad with the
+    packaged poles (200, 10, 2) rad/s and TDE-iPID Kd = λ + μ + λ_i = 212 1/s; without,
+    every searched gain equals the one the default walk builds its controller with (the
+    packaged per-law tables)."""
     import tomllib
 
     from controller.factory import make_config
@@ -130,14 +147,46 @@ def test_tune_centres_each_law_on_the_gains_the_walk_uses():
     from orchestrator.exo.tuning.setup import law_setups
     packaged = tomllib.loads(resources.files("controller").joinpath(TUNING_FILE)
                              .read_text("utf-8"))["exoskeleton"]
-    setups = {s.kind: s for s in law_setups(["pid", "tde-ipid", "tde-ipidesmc"], base={},
-                                            base_dir=".", cases=None, tuning=None,
-                                            budget=4, seed=0)}
+    laws = ["pid", "tde-ipid", "tde-ipidesmc"]
+    setups = {s.kind: s for s in law_setups(laws, base={}, base_dir=".", cases=None,
+                                            tuning="common", budget=4, seed=0)}
     mbar = np.asarray(packaged["Mbar"])
     assert np.allclose(setups["pid"].defaults["Kp"], mbar * 2420.0, rtol=1e-12)
     assert np.allclose(setups["pid"].defaults["Kd"], mbar * 212.0, rtol=1e-12)
     assert setups["tde-ipid"].defaults["Kd"] == [212.0] * 10
+    setups = {s.kind: s for s in law_setups(laws, base={}, base_dir=".", cases=None,
+                                            tuning=None, budget=4, seed=0)}
     for kind, setup in setups.items():
         walk = make_config(kind, dt=1e-3, model="exoskeleton")
+        assert walk != make_config(kind, dt=1e-3, model="exoskeleton", tuning="common")
         for key, values in setup.defaults.items():
             assert values == list(getattr(walk, key)), (kind, key)
+
+
+def test_compare_heldout_end_to_end_on_a_local_cluster(plant_fmu_path, tmp_path):
+    """compare --heldout --tuning FILE --seeds 2 (0.3 s walks, 1 worker): 3 laws × 4 held-out
+    cases × 2 seeds = 24 real walks, each carrying the file as its tuning and a held-out
+    seed; the statistics count 8 walks per law, the Wilcoxon test pairs the 8 (case, seed)
+    walks of the two TDE laws, and heldout.md / .json / .png are written."""
+    import json
+    import tomllib
+
+    from orchestrator.exo.tuning.scenarios import HELDOUT, HELDOUT_SEEDS
+    path, _, _ = _tuned_file(tmp_path)
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\n')
+    out = tmp_path / "ho"
+    assert main(["compare", "--config", str(cfg), "--tuning", str(path), "--heldout",
+                 "--seeds", "2", "--stop", "0.3", "--workers", "1", "--out", str(out)]) == 0
+    runs = sorted((out / "heldout" / "runs").glob("*/run.toml"))
+    assert len(runs) == 24
+    docs = [tomllib.loads(p.read_text()) for p in runs]
+    assert {d["controller"]["tuning"] for d in docs} == {str(path)}
+    assert {d["disturbance"]["seed"] for d in docs} == set(HELDOUT_SEEDS[:2])
+    data = json.loads((out / "heldout.json").read_text())
+    assert {k: v["walks"] for k, v in data["stats"].items()} == {
+        "pid": 8, "tde-ipid": 8, "tde-ipidesmc": 8}
+    assert set(data["stats"]["pid"]["per_case_success"]) == set(HELDOUT)
+    assert data["wilcoxon"]["pairs"] == 8
+    assert "Wilcoxon signed-rank" in (out / "heldout.md").read_text()
+    assert (out / "heldout.png").stat().st_size > 10_000

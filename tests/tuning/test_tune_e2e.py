@@ -89,6 +89,7 @@ def test_bad_input_is_one_line_before_any_walk(tmp_path, capsys, argv, message):
 
     from controller.tuning import TUNING_FILE
     text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
+    text = text[:text.index("[exoskeleton.pid]")] + text[text.index("[generic]"):]
     short = tmp_path / "short.toml"
     short.write_text(text + "\n[exoskeleton.pid]\nKp = [1.0, 2.0, 3.0]\n")
     binary = tmp_path / "binary.toml"
