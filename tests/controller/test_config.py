@@ -79,13 +79,13 @@ def test_unknown_override_and_wrong_length_are_named():
     assert info.value.key == "controller.Kp[10]"
 
 
-def test_default_tuning_is_one_procedure_for_all_three_laws():
-    """PID gains = M̄·iPID gains with M̄ = 1/α; iPID poles -λ, -r_s λ, -r_i λ; c = r_s λ and
-    K/Δ = rλ (ESMC layer poles), from the [exoskeleton] data."""
+def test_common_tuning_is_one_procedure_for_all_three_laws():
+    """tuning = "common": PID gains = M̄·iPID gains with M̄ = 1/α; iPID poles -λ, -r_s λ,
+    -r_i λ; c = r_s λ and K/Δ = rλ (ESMC layer poles), from the [exoskeleton] data."""
     tun = load_tuning()["exoskeleton"]
     lam, ratio = tun["bandwidth"], tun["s_pole_ratio"]
     mu, lam_i = tun["slow_pole_ratio"] * lam, tun["integral_pole_ratio"] * lam
-    pid, ipid, esmc = (make_config(k, dt=1e-3) for k in KINDS)
+    pid, ipid, esmc = (make_config(k, dt=1e-3, tuning="common") for k in KINDS)
     m_bar = np.asarray(tun["Mbar"])
     np.testing.assert_allclose(1.0 / np.asarray(ipid.alpha), m_bar)
     for key in ("Kp", "Ki", "Kd"):

@@ -53,9 +53,10 @@ def test_compare_tuning_builds_the_laws_from_the_file(plant_fmu_path, tmp_path, 
 
 
 def test_packaged_tables_are_the_defaults_and_common_drops_them(tmp_path):
-    """Without a tuning file the configs are the packaged file's (its per-law tables
-    included); tuning = "common" equals the packaged file with the tables cut out (the
-    common procedure alone), and differs from the default in every searched gain."""
+    """Without a tuning file the configs are the packaged file's (its per-law tables, PID's
+    and TDE-iPIDESMC's, included); tuning = "common" equals the packaged file with the
+    tables cut out (the common procedure alone) and differs from the default in every
+    gain of a table; TDE-iPID, without a table, is the same under both."""
     import tomllib
 
     from controller.factory import make_config
@@ -63,7 +64,8 @@ def test_packaged_tables_are_the_defaults_and_common_drops_them(tmp_path):
     packaged = resources.files("controller").joinpath(TUNING_FILE)
     text = packaged.read_text("utf-8")
     tables = tomllib.loads(text)["exoskeleton"]
-    assert {"pid", "tde-ipid", "tde-ipidesmc"} <= set(tables)
+    tuned = [k for k in ("pid", "tde-ipid", "tde-ipidesmc") if k in tables]
+    assert tuned == ["pid", "tde-ipidesmc"]  # TDE-iPID keeps the procedure (docs/tuning.md)
     start, end = text.index("[exoskeleton.pid]"), text.index("[generic]")
     cut = tmp_path / "procedure.toml"
     cut.write_text(text[:start] + text[end:], encoding="utf-8")
@@ -72,6 +74,9 @@ def test_packaged_tables_are_the_defaults_and_common_drops_them(tmp_path):
         common = make_config(kind, dt=1e-3, tuning="common")
         assert common == make_config(kind, dt=1e-3, tuning=str(cut))
         default = make_config(kind, dt=1e-3)
+        if kind not in tables:
+            assert default == common
+            continue
         for key in tables[kind]:
             assert list(getattr(default, key)) == tables[kind][key]
             assert getattr(common, key) != getattr(default, key), (kind, key)
@@ -158,7 +163,8 @@ def test_tune_centres_each_law_on_the_gains_the_walk_uses():
                                             tuning=None, budget=4, seed=0)}
     for kind, setup in setups.items():
         walk = make_config(kind, dt=1e-3, model="exoskeleton")
-        assert walk != make_config(kind, dt=1e-3, model="exoskeleton", tuning="common")
+        common = make_config(kind, dt=1e-3, model="exoskeleton", tuning="common")
+        assert (walk != common) == (kind != "tde-ipid")  # the packaged tables: PID, ESMC
         for key, values in setup.defaults.items():
             assert values == list(getattr(walk, key)), (kind, key)
 

@@ -35,12 +35,12 @@ def _compare(tmp_path, fmu, *extra: str) -> dict:
 
 @pytest.mark.slow
 def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_path):
-    """Flat ground, floating base, same walking tuning procedure for all three: TDE-iPIDESMC
+    """Flat ground, floating base, the common procedure (--tuning common): TDE-iPIDESMC
     walks the plan and its RMS error on each of joints 1-5 is ≤ 0.5× PID's, and ≤ TDE-iPID's
     against what each law was asked to track (the stabiliser's output: against the planned
     reference the two differ also by each run's own balance offsets, e.g. joint 2 0.503° vs
     0.489°) (measured: PID, whose gains are Mbar × the error gains, collapses after 2 s)."""
-    data = _compare(tmp_path, plant_fmu_path)
+    data = _compare(tmp_path, plant_fmu_path, "--tuning", "common")
     esmc = np.asarray(data["tde-ipidesmc"]["rms_error_rad"][:5])
     assert data["tde-ipidesmc"]["status"] == "completed"
     assert data["tde-ipidesmc"]["steps_completed"] >= 12
@@ -57,10 +57,11 @@ def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_pa
 
 @pytest.mark.slow
 def test_compare_fixed_base_model_free_laws_beat_pid(plant_fmu_path, tmp_path):
-    """Pelvis held (rehabilitation frame), whole default gait: both TDE laws' RMS errors are
-    ≤ 0.5× PID's on each of joints 1-5 (TDE-iPIDESMC is ~3 % above TDE-iPID here:
-    measured, not asserted)."""
-    data = _compare(tmp_path, plant_fmu_path, "--base", "fixed", "--no-figures")
+    """Pelvis held (rehabilitation frame), whole default gait, the common procedure: both TDE
+    laws' RMS errors are ≤ 0.5× PID's on each of joints 1-5 (TDE-iPIDESMC is ~3 % above
+    TDE-iPID here: measured, not asserted)."""
+    data = _compare(tmp_path, plant_fmu_path, "--base", "fixed", "--no-figures",
+                    "--tuning", "common")
     pid = np.asarray(data["pid"]["rms_error_rad"][:5])
     for law in ("tde-ipid", "tde-ipidesmc"):
         assert data[law]["status"] == "completed"

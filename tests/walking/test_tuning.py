@@ -71,11 +71,12 @@ def test_per_joint_condition_holds_as_the_necessary_check():
 
 
 @pytest.mark.parametrize("kind", KINDS)
-def test_default_is_one_procedure_for_all_three_laws(kind):
-    """Every law: α = 1/Mbar (PID: torque gains Mbar × the model-free laws' gains); the
-    error polynomial has roots -λ, -μ, -λᵢ = -200, -10, -2 rad/s; ESMC layer poles μ, λ."""
-    cfg = make_config(kind, dt=1e-3)
-    ref = make_config("tde-ipid", dt=1e-3)
+def test_common_is_one_procedure_for_all_three_laws(kind):
+    """tuning = "common" (the procedure without the packaged per-law tables), every law:
+    α = 1/Mbar (PID: torque gains Mbar × the model-free laws' gains); the error polynomial
+    has roots -λ, -μ, -λᵢ = -200, -10, -2 rad/s; ESMC layer poles μ, λ."""
+    cfg = make_config(kind, dt=1e-3, tuning="common")
+    ref = make_config("tde-ipid", dt=1e-3, tuning="common")
     scale = MBAR if kind == "pid" else np.ones(10)
     for key in ("Kp", "Ki", "Kd"):
         np.testing.assert_allclose(getattr(cfg, key), scale * np.asarray(getattr(ref, key)))
@@ -87,8 +88,9 @@ def test_default_is_one_procedure_for_all_three_laws(kind):
 
 
 def test_scenario_overrides_still_apply_and_margin_scales_mbar():
-    """[controller] values replace the defaults; alpha_margin m scales Mbar by 2/m."""
-    cfg = make_config("tde-ipidesmc", dt=1e-3, overrides={"E": 50.0, "Kd": 300.0})
+    """[controller] values replace the procedure's; alpha_margin m scales Mbar by 2/m."""
+    cfg = make_config("tde-ipidesmc", dt=1e-3, overrides={"E": 50.0, "Kd": 300.0},
+                      tuning="common")
     assert cfg.E == (50.0,) * 10 and cfg.Kd == (300.0,) * 10
     np.testing.assert_allclose(cfg.delta, 60.0 / 200.0)
     cfg = make_config("tde-ipid", dt=1e-3, overrides={"alpha_margin": 4.0})
@@ -103,7 +105,8 @@ def _h_inf(cfg) -> float:
 
 
 def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_path):
-    """Fixed base, smooth CSV reference, default TDE-iPID, 2 s on the real FMU: no torque
+    """Fixed base, smooth CSV reference, the common procedure's TDE-iPID, 2 s on the real FMU
+    (tuning = "common": the bound is that of its one designed polynomial): no torque
     ever at its limit, and RMS error per joint < ‖H‖∞·D with H the designed error dynamics
     from a TDE residual and D = 2 rad/s², the reference's own peak acceleration (TDE must
     cancel F to better than the motion it asks for). The per-joint α with a triple pole at
@@ -122,6 +125,7 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
     cfg_path = tmp_path / "s.toml"
     cfg_path.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nbase = "fixed"\n'
                         '[reference]\ncsv = "ref.csv"\n[controller]\ntype = "tde-ipid"\n'
+                        'tuning = "common"\n'
                         '[master]\nstop_time = 2.0\n[output]\nfigures = false\n')
     out = tmp_path / "out"
     assert main(["run", "--config", str(cfg_path), "--out", str(out)]) == 0
@@ -131,7 +135,7 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
                          for i in range(1, 11)])
     assert len(rec) == 2001
     assert np.all(np.abs(u) < 0.5 * np.asarray(par.tau_max))
-    bound = _h_inf(make_config("tde-ipid", dt=1e-3)) * D
+    bound = _h_inf(make_config("tde-ipid", dt=1e-3, tuning="common")) * D
     assert np.all(np.sqrt(np.mean(e ** 2, axis=0)) < bound)
 
 
