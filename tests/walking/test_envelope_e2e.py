@@ -31,10 +31,11 @@ CELLS = {
 
 XFAIL: dict[str, str] = {
     "communication step 4 ms": (
-        "measured: falls at 4.35 s after 5 of 12 swings (1.79 of 3.30 m); with a 4 ms hold "
-        "the stance-foot load oscillates, the foot slips in yaw and the ankles saturate"),
+        "measured (tuned defaults): no fall, but 13 touchdowns for 12 swings, 2.90 of 3.30 m "
+        "and a landing 0.31 m off its footprint: with a 4 ms hold the stance-foot load "
+        "oscillates and the foot slips (the procedure's gains fell at 4.35 s)"),
     "stairs down 0.15 m": (
-        "measured: falls at 6.51 s after 4 of 7 swings; in double support the rear ankle "
+        "measured: falls at 6.75 s after 4 of 7 swings; in double support the rear ankle "
         "pitch saturates and the front foot on the lower tread unloads, then takes a "
         "~2100 N impact"),
 }

@@ -95,7 +95,8 @@ def heldout_compare(args: argparse.Namespace) -> int:
             bar.close()
     stats = heldout_stats(outcome.rows)
     test = wilcoxon_esmc(outcome.rows)
-    label = tuning if tuning is not None else "default"
+    label = (args.tuning if args.tuning is not None  # as the user wrote it
+             else tuning if tuning is not None else "default")
     write_json(out / "heldout.json", {"tuning": label, "seeds": seeds, "stats": stats,
                                       "wilcoxon": test})
     text = heldout_table(stats, test, label, seeds)
