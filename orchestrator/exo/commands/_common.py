@@ -1,9 +1,11 @@
-"""Helpers shared by the commands: the Dask cluster options, writing (partial) results,
-re-raising failures."""
+"""Helpers shared by the commands: the Dask cluster options, the progress bar of a set of
+runs, writing (partial) results, re-raising failures."""
 
 from __future__ import annotations
 
 import argparse
+import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +13,7 @@ from orchestrator.cosim.files import write_json
 from orchestrator.cosim.master import RunResult
 from orchestrator.cosim.recording import write_csv
 
-__all__ = ["add_cluster_options", "raise_for_result", "write_run_outputs"]
+__all__ = ["add_cluster_options", "raise_for_result", "runs_progress", "write_run_outputs"]
 
 
 def add_cluster_options(p: argparse.ArgumentParser, prefix: str = "") -> None:
@@ -25,6 +27,23 @@ def add_cluster_options(p: argparse.ArgumentParser, prefix: str = "") -> None:
                         "cluster)")
     p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
                    help=f"{prefix}seconds to wait for --scheduler (default 5)")
+
+
+def runs_progress(total: int, desc: str, unit: str,
+                  postfix: Callable[[dict[str, Any], bool], str], initial: int = 0
+                  ) -> tuple[Any, Any]:
+    """A tqdm bar on stderr over ``total`` runs of ``run_sweep`` and its ``on_row`` callback
+    (``postfix(row, skipped)`` names the run just done); ``(None, None)`` when stderr is not
+    a terminal."""
+    if not sys.stderr.isatty():
+        return None, None
+    from tqdm import tqdm
+    bar = tqdm(total=total, initial=initial, unit=unit, desc=desc, file=sys.stderr)
+
+    def update(row: dict[str, Any], skipped: bool) -> None:
+        bar.update(1)
+        bar.set_postfix_str(postfix(row, skipped))
+    return bar, update
 
 
 def write_run_outputs(out: Path, result: RunResult, summary: dict[str, Any]) -> None:

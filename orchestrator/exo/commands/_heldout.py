@@ -4,10 +4,8 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
-from typing import Any
-from orchestrator.exo.commands._common import add_cluster_options
+from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 
 __all__ = ["add_heldout_options", "heldout_compare"]
 
@@ -25,19 +23,6 @@ def add_heldout_options(p: argparse.ArgumentParser) -> None:
     add_cluster_options(p, "--heldout: ")
     p.add_argument("--resume", action="store_true",
                    help="--heldout: keep the walks already finished in DIR")
-
-
-def _progress(total: int) -> tuple[Any, Any]:
-    if not sys.stderr.isatty():
-        return None, None
-    from tqdm import tqdm
-    bar = tqdm(total=total, unit="walk", desc="compare --heldout", file=sys.stderr)
-
-    def update(row: dict[str, Any], skipped: bool) -> None:
-        bar.update(1)
-        bar.set_postfix_str(f"{row['values'].get('controller.type')} "
-                            f"{row['values'].get('case')} {row['status']}")
-    return bar, update
 
 
 def heldout_compare(args: argparse.Namespace) -> int:
@@ -83,7 +68,10 @@ def heldout_compare(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out is not None else Path("results") / "compare-heldout"
     if base.get("plant", {}).get("fmu") is None:
         ensure_exo_fmu()
-    bar, update = _progress(len(tasks))
+    bar, update = runs_progress(
+        len(tasks), "compare --heldout", "walk",
+        lambda row, _: f"{row['values'].get('controller.type')} {row['values'].get('case')} "
+                       f"{row['status']}")
     try:
         with dask_client(workers=args.workers, scheduler=args.scheduler,
                          connect_timeout=args.connect_timeout) as client:

@@ -3,13 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
-from typing import Any
 
 from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
 from orchestrator.exo.sweep.report import write_sweep_report
-from orchestrator.exo.commands._common import add_cluster_options
+from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 
 __all__ = ["register", "sweep"]
 
@@ -34,18 +32,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=sweep)
 
 
-def _progress(total: int) -> tuple[Any, Any]:
-    if not sys.stderr.isatty():
-        return None, None
-    from tqdm import tqdm
-    bar = tqdm(total=total, unit="run", desc="exocosim sweep", file=sys.stderr)
-
-    def update(row: dict[str, Any], skipped: bool) -> None:
-        bar.update(1)
-        bar.set_postfix_str(f"{row['run_id']} {'resumed' if skipped else row['status']}")
-    return bar, update
-
-
 def sweep(args: argparse.Namespace) -> int:
     """Validate all runs, then run them; 0 when every run produced a summary."""
     if args.workers is not None and args.workers < 1:
@@ -58,7 +44,9 @@ def sweep(args: argparse.Namespace) -> int:
             print(t.run_id, " ".join(f"{p}={v!r}" for p, v in t.values))
         print(f"{len(tasks)} runs valid ({spec.n_grid} grid points × {spec.count} draws)")
         return 0
-    bar, update = _progress(len(tasks))
+    bar, update = runs_progress(
+        len(tasks), "exocosim sweep", "run",
+        lambda row, skipped: f"{row['run_id']} {'resumed' if skipped else row['status']}")
     try:
         with dask_client(workers=args.workers, scheduler=args.scheduler,
                          connect_timeout=args.connect_timeout) as client:

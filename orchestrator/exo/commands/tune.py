@@ -6,11 +6,10 @@ See ``docs/tuning.md`` and :mod:`orchestrator.exo.tuning`.
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 from typing import Any
-from orchestrator.exo.commands._common import add_cluster_options
+from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
 
@@ -24,7 +23,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "tune", help="tune the joint controllers' gains (Optuna TPE, walks on Dask)",
         description="Search each law's gains (one log-scale factor per gain family and joint "
-                    "type, 0.1-100 x the default; the first trials scale all gains by 1, 3, 10, 0.3, 30) with Optuna's seeded TPE sampler; every "
+                    "type, 0.1-100 x the default; the first trials scale all gains by 1, 3, "
+                    "10, 0.3, 30) with Optuna's seeded TPE sampler; every "
                     "candidate walks every training scenario on Dask. The same budget, seed "
                     "policy and search width for every law. Writes DIR/tuned.toml (use it as "
                     "'exocosim run --tuning DIR/tuned.toml'), DIR/tune.csv, "
@@ -51,20 +51,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
     p.add_argument("--no-plots", action="store_true", help="write no convergence plots")
     p.set_defaults(func=tune_command)
-
-
-def _bar(kind: str, total: int, initial: int) -> tuple[Any, Any]:
-    if not sys.stderr.isatty():
-        return None, None
-    from tqdm import tqdm
-    bar = tqdm(total=total, initial=initial, unit="walk", desc=f"tune {kind}",
-               file=sys.stderr)
-
-    def update(row: dict[str, Any], cached: bool) -> None:
-        bar.update(1)
-        bar.set_postfix_str(f"{row['values'].get('case')} "
-                            f"{'cached' if cached else row['status']}")
-    return bar, update
 
 
 def tune_command(args: argparse.Namespace) -> int:
@@ -123,7 +109,10 @@ def tune_command(args: argparse.Namespace) -> int:
         for setup in setups:
             n_cases = len(setup.cases)
             t_law = time.perf_counter()
-            bar, update = _bar(setup.kind, setup.n_trials * n_cases, 0)
+            bar, update = runs_progress(
+                setup.n_trials * n_cases, f"tune {setup.kind}", "walk",
+                lambda row, cached: f"{row['values'].get('case')} "
+                                    f"{'cached' if cached else row['status']}")
             try:
                 study = tune_law(client, setup, out, resume=args.resume, on_walk=update,
                                  after_batch=write_reports)
