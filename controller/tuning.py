@@ -29,8 +29,8 @@ from numpy.typing import ArrayLike, NDArray
 from confcheck.checks import number
 from controller.errors import ConfigError
 
-__all__ = ["COMMON", "LAW_TABLES", "MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains", "load_tuning",
-           "section_value"]
+__all__ = ["COMMON", "MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains",
+           "load_tuning", "section_value"]
 
 TUNING_FILE = "tuning.toml"
 """Name of the packaged default-tuning file (in the :mod:`controller` package)."""
@@ -38,9 +38,6 @@ TUNING_FILE = "tuning.toml"
 COMMON = "common"
 """The ``tuning`` value naming the common procedure alone: the packaged file without its
 per-law gain tables (``[exoskeleton.pid]`` …), the same rule for all three laws."""
-
-LAW_TABLES: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
-"""Names of the per-law gain tables a section may hold (:mod:`controller.law_tables`)."""
 
 MODELS: tuple[str, ...] = ("exoskeleton", "generic")
 """The plant models, each with its section of the tuning file: ``exoskeleton`` (10 joints,
@@ -51,7 +48,8 @@ def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     """Read the tuning TOML (default: the packaged ``controller/tuning.toml``).
 
     ``path`` = :data:`COMMON` (``"common"``) reads the packaged file without its per-law gain
-    tables: the common pole-placement procedure of all three laws.
+    tables (a section's sub-tables, :mod:`controller.law_tables`): the common pole-placement
+    procedure of all three laws.
 
     Returns
     -------
@@ -79,7 +77,7 @@ def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:
     for section in MODELS:
         if not isinstance(data.get(section), dict):
             raise ConfigError(f"tuning.{section}", "section missing", source=where)
-    return {s: {k: v for k, v in data[s].items() if not (common and k in LAW_TABLES)}
+    return {s: {k: v for k, v in data[s].items() if not (common and isinstance(v, dict))}
             for s in MODELS}
 
 

@@ -11,6 +11,7 @@ from orchestrator.cosim.interrupt import deferred_interrupts
 from orchestrator.exo.commands._common import raise_for_result
 from orchestrator.exo.commands.ssp_run import run_ssp_command
 from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
+from orchestrator.exo.scenario.sections import COMMON_TUNING
 
 __all__ = ["add_isolation_option", "add_scenario_options", "register", "run",
            "scenario_overrides"]
@@ -87,7 +88,7 @@ def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
 
     put("controller", "type", args.controller)
     tuning = getattr(args, "tuning", None)
-    if tuning is not None and tuning != "common":  # a path given here is relative to the cwd
+    if tuning is not None and tuning != COMMON_TUNING:  # a path here is relative to the cwd
         tuning = str(Path(tuning).expanduser().resolve())
     put("controller", "tuning", tuning)
     put("plant", "terrain", args.terrain)

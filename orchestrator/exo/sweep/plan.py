@@ -26,6 +26,7 @@ from orchestrator.cosim.sweep.paths import get_path, set_path
 from orchestrator.cosim.sweep.spec import CASE_PATH, SweepSpec
 from orchestrator.exo.scenario import scenario_from_mapping
 from orchestrator.exo.scenario.build import ensure_exo_fmu
+from orchestrator.exo.scenario.sections import COMMON_TUNING
 
 __all__ = [
     "NOISE_SEED_PATH",
@@ -104,7 +105,7 @@ def base_document(spec: SweepSpec) -> dict[str, Any]:
         raise ConfigError("base", f"{spec.base}: malformed TOML: {exc}", source=spec.source) from None
     for key in PATH_KEYS:
         value = get_path(doc, key)
-        if isinstance(value, str) and value != "common":  # "common": the packaged tuning
+        if isinstance(value, str) and value != COMMON_TUNING:  # a name, not a path
             p = Path(value).expanduser()
             set_path(doc, key, str(p if p.is_absolute() else (spec.base.parent / p).resolve()))
     return doc
@@ -152,7 +153,7 @@ def plan_runs(spec: SweepSpec) -> list[RunTask]:
 
 
 def _set(spec: SweepSpec, doc: dict[str, Any], key: str, path: str, value: Any) -> None:
-    if path in PATH_KEYS and isinstance(value, str) and value != "common" \
+    if path in PATH_KEYS and isinstance(value, str) and value != COMMON_TUNING \
             and not Path(value).is_absolute():
         here = spec.source.parent if spec.source is not None else Path(".")
         value = str((here / Path(value).expanduser()).resolve())

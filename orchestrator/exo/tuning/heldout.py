@@ -168,9 +168,8 @@ def write_heldout_plot(stats: Mapping[str, Mapping[str, Any]], path: Any, tuning
         sd = np.asarray(s["rms_error_std_rad"] or [np.nan] * 10, float) * deg
         ax1.bar(np.arange(1, len(m) + 1) + off, m, width, yerr=sd, capsize=2,
                 label=f"{kind} ({s['success_rate']:.0%} walk)")
-        cases = list(HELDOUT)
-        ax2.bar(np.arange(len(cases)) + off,
-                [s["per_case_success"].get(c, np.nan) for c in cases], width, label=kind)
+        ax2.bar(np.arange(len(HELDOUT)) + off,
+                [s["per_case_success"].get(c, np.nan) for c in HELDOUT], width, label=kind)
     ax1.set_xticks(np.arange(1, 11), [f"e{j}" for j in range(1, 11)])
     ax1.set_ylabel("RMS tracking error [deg]")
     ax1.set_title("held-out walks: RMS error per joint (mean ± std)", fontsize=10)

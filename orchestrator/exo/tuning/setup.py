@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from controller.tuning import COMMON
 from orchestrator.exo.tuning.scenarios import TRAINING, TRAINING_SEED, case_documents
 from orchestrator.exo.tuning.space import FAMILIES, default_gains
 from orchestrator.exo.tuning.study import LawSetup
@@ -46,7 +47,6 @@ def center_tuning(tuning: str | None, base: dict[str, Any]) -> str | None:
     """The tuning file the search is centred on: ``--tuning``, else the base scenario's
     ``[controller] tuning``, else ``None`` (the packaged defaults); ``"common"`` stays
     ``"common"`` (the common procedure alone, :data:`controller.tuning.COMMON`)."""
-    from controller.tuning import COMMON
     value = tuning if tuning is not None else base.get("controller", {}).get("tuning")
     if value is None or value == COMMON:
         return value

@@ -5,7 +5,8 @@ five joint types (left and right joints share a factor), each factor log-uniform
 :data:`FACTOR_RANGE` (one decade below the current default, factor 1, and two above), so 15
 dimensions per law. The range reaches two decades up because the common procedure is soft for
 a torque-gain PID (stance ``Kp`` ≈ 100 N·m/rad against m·g·h ≈ 700 N·m/rad; a walking PID
-needs ×10 or more); the same range is every law's. A candidate's gain of joint ``j`` is ``default_j × factor[family, type(j)]``.
+needs ×10 or more); the same range is every law's. A candidate's gain of joint ``j`` is
+``default_j × factor[family, type(j)]``.
 
 ======== ============================================================
 law      families (what the factor multiplies)

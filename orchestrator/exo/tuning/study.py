@@ -34,7 +34,8 @@ from orchestrator.exo.sweep.plan import RunTask, run_id_of
 from orchestrator.exo.tuning.cost import trial_cost, walk_cost, walk_succeeded
 from orchestrator.exo.tuning.space import FACTOR_RANGE, gains_of, param_names
 
-__all__ = ["BATCH", "INITIAL_DESIGN", "JOURNAL", "LawSetup", "open_storage", "study_name", "tune_law"]
+__all__ = ["BATCH", "INITIAL_DESIGN", "JOURNAL", "LawSetup", "open_storage", "study_name",
+           "tune_law"]
 
 BATCH = 2
 """Trials asked (and walked in parallel) per batch [-]; fixed, so results do not depend on
