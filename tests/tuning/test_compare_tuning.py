@@ -9,12 +9,11 @@ import numpy as np
 import pytest
 
 from orchestrator.cli import main
+from tests.tuning.conftest import procedure_text
 
 
 def _tuned_file(tmp_path):
-    from controller.tuning import TUNING_FILE
-    text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
-    text = text[:text.index("[exoskeleton.pid]")] + text[text.index("[generic]"):]
+    text = procedure_text()
     kp = [float(100 + j) for j in range(10)]
     c = [float(5 + j) for j in range(10)]
     path = tmp_path / "tuned.toml"
@@ -66,9 +65,8 @@ def test_packaged_tables_are_the_defaults_and_common_drops_them(tmp_path):
     tables = tomllib.loads(text)["exoskeleton"]
     tuned = [k for k in ("pid", "tde-ipid", "tde-ipidesmc") if k in tables]
     assert tuned == ["pid", "tde-ipidesmc"]  # TDE-iPID keeps the procedure (docs/tuning.md)
-    start, end = text.index("[exoskeleton.pid]"), text.index("[generic]")
     cut = tmp_path / "procedure.toml"
-    cut.write_text(text[:start] + text[end:], encoding="utf-8")
+    cut.write_text(procedure_text(), encoding="utf-8")
     for kind in ("pid", "tde-ipid", "tde-ipidesmc"):
         assert make_config(kind, dt=1e-3) == make_config(kind, dt=1e-3, tuning=str(packaged))
         common = make_config(kind, dt=1e-3, tuning="common")

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from orchestrator.cli import main
+from tests.tuning.conftest import procedure_text
 
 
 def _config(tmp_path: Path, fmu: Path) -> Path:
@@ -85,11 +86,7 @@ def test_tune_writes_its_files_same_seed_same_file_and_resumes(plant_fmu_path, t
 def test_bad_input_is_one_line_before_any_walk(tmp_path, capsys, argv, message):
     """Unknown law, budget < 1 or < one trial, an unreadable tuning file, one for another
     joint count or not TOML: exit 1 with one line on stderr, nothing written to DIR."""
-    from importlib import resources
-
-    from controller.tuning import TUNING_FILE
-    text = resources.files("controller").joinpath(TUNING_FILE).read_text("utf-8")
-    text = text[:text.index("[exoskeleton.pid]")] + text[text.index("[generic]"):]
+    text = procedure_text()
     short = tmp_path / "short.toml"
     short.write_text(text + "\n[exoskeleton.pid]\nKp = [1.0, 2.0, 3.0]\n")
     binary = tmp_path / "binary.toml"
