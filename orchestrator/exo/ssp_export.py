@@ -17,15 +17,13 @@ stabiliser, and ``[controller]`` overrides other than the scalar ones the FMU ta
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 from controller_fmu.settings import OVERRIDE_PARAMETERS, ControllerSettings
 from controller_fmu.variables import INPUTS
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.ssp.write import ComponentSpec, write_ssp
-from orchestrator.exo.scenario.build import build_system, exo_fmu_path
+from orchestrator.exo.scenario.build import build_system, ensure_built, exo_fmu_path
 from orchestrator.exo.scenario.config import Scenario
 
 __all__ = ["CONTROLLER", "PLANT", "controller_fmu_path", "ensure_controller_fmu",
@@ -49,16 +47,7 @@ def ensure_controller_fmu() -> Path:
     RuntimeError
         The build failed (its last output line is in the message).
     """
-    path = controller_fmu_path()
-    if path.is_file():
-        return path
-    proc = subprocess.run([sys.executable, "-m", "controller_fmu.build", "--dest",
-                           str(path.parent)], cwd=path.parents[1], capture_output=True,
-                          text=True, env=dict(os.environ), check=False)
-    if proc.returncode != 0 or not path.is_file():
-        last = (proc.stderr or proc.stdout or "").strip().splitlines()
-        raise RuntimeError(f"building {path} failed: {last[-1] if last else proc.returncode}")
-    return path
+    return ensure_built(controller_fmu_path(), "controller_fmu.build")
 
 
 def ssp_connections() -> list[tuple[str, str]]:

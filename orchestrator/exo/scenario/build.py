@@ -41,8 +41,8 @@ from orchestrator.exo.scenario.reference import Reference, grid, on_grid, refere
 from orchestrator.exo.scenario.system import SystemBuilder
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "Built", "build_system", "ensure_exo_fmu",
-           "exo_fmu_path", "open_plant"]
+__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "Built", "build_system", "ensure_built",
+           "ensure_exo_fmu", "exo_fmu_path", "open_plant"]
 
 
 EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction", "foot_width")
@@ -75,10 +75,21 @@ def ensure_exo_fmu() -> Path:
     RuntimeError
         The build failed (its last output line is in the message).
     """
-    path = exo_fmu_path()
+    return ensure_built(exo_fmu_path(), "plant_fmu.build")
+
+
+def ensure_built(path: Path, module: str) -> Path:
+    """Return the FMU ``path`` (``<repo>/dist/…``), building it first with
+    ``python -m <module> --dest <repo>/dist`` if it is missing.
+
+    Raises
+    ------
+    RuntimeError
+        The build failed (its last output line is in the message).
+    """
     if path.is_file():
         return path
-    proc = subprocess.run([sys.executable, "-m", "plant_fmu.build", "--dest", str(path.parent)],
+    proc = subprocess.run([sys.executable, "-m", module, "--dest", str(path.parent)],
                           cwd=path.parents[1],
                           capture_output=True, text=True, env=dict(os.environ), check=False)
     if proc.returncode != 0 or not path.is_file():
