@@ -15,6 +15,7 @@ import datetime
 import math
 import signal
 import tempfile
+import time
 import tomllib
 from collections.abc import Iterator, Mapping
 from pathlib import Path
@@ -49,12 +50,16 @@ def bounded(seconds: float = CALL_LIMIT) -> Iterator[None]:
         raise AssertionError(f"loader call still running after {seconds} s (hang)")
 
     previous = signal.signal(signal.SIGALRM, hang)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    outer, _ = signal.setitimer(signal.ITIMER_REAL, seconds)  # pytest-timeout's, if any
+    started = time.monotonic()
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0.0)
         signal.signal(signal.SIGALRM, previous)
+        if outer > 0.0:  # give the per-test timeout back what is left of it
+            signal.setitimer(signal.ITIMER_REAL,
+                             max(outer - (time.monotonic() - started), 1e-3))
 
 
 def test_bounded_fires_on_a_hang() -> None:

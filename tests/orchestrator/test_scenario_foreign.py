@@ -16,6 +16,7 @@ from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
 
 from .conftest import write_two_joint_scenario
+from tests.same_text import assert_same_text
 
 SUMMARY_KEYS = ("status", "controller", "terrain", "base", "comm_step_s", "n_comm_steps",
                 "sim_time_s", "wall_time_s", "real_time_factor", "steps_completed",
@@ -57,7 +58,7 @@ def test_same_configuration_twice_gives_identical_csv(test_fmus, tmp_path):
     for name in ("a", "b"):
         assert main(["run", "--config", str(toml), "--out", str(tmp_path / name)]) == 0
         outs.append((tmp_path / name / "results.csv").read_bytes())
-    assert outs[0] == outs[1]
+    assert_same_text(outs[0], outs[1], "results.csv of the two runs")
     rec = read_csv(tmp_path / "a" / "results.csv")
     noise = rec["sensor.m_q[1]"] - rec["plant.q[1]"]
     assert 0.5e-4 < np.std(noise) < 2e-4  # the noise really is there, seeded

@@ -19,6 +19,7 @@ import pytest
 from tests.orchestrator.conftest import write_two_joint_scenario
 
 from .conftest import CliRun, assert_one_line_failure, run_cli
+from tests.same_text import assert_same_text, assert_text_prefix
 
 STEP_TIMEOUT = 3.0  # [s]
 START_UP = 15.0  # [s] generous bound of interpreter start, imports, extraction on 2 busy cores
@@ -90,7 +91,7 @@ def test_a_dying_or_hung_fmu_ends_the_run_with_partial_results(
     assert rec["time"][-1] == 0.3 and len(rec) == 301
     full = (fault_free.out / "results.csv").read_text().splitlines()
     part = (run.out / "results.csv").read_text().splitlines()
-    assert part == full[:len(part)]
+    assert_text_prefix(part, full, "the failed run's results.csv")
     assert took < STEP_TIMEOUT + START_UP, took
     pid = _child_pid(marker)
     assert _gone(pid), psutil.Process(pid)
@@ -129,7 +130,8 @@ def test_isolated_walk_equals_in_process_walk(tmp_path):
         assert runs[flag].returncode == 0, runs[flag].stderr
     a = (runs["--isolate"].out / "results.csv").read_bytes()
     b = (runs["--no-isolate"].out / "results.csv").read_bytes()
-    assert len(a) > 100_000 and a == b
+    assert len(a) > 100_000
+    assert_same_text(a, b, "results.csv isolated and in process")
 
 
 def test_a_child_killed_from_outside_ends_the_run_at_once(crash_at_fmu, tmp_path):

@@ -9,6 +9,7 @@ import json
 import pytest
 
 from .conftest import run_cli
+from tests.same_text import assert_same_text
 
 N_RUNS = 30
 
@@ -70,7 +71,7 @@ def test_same_configuration_is_byte_identical_across_processes(plant_fmu_path, t
         assert run.returncode in (0, 1), run.stderr  # 1 = the walker fell (still a result)
         runs.append(run)
     a, b = ((r.out / "results.csv").read_bytes() for r in runs)
-    assert a == b
+    assert_same_text(a, b, "results.csv of the two processes")
     assert a.count(b"\n") > 1000  # > 1 s of 1 ms rows
 
     def strip(s: dict) -> dict:

@@ -17,6 +17,7 @@ import pytest
 from tests.orchestrator.conftest import write_two_joint_scenario
 
 from .conftest import CliRun, assert_one_line_failure, run_cli
+from tests.same_text import assert_text_prefix
 
 T_FAULT = 0.3  # [s]
 SIGNS = (1, -1, 1, -1, 1, 1, -1, 1, -1, 1)  # torque pattern that drives joint 2 past 200 rad/s
@@ -67,7 +68,7 @@ def test_fault_stops_run_with_partial_results(faulty_fmu, fault_free, tmp_path, 
     assert rec["time"][-1] == last_row and len(rec) == round(last_row / 1e-3) + 1
     full = (fault_free.out / "results.csv").read_text().splitlines()
     part = (run.out / "results.csv").read_text().splitlines()
-    assert part == full[:len(part)]  # header and every row so far are the true ones
+    assert_text_prefix(part, full, "results.csv")  # header and every row so far: true ones
     assert s["sim_time_s"] == pytest.approx(last_row)
     calls = marker.read_text().splitlines()
     assert ("terminate" in calls) is terminated, calls
