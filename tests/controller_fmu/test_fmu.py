@@ -143,6 +143,7 @@ def test_bad_parameter_is_an_fmi_error(controller_fmu_path: Path) -> None:
 _EXIT_SCRIPT = """
 import sys
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 path, mode = sys.argv[1], sys.argv[2]
 md = read_model_description(path)
@@ -155,7 +156,13 @@ for i in range(3):
     fmu.enterInitializationMode()
     if mode == "bad":
         fmu.setString([vr["controller_type"]], ["lqr"])
-    try:
+        try:
+            fmu.exitInitializationMode()
+        except FMICallException as exc:
+            print(f"c{i}: {exc.function} status {exc.status}", flush=True)
+        else:
+            print(f"c{i}: no error", flush=True)
+    else:  # any failure here raises: a traceback and exit status 1
         fmu.exitInitializationMode()
         for k in range(5):
             fmu.doStep(k * 1e-3, 1e-3)
@@ -163,11 +170,10 @@ for i in range(3):
         fmu.setFMUState(s)
         fmu.freeFMUState(s)
         fmu.terminate()
-    except Exception:
-        pass
+        print(f"c{i}: ok", flush=True)
     fmu.freeInstance()
 import controller_fmu
-print(controller_fmu.__file__)
+print(controller_fmu.__file__, flush=True)
 """
 
 
@@ -180,14 +186,21 @@ hour under load, 0 of 50 otherwise); it cannot be fixed without rebuilding pytho
 
 @pytest.mark.parametrize("mode", ["ok", "bad"])
 def test_processes_using_the_fmu_exit_cleanly(controller_fmu_path, tmp_path, mode):
-    """Three fmpy processes (3 instances each, normal or failing initialisation) run the
-    FMU's bundled controller_fmu copy (the pythonfmu 0.7 reference workarounds) to the end
-    and exit 0 — or abort only with pythonfmu 0.7's known exit defect, nothing else."""
+    """Three fmpy processes (3 instances each) run the FMU's bundled controller_fmu copy (the
+    pythonfmu 0.7 reference workarounds) to the end — every instance steps, saves and
+    restores its state and terminates ("ok"), or every bad controller_type fails
+    fmi2ExitInitializationMode with fmi2Fatal ("bad") — and exit 0, or abort only with
+    pythonfmu 0.7's known exit defect, nothing else."""
     import subprocess
     import sys
+    # pythonfmu 0.7's binary reports any exception raised in a callback as fmi2Fatal (4)
+    expected = [f"c{i}: ok" if mode == "ok" else f"c{i}: fmi2ExitInitializationMode status 4"
+                for i in range(3)]
     for _ in range(3):
         r = subprocess.run([sys.executable, "-c", _EXIT_SCRIPT, str(controller_fmu_path),
                             mode], capture_output=True, text=True, cwd=tmp_path, check=False)
         # exit status 0, or only pythonfmu 0.7's known abort after everything ran
         assert r.returncode == 0 or PYTHONFMU_EXIT_ABORT in r.stderr, r.stderr[-2000:]
-        assert "resources" in r.stdout.strip().splitlines()[-1]
+        lines = r.stdout.strip().splitlines()
+        assert lines[:-1] == expected, r.stdout[-2000:]
+        assert "resources" in lines[-1]

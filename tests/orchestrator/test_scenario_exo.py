@@ -7,9 +7,13 @@ import json
 import numpy as np
 import pytest
 
+from controller.factory import make_config
 from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
 from orchestrator.exo.scenario import load_scenario, run_scenario
+from plant_fmu.params import ExoParams
+from tests.controller.unclipped import esmc_unclipped
+from tests.same_text import assert_same_text
 
 
 def _toml(tmp_path, fmu, body: str) -> str:
@@ -20,7 +24,9 @@ def _toml(tmp_path, fmu, body: str) -> str:
 
 def test_fixed_base_two_seconds_with_default_controller_completes(exo_fmu, tmp_path):
     """A 2 s fixed-base run with the default controller (tde-ipidesmc) completes and reports
-    every summary key; balance metrics do not apply to a held pelvis."""
+    every summary key; balance metrics do not apply to a held pelvis. The recorded torque is
+    the law's Eq. (38) command (recomputed from the recorded signals) clipped to the limits,
+    and that command stays below a quarter of every limit."""
     out = tmp_path / "out"
     cfg = _toml(tmp_path, exo_fmu, 'base = "fixed"\n[master]\nstop_time = 2.0\n')
     assert main(["run", "--config", cfg, "--out", str(out)]) == 0
@@ -32,9 +38,11 @@ def test_fixed_base_two_seconds_with_default_controller_completes(exo_fmu, tmp_p
     assert len(s["rms_error_rad"]) == 10 and len(s["peak_torque_Nm"]) == 10
     rec = read_csv(out / "results.csv")
     assert len(rec) == 2001 and rec["time"][-1] == 2.0
-    u = np.column_stack([rec[f"controller.u[{i}]"] for i in range(1, 11)])
-    from plant_fmu.params import ExoParams
-    assert np.all(np.abs(u) <= np.asarray(ExoParams().tau_max) + 1e-9)
+    tau_max = np.asarray(ExoParams().tau_max)
+    u_unclipped, u = esmc_unclipped(rec, make_config("tde-ipidesmc", dt=1e-3), "reference")
+    assert np.allclose(u, np.clip(u_unclipped, -tau_max, tau_max), rtol=0.0, atol=1e-9)
+    # before the clip the held legs need at most 16 % of a limit (measured: 39 N·m, hip 7)
+    assert np.max(np.abs(u_unclipped) / tau_max) < 0.25
     # the plant starts where the reference starts (q0 set from the plan)
     for i in range(1, 11):
         assert rec[f"plant.q[{i}]"][0] == pytest.approx(rec[f"reference.q_ref[{i}]"][0],
@@ -50,7 +58,8 @@ def test_exo_run_twice_is_byte_identical(exo_fmu, tmp_path):
     for name in ("a", "b"):
         assert main(["run", "--config", cfg, "--out", str(tmp_path / name)]) == 0
         data.append((tmp_path / name / "results.csv").read_bytes())
-    assert data[0] == data[1] and len(data[0]) > 10_000
+    assert len(data[0]) > 10_000
+    assert_same_text(data[0], data[1], "results.csv of the two runs")
 
 
 def test_floating_base_without_torque_stops_fallen(exo_fmu, tmp_path, capsys):

@@ -240,6 +240,7 @@ _EXIT_SCRIPT = textwrap.dedent("""
     import sys
     import numpy as np
     from fmpy import extract, read_model_description
+    from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import FMU2Slave
     path = sys.argv[1]
     md = read_model_description(path)
@@ -252,8 +253,15 @@ _EXIT_SCRIPT = textwrap.dedent("""
         if sys.argv[2] == "bad":
             vr = [v.valueReference for v in md.modelVariables if v.name == "body_mass"]
             fmu.setReal(vr, [-1.0])
-        fmu.enterInitializationMode()
-        try:
+            fmu.enterInitializationMode()
+            try:
+                fmu.exitInitializationMode()
+            except FMICallException as exc:
+                print(f"p{i}: {exc.function} status {exc.status}", flush=True)
+            else:
+                print(f"p{i}: no error", flush=True)
+        else:  # any failure here raises: a traceback and exit status 1
+            fmu.enterInitializationMode()
             fmu.exitInitializationMode()
             for k in range(20):
                 fmu.setReal(vr_tau, [1.0] * 10)
@@ -262,23 +270,29 @@ _EXIT_SCRIPT = textwrap.dedent("""
             fmu.setFMUState(s)
             fmu.freeFMUState(s)
             fmu.terminate()
-        except Exception:
-            pass
+            print(f"p{i}: ok", flush=True)
         fmu.freeInstance()
     import plant_fmu
-    print(plant_fmu.__file__)
+    print(plant_fmu.__file__, flush=True)
 """)
 
 
 @pytest.mark.parametrize("mode", ["ok", "bad"])
 def test_processes_using_the_fmu_exit_cleanly(plant_fmu_path, tmp_path, mode):
-    """Five fmpy processes (3 instances each, normal or failing initialisation) all exit 0,
-    and the FMU runs its bundled plant_fmu copy."""
+    """Five fmpy processes (3 instances each) all exit 0 running the FMU's bundled plant_fmu
+    copy, every instance either stepping, saving and restoring its state and terminating
+    ("ok") or, with body_mass = -1, failing fmi2ExitInitializationMode with fmi2Fatal
+    ("bad")."""
+    # pythonfmu 0.7's binary reports any exception raised in a callback as fmi2Fatal (4)
+    expected = [f"p{i}: ok" if mode == "ok" else f"p{i}: fmi2ExitInitializationMode status 4"
+                for i in range(3)]
     for _ in range(5):
         r = subprocess.run([sys.executable, "-c", _EXIT_SCRIPT, str(plant_fmu_path), mode],
                            capture_output=True, text=True, cwd=tmp_path)
         assert r.returncode == 0, r.stderr[-2000:]
-        assert "resources" in r.stdout.strip().splitlines()[-1]
+        lines = r.stdout.strip().splitlines()
+        assert lines[:-1] == expected, r.stdout[-2000:]
+        assert "resources" in lines[-1]
 
 
 def test_outputs_in_initialization_mode_and_stairs_parameters(plant_fmu_path):

@@ -15,6 +15,7 @@ from controller.stabilizer.reference import walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
 from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
+from plant_fmu.model import build_model
 from plant_fmu.params import ExoParams
 
 
@@ -95,10 +96,39 @@ def test_static_knee_torque_matches_the_two_link_lever():
     assert static_knee_torque(p, d) == pytest.approx(m * 9.81 * lever, rel=2e-3)
 
 
+def _dart_stance_knee_moment(params: ExoParams, config: GaitConfig) -> float:
+    """Static right-knee torque [N·m] in the plan's mid right stance, from the plant's DART
+    model: the moment about the knee axis of the weight of every body above the knee.
+
+    The sample is the right-stance sample whose pelvis is nearest above the right ankle
+    (x); DART's bodies are put at its joint angles (level pelvis). In static single support
+    the bodies above the stance knee carry only gravity and the knee's reaction, so the
+    knee holds ``Σ (c_b - p_knee) × m_b g`` about its axis, whatever the ground force.
+    """
+    plan = plan_gait(config, params)
+    ss = np.flatnonzero(plan.phase == 1)
+    k = ss[np.argmin(np.abs(plan.hip[ss, 0] - plan.ankle_right[ss, 0]))]
+    model = build_model(params, base="fixed")
+    skel = model.skeleton
+    pos = skel.getPositions()
+    pos[model.dof_index] = plan.q[k]
+    skel.setPositions(pos)
+    T = skel.getBodyNode("right_shank").getTransform().matrix()  # knee frame [m]
+    axis = T[:3, :3] @ np.asarray(skel.getJoint("joint_3").getAxis())
+    g = np.asarray(model.world.getGravity())
+    below = {"right_shank", "right_ankle_link", "right_foot"}
+    bodies = [skel.getBodyNode(i) for i in range(skel.getNumBodyNodes())]
+    return abs(float(sum(axis @ np.cross(np.asarray(b.getCOM()) - T[:3, 3], b.getMass() * g)
+                         for b in bodies if b.getName() not in below)))
+
+
 def test_hip_height_follows_the_wearer_and_the_load():
     """The default wearer keeps z_h; a 50 kg / 1.55 m wearer keeps the default knee bend
     ((z_h - l_fh)/(l_2 + l_3)) and is plannable (it was not at z_h = 0.83); a 100 kg / 1.90 m
-    wearer with 20 kg gets a straighter knee whose static knee torque is 85 % of the limit."""
+    wearer with 20 kg gets a straighter knee whose static mid-stance knee torque in the
+    plant's DART model is below 80 % of the limit (measured 188 N·m = 75 %), where the
+    knee bend of the leg-length rule alone needs over 90 % (measured 241 N·m = 96 %), and
+    DART's torque is 85-92 % of the planner's lever model (measured 88.5 %)."""
     g = GaitConfig()
     ref = ExoParams()
     assert body_scaled(g, ref) is g
@@ -109,8 +139,16 @@ def test_hip_height_follows_the_wearer_and_the_load():
     assert plan_gait(GaitConfig(steps=1), small).n_steps == 3
     big = ExoParams(body_mass=100.0, body_height=1.90, payload_mass=20.0)
     z = body_scaled(g, big).z_h
-    assert static_knee_torque(big, z - big.l_fh) == pytest.approx(0.85 * big.tau_max[2],
-                                                                  rel=1e-6)
+    z_legs = big.l_fh + (g.z_h - ref.l_fh) * (big.l_2 + big.l_3) / (ref.l_2 + ref.l_3)
+    assert z > z_legs  # the load rule straightened the knee
+    tau_knee = big.tau_max[2]  # [N·m]
+    dart = _dart_stance_knee_moment(big, g)
+    assert dart < 0.80 * tau_knee
+    # the planner's lever model (thigh, trunk and swing leg on the hip-ankle line) is
+    # conservative: its 212.5 N·m (the 85 % target) is 13 % above DART's
+    assert 0.85 < dart / static_knee_torque(big, z - big.l_fh) < 0.92
+    assert _dart_stance_knee_moment(big, g.replace(scale_to_body=False, z_h=z_legs)) \
+        > 0.90 * tau_knee
 
 
 @pytest.mark.slow

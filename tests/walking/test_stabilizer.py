@@ -8,7 +8,8 @@ import pytest
 from controller.gait.planner import plan_gait
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.reference import walking_reference
-from controller.stabilizer.stabilizer import ANKLE_JOINTS, ANKLE_SIGN, Stabilizer
+from controller.stabilizer.stabilizer import ANKLE_JOINTS, ANKLE_SIGN, HIP_JOINTS, Stabilizer
+from plant_fmu.model import build_model
 from plant_fmu.outputs import REAL_SLICES as S
 from plant_fmu.params import ExoParams
 from plant_fmu.plant import ExoPlant
@@ -53,19 +54,42 @@ def test_ankle_signs_match_the_plant(setup):
             assert -ANKLE_SIGN[foot, axis] * d > 0.02, (joint, d)
 
 
-def test_references_stay_inside_the_joint_limits_and_survive_unreachable_shifts(setup):
-    """With absurd inputs (a footprint shifted far out of reach, extreme CoP errors) the
-    stabiliser raises nothing and its joint references stay inside the joint limits."""
+def _dart_joint_limits(params: ExoParams) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) position limits [rad] of joints 1…10 as the plant's DART model holds
+    them (``joint_i``), read back from the skeleton."""
+    skel = build_model(params, base="fixed").skeleton
+    joints = [skel.getJoint(f"joint_{j}") for j in range(1, 11)]
+    return (np.array([jt.getPositionLowerLimit(0) for jt in joints]),
+            np.array([jt.getPositionUpperLimit(0) for jt in joints]))
+
+
+def test_references_are_clipped_to_the_plants_joint_limits_under_unreachable_shifts(setup):
+    """With absurd inputs (the right footprint shifted 0.15 m back and out, the left 0.15 m
+    forward and out, extreme CoP errors, all load on the right foot) the stabiliser raises
+    nothing, its
+    reference before the final clip (walking reference + IK correction + ankle and hip
+    offsets, from its state) leaves the joint limits of the plant's DART model on most
+    samples (measured 391 of 400, joint 2 by up to 0.12 rad), and the returned reference is
+    exactly that reference clipped to those limits."""
     params, _, ref = setup
     st = Stabilizer(ref, params, StabilizerConfig(), 1e-3)
-    st.foot_shift[:] = [[0.15, 0.15], [-0.15, -0.15]]
-    lo, hi = np.asarray(params.q_min), np.asarray(params.q_max)
+    st.foot_shift[:] = [[-0.15, -0.15], [0.15, 0.15]]
+    lo, hi = _dart_joint_limits(params)
+    ankle = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS]).ravel()
+    hip = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS]).ravel()
+    outside, worst = 0, 0.0
     for k in range(2000, 2400):
-        q = ref.q[k]
-        q_ref, dq_ref, _ = st.step(k, q, np.array([0.2, -0.2, 0.0]), (900.0, 0.0),
+        q_ref, dq_ref, _ = st.step(k, ref.q[k], np.array([0.2, -0.2, 0.0]), (900.0, 0.0),
                                    (np.array([5.0, 5.0]), np.array([-5.0, -5.0])))
-        assert np.all(q_ref >= lo) and np.all(q_ref <= hi)
+        unclipped = ref.q[k] + st._ik_delta
+        unclipped[ankle] += st.offset.ravel()
+        unclipped[hip] += st.hip_offset.ravel()
+        over = float(np.max(np.maximum(unclipped - hi, lo - unclipped)))
+        outside += over > 0.0
+        worst = max(worst, over)
+        assert np.allclose(q_ref, np.clip(unclipped, lo, hi), rtol=0.0, atol=1e-12), k
         assert np.all(np.isfinite(dq_ref))
+    assert outside >= 300 and worst > 0.05
 
 
 def test_disabled_stabilizer_returns_the_reference(setup):

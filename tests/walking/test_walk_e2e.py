@@ -7,9 +7,15 @@ import json
 import numpy as np
 import pytest
 
+from controller.factory import make_config
 from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
 from plant_fmu.params import ExoParams
+from tests.controller.unclipped import esmc_unclipped
+
+GROUND_TOL = 1e-3
+"""A sole corner within this height of the flat ground [m] counts as standing on it (DART's
+contacts penetrate the ground by up to 0.2 mm in the default walk)."""
 
 
 def _cfg(tmp_path, fmu, body: str = "") -> str:
@@ -22,13 +28,61 @@ def _summary(out) -> dict:
     return json.loads((out / "summary.json").read_text())
 
 
+def _rpy_matrices(rpy: np.ndarray) -> np.ndarray:
+    """(N, 3, 3) rotations ``Rz(yaw) Ry(pitch) Rx(roll)`` of (N, 3) roll, pitch, yaw [rad]."""
+    cr, cp, cy = (np.cos(rpy[:, i]) for i in range(3))
+    sr, sp, sy = (np.sin(rpy[:, i]) for i in range(3))
+    return np.stack([np.stack([cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr], -1),
+                     np.stack([sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr], -1),
+                     np.stack([-sp, cp * sr, cp * cr], -1)], axis=1)
+
+
+def _zmp_margin_to_grounded_soles(rec: np.ndarray, params: ExoParams) -> np.ndarray:
+    """Signed distance [m] (> 0 inside) of the recorded ZMP to the convex hull of the sole
+    corners that touch the flat ground, per sample with a foot load.
+
+    The support polygon comes from geometry alone: each sole's four bottom corners
+    (``x = -l_fb … l_ff``, ``y = ±foot_width/2``, ``z = -l_fh`` in the foot frame) placed by
+    the recorded ankle position and foot roll, pitch, yaw; a corner counts when it is within
+    :data:`GROUND_TOL` of ``z = 0``. Neither the contact flags nor the contact points the ZMP
+    is computed from enter it. Fewer than three grounded corners count as outside (-inf).
+    """
+    from scipy.spatial import ConvexHull, QhullError
+
+    corners = np.array([[x, y, -params.l_fh] for x in (-params.l_fb, params.l_ff)
+                        for y in (-0.5 * params.foot_width, 0.5 * params.foot_width)])
+    soles = []
+    for side in ("right", "left"):
+        ankle = np.column_stack([rec[f"plant.ankle_{side}[{i}]"] for i in (1, 2, 3)])
+        rpy = np.column_stack([rec[f"plant.foot_rpy_{side}[{i}]"] for i in (1, 2, 3)])
+        soles.append(ankle[:, None, :] + np.einsum("nij,cj->nci", _rpy_matrices(rpy),
+                                                   corners))
+    pts = np.concatenate(soles, axis=1)  # (N, 8, 3) [m]
+    zmp = np.column_stack([rec["plant.zmp[1]"], rec["plant.zmp[2]"]])
+    loaded = np.flatnonzero(rec["plant.F_z_right"] + rec["plant.F_z_left"] > 0.0)
+    margin = np.full(loaded.size, -np.inf)
+    for j, k in enumerate(loaded):
+        xy = pts[k, pts[k, :, 2] <= GROUND_TOL, :2]
+        if len(xy) < 3:
+            continue
+        try:
+            eq = ConvexHull(xy).equations  # rows (a, b, c): a x + b y + c <= 0 inside
+        except QhullError:  # collinear corners: a line contact, no area
+            continue
+        margin[j] = -float(np.max(eq[:, :2] @ zmp[k] + eq[:, 2]))
+    return margin
+
+
 @pytest.mark.slow
 def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
     """`exocosim run` without options (flat, floating base, TDE-iPIDESMC, h = 1 ms): start
     gait + 10 steps + stop, 12 swings measured as touchdowns from the foot forces, the
     pelvis travelling the planned distance within 10 %, landings within 8 cm of the
     planned footprints, without falling, measured ZMP inside the measured
-    support polygon for ≥ 99 % of the samples, torques within the limits, the CoM estimate
+    support polygon for ≥ 99 % of the samples, and inside the soles on the ground (from the
+    recorded foot poses, not the contacts) for ≥ 99.8 % with no sample 2 mm outside; the
+    law's command before its clip (Eq. 38 recomputed from the recorded signals) below 90 %
+    of every joint's limit, and the recorded torque that command clipped; the CoM estimate
     (q + pelvis attitude, nominal model) within 1 cm of DART's CoM; GIF and figures written."""
     out = tmp_path / "out"
     assert main(["run", "--config", _cfg(tmp_path, plant_fmu_path), "--out", str(out),
@@ -43,8 +97,17 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
     assert s["cop_in_support_fraction"] >= 0.99
     assert s["com_estimate_max_error_m"] < 0.01
     rec = read_csv(out / "results.csv")
-    u = np.column_stack([rec[f"controller.u[{i}]"] for i in range(1, 11)])
-    assert np.all(np.abs(u) <= np.asarray(ExoParams().tau_max) + 1e-9)
+    params = ExoParams()
+    # measured (OpenBLAS Haswell and SkylakeX kernels): 99.95 % and 100 % of the loaded
+    # samples inside, worst -0.14 mm (a foot rolling over its sole edge)
+    margin = _zmp_margin_to_grounded_soles(rec, params)
+    assert np.mean(margin >= 0.0) >= 0.998 and margin.min() > -0.002
+    tau_max = np.asarray(params.tau_max)
+    u_unclipped, u = esmc_unclipped(rec, make_config("tde-ipidesmc", dt=1e-3), "stabilizer")
+    assert np.allclose(u, np.clip(u_unclipped, -tau_max, tau_max), rtol=0.0, atol=1e-9)
+    # measured peak |u| / tau_max before the clip: 0.75 (hip pitch 7, Haswell), 0.73
+    # (SkylakeX): the walk never leans on the saturation
+    assert np.max(np.abs(u_unclipped) / tau_max) < 0.9
     for name in ("walk.gif", "walk_tracking.png", "walk_torque.png", "walk_zmp.png",
                  "walk_com.png"):
         assert (out / name).stat().st_size > 1000

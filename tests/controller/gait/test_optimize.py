@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from controller.gait import GaitConfig
-from controller.gait.optimize import GaitCost, optimize_gait
+from controller.gait.optimize import PARAM_NAMES, GaitCost, optimize_gait
 from plant_fmu.params import ExoParams
+from tests.controller.gait.planned_cost import planned_objective
 
 P = ExoParams()
 # a short plan on a coarse J grid, from a deliberately poor starting point
@@ -15,11 +17,16 @@ KW = {"maxiter": 4, "popsize": 5, "penalty": 0.0}
 
 
 def test_optimizer_lowers_J_from_its_start():
-    """The paper's J (no penalty) at the optimum is below J at the starting parameters."""
+    """The paper's J (no penalty) of the returned parameters, re-planned independently with
+    plan_gait, equals the reported J and is below a fifth of the re-planned J at the start
+    (measured 0.549 against 5.80 m²)."""
     res = optimize_gait(CFG, P, seed=3, **KW)
-    assert np.isfinite(res.J_start)
-    assert res.J < 0.8 * res.J_start
-    assert res.J == GaitCost(CFG, P, penalty=0.0).evaluate(list(res.x.values()))[0]
+    start = {n: getattr(CFG, n) for n in PARAM_NAMES}
+    J_best, _ = planned_objective(CFG, P, res.x, penalty=0.0)
+    J_start, _ = planned_objective(CFG, P, start, penalty=0.0)
+    assert res.J == pytest.approx(J_best, rel=1e-12)
+    assert res.J_start == pytest.approx(J_start, rel=1e-12)
+    assert J_best < 0.2 * J_start
 
 
 def test_unreachable_parameters_cost_infinity():
@@ -35,7 +42,10 @@ def test_optimizer_reproducible_and_accepts_map_like_workers():
     c = optimize_gait(CFG, P, seed=7, workers=map, **KW)
     assert a.x == b.x
     assert a.nfev == b.nfev
-    assert np.isfinite(c.J) and c.J < c.J_start
+    J_c, _ = planned_objective(CFG, P, c.x, penalty=0.0)
+    J_start, _ = planned_objective(CFG, P, {n: getattr(CFG, n) for n in PARAM_NAMES},
+                                   penalty=0.0)
+    assert c.J == pytest.approx(J_c, rel=1e-12) and J_c < J_start
 
 
 def test_cost_penalises_margin_shortfall():
