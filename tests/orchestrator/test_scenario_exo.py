@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from controller.factory import make_config
+from confcheck import ConfigError
 from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
 from orchestrator.exo.scenario import load_scenario, run_scenario
@@ -119,3 +120,28 @@ def test_missing_exo_fmu_is_built_then_reused(tmp_path, monkeypatch):
     assert fmpy.read_model_description(str(target)).coSimulation.modelIdentifier
     stamp = target.stat().st_mtime_ns
     assert build.ensure_exo_fmu() == target and target.stat().st_mtime_ns == stamp
+
+
+def test_q0_perturbation_moves_the_plants_start_by_that_much(exo_fmu, tmp_path):
+    """`[plant] q0_perturbation = d` starts every joint d [rad] from the walking reference's
+    first sample (the plant's recorded q at t = 0 minus the reference's), on the floating
+    base with the stabiliser, which otherwise sets q0 itself; 0 leaves them equal."""
+    starts = {}
+    for d in (0.0, 1e-9):
+        out = tmp_path / f"o{d}"
+        cfg = _toml(tmp_path, exo_fmu, f"q0_perturbation = {d!r}\n[master]\nstop_time = 0.01\n"
+                                       "[output]\nfigures = false\n")
+        assert main(["run", "--config", cfg, "--out", str(out)]) == 0
+        rec = read_csv(out / "results.csv")
+        starts[d] = np.array([rec[f"plant.q[{i}]"][0] - rec[f"reference.q_ref[{i}]"][0]
+                              for i in range(1, 11)])
+    assert np.all(starts[0.0] == 0.0)
+    np.testing.assert_allclose(starts[1e-9], 1e-9, rtol=1e-6)
+
+
+def test_q0_perturbation_out_of_range_is_a_config_error(tmp_path):
+    """A perturbation above 0.1 rad is rejected naming the key."""
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[plant]\nq0_perturbation = 0.5\n")
+    with pytest.raises(ConfigError, match=r"plant\.q0_perturbation"):
+        load_scenario(cfg)

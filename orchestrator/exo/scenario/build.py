@@ -174,6 +174,7 @@ def build_system(scenario: Scenario) -> Built:
         for ext in extensions().values():
             if ext.build is not None:
                 ext.build(ctx)
+        _perturb_q0(scenario, plant, system.start_values["plant"])
     except BaseException:
         system.free()
         raise
@@ -247,3 +248,18 @@ def _plant_start(scenario: Scenario, plant: FMUComponent, ref: Reference,
         values = {k: v for k, v in values.items() if k in has}
     values.update(given)
     return values
+
+
+def _perturb_q0(scenario: Scenario, plant: FMUComponent, values: dict[str, object]) -> None:
+    """Add ``plant.q0_perturbation`` [rad] to every ``q0[i]`` of the plant's start values
+    (after the extensions have set them)."""
+    dq0 = scenario.plant.q0_perturbation
+    if dq0 == 0.0:
+        return
+    has = plant.variables
+    names = [k for k in (f"q0[{i}]" for i in range(1, scenario.plant.n_joints + 1)) if k in has]
+    if not names:
+        raise ConfigError("plant.q0_perturbation",
+                          "the plant FMU has no parameters q0[1]... to perturb")
+    for k in names:
+        values[k] = float(values.get(k, has[k].start or 0.0)) + dq0  # type: ignore[arg-type]

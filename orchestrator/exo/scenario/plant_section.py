@@ -95,6 +95,10 @@ class PlantSection:
         isolated unless its modelIdentifier is this project's ``ExoPlant``.
     memory_limit_mb, cpu_limit_s : float
         Address-space [MiB] and CPU-time [s] limits of that child (0 = none).
+    q0_perturbation : float
+        Added to every joint's initial angle ``q0[i]`` [rad] (default 0). A walk is
+        chaotic: rerun with ±1e-12 it shows which digits of its figures are the
+        machine's rounding (another CPU or BLAS kernel changes the last bits as much).
     """
 
     fmu: Path | None = None
@@ -110,6 +114,7 @@ class PlantSection:
     isolate: bool | None = None
     memory_limit_mb: float = 4096.0
     cpu_limit_s: float = 0.0
+    q0_perturbation: float = 0.0
 
     def __post_init__(self) -> None:
         if self.isolate is not None:
@@ -117,6 +122,8 @@ class PlantSection:
         for key in ("memory_limit_mb", "cpu_limit_s"):
             object.__setattr__(self, key, checks.number(f"plant.{key}", getattr(self, key),
                                                         lower=0.0))
+        object.__setattr__(self, "q0_perturbation", checks.number(
+            "plant.q0_perturbation", self.q0_perturbation, lower=-0.1, upper=0.1))
         if self.fmu is not None and not isinstance(self.fmu, Path):
             raise ConfigError("plant.fmu", f"must be a path, got {checks.shown(self.fmu)}")
         model = model_of_fmu(self.fmu) if self.model is None else self.model
@@ -150,7 +157,8 @@ class PlantSection:
         table = dict(checks.table("plant", value))
         checks.reject_unknown("plant", table, ("fmu", "model", "parameters", "n_joints",
                                                *_PATTERNS, "base", "terrain", "isolate",
-                                               "memory_limit_mb", "cpu_limit_s"))
+                                               "memory_limit_mb", "cpu_limit_s",
+                                               "q0_perturbation"))
         if "fmu" in table:
             table["fmu"] = checks.path("plant.fmu", table["fmu"], base_dir)
         return cls(**table)

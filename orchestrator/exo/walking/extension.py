@@ -62,8 +62,9 @@ def build(ctx: BuildContext) -> None:
     sys_.components[sys_.names().index("reference")] = new_ref
     old.free()
     starts = sys_.start_values.setdefault("plant", {})
+    given = sc.plant.parameters
     for i in range(1, 11):
-        if f"q0[{i}]" in starts:
+        if f"q0[{i}]" in starts and f"q0[{i}]" not in given:  # the file's q0 wins
             starts[f"q0[{i}]"] = float(q[0, i - 1])
     stab = StabilizerBlock("stabilizer", Stabilizer(ref, ctx.params, cfg, h))
     sys_.add(stab, after="reference")
