@@ -74,7 +74,7 @@ class LawBase:
              dy_ref: ArrayLike, ddy_ref: ArrayLike) -> NDArray[np.float64]:
         """Torque for sample time ``t`` [N·m]; see :class:`controller.JointController`.
 
-        The compiled law (:mod:`controller._law_kernels`, the same bits as
+        The compiled law (:mod:`controller._law_kernels`, the same numbers as
         :meth:`step_numpy`) when all six inputs are float64 arrays; :meth:`step_numpy`
         otherwise and whenever an input or the torque is not finite (it raises the error).
         """

@@ -1,12 +1,12 @@
 """numba helpers of the compiled kernels (private): ``njit`` with a disk cache, and ``fma``.
 
 The kernels reproduce numpy's arithmetic operation by operation, so that the compiled path
-gives the same bits as the numpy reference it replaces (a walk is chaotic: a difference of
-one unit in the last place of the CoM estimate changes the joint angles by ~0.1 rad after
+gives the same numbers as the numpy reference it replaces (a walk is chaotic: a difference
+of one unit in the last place of the CoM estimate changes the joint angles by ~0.1 rad after
 12 s). Elementwise numpy arithmetic is IEEE arithmetic, the same in numba (no ``fastmath``,
 so LLVM fuses no multiply-add by itself). The products that numpy hands to OpenBLAS are
-rounded differently: its Haswell kernels (the ones numpy's OpenBLAS selects on this machine)
-accumulate with fused multiply-adds, in an order fixed per routine. :func:`fma` (LLVM's
+rounded as its kernels round them; the sums here follow OpenBLAS's *Haswell* kernels, which
+accumulate with fused multiply-adds in an order fixed per routine. :func:`fma` (LLVM's
 ``llvm.fma.f64``, one rounding) lets a kernel write the same sums:
 
 - ``A @ B`` (gemm): ``c_ij = fma(a_i2, b_2j, fma(a_i1, b_1j, fma(a_i0, b_0j, 0)))``;
@@ -15,8 +15,10 @@ accumulate with fused multiply-adds, in an order fixed per routine. :func:`fma` 
 - ``np.einsum("nij,nj->ni")`` over 3 entries (numpy's SSE2 loop, two lanes):
   ``0 + ((0 + p_0 + p_2) + (0 + p_1 + 0))``.
 
-``tests/controller/test_kernels.py`` checks every kernel against its numpy reference bit
-for bit on random inputs.
+Where numpy runs the Haswell kernels, kernel and reference agree bit for bit. Under another
+kernel (SkylakeX …) or with numba compiling for another CPU they differ in the last bits;
+``tests/controller/test_kernels.py`` checks every kernel against its numpy reference to
+1e-12 per step, which holds on any CPU.
 """
 
 from __future__ import annotations

@@ -6,8 +6,8 @@ with a row per sample, the constants) and one state vector whose views *are* the
 stabiliser's state attributes (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``,
 ``swing_corr``, ``dcom``) and the estimator's ``R_feet``, ``feet_vector`` and
 ``pelvis_model`` (its ``a_left_model`` and ``R_model`` are views of the kernel's scratch). A step then costs one kernel
-call (≈ 3 µs) instead of ≈ 80 small numpy calls, with the same bits as
-:meth:`Stabilizer.step_numpy`.
+call (≈ 3 µs) instead of ≈ 80 small numpy calls, with the same numbers as
+:meth:`Stabilizer.step_numpy` (:mod:`controller._jit` says to which bits).
 """
 
 from __future__ import annotations

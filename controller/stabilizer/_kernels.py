@@ -1,7 +1,8 @@
 """Compiled kernels of the stabiliser: CoM estimate, re-anchoring IK, the whole step (private).
 
 Each kernel is the scalar form of a numpy reference kept in the code, written operation by
-operation so that it gives the same bits (:mod:`controller._jit`):
+operation so that it gives the same numbers (bit for bit where numpy runs OpenBLAS's
+Haswell kernels, to 1e-12 per step elsewhere: :mod:`controller._jit`):
 
 - :func:`estimate_com` ↔ :meth:`controller.stabilizer.estimator.ComEstimator.estimate_numpy`
   (D-H chain of Eq. 1 from the right ankle, seven segment CoMs, anchoring at the feet);

@@ -140,7 +140,7 @@ class ComEstimator:
     def estimate(self, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
                  ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
                  weights: tuple[float, float]) -> NDArray[np.float64]:
-        """World CoM estimate [m]: :meth:`estimate_numpy` compiled (same bits, ~1 µs).
+        """World CoM estimate [m]: :meth:`estimate_numpy` compiled (same numbers, ~1 µs).
 
         :attr:`R_feet` and :attr:`feet_vector` are overwritten in place by the next call.
         """

@@ -139,7 +139,7 @@ class Stabilizer:
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
              F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same bits
+        """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same numbers
         (:mod:`controller.stabilizer._fast`); arguments and results as there. The state
         arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``swing_corr``,
         ``dcom``) are updated in place."""
