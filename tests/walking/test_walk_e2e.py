@@ -74,7 +74,7 @@ def _zmp_margin_to_grounded_soles(rec: np.ndarray, params: ExoParams) -> np.ndar
 
 
 @pytest.mark.slow
-def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
+def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_perturbation):
     """`exocosim run` without options (flat, floating base, TDE-iPIDESMC, h = 1 ms): start
     gait + 10 steps + stop, 12 swings measured as touchdowns from the foot forces, the
     pelvis travelling the planned distance within 10 %, landings within 8 cm of the
@@ -83,10 +83,14 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
     recorded foot poses, not the contacts) for ≥ 99.8 % with no sample 2 mm outside; the
     law's command before its clip (Eq. 38 recomputed from the recorded signals) below 90 %
     of every joint's limit, and the recorded torque that command clipped; the CoM estimate
-    (q + pelvis attitude, nominal model) within 1 cm of DART's CoM; GIF and figures written."""
+    (q + pelvis attitude, nominal model) within 1 cm of DART's CoM; GIF and figures written.
+    All of it on the nominal walk and with the start perturbed by ~1e-12 rad (figures and
+    GIF for the nominal walk only)."""
     out = tmp_path / "out"
-    assert main(["run", "--config", _cfg(tmp_path, plant_fmu_path), "--out", str(out),
-                 "--animate"]) == 0
+    nominal = q0_perturbation == 0.0
+    cfg = _cfg(tmp_path, plant_fmu_path, f"q0_perturbation = {q0_perturbation!r}\n")
+    assert main(["run", "--config", cfg, "--out", str(out),
+                 "--animate" if nominal else "--no-figures"]) == 0
     s = _summary(out)
     assert s["controller"] == "tde-ipidesmc" and s["comm_step_s"] == 1e-3
     assert s["status"] == "completed" and s["fallen"] is False
@@ -108,6 +112,8 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path):
     # measured peak |u| / tau_max before the clip: 0.75 (hip pitch 7, Haswell), 0.73
     # (SkylakeX): the walk never leans on the saturation
     assert np.max(np.abs(u_unclipped) / tau_max) < 0.9
+    if not nominal:
+        return
     for name in ("walk.gif", "walk_tracking.png", "walk_torque.png", "walk_zmp.png",
                  "walk_com.png"):
         assert (out / name).stat().st_size > 1000
