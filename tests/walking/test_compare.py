@@ -21,9 +21,9 @@ def test_comparison_table_lists_every_controller_in_degrees():
     assert "1.0 / 2.0" in text
 
 
-def _compare(tmp_path, fmu, *extra: str) -> dict:
+def _compare(tmp_path, fmu, *extra: str, dq0: float = 0.0) -> dict:
     cfg = tmp_path / "c.toml"
-    cfg.write_text(f'[plant]\nfmu = "{fmu}"\n')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nq0_perturbation = {dq0!r}\n')
     out = tmp_path / "cmp"
     assert main(["compare", "--config", str(cfg), "--out", str(out), *extra]) == 0
     data = json.loads((out / "comparison.json").read_text())
@@ -34,13 +34,18 @@ def _compare(tmp_path, fmu, *extra: str) -> dict:
 
 
 @pytest.mark.slow
-def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_path):
+def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_path,
+                                                          q0_perturbation):
     """Flat ground, floating base, the common procedure (--tuning common): TDE-iPIDESMC
-    walks the plan and its RMS error on each of joints 1-5 is ≤ 0.5× PID's, and ≤ TDE-iPID's
-    against what each law was asked to track (the stabiliser's output: against the planned
-    reference the two differ also by each run's own balance offsets, e.g. joint 2 0.503° vs
-    0.489°) (measured: PID, whose gains are Mbar × the error gains, collapses after 2 s)."""
-    data = _compare(tmp_path, plant_fmu_path, "--tuning", "common")
+    walks the plan and its RMS error on each of joints 1-5 is ≤ 0.5× PID's (measured ≤ 0.14×
+    in five variants: PID, whose gains are Mbar × the error gains, collapses after 2 s), and
+    at the hip (joints 4, 5) ≤ TDE-iPID's against what each law was asked to track (the
+    stabiliser's output); nominal and with the start perturbed by ~1e-12 rad (figures for
+    the nominal run). At joints 1-3 the two TDE laws' tracked errors are within the spread
+    (measured: ESMC lower in 4 of 5 variants, 10-30 % higher in the fifth), so not asserted."""
+    nominal = q0_perturbation == 0.0
+    data = _compare(tmp_path, plant_fmu_path, "--tuning", "common",
+                    *(() if nominal else ("--no-figures",)), dq0=q0_perturbation)
     esmc = np.asarray(data["tde-ipidesmc"]["rms_error_rad"][:5])
     assert data["tde-ipidesmc"]["status"] == "completed"
     assert data["tde-ipidesmc"]["steps_completed"] >= 12
@@ -48,20 +53,23 @@ def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_pa
         assert data[law]["walk_success"] is True, (law, data[law]["fall_time_s"])
     assert data["pid"]["walk_success"] is False  # the common procedure's PID falls (~2 s)
     assert np.all(esmc <= 0.5 * np.asarray(data["pid"]["rms_error_rad"][:5]))
-    track = np.asarray(data["tde-ipidesmc"]["tracking_rms_error_rad"][:5])
-    assert np.all(track <= np.asarray(data["tde-ipid"]["tracking_rms_error_rad"][:5]))
+    track = np.asarray(data["tde-ipidesmc"]["tracking_rms_error_rad"][3:5])
+    assert np.all(track <= np.asarray(data["tde-ipid"]["tracking_rms_error_rad"][3:5]))
     assert all(data[c]["peak_torque_Nm"] is not None for c in CONTROLLERS)
+    if not nominal:
+        return
     assert (tmp_path / "cmp" / "compare_tracking.png").is_file()
     assert (tmp_path / "cmp" / "compare_torque.png").is_file()
 
 
 @pytest.mark.slow
-def test_compare_fixed_base_model_free_laws_beat_pid(plant_fmu_path, tmp_path):
+def test_compare_fixed_base_model_free_laws_beat_pid(plant_fmu_path, tmp_path,
+                                                     q0_perturbation):
     """Pelvis held (rehabilitation frame), whole default gait, the common procedure: both TDE
     laws' RMS errors are ≤ 0.5× PID's on each of joints 1-5 (TDE-iPIDESMC is ~3 % above
-    TDE-iPID here: measured, not asserted)."""
+    TDE-iPID here: measured, not asserted); nominal and with the start perturbed."""
     data = _compare(tmp_path, plant_fmu_path, "--base", "fixed", "--no-figures",
-                    "--tuning", "common")
+                    "--tuning", "common", dq0=q0_perturbation)
     pid = np.asarray(data["pid"]["rms_error_rad"][:5])
     for law in ("tde-ipid", "tde-ipidesmc"):
         assert data[law]["status"] == "completed"

@@ -31,9 +31,12 @@ def _touchdowns(rec: np.ndarray, side: str, t_off: float = 0.2) -> int:
     return n
 
 
-def _walk(tmp_path, fmu, body: str, args: list[str]) -> tuple[dict, np.ndarray]:
+def _walk(tmp_path, fmu, body: str, args: list[str], dq0: float = 0.0
+          ) -> tuple[dict, np.ndarray]:
+    """Run ``body`` (the rest of the ``[plant]`` table, then other tables) with the start
+    perturbed by ``dq0`` [rad]; the summary and the recorded results."""
     cfg = tmp_path / "walk.toml"
-    cfg.write_text(f'[plant]\nfmu = "{fmu}"\n{body}')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nq0_perturbation = {dq0!r}\n{body}')
     out = tmp_path / "out"
     code = main(["run", "--config", str(cfg), "--out", str(out), "--no-figures", *args])
     summary = json.loads((out / "summary.json").read_text())
@@ -43,14 +46,15 @@ def _walk(tmp_path, fmu, body: str, args: list[str]) -> tuple[dict, np.ndarray]:
 
 @pytest.mark.slow
 @pytest.mark.parametrize("controller", ["tde-ipid", "tde-ipidesmc"])
-def test_walks_four_steps_with_20_kg_on_the_pelvis(plant_fmu_path, tmp_path, controller):
+def test_walks_four_steps_with_20_kg_on_the_pelvis(plant_fmu_path, tmp_path, controller,
+                                                    q0_perturbation):
     """With 20 kg on the pelvis (the nominal model knows it) the 4-step flat plan (start +
     4 + stop = 6 swings) is walked through the FMU without a fall: 6 touchdowns counted
     from the plant's foot contacts and the pelvis 1.5 m further (the feet end side by side
-    at (steps + 1) D_s = 5 x 0.3 m)."""
+    at (steps + 1) D_s = 5 x 0.3 m); nominal and with the start perturbed by ~1e-12 rad."""
     body = ('parameters = { payload_mass = 20.0 }\n[gait]\nsteps = 4\n'
             f'[controller]\ntype = "{controller}"\n')
-    s, rec = _walk(tmp_path, plant_fmu_path, body, [])
+    s, rec = _walk(tmp_path, plant_fmu_path, body, [], q0_perturbation)
     assert s["status"] == "completed" and s["fallen"] is False
     assert _touchdowns(rec, "right") + _touchdowns(rec, "left") == 6
     assert rec["plant.pelvis_pos[1]"][-1] - rec["plant.pelvis_pos[1]"][0] == pytest.approx(
@@ -58,10 +62,13 @@ def test_walks_four_steps_with_20_kg_on_the_pelvis(plant_fmu_path, tmp_path, con
 
 
 @pytest.mark.slow
-def test_walks_four_steps_at_a_2_ms_communication_step(plant_fmu_path, tmp_path):
+def test_walks_four_steps_at_a_2_ms_communication_step(plant_fmu_path, tmp_path,
+                                                       q0_perturbation):
     """At h = 2 ms (gains derived from the step) TDE-iPIDESMC walks the 4-step flat plan
-    without a fall: 6 touchdowns from the plant's foot contacts."""
-    s, rec = _walk(tmp_path, plant_fmu_path, "[gait]\nsteps = 4\n", ["--step", "0.002"])
+    without a fall: 6 touchdowns from the plant's foot contacts; nominal and with the start
+    perturbed by ~1e-12 rad."""
+    s, rec = _walk(tmp_path, plant_fmu_path, "[gait]\nsteps = 4\n", ["--step", "0.002"],
+                   q0_perturbation)
     assert s["status"] == "completed" and s["comm_step_s"] == 0.002
     assert _touchdowns(rec, "right") + _touchdowns(rec, "left") == 6
 
@@ -152,9 +159,10 @@ def test_hip_height_follows_the_wearer_and_the_load():
 
 
 @pytest.mark.slow
-def test_climbs_four_stairs_of_0_15_m(plant_fmu_path, tmp_path):
+def test_climbs_four_stairs_of_0_15_m(plant_fmu_path, tmp_path, q0_perturbation):
     """Building-stair rise 0.15 m (run 0.30 m), TDE-iPIDESMC: all 4 stairs climbed (highest
-    tread a foot stood on in contact, from the plant's ankle height) without a fall."""
+    tread a foot stood on in contact, from the plant's ankle height) without a fall; nominal
+    and with the start perturbed by ~1e-12 rad."""
     body = 'terrain = "stairs"\n[gait]\nstair_rise = 0.15\n'
-    s, _ = _walk(tmp_path, plant_fmu_path, body, [])
+    s, _ = _walk(tmp_path, plant_fmu_path, body, [], q0_perturbation)
     assert s["status"] == "completed" and s["stairs_climbed"] == 4

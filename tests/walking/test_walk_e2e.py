@@ -12,6 +12,7 @@ from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
 from plant_fmu.params import ExoParams
 from tests.controller.unclipped import esmc_unclipped
+from tests.same_text import assert_same_text
 
 GROUND_TOL = 1e-3
 """A sole corner within this height of the flat ground [m] counts as standing on it (DART's
@@ -121,11 +122,12 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
 
 
 @pytest.mark.slow
-def test_default_controller_climbs_four_stairs(plant_fmu_path, tmp_path):
+def test_default_controller_climbs_four_stairs(plant_fmu_path, tmp_path, q0_perturbation):
     """`--terrain stairs` (4 stairs of 0.10 m): both feet reach the fourth tread and the run
-    completes without a fall."""
+    completes without a fall; nominal and with the start perturbed by ~1e-12 rad."""
     out = tmp_path / "out"
-    assert main(["run", "--config", _cfg(tmp_path, plant_fmu_path), "--terrain", "stairs",
+    cfg = _cfg(tmp_path, plant_fmu_path, f"q0_perturbation = {q0_perturbation!r}\n")
+    assert main(["run", "--config", cfg, "--terrain", "stairs",
                  "--out", str(out), "--no-figures"]) == 0
     s = _summary(out)
     assert s["status"] == "completed" and s["fallen"] is False
@@ -140,7 +142,8 @@ def test_walking_run_is_byte_identical_twice(plant_fmu_path, tmp_path):
     for name in ("a", "b"):
         assert main(["run", "--config", cfg, "--out", str(tmp_path / name)]) == 0
         data.append((tmp_path / name / "results.csv").read_bytes())
-    assert data[0] == data[1] and len(data[0]) > 100_000
+    assert len(data[0]) > 100_000
+    assert_same_text(data[0], data[1], "results.csv of the two runs")
     rec = read_csv(tmp_path / "a" / "results.csv")
     assert "stabilizer.zmp_target[1]" in (rec.dtype.names or ())
 
@@ -168,10 +171,12 @@ def test_fixed_base_walking_reference_takes_no_step(plant_fmu_path, tmp_path):
 
 
 @pytest.mark.slow
-def test_stepping_in_place_is_steps_without_distance(plant_fmu_path, tmp_path):
+def test_stepping_in_place_is_steps_without_distance(plant_fmu_path, tmp_path,
+                                                    q0_perturbation):
     """A plan with step length D_s = 0: every swing is measured as a touchdown, yet the
-    pelvis travels less than 3 cm."""
-    cfg = _cfg(tmp_path, plant_fmu_path, "[gait]\nD_s = 0.0\nsteps = 4\n"
+    pelvis travels less than 3 cm; nominal and with the start perturbed by ~1e-12 rad."""
+    cfg = _cfg(tmp_path, plant_fmu_path, f"q0_perturbation = {q0_perturbation!r}\n"
+                                         "[gait]\nD_s = 0.0\nsteps = 4\n"
                                          "[output]\nfigures = false\n")
     assert main(["run", "--config", cfg, "--out", str(tmp_path / "o")]) == 0
     s = _summary(tmp_path / "o")
