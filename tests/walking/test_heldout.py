@@ -33,43 +33,47 @@ def _heldout(tmp_path, fmu, name: str, *extra: str) -> tuple[dict, dict]:
 
 @pytest.mark.slow
 def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path, tmp_path):
-    """Held out, 20 walks per law and tuning. Measured: success common 0 / 75 / 80 %, tuned
-    75 / 85 / 80 % (PID / TDE-iPID / TDE-iPIDESMC); tuned mean RMS e1…e10 lower than common's
-    in 20 / 18 / 18 of the 20 paired walks; TDE-iPIDESMC below TDE-iPID in 17 of 20 pairs
-    under both (Wilcoxon p < 0.01). Thresholds: one walk fewer than measured."""
+    """Held out, 20 walks per law and tuning, the README's claims with thresholds outside
+    the spread measured over six variants (benchmarks/bench_spread.py: OpenBLAS Haswell and
+    SkylakeX, numba generic, q0 perturbed by ±1e-12 and 3e-12 rad; docs/development.md).
+    Measured (min-max over the variants): success common 0 / 75-80 / 75-80 %, tuned
+    75 / 80-90 / 75-80 % (PID / TDE-iPID / TDE-iPIDESMC); tuned mean RMS e1…e10 lower than
+    common's in 20 / 18-20 / 16-18 of the 20 paired walks; TDE-iPIDESMC below TDE-iPID in
+    16-19 of 20 pairs under both tunings (Wilcoxon p 0.0014-0.13: not asserted). Thresholds:
+    one walk fewer than the lowest measured."""
     common, c_walks = _heldout(tmp_path, plant_fmu_path, "common", "--tuning", "common")
     tuned, t_walks = _heldout(tmp_path, plant_fmu_path, "tuned", "--tuning", str(TUNED))
     assert common["tuning"] == "common" and tuned["tuning"] == str(TUNED)
     assert {k: v["walks"] for k, v in tuned["stats"].items()} == dict.fromkeys(LAWS, 20)
     rate = {t: {k: v["success_rate"] for k, v in d["stats"].items()}
             for t, d in (("common", common), ("tuned", tuned))}
-    assert rate["common"]["pid"] == 0.0  # the procedure's PID is too soft to stand
-    assert rate["common"]["tde-ipid"] >= 0.70 and rate["common"]["tde-ipidesmc"] >= 0.75
-    assert rate["tuned"]["pid"] >= 0.70
-    assert rate["tuned"]["tde-ipid"] >= 0.80 and rate["tuned"]["tde-ipidesmc"] >= 0.75
-    for law in LAWS:
-        assert rate["tuned"][law] >= rate["common"][law], law
+    assert rate["common"]["pid"] == 0.0, rate  # the procedure's PID is too soft to stand
+    assert rate["common"]["tde-ipid"] >= 0.70 and rate["common"]["tde-ipidesmc"] >= 0.70, rate
+    assert rate["tuned"]["pid"] >= 0.70, rate
+    assert rate["tuned"]["tde-ipid"] >= 0.75 and rate["tuned"]["tde-ipidesmc"] >= 0.70, rate
+    for law, least in (("pid", 19), ("tde-ipid", 17), ("tde-ipidesmc", 15)):
         keys = sorted(k for k in t_walks if k[0] == law)
         assert len(keys) == 20 and set(keys) == {k for k in c_walks if k[0] == law}
         lower = sum(np.mean(t_walks[k]["rms_error_rad"]) < np.mean(c_walks[k]["rms_error_rad"])
                     for k in keys)
-        assert lower >= 17, (law, lower)
-    for d in (common, tuned):  # measured: ESMC lower in 17 of 20, p = 2.4e-4 / 5.3e-3
+        assert lower >= least, (law, lower)
+    for d in (common, tuned):
         w = d["wilcoxon"]
-        assert w["pairs"] == 20 and w["esmc_lower_in"] >= 16 and w["p_value"] < 0.01, w
+        assert w["pairs"] == 20 and w["esmc_lower_in"] >= 15, w
     for case in ("payload-10kg", "push-forward", "wearer-90kg"):  # every tuned law, 5/5
         assert all(tuned["stats"][law]["per_case_success"][case] == 1.0 for law in LAWS), case
-    # the paper's ordering ESMC <= iPID <= PID on joints 1-5 (README): under the procedure on
-    # every joint (measured: e.g. e2 1.19 <= 1.27 <= 13.2 deg); tuned only on e5 over all
-    # walks (0.20 <= 0.38 <= 0.54) and on e3 over the three cases every law walks (at e5
-    # there ESMC's 0.0170 deg is above TDE-iPID's 0.0166), where PID has the lowest e2
-    # (0.49 vs 0.54 / 0.56 deg)
+
+    # the paper's ordering ESMC <= iPID <= PID (README), where it holds in every variant:
+    # under the procedure on joints 3-5 (e3 the closest: 0.82 <= 0.87 deg with SkylakeX;
+    # on e1 and e2 it depends on the machine); tuned on e5 over all walks (0.18-0.25 <=
+    # 0.30-0.38 <= 0.52-0.56) and on e3 over the three cases every law walks, where tuned
+    # PID has the lowest e2
     def mean_e(data, walks, law, j, cases=None):
         if cases is None:
             return data["stats"][law]["rms_error_mean_rad"][j - 1]
         return float(np.mean([s["rms_error_rad"][j - 1] for k, s in walks.items()
                               if k[0] == law and k[1] in cases]))
-    for j in range(1, 6):
+    for j in range(3, 6):
         e = [mean_e(common, c_walks, law, j) for law in reversed(LAWS)]
         assert e[0] <= e[1] <= e[2], (j, e)
     e = [mean_e(tuned, t_walks, law, 5) for law in reversed(LAWS)]
@@ -82,16 +86,20 @@ def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path,
 
 
 @pytest.mark.slow
-def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path):
+def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path,
+                                                      q0_perturbation):
     """exocosim compare with the packaged defaults (tuned PID and TDE-iPIDESMC, the
-    procedure's TDE-iPID): each law lands all 12 swings of the flat default walk
-    (walk_success), so the comparison covers the whole walk for all three (under the common
-    procedure PID fell at 2.0 s); TDE-iPIDESMC's RMS error ≤ TDE-iPID's on each of joints
-    1-5, against the plan and against what each tracked (measured: 0.47 vs 0.49° at the
-    ankle pitch the closest). Measured: TDE-iPIDESMC's landing error 7.3 mm RMS, PID's
-    17.0 mm."""
+    procedure's TDE-iPID), nominal and with the start perturbed by ~1e-12 rad: each law
+    lands all 12 swings of the flat default walk (walk_success), so the comparison covers
+    the whole walk for all three (under the common procedure PID fell at 2.0 s);
+    TDE-iPIDESMC's RMS error < TDE-iPID's against the plan on joints 1, 3, 4, 5 (measured
+    ratio ≤ 0.83, at e1) and against what each tracked on joints 1, 2, 4, 5 (≤ 0.39), and
+    ≤ 0.7× TDE-iPID's summed over joints 1-5 against the plan (0.54-0.55). At the ankle
+    pitch against the plan (ratio 0.89-1.02) and the knee tracked (0.64-1.06) the two are
+    within the spread of six variants (benchmarks/bench_spread.py), so not ordered.
+    Landing error RMS: TDE-iPIDESMC ≤ 10 mm (measured 7.8-9.0), PID ≤ 20 mm (16.8-17.4)."""
     cfg = tmp_path / "c.toml"
-    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\n')
+    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nq0_perturbation = {q0_perturbation!r}\n')
     out = tmp_path / "cmp"
     assert main(["compare", "--config", str(cfg), "--no-figures", "--out", str(out)]) == 0
     data = json.loads((out / "comparison.json").read_text())
@@ -100,19 +108,25 @@ def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path):
         assert s["walk_success"] is True, (law, s["fall_time_s"])
         assert s["steps_completed"] == s["steps_planned"] == 12, law
         assert s["sim_time_s"] >= 12.0, law
-    for key in ("rms_error_rad", "tracking_rms_error_rad"):  # docs/walking.md, "Measured"
-        esmc = np.asarray(data["tde-ipidesmc"][key][:5])
-        assert np.all(esmc <= np.asarray(data["tde-ipid"][key][:5])), key
-    assert data["tde-ipidesmc"]["landing_error_rms_m"] <= 0.009
+    # docs/walking.md, "Measured"
+    for key, joints in (("rms_error_rad", [0, 2, 3, 4]), ("tracking_rms_error_rad", [0, 1, 3, 4])):
+        esmc = np.asarray(data["tde-ipidesmc"][key])[joints]
+        assert np.all(esmc < np.asarray(data["tde-ipid"][key])[joints]), key
+    esmc, ipid = (np.sum(data[law]["rms_error_rad"][:5]) for law in ("tde-ipidesmc", "tde-ipid"))
+    assert esmc <= 0.7 * ipid, (esmc, ipid)
+    assert data["tde-ipidesmc"]["landing_error_rms_m"] <= 0.010
     assert data["pid"]["landing_error_rms_m"] <= 0.020
 
 
 @pytest.mark.slow
 def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path):
     """exocosim sweep examples/envelope.toml (192 walks, 2 workers), the README's envelope
-    claim. Measured: walk_success in 59 / 58 / 57 of 64 cells (TDE-iPIDESMC / TDE-iPID /
-    PID), mean RMS error over the envelope 0.52 / 0.87 / 0.92 deg (the paper's ordering).
-    Thresholds: one cell fewer; the ordering and ESMC's error within 10 %."""
+    claim. Measured over six variants (benchmarks/bench_spread.py): walk_success in 60 /
+    55-57 / 57-58 of 64 cells (TDE-iPIDESMC / TDE-iPID / PID), mean RMS error over the
+    envelope 0.50 / 0.92-0.93 / 0.87-0.93 deg: TDE-iPIDESMC's is the lowest by far in every
+    variant, TDE-iPID's and PID's swap within the spread (not ordered). Thresholds: one cell
+    fewer than the lowest measured; ESMC's error ≤ 0.65× either other law's (0.50/0.87 =
+    0.57 the closest) and ≤ 0.55 deg."""
     import csv
     import math
     root = Path(__file__).resolve().parents[2]
@@ -127,11 +141,11 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
     assert len(rows) == 192
     ok = {law: sum(r["walk_success"] == "true" for r in rows if r["controller.type"] == law)
           for law in LAWS}
-    assert ok["tde-ipidesmc"] >= 58 and ok["tde-ipid"] >= 57 and ok["pid"] >= 56, ok
+    assert ok["tde-ipidesmc"] >= 59 and ok["tde-ipid"] >= 54 and ok["pid"] >= 56, ok
     err = {}
     for law in LAWS:
         vals = [np.mean([float(r[f"rms_error_rad[{j}]"]) for j in range(1, 11)])
                 for r in rows if r["controller.type"] == law and r["rms_error_rad[1]"]]
         err[law] = math.degrees(float(np.mean(vals)))
-    assert err["tde-ipidesmc"] < err["tde-ipid"] < err["pid"], err
-    assert err["tde-ipidesmc"] <= 0.57, err
+    assert err["tde-ipidesmc"] <= 0.65 * min(err["tde-ipid"], err["pid"]), err
+    assert err["tde-ipidesmc"] <= 0.55, err
