@@ -142,6 +142,13 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
     ok = {law: sum(r["walk_success"] == "true" for r in rows if r["controller.type"] == law)
           for law in LAWS}
     assert ok["tde-ipidesmc"] >= 59 and ok["tde-ipid"] >= 54 and ok["pid"] >= 56, ok
+    # the README's limits, 6 of 6 variants: no law walks down stairs; TDE-iPID and PID fall
+    # at a 4 ms step
+    down = [r for r in rows if r["case"] == "stairs down"]
+    assert len(down) == 12 and not any(r["walk_success"] == "true" for r in down)
+    slow = [r for r in rows if r["case"] == "communication step" and
+            float(r["master.step"]) == 0.004 and r["controller.type"] != "tde-ipidesmc"]
+    assert len(slow) == 4 and all(r["fallen"] == "true" for r in slow), slow
     err = {}
     for law in LAWS:
         vals = [np.mean([float(r[f"rms_error_rad[{j}]"]) for j in range(1, 11)])
