@@ -36,7 +36,6 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
-
 from _results import REPO, write_results
 
 LAWS = ("pid", "tde-ipid", "tde-ipidesmc")

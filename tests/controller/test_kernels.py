@@ -24,8 +24,8 @@ import numpy as np
 import pytest
 
 from controller._jit import fma, njit
-from controller.factory import make_controller
 from controller.errors import ControllerError, PlanningError
+from controller.factory import make_controller
 from controller.gait.kinematics import leg_ik
 from controller.gait.planner import plan_gait
 from controller.stabilizer import _kernels as K

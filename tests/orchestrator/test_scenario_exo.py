@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from controller.factory import make_config
 from confcheck import ConfigError
+from controller.factory import make_config
 from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
 from orchestrator.exo.scenario import load_scenario, run_scenario

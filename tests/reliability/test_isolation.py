@@ -17,9 +17,9 @@ import psutil
 import pytest
 
 from tests.orchestrator.conftest import write_two_joint_scenario
+from tests.same_text import assert_same_text, assert_text_prefix
 
 from .conftest import CliRun, assert_one_line_failure, run_cli
-from tests.same_text import assert_same_text, assert_text_prefix
 
 STEP_TIMEOUT = 3.0  # [s]
 START_UP = 15.0  # [s] generous bound of interpreter start, imports, extraction on 2 busy cores

@@ -8,8 +8,9 @@ import json
 
 import pytest
 
-from .conftest import run_cli
 from tests.same_text import assert_same_text
+
+from .conftest import run_cli
 
 N_RUNS = 30
 

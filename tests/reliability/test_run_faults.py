@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from tests.orchestrator.conftest import write_two_joint_scenario
+from tests.same_text import assert_text_prefix
 
 from .conftest import CliRun, assert_one_line_failure, run_cli
-from tests.same_text import assert_text_prefix
 
 T_FAULT = 0.3  # [s]
 SIGNS = (1, -1, 1, -1, 1, 1, -1, 1, -1, 1)  # torque pattern that drives joint 2 past 200 rad/s

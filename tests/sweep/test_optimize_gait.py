@@ -10,8 +10,8 @@ import pytest
 from controller.gait import GaitConfig
 from controller.gait.optimize import PARAM_NAMES, optimize_gait
 from orchestrator.cli import main
-from orchestrator.exo.scenario import load_scenario
 from orchestrator.cosim.sweep.dask_map import DaskMap
+from orchestrator.exo.scenario import load_scenario
 from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
 from plant_fmu.params import ExoParams
 from tests.controller.gait.planned_cost import planned_objective

@@ -41,7 +41,7 @@ XFAIL: dict[str, str] = {
 """Cells that do not hold yet: name -> the measured outcome."""
 
 IN_RANGE = {
-    "communication step 4 ms": dict(distance_fraction=0.85, landing_error_max_m=0.35),
+    "communication step 4 ms": {"distance_fraction": 0.85, "landing_error_max_m": 0.35},
 }
 """Cells whose outcome straddles ``walk_success`` across machines and perturbations: name
 -> the bounds asserted instead (no fall, every planned swing a touchdown, at least this

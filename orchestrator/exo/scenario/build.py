@@ -35,8 +35,8 @@ from orchestrator.exo.scenario.blocks import (
     ReferenceSource,
 )
 from orchestrator.exo.scenario.config import Scenario
-from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER
 from orchestrator.exo.scenario.extensions import BuildContext, extensions
+from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder
 from plant_fmu.params import N_JOINTS, ExoParams
