@@ -19,12 +19,13 @@ from .conftest import cli_env
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_signal_mid_run_keeps_partial_results(plant_fmu_path, tmp_path, sig):
-    """A signal 3 s after the FMU is extracted, in a 60 s fixed-base run: exit 130, one line, status interrupted,
-    rows t_k = k·h up to the interruption, summary time = last row, no FMU directory left."""
+    """A signal 3 s after the FMU is extracted, in a 600 s fixed-base run: exit 130, one line,
+    status interrupted, rows t_k = k·h up to the interruption, summary time = last row, no FMU
+    directory left. (600 s, not 60: on a fast CPU the held pelvis runs 60 s in under 3 s.)"""
     out, tmp = tmp_path / "out", tmp_path / "tmp"
     toml = tmp_path / "exo.toml"
     toml.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nbase = "fixed"\n'
-                    "[master]\nstop_time = 60.0\n[output]\nfigures = false\n")
+                    "[master]\nstop_time = 600.0\n[output]\nfigures = false\n")
     proc = subprocess.Popen([sys.executable, "-m", "orchestrator.cli", "run", "--config",
                              str(toml), "--out", str(out)], cwd=tmp_path, env=cli_env(tmp),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -32,7 +33,7 @@ def test_signal_mid_run_keeps_partial_results(plant_fmu_path, tmp_path, sig):
     while not list(tmp.glob("exocosim-fmu-*")) and time.monotonic() < deadline:
         assert proc.poll() is None, proc.communicate()[1]
         time.sleep(0.05)
-    time.sleep(3.0)  # the FMU is loaded: set-up takes ~1 s, then the 60 s loop
+    time.sleep(3.0)  # the FMU is loaded: set-up takes ~1 s, then the 600 s loop
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
@@ -41,7 +42,7 @@ def test_signal_mid_run_keeps_partial_results(plant_fmu_path, tmp_path, sig):
     assert s["status"] == "interrupted" and f"interrupted by {sig.name}" in s["reason"]
     rec = read_csv(out / "results.csv")
     k = np.arange(len(rec))
-    assert 1 <= len(rec) < 60_001
+    assert 1 <= len(rec) < 600_001
     np.testing.assert_array_equal(rec["time"], k * 1e-3)  # [s] exact grid, no gap
     assert s["sim_time_s"] == rec["time"][-1]
     assert list(tmp.glob("exocosim-fmu-*")) == []  # freed

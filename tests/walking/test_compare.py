@@ -36,13 +36,14 @@ def _compare(tmp_path, fmu, *extra: str, dq0: float = 0.0) -> dict:
 @pytest.mark.slow
 def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_path,
                                                           q0_perturbation):
-    """Flat ground, floating base, the common procedure (--tuning common): TDE-iPIDESMC
-    walks the plan and its RMS error on each of joints 1-5 is ≤ 0.5× PID's (measured ≤ 0.14×
-    in five variants: PID, whose gains are Mbar × the error gains, collapses after 2 s), and
-    at the hip (joints 4, 5) ≤ TDE-iPID's against what each law was asked to track (the
-    stabiliser's output); nominal and with the start perturbed by ~1e-12 rad (figures for
-    the nominal run). At joints 1-3 the two TDE laws' tracked errors are within the spread
-    (measured: ESMC lower in 4 of 5 variants, 10-30 % higher in the fifth), so not asserted."""
+    """Flat ground, floating base, the common procedure (--tuning common): both TDE laws
+    walk the plan, PID falls, and TDE-iPIDESMC's RMS error on each of joints 1-5 is ≤ 0.5×
+    PID's (measured ≤ 0.22× in eight variants: OpenBLAS Haswell and SkylakeX, each with the
+    start perturbed by 0, ±1e-12, 3e-12 rad; PID, whose gains are Mbar × the error gains,
+    collapses after 2 s); nominal and perturbed (figures for the nominal run). Which TDE law
+    tracks better on one walk is within the spread (ESMC / iPID tracked error summed over
+    joints 1-5: 0.57-1.28 over those eight), so it is not asserted here; the held-out
+    comparison pairs 20 walks for that (tests/walking/test_heldout.py)."""
     nominal = q0_perturbation == 0.0
     data = _compare(tmp_path, plant_fmu_path, "--tuning", "common",
                     *(() if nominal else ("--no-figures",)), dq0=q0_perturbation)
@@ -53,8 +54,6 @@ def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_pa
         assert data[law]["walk_success"] is True, (law, data[law]["fall_time_s"])
     assert data["pid"]["walk_success"] is False  # the common procedure's PID falls (~2 s)
     assert np.all(esmc <= 0.5 * np.asarray(data["pid"]["rms_error_rad"][:5]))
-    track = np.asarray(data["tde-ipidesmc"]["tracking_rms_error_rad"][3:5])
-    assert np.all(track <= np.asarray(data["tde-ipid"]["tracking_rms_error_rad"][3:5]))
     assert all(data[c]["peak_torque_Nm"] is not None for c in CONTROLLERS)
     if not nominal:
         return
