@@ -6,9 +6,10 @@ the walk the RMS errors differ in their second digit and an envelope cell may fl
 walk_success and not. This benchmark reruns the README's measured claims in variants of
 exactly that kind and writes, per figure, its value in each variant and the range:
 
-- variants: the environment as it is (``nominal``); ``OPENBLAS_CORETYPE`` set to a second
-  kernel this CPU runs (:func:`tests.machine.other_kernel`), alone and with
-  ``NUMBA_CPU_NAME=generic``; ``[plant] q0_perturbation`` = +1e-12, -1e-12, +3e-12 rad;
+- variants (nine): the environment as it is (``nominal``); ``OPENBLAS_CORETYPE`` set to a
+  second kernel this CPU runs (:func:`tests.machine.other_kernel`), alone and with
+  ``NUMBA_CPU_NAME=generic``; ``[plant] q0_perturbation`` = +1e-12, -1e-12, +3e-12 rad, under
+  each of the two kernels;
 - claims: ``exocosim compare`` (the default walk of the three laws: RMS e1…e5, landing
   error), ``exocosim compare --heldout`` under ``--tuning common`` and
   ``examples/tuned.toml`` (success rates, paired counts, Wilcoxon), and the 192-walk
@@ -19,7 +20,7 @@ writes. Each variant's outputs stay in ``--out`` (``<variant>/compare``, ``heldo
 ``heldout_tuned``, ``envelope``); a rerun with the same ``--out`` reuses finished ones.
 
 Run: ``python benchmarks/bench_spread.py [--out results/spread] [--workers 2]
-[--only compare,heldout,envelope]`` (about 10 min per variant for all three on 2 cores).
+[--only compare,heldout,envelope]`` (about 6-10 min per variant for all three on 2 cores).
 Writes ``docs/results/spread.md``.
 """
 
@@ -52,7 +53,9 @@ def variants() -> list[tuple[str, dict[str, str], float]]:
     return [("nominal", {}, 0.0),
             (other, {"OPENBLAS_CORETYPE": other}, 0.0),
             (f"{other}+generic", {"OPENBLAS_CORETYPE": other, "NUMBA_CPU_NAME": "generic"}, 0.0),
-            ("q0+1e-12", {}, 1e-12), ("q0-1e-12", {}, -1e-12), ("q0+3e-12", {}, 3e-12)]
+            ("q0+1e-12", {}, 1e-12), ("q0-1e-12", {}, -1e-12), ("q0+3e-12", {}, 3e-12),
+            *((f"{other} q0{d:+.0e}", {"OPENBLAS_CORETYPE": other}, d)
+              for d in (1e-12, -1e-12, 3e-12))]
 
 
 def _run(args: list[str], env: Mapping[str, str], done: Path, log: Path) -> None:

@@ -34,13 +34,13 @@ def _heldout(tmp_path, fmu, name: str, *extra: str) -> tuple[dict, dict]:
 @pytest.mark.slow
 def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path, tmp_path):
     """Held out, 20 walks per law and tuning, the README's claims with thresholds outside
-    the spread measured over six variants (benchmarks/bench_spread.py: OpenBLAS Haswell and
-    SkylakeX, numba generic, q0 perturbed by ±1e-12 and 3e-12 rad; docs/development.md).
-    Measured (min-max over the variants): success common 0 / 75-80 / 75-80 %, tuned
-    75 / 80-90 / 75-80 % (PID / TDE-iPID / TDE-iPIDESMC); tuned mean RMS e1…e10 lower than
-    common's in 20 / 18-20 / 16-18 of the 20 paired walks; TDE-iPIDESMC below TDE-iPID in
-    16-19 of 20 pairs under both tunings (Wilcoxon p 0.0014-0.13: not asserted). Thresholds:
-    one walk fewer than the lowest measured."""
+    the spread measured over nine variants (benchmarks/bench_spread.py: OpenBLAS Haswell and
+    SkylakeX, each with q0 perturbed by 0, ±1e-12 and 3e-12 rad, and SkylakeX with numba
+    generic; docs/development.md). Measured (min-max over the variants): success common
+    0 / 70-80 / 75-80 %, tuned 75 / 75-90 / 75-80 % (PID / TDE-iPID / TDE-iPIDESMC); tuned
+    mean RMS e1…e10 lower than common's in 20 / 17-20 / 15-18 of the 20 paired walks;
+    TDE-iPIDESMC below TDE-iPID in 16-20 (common) and 15-19 (tuned) of 20 pairs (Wilcoxon p
+    1e-6 to 0.18: not asserted). Thresholds: one walk fewer than the lowest measured."""
     common, c_walks = _heldout(tmp_path, plant_fmu_path, "common", "--tuning", "common")
     tuned, t_walks = _heldout(tmp_path, plant_fmu_path, "tuned", "--tuning", str(TUNED))
     assert common["tuning"] == "common" and tuned["tuning"] == str(TUNED)
@@ -48,10 +48,10 @@ def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path,
     rate = {t: {k: v["success_rate"] for k, v in d["stats"].items()}
             for t, d in (("common", common), ("tuned", tuned))}
     assert rate["common"]["pid"] == 0.0, rate  # the procedure's PID is too soft to stand
-    assert rate["common"]["tde-ipid"] >= 0.70 and rate["common"]["tde-ipidesmc"] >= 0.70, rate
+    assert rate["common"]["tde-ipid"] >= 0.65 and rate["common"]["tde-ipidesmc"] >= 0.70, rate
     assert rate["tuned"]["pid"] >= 0.70, rate
-    assert rate["tuned"]["tde-ipid"] >= 0.75 and rate["tuned"]["tde-ipidesmc"] >= 0.70, rate
-    for law, least in (("pid", 19), ("tde-ipid", 17), ("tde-ipidesmc", 15)):
+    assert rate["tuned"]["tde-ipid"] >= 0.70 and rate["tuned"]["tde-ipidesmc"] >= 0.70, rate
+    for law, least in (("pid", 19), ("tde-ipid", 16), ("tde-ipidesmc", 14)):
         keys = sorted(k for k in t_walks if k[0] == law)
         assert len(keys) == 20 and set(keys) == {k for k in c_walks if k[0] == law}
         lower = sum(np.mean(t_walks[k]["rms_error_rad"]) < np.mean(c_walks[k]["rms_error_rad"])
@@ -59,15 +59,14 @@ def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path,
         assert lower >= least, (law, lower)
     for d in (common, tuned):
         w = d["wilcoxon"]
-        assert w["pairs"] == 20 and w["esmc_lower_in"] >= 15, w
+        assert w["pairs"] == 20 and w["esmc_lower_in"] >= 14, w
     for case in ("payload-10kg", "push-forward", "wearer-90kg"):  # every tuned law, 5/5
         assert all(tuned["stats"][law]["per_case_success"][case] == 1.0 for law in LAWS), case
 
-    # the paper's ordering ESMC <= iPID <= PID (README), where it holds in every variant:
+    # the paper's ordering ESMC <= iPID <= PID (README), where it holds in all nine variants:
     # under the procedure on joints 3-5 (e3 the closest: 0.82 <= 0.87 deg with SkylakeX;
-    # on e1 and e2 it depends on the machine); tuned on e5 over all walks (0.18-0.25 <=
-    # 0.30-0.38 <= 0.52-0.56) and on e3 over the three cases every law walks, where tuned
-    # PID has the lowest e2
+    # on e1 and e2 in 7 of 9); tuned on e5 over all walks and on e3 over the three cases
+    # every law walks, where tuned PID has the lowest e2
     def mean_e(data, walks, law, j, cases=None):
         if cases is None:
             return data["stats"][law]["rms_error_mean_rad"][j - 1]
@@ -93,11 +92,11 @@ def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path,
     lands all 12 swings of the flat default walk (walk_success), so the comparison covers
     the whole walk for all three (under the common procedure PID fell at 2.0 s);
     TDE-iPIDESMC's RMS error < TDE-iPID's against the plan on joints 1, 3, 4, 5 (measured
-    ratio ≤ 0.83, at e1) and against what each tracked on joints 1, 2, 4, 5 (≤ 0.39), and
-    ≤ 0.7× TDE-iPID's summed over joints 1-5 against the plan (0.54-0.55). At the ankle
-    pitch against the plan (ratio 0.89-1.02) and the knee tracked (0.64-1.06) the two are
-    within the spread of six variants (benchmarks/bench_spread.py), so not ordered.
-    Landing error RMS: TDE-iPIDESMC ≤ 10 mm (measured 7.8-9.0), PID ≤ 20 mm (16.8-17.4)."""
+    ratio ≤ 0.85, at e1) and against what each tracked on joints 1, 2, 4, 5 (≤ 0.39), and
+    ≤ 0.7× TDE-iPID's summed over joints 1-5 against the plan (0.46-0.56). At the ankle
+    pitch against the plan (ratio 0.82-1.02) and the knee tracked (0.64-1.06) the two are
+    within the spread of nine variants (benchmarks/bench_spread.py), so not ordered.
+    Landing error RMS: TDE-iPIDESMC ≤ 10 mm (measured 7.4-9.1), PID ≤ 20 mm (16.5-17.4)."""
     cfg = tmp_path / "c.toml"
     cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nq0_perturbation = {q0_perturbation!r}\n')
     out = tmp_path / "cmp"
@@ -121,9 +120,9 @@ def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path,
 @pytest.mark.slow
 def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path):
     """exocosim sweep examples/envelope.toml (192 walks, 2 workers), the README's envelope
-    claim. Measured over six variants (benchmarks/bench_spread.py): walk_success in 60 /
+    claim. Measured over nine variants (benchmarks/bench_spread.py): walk_success in 60 /
     55-57 / 57-58 of 64 cells (TDE-iPIDESMC / TDE-iPID / PID), mean RMS error over the
-    envelope 0.50 / 0.92-0.93 / 0.87-0.93 deg: TDE-iPIDESMC's is the lowest by far in every
+    envelope 0.50 / 0.89-0.93 / 0.87-0.97 deg: TDE-iPIDESMC's is the lowest by far in every
     variant, TDE-iPID's and PID's swap within the spread (not ordered). Thresholds: one cell
     fewer than the lowest measured; ESMC's error ≤ 0.65× either other law's (0.50/0.87 =
     0.57 the closest) and ≤ 0.55 deg."""
@@ -142,7 +141,7 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
     ok = {law: sum(r["walk_success"] == "true" for r in rows if r["controller.type"] == law)
           for law in LAWS}
     assert ok["tde-ipidesmc"] >= 59 and ok["tde-ipid"] >= 54 and ok["pid"] >= 56, ok
-    # the README's limits, 6 of 6 variants: no law walks down stairs; TDE-iPID and PID fall
+    # the README's limits, 9 of 9 variants: no law walks down stairs; TDE-iPID and PID fall
     # at a 4 ms step
     down = [r for r in rows if r["case"] == "stairs down"]
     assert len(down) == 12 and not any(r["walk_success"] == "true" for r in down)
