@@ -11,11 +11,14 @@ and a non-zero exit status; ``--debug`` shows the traceback instead.
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
+import os
 import sys
+import traceback
 from collections.abc import Sequence
 
-__all__ = ["main", "build_parser", "COMMAND_MODULES"]
+__all__ = ["main", "run", "build_parser", "COMMAND_MODULES"]
 
 COMMAND_MODULES: tuple[str, ...] = (
     # each module appends itself here when it lands
@@ -69,5 +72,38 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
 
 
+def run() -> None:
+    """The ``exocosim`` console script: :func:`main`, then the process ends at once.
+
+    Once every file is written and the streams are flushed, Python's ``atexit`` functions
+    run and the process exits with ``os._exit``, without the interpreter's teardown and the
+    C exit handlers: in those, pythonfmu 0.7's library destructor reads its static state
+    after another exit handler freed it, and depending on the heap a run that succeeded
+    aborted ("corrupted double-linked list", exit -6; seen in 1 of 30 processes of a CI run,
+    docs/plant.md). ``main`` itself returns normally, for callers in the same process.
+    """
+    try:
+        code = main()
+    except SystemExit as exc:  # argparse: --help, --version, usage errors (already printed)
+        if isinstance(exc.code, str):
+            print(exc.code, file=sys.stderr)
+        code = exc.code if isinstance(exc.code, int) else int(exc.code is not None)
+    except BaseException:  # noqa: BLE001 - --debug re-raises: show it as Python would
+        traceback.print_exc()
+        code = 1
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing left to tell
+            pass
+    atexit._run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    run()
