@@ -91,18 +91,19 @@ def run() -> None:
     except BaseException:  # noqa: BLE001 - --debug re-raises: show it as Python would
         traceback.print_exc()
         code = 1
-    for stream in (sys.stdout, sys.stderr):
-        try:
-            stream.flush()
-        except (OSError, ValueError):  # a closed pipe: nothing left to tell
-            pass
+    _flush()
     atexit._run_exitfuncs()
+    _flush()
+    os._exit(code)
+
+
+def _flush() -> None:
+    """Flush stdout and stderr (a closed pipe: nothing left to tell)."""
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
         except (OSError, ValueError):
             pass
-    os._exit(code)
 
 
 if __name__ == "__main__":  # pragma: no cover
