@@ -96,10 +96,6 @@ def measure(out: Path, name: str, env: Mapping[str, str], dq0: float, workers: i
              env, d / "envelope" / "sweep.csv", d / "envelope.log")
 
 
-def _deg(x: float) -> float:
-    return math.degrees(x)
-
-
 def compare_figures(d: Path) -> dict[str, object]:
     """The README's default-walk figures from ``d/compare/comparison.json``."""
     data = json.loads((d / "compare" / "comparison.json").read_text(encoding="utf-8"))
@@ -108,7 +104,8 @@ def compare_figures(d: Path) -> dict[str, object]:
         s = data[law]
         f[f"default walk {SHORT[law]}: walk_success"] = bool(s["walk_success"])
         for j in range(5):
-            f[f"default walk {SHORT[law]}: RMS e{j + 1} [deg]"] = _deg(s["rms_error_rad"][j])
+            f[f"default walk {SHORT[law]}: RMS e{j + 1} [deg]"] = math.degrees(
+                s["rms_error_rad"][j])
         f[f"default walk {SHORT[law]}: landing RMS [mm]"] = 1e3 * s["landing_error_rms_m"]
     esmc, ipid = (np.asarray(data[k]["rms_error_rad"][:5]) for k in ("tde-ipidesmc", "tde-ipid"))
     f["default walk: e_j ESMC <= iPID, joints of 1-5"] = int(np.sum(esmc <= ipid))
@@ -175,7 +172,7 @@ def envelope_figures(d: Path) -> dict[str, object]:
             r["walk_success"] == "true" for r in mine)
         vals = [np.mean([float(r[f"rms_error_rad[{j}]"]) for j in range(1, 11)])
                 for r in mine if r["rms_error_rad[1]"]]
-        err[law] = _deg(float(np.mean(vals)))
+        err[law] = math.degrees(float(np.mean(vals)))
         f[f"envelope {SHORT[law]}: mean RMS error [deg]"] = err[law]
     f["envelope: mean RMS ESMC < iPID < PID"] = bool(
         err["tde-ipidesmc"] < err["tde-ipid"] < err["pid"])

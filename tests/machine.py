@@ -50,7 +50,8 @@ def numba_target() -> str:
 def other_kernel() -> str:
     """An OpenBLAS kernel other than the running one that this CPU can run: SkylakeX where
     the CPU has AVX-512, Haswell where it runs SkylakeX, else Sandybridge (AVX)."""
-    running = blas().split()[1] if blas() != "unknown" else ""
+    name = blas().split()
+    running = name[1] if len(name) > 1 else ""
     flags = ""
     try:
         with open("/proc/cpuinfo", encoding="utf-8") as f:
