@@ -1,136 +1,117 @@
-"""Shared bookkeeping of the control laws: time checks, input checks, saturation (private)."""
+"""The common part of the three laws: time and input checks, the compiled step (private)."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controller._checks import check_joint_array
-from controller._law_kernels import G_ROWS
+from controller._law_kernels import G_ROWS, META, law_step, memory_rows
 from controller.config import PIDConfig
 from controller.errors import ControllerError
 
-__all__ = ["Inputs", "LawBase"]
+__all__ = ["LawBase"]
 
 _DT_RTOL = 1e-6  # relative tolerance on the sample spacing t_k - t_{k-1} = dt
 _ND, _F8 = np.ndarray, np.dtype(np.float64)
-
-
-class Inputs:
-    """Validated inputs of one sample, as ``(n,)`` float arrays in SI units."""
-
-    __slots__ = ("ddy", "ddy_ref", "dy", "dy_ref", "t", "y", "y_ref")
-
-    def __init__(self, t: float, y: NDArray[np.float64], dy: NDArray[np.float64],
-                 ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
-                 dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]) -> None:
-        self.t, self.y, self.dy, self.ddy = t, y, dy, ddy
-        self.y_ref, self.dy_ref, self.ddy_ref = y_ref, dy_ref, ddy_ref
-
-    @property
-    def e(self) -> NDArray[np.float64]:
-        """Tracking error e = y_ref - y [rad]."""
-        return self.y_ref - self.y
-
-    @property
-    def de(self) -> NDArray[np.float64]:
-        """Error rate ė = ẏ_ref - ẏ [rad/s]."""
-        return self.dy_ref - self.dy
+_INPUTS = ("y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
 
 
 class LawBase:
-    """Common part of the three laws: checks the call, saturates, keeps the integral.
+    """Common part of the three laws: checks the call and runs the compiled law.
 
-    Subclasses set ``_uses_ddy`` (whether the measured ``ddy`` must be finite) and
-    implement ``_law(inp) -> u`` (applied torque) and ``_reset_law()``.
+    The law itself is :func:`controller._law_kernels.law_step` (saturation at ``tau_max``,
+    conditional-integration anti-windup, the TDE delay line). Subclasses set ``_law_id``
+    and their gains as ``_<row>`` attributes named by :data:`~controller._law_kernels.G_ROWS`
+    before calling this ``__init__``.
+
+    The memory (error integral, delay line, sliding variable) is one array, so a copy of
+    the controller (``copy.deepcopy``, pickle) is a complete state.
     """
 
-    _uses_ddy: bool = False
-    _compiled: bool = False  # the subclass has a compiled _kernel_step
+    _law_id: int = -1
+    _eps_steps: int = 1  # delay-line length of the TDE laws [periods]
+    _estimate_ddy: bool = False  # ÿ from backward differences of ẏ
 
     def __init__(self, config: PIDConfig) -> None:
         self.config = config
         self.dt: float = config.dt
         self.n_joints: int = config.n_joints
         self._tau_max = np.asarray(config.tau_max, dtype=float)
+        n = self.n_joints
+        self._G = np.zeros((len(G_ROWS), n))  # gains of the compiled law (rows G_ROWS)
+        for i, name in enumerate(G_ROWS):
+            v = getattr(self, f"_{name}", None)
+            if v is not None:
+                self._G[i] = v
+        self._rows = memory_rows(self._eps_steps)
+        self._mem = np.zeros((2 * self._eps_steps + 5, n))
+        self._meta = np.zeros(len(META), dtype=np.int64)
+        self._u = np.zeros(n)
         self._t_last: float | None = None
-        self._integral = np.zeros(self.n_joints)  # ∫e dt [rad·s]
-        self.u_last: NDArray[np.float64] = np.zeros(self.n_joints)
-        self._G: NDArray[np.float64] | None = None  # gains of the compiled law, built lazily
-        self._reset_law()
+        self.u_last: NDArray[np.float64] = np.zeros(n)
+        self.reset()
 
     # ------------------------------------------------------------------ interface
     def reset(self) -> None:
         """Forget all memory (integral, delayed samples, last time, last torque)."""
         self._t_last = None
-        self._integral[:] = 0.0
+        self._mem[:] = 0.0
+        self._meta[:] = 0
+        self._meta[META.index("estimate_ddy")] = int(self._estimate_ddy)
         self.u_last = np.zeros(self.n_joints)
-        self._reset_law()
 
     def step(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike, y_ref: ArrayLike,
              dy_ref: ArrayLike, ddy_ref: ArrayLike) -> NDArray[np.float64]:
         """Torque for sample time ``t`` [N·m]; see :class:`controller.JointController`.
 
-        The compiled law (:mod:`controller._law_kernels`, the same numbers as
-        :meth:`step_numpy`) when all six inputs are float64 arrays; :meth:`step_numpy`
-        otherwise and whenever an input or the torque is not finite (it raises the error).
+        Raises
+        ------
+        ControllerError
+            ``t`` does not advance by ``dt``; an input has the wrong shape or (``ddy`` only
+            where the law reads it) a non-finite entry, naming the input and joint; the
+            torque is not finite (overflow of huge inputs), naming the joint. The memory
+            is then unchanged.
         """
-        if (self._compiled and type(y) is _ND and type(dy) is _ND and type(ddy) is _ND
-                and type(y_ref) is _ND and type(dy_ref) is _ND and type(ddy_ref) is _ND
-                and y.dtype == _F8 and dy.dtype == _F8 and ddy.dtype == _F8
-                and y_ref.dtype == _F8 and dy_ref.dtype == _F8 and ddy_ref.dtype == _F8):
-            tf = self._check_time(t)
-            if self._G is None:
-                self._G = self._gain_matrix()
-            u = self._kernel_step(y, dy, ddy, y_ref, dy_ref, ddy_ref)
-            if u.size:
-                self._t_last = tf
-                self.u_last = u
-                return u.copy()
-        return self.step_numpy(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
-
-    def step_numpy(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike,
-                   y_ref: ArrayLike, dy_ref: ArrayLike, ddy_ref: ArrayLike
-                   ) -> NDArray[np.float64]:
-        """Torque for sample time ``t`` [N·m] (numpy reference of :meth:`step`)."""
-        inp = self._check(t, y, dy, ddy, y_ref, dy_ref, ddy_ref)
-        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
-            u = self._law(inp)
-        bad = np.flatnonzero(~np.isfinite(u))
-        if bad.size:  # only reachable through overflow of huge but finite inputs
-            j = int(bad[0])
-            raise ControllerError(f"torque u[{j + 1}] = {float(u[j])!r} is not finite",
-                                  time=inp.t, joint=j + 1)
-        self._t_last = inp.t
-        self.u_last = u
+        tf = self._check_time(t)
+        x = (y, dy, ddy, y_ref, dy_ref, ddy_ref)
+        shape = (self.n_joints,)
+        if not all(type(a) is _ND and a.dtype == _F8 and a.shape == shape for a in x):
+            x = tuple(check_joint_array(name, a, self.n_joints, tf, finite=False)
+                      for name, a in zip(_INPUTS, x, strict=True))
+        u = self._u
+        status = law_step(self._law_id, *x, self._G, self.dt, self._mem, self._meta, u)
+        if status < 0:
+            self._raise_bad_input(tf, x)
+        if status > 0:
+            raise ControllerError(f"torque u[{status}] = {float(u[status - 1])!r} is not "
+                                  "finite", time=tf, joint=status)
+        self._t_last = tf
+        self.u_last = u.copy()
         return u.copy()
 
     @property
     def integral(self) -> NDArray[np.float64]:
         """Current error integral ∫e dt per joint [rad·s] (a copy)."""
-        return self._integral.copy()
+        return self._mem[self._rows["integral"]][0].copy()
 
     # ------------------------------------------------------------------ helpers
-    def _gain_matrix(self) -> NDArray[np.float64]:
-        """Gains ``G`` (8, n) of the compiled law (rows ``_law_kernels.G_ROWS``)."""
-        G = np.zeros((8, self.n_joints))
-        for i, name in enumerate(G_ROWS):
-            v = getattr(self, f"_{name}", None)
-            if v is not None:
-                G[i] = v
-        return G
+    def _memory(self, row: str) -> NDArray[np.float64]:
+        """A view of one row of the law's memory (:func:`~controller._law_kernels.memory_rows`)."""
+        return self._mem[self._rows[row]][0]
 
-    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
-                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
-                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
-                     ) -> NDArray[np.float64]:  # pragma: no cover - set when _compiled
-        raise NotImplementedError
+    def _raise_bad_input(self, t: float, x: tuple[NDArray[np.float64], ...]) -> None:
+        """Raise the :class:`ControllerError` naming the first bad input and joint."""
+        uses_ddy = self._law_id != 0 and not self._estimate_ddy
+        for name, arr in zip(_INPUTS, x, strict=True):
+            if name != "ddy" or uses_ddy:
+                check_joint_array(name, arr, self.n_joints, t)
+        raise ControllerError("inputs rejected by the compiled law", time=t)  # unreachable
 
     def _check_time(self, t: float) -> float:
-        """``t`` as a float [s], checked against the previous sample (see :meth:`_check`)."""
+        """``t`` as a float [s], checked against the previous sample."""
         try:
             tf = float(t)
         except (TypeError, ValueError) as exc:
@@ -146,60 +127,3 @@ class LawBase:
                 raise ControllerError(f"time advanced by {h:.9g} s, the configured sample "
                                       f"period is dt = {self.dt:.9g} s", time=tf)
         return tf
-
-    def _check(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike,
-               y_ref: ArrayLike, dy_ref: ArrayLike, ddy_ref: ArrayLike) -> Inputs:
-        tf = self._check_time(t)
-        n = self.n_joints
-        names = ("y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
-        arrs = []
-        for name, v in zip(names, (y, dy, ddy, y_ref, dy_ref, ddy_ref), strict=True):
-            arr = v if (isinstance(v, np.ndarray) and v.dtype == np.float64) else None
-            if arr is None or arr.shape != (n,):
-                arr = check_joint_array(name, v, n, tf, finite=False)
-            arrs.append(arr)
-        checked = arrs if self._uses_ddy else arrs[:2] + arrs[3:]
-        if not np.isfinite(np.concatenate(checked)).all():  # one fast check, then locate
-            for name, arr in zip(names, arrs, strict=True):
-                if name != "ddy" or self._uses_ddy:
-                    check_joint_array(name, arr, n, tf)
-        return Inputs(tf, *arrs)
-
-    def _saturate(self, u: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Clip to ±tau_max [N·m]."""
-        return np.minimum(np.maximum(u, -self._tau_max), self._tau_max)
-
-    def _update_integral(self, e: NDArray[np.float64],
-                         torque_of: Callable[[NDArray[np.float64]], NDArray[np.float64]]
-                         ) -> NDArray[np.float64]:
-        """Advance ∫e by e·dt unless that winds up a saturated joint; return the torque.
-
-        Conditional integration (anti-windup): on a joint whose unsaturated torque with the
-        advanced integral exceeds its limit, the integral keeps its old value when the
-        advance moved the torque further towards that limit.
-
-        Parameters
-        ----------
-        e : (n,) ndarray [rad]
-            Current error.
-        torque_of : callable
-            Unsaturated torque [N·m] as a function of the integral [rad·s].
-
-        Returns
-        -------
-        u_unsat : (n,) ndarray [N·m]
-            Unsaturated torque with the integral actually kept.
-        """
-        old = self._integral
-        new = old + e * self.dt
-        u_old, u_new = torque_of(old), torque_of(new)
-        push = u_new - u_old
-        winds_up = (np.abs(u_new) > self._tau_max) & (push * u_new > 0.0)
-        self._integral = np.where(winds_up, old, new)
-        return np.where(winds_up, u_old, u_new)
-
-    def _reset_law(self) -> None:
-        """Reset the subclass's own memory."""
-
-    def _law(self, inp: Inputs) -> NDArray[np.float64]:  # pragma: no cover - abstract
-        raise NotImplementedError

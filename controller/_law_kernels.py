@@ -1,22 +1,16 @@
-"""Compiled steps of the three control laws (private): PID, TDE-iPID, TDE-iPIDESMC.
+"""The compiled step of the three control laws (private): PID, TDE-iPID, TDE-iPIDESMC.
 
-Each kernel is one sample of the numpy law it replaces (``_law`` of
-:class:`~controller.PIDController`, :class:`~controller.TDEiPIDController`,
-:class:`~controller.TDEiPIDESMCController`, with :meth:`LawBase._update_integral`,
-:meth:`LawBase._saturate` and the :class:`~controller.tde.TimeDelayEstimator` delay line),
-operation for operation, so the torques are the same bits. Vectorised per joint in numpy,
-a loop over joints here: the numpy version makes ≈ 40 calls on 10-element arrays.
+:func:`law_step` is the one implementation of each law's sample, called by
+:meth:`controller._base.LawBase.step`; ``tests/controller/reference_laws.py`` keeps the
+numpy form of the equations as the oracle it is checked against (to 1e-12 per step).
 
-Common arguments: the six input arrays (n,) of ``JointController.step``; gains ``G``
-(8, n): rows ``Kp, Ki, Kd, tau_max, alpha, c, K, delta`` (unused rows ignored); ``dt`` [s];
-``integral`` (n,) [rad·s], updated in place. The TDE laws also take the delay line of
-:class:`~controller.tde.TimeDelayEstimator` (``acc_line``, ``tau_line`` (m, n), ``meta``
-(3,)), its ``F_hat`` and ``acc`` (n,) (written in place) and, for TDE-iPIDESMC, ``s`` (n,).
+Arguments: the law (:data:`PID`, :data:`TDE_IPID`, :data:`TDE_IPIDESMC`), the six input
+arrays (n,) of ``JointController.step``, the gains ``G`` (8, n) (rows :data:`G_ROWS`,
+unused rows ignored), the sample period ``dt`` [s], the law's memory ``mem`` (rows of
+:func:`memory_rows`) and ``meta`` (5,) (:data:`META`), and ``u`` (n,), which receives the
+torque [N·m].
 
-Each returns the applied torque (n,) [N·m] as a new array, or an empty array, with no
-state changed, when an input (``ddy`` only where the law uses it) has the wrong shape or is
-not finite, or the torque is not finite: the caller then runs the numpy law, which raises
-the error.
+Units: SI (rad, s, N·m); α in rad/(s²·N·m).
 """
 
 from __future__ import annotations
@@ -28,10 +22,33 @@ from numpy.typing import NDArray
 
 from controller._jit import njit
 
-__all__ = ["G_ROWS", "pid_step", "tde_ipid_step", "tde_ipidesmc_step"]
+__all__ = ["G_ROWS", "META", "PID", "TDE_IPID", "TDE_IPIDESMC", "law_step", "memory_rows"]
+
+PID, TDE_IPID, TDE_IPIDESMC = 0, 1, 2
+"""Law identifiers of :func:`law_step`."""
 
 G_ROWS = ("Kp", "Ki", "Kd", "tau_max", "alpha", "c", "K", "delta")
 """Rows of the gain matrix ``G``."""
+
+META = ("oldest_acc", "oldest_tau", "filled", "has_dy_last", "estimate_ddy")
+"""Entries of ``meta`` (int64): the delay line's oldest acceleration and torque slots, 1 once
+the line is filled, 1 once a velocity is remembered, 1 when the acceleration is the
+backward difference of the velocity (``estimate_ddy``)."""
+
+
+def memory_rows(eps_steps: int) -> dict[str, slice]:
+    """Rows of the memory ``mem`` (2·m + 5, n) for a delay of ``m = eps_steps`` periods.
+
+    ``acc``/``tau``: the ring buffers of the last m accelerations [rad/s²] and applied
+    torques [N·m] (Eq. 23); ``dy_last`` [rad/s]; ``F_hat`` [rad/s²] and ``acc_now``
+    [rad/s²], the last estimate and acceleration; ``integral`` [rad·s]; ``s`` [rad/s], the
+    sliding variable (TDE-iPIDESMC).
+    """
+    m = int(eps_steps)
+    rows = {"acc": slice(0, m), "tau": slice(m, 2 * m)}
+    for i, name in enumerate(("dy_last", "F_hat", "acc_now", "integral", "s")):
+        rows[name] = slice(2 * m + i, 2 * m + i + 1)
+    return rows
 
 
 @njit
@@ -39,7 +56,7 @@ def _inputs_ok(n: int, y: NDArray[np.float64], dy: NDArray[np.float64],
                ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
                dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64],
                uses_ddy: bool) -> bool:
-    """Shapes (n,) and finiteness as ``LawBase._check`` requires them."""
+    """Shapes (n,) and finiteness (``ddy`` only where the law reads it)."""
     for a in (y, dy, ddy, y_ref, dy_ref, ddy_ref):
         if a.shape[0] != n:
             return False
@@ -53,179 +70,114 @@ def _inputs_ok(n: int, y: NDArray[np.float64], dy: NDArray[np.float64],
 
 
 @njit
-def _max(a: float, b: float) -> float:
-    """``np.maximum`` of two floats (NaN-propagating)."""
-    if math.isnan(a) or math.isnan(b):
+def _sat(x: float, lim: float) -> float:
+    """``x`` clipped to ±``lim`` (NaN-propagating)."""
+    if math.isnan(x):
         return math.nan
-    return a if a >= b else b  # noqa: FURB136 - explicit: the kernels spell every comparison
+    x = x if x >= -lim else -lim  # noqa: FURB136 - explicit: NaN handled above
+    return x if x <= lim else lim  # noqa: FURB136
 
 
 @njit
-def _min(a: float, b: float) -> float:
-    """``np.minimum`` of two floats (NaN-propagating)."""
-    if math.isnan(a) or math.isnan(b):
-        return math.nan
-    return a if a <= b else b  # noqa: FURB136 - explicit: the kernels spell every comparison
+def _unsat(law: int, G: NDArray[np.float64], j: int, e: float, de: float, F: float,
+           ddy_ref: float, integral: float, u_sw: float) -> float:
+    """Unsaturated torque of joint ``j`` [N·m] for the error integral ``integral``.
+
+    PID: :math:`K_p e + K_D \\dot e + K_I \\int e`; TDE-iPID, Eq. (24):
+    :math:`(-\\hat F + \\ddot y_d + K_p e + K_D \\dot e + K_I \\int e)/\\alpha`;
+    TDE-iPIDESMC, Eq. (26) with (31), (34): :math:`-(\\hat F - \\ddot y_d - u_{PID})/\\alpha
+    + ((c \\dot e - u_{PID})/\\alpha + u_{sw})`.
+    """
+    if law == TDE_IPID:
+        return (-F + ddy_ref + G[0, j] * e + G[2, j] * de + G[1, j] * integral) / G[4, j]
+    u_pid = G[0, j] * e + G[2, j] * de + G[1, j] * integral
+    if law == PID:
+        return u_pid
+    a = G[4, j]
+    return -(F - ddy_ref - u_pid) / a + ((G[5, j] * de - u_pid) / a + u_sw)
 
 
 @njit
-def _wind(u_old: float, u_new: float, tau_max: float) -> bool:
-    """Conditional integration of ``LawBase._update_integral``: keep the old integral."""
-    return abs(u_new) > tau_max and (u_new - u_old) * u_new > 0.0
+def law_step(law: int, y: NDArray[np.float64], dy: NDArray[np.float64],
+             ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
+             dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64],
+             G: NDArray[np.float64], dt: float, mem: NDArray[np.float64],
+             meta: NDArray[np.int64], u: NDArray[np.float64]) -> int:
+    """One sample of a law: torque into ``u`` (n,) [N·m], memory updated in place.
 
+    Returns 0; -1 when an input has the wrong length or is not finite; ``j + 1`` when the
+    torque of joint ``j`` is not finite (``u[j]`` holds it). The memory is unchanged unless
+    0 is returned.
 
-@njit
-def pid_step(y: NDArray[np.float64], dy: NDArray[np.float64], ddy: NDArray[np.float64],
-             y_ref: NDArray[np.float64], dy_ref: NDArray[np.float64],
-             ddy_ref: NDArray[np.float64], G: NDArray[np.float64], dt: float,
-             integral: NDArray[np.float64]) -> NDArray[np.float64]:
-    """One sample of :class:`~controller.PIDController` (see the module docstring)."""
-    n = integral.shape[0]
-    if not _inputs_ok(n, y, dy, ddy, y_ref, dy_ref, ddy_ref, False):
-        return np.empty(0)
-    u = np.empty(n)
+    The integral uses conditional integration (anti-windup): on a joint whose unsaturated
+    torque with the advanced integral exceeds ``tau_max``, the integral keeps its old value
+    when the advance moved the torque further towards that limit. The TDE laws take
+    F̂ = ÿ(t-ε) - α u(t-ε) (Eq. 23) from the oldest entries of the delay line and then
+    store this sample's acceleration and the *applied* (saturated) torque.
+    """
+    n = u.shape[0]
+    tde = law != PID
+    est = meta[4] != 0
+    if not _inputs_ok(n, y, dy, ddy, y_ref, dy_ref, ddy_ref, tde and not est):
+        return -1
+    m = (mem.shape[0] - 5) // 2
+    r_dy, r_F, r_acc, r_int, r_s = 2 * m, 2 * m + 1, 2 * m + 2, 2 * m + 3, 2 * m + 4
+    acc = np.zeros(n)
+    F = np.zeros(n)
+    slot = 0
+    if tde:
+        for j in range(n):
+            if not est:
+                acc[j] = ddy[j]
+            elif meta[3] != 0:  # backward difference of the velocity (0 at the first sample)
+                acc[j] = (dy[j] - mem[r_dy, j]) / dt
+        if meta[2] == 0:  # first sample: the line is filled with it
+            slot = -1
+        else:
+            slot = meta[0]
+        for j in range(n):
+            if meta[2] == 0 or m == 1:
+                a_old, tau_old = acc[j], 0.0 if meta[2] == 0 else mem[m + meta[1], j]
+            else:
+                a_old, tau_old = mem[(meta[0] + 1) % m, j], mem[m + meta[1], j]
+            F[j] = a_old - G[4, j] * tau_old
     new_i = np.empty(n)
+    s_new = np.zeros(n)
     for j in range(n):
         e = y_ref[j] - y[j]
         de = dy_ref[j] - dy[j]
-        pd = G[0, j] * e + G[2, j] * de
-        old = integral[j]
+        u_sw = 0.0
+        if law == TDE_IPIDESMC:
+            s_new[j] = G[5, j] * e + de  # Eq. (29)
+            u_sw = G[6, j] * _sat(s_new[j] / G[7, j], 1.0) / G[4, j]  # Eq. (33), (39)
+        old = mem[r_int, j]
         new = old + e * dt
-        u_old = pd + G[1, j] * old
-        u_new = pd + G[1, j] * new
+        u_old = _unsat(law, G, j, e, de, F[j], ddy_ref[j], old, u_sw)
+        u_new = _unsat(law, G, j, e, de, F[j], ddy_ref[j], new, u_sw)
         tm = G[3, j]
-        if _wind(u_old, u_new, tm):
+        if abs(u_new) > tm and (u_new - u_old) * u_new > 0.0:  # winds up: keep the old
             new_i[j], v = old, u_old
         else:
             new_i[j], v = new, u_new
-        u[j] = _min(_max(v, -tm), tm)
+        u[j] = _sat(v, tm)
         if not math.isfinite(u[j]):
-            return np.empty(0)
-    integral[:] = new_i
-    return u
-
-
-@njit
-def _delay_line(ddy: NDArray[np.float64], acc_line: NDArray[np.float64],
-                tau_line: NDArray[np.float64], meta: NDArray[np.int64],
-                alpha: NDArray[np.float64], F_hat: NDArray[np.float64]) -> int:
-    """F̂ = ÿ(t-ε) - α u(t-ε) (Eq. 23) into ``F_hat`` with the oldest entries after taking
-    ``ddy``; the line itself is updated by :func:`_commit`. Returns the acceleration slot."""
-    m = acc_line.shape[0]
-    if meta[2] == 0:
-        slot = -1  # fill
-        head_a = meta[0]
-    else:
-        slot = meta[0]
-        head_a = (meta[0] + 1) % m
-    for j in range(F_hat.shape[0]):
-        a_old = ddy[j] if (meta[2] == 0 or m == 1) else acc_line[head_a, j]
-        tau_old = 0.0 if meta[2] == 0 else tau_line[meta[1], j]
-        F_hat[j] = a_old - alpha[j] * tau_old
-    return slot
-
-
-@njit
-def _commit(ddy: NDArray[np.float64], u: NDArray[np.float64], acc: NDArray[np.float64],
-            acc_line: NDArray[np.float64], tau_line: NDArray[np.float64],
-            meta: NDArray[np.int64], slot: int) -> None:
-    """Take the sample into the delay line (``TimeDelayEstimator.estimate`` + ``record``)."""
-    m = acc_line.shape[0]
-    acc[:] = ddy
-    if slot < 0:
-        for i in range(m):
-            acc_line[i] = ddy
-            tau_line[i] = 0.0
-        meta[2] = 1
-    else:
-        acc_line[slot] = ddy
-        meta[0] = (slot + 1) % m
-    tau_line[meta[1]] = u
-    meta[1] = (meta[1] + 1) % m
-
-
-@njit
-def tde_ipid_step(y: NDArray[np.float64], dy: NDArray[np.float64], ddy: NDArray[np.float64],
-                  y_ref: NDArray[np.float64], dy_ref: NDArray[np.float64],
-                  ddy_ref: NDArray[np.float64], G: NDArray[np.float64], dt: float,
-                  integral: NDArray[np.float64], acc_line: NDArray[np.float64],
-                  tau_line: NDArray[np.float64], meta: NDArray[np.int64],
-                  F_hat: NDArray[np.float64], acc: NDArray[np.float64]
-                  ) -> NDArray[np.float64]:
-    """One sample of :class:`~controller.TDEiPIDController`, Eq. (24)."""
-    n = integral.shape[0]
-    if not _inputs_ok(n, y, dy, ddy, y_ref, dy_ref, ddy_ref, True):
-        return np.empty(0)
-    F = np.empty(n)
-    slot = _delay_line(ddy, acc_line, tau_line, meta, G[4], F)
-    u = np.empty(n)
-    new_i = np.empty(n)
-    for j in range(n):
-        e = y_ref[j] - y[j]
-        de = dy_ref[j] - dy[j]
-        a = G[4, j]
-        base = -F[j] + ddy_ref[j] + G[0, j] * e + G[2, j] * de
-        old = integral[j]
-        new = old + e * dt
-        u_old = (base + G[1, j] * old) / a
-        u_new = (base + G[1, j] * new) / a
-        tm = G[3, j]
-        if _wind(u_old, u_new, tm):
-            new_i[j], v = old, u_old
+            return j + 1
+    mem[r_int] = new_i
+    if tde:
+        mem[r_F] = F
+        mem[r_acc] = acc
+        if law == TDE_IPIDESMC:
+            mem[r_s] = s_new
+        if slot < 0:
+            for i in range(m):
+                mem[i] = acc
+                mem[m + i] = 0.0
+            meta[2] = 1
         else:
-            new_i[j], v = new, u_new
-        u[j] = _min(_max(v, -tm), tm)
-        if not math.isfinite(u[j]):
-            return np.empty(0)
-    integral[:] = new_i
-    F_hat[:] = F
-    _commit(ddy, u, acc, acc_line, tau_line, meta, slot)
-    return u
-
-
-@njit
-def tde_ipidesmc_step(y: NDArray[np.float64], dy: NDArray[np.float64],
-                      ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
-                      dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64],
-                      G: NDArray[np.float64], dt: float, integral: NDArray[np.float64],
-                      acc_line: NDArray[np.float64], tau_line: NDArray[np.float64],
-                      meta: NDArray[np.int64], F_hat: NDArray[np.float64],
-                      acc: NDArray[np.float64], s_out: NDArray[np.float64]
-                      ) -> NDArray[np.float64]:
-    """One sample of :class:`~controller.TDEiPIDESMCController`, Eq. (26), (29), (31),
-    (33)-(34), (39); the sliding variable into ``s_out`` [rad/s]."""
-    n = integral.shape[0]
-    if not _inputs_ok(n, y, dy, ddy, y_ref, dy_ref, ddy_ref, True):
-        return np.empty(0)
-    F = np.empty(n)
-    slot = _delay_line(ddy, acc_line, tau_line, meta, G[4], F)
-    u = np.empty(n)
-    new_i = np.empty(n)
-    s_new = np.empty(n)
-    for j in range(n):
-        e = y_ref[j] - y[j]
-        de = dy_ref[j] - dy[j]
-        a, c = G[4, j], G[5, j]
-        s = c * e + de  # Eq. (29)
-        s_new[j] = s
-        u_sw = G[6, j] * _min(_max(s / G[7, j], -1.0), 1.0) / a  # Eq. (33), (39)
-        pd = G[0, j] * e + G[2, j] * de
-        old = integral[j]
-        new = old + e * dt
-        u_pid = pd + G[1, j] * old
-        u_old = -(F[j] - ddy_ref[j] - u_pid) / a + ((c * de - u_pid) / a + u_sw)
-        u_pid = pd + G[1, j] * new
-        u_new = -(F[j] - ddy_ref[j] - u_pid) / a + ((c * de - u_pid) / a + u_sw)
-        tm = G[3, j]
-        if _wind(u_old, u_new, tm):
-            new_i[j], v = old, u_old
-        else:
-            new_i[j], v = new, u_new
-        u[j] = _min(_max(v, -tm), tm)
-        if not math.isfinite(u[j]):
-            return np.empty(0)
-    integral[:] = new_i
-    F_hat[:] = F
-    s_out[:] = s_new
-    _commit(ddy, u, acc, acc_line, tau_line, meta, slot)
-    return u
+            mem[slot] = acc
+            meta[0] = (slot + 1) % m
+        mem[m + meta[1]] = u
+        meta[1] = (meta[1] + 1) % m
+        mem[r_dy] = dy
+        meta[3] = 1
+    return 0

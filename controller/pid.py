@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from controller._base import Inputs, LawBase
-from controller._law_kernels import pid_step
+from controller._base import LawBase
+from controller._law_kernels import PID
 from controller.config import PIDConfig
 
 __all__ = ["PIDController"]
@@ -30,8 +30,7 @@ class PIDController(LawBase):
         Gains in torque units (``Kp`` [N·m/rad], ``Ki`` [N·m/(rad·s)], ``Kd`` [N·m·s/rad]).
     """
 
-    _uses_ddy = False
-    _compiled = True
+    _law_id = PID
 
     def __init__(self, config: PIDConfig) -> None:
         self._Kp = np.asarray(config.Kp, dtype=float)
@@ -43,15 +42,3 @@ class PIDController(LawBase):
     def gains(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Current torque gains ``(Kp, Ki, Kd)`` [N·m/rad, N·m/(rad·s), N·m·s/rad] (copies)."""
         return self._Kp.copy(), self._Ki.copy(), self._Kd.copy()
-
-    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
-                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
-                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
-                     ) -> NDArray[np.float64]:
-        return pid_step(y, dy, ddy, y_ref, dy_ref, ddy_ref, self._G, self.dt, self._integral)
-
-    def _law(self, inp: Inputs) -> NDArray[np.float64]:
-        e, de = inp.e, inp.de
-        pd = self._Kp * e + self._Kd * de
-        u_unsat = self._update_integral(e, lambda integral: pd + self._Ki * integral)
-        return self._saturate(u_unsat)

@@ -9,10 +9,12 @@ applied at sample ``k - m``, and ``ÿ(t - ε)`` the acceleration that torque pro
 the acceleration reported at the next sample ``k - m + 1`` (a plant like DART reports at
 ``t_k`` the acceleration of the step just taken). For ``m = 1`` this pairs the current
 ``ddy`` with the previous torque, which is classic time-delay control (Hsia & Gao 1990).
-
 Before ``m`` samples exist, the missing torques count as 0 and the missing accelerations
 as the first one. With ``estimate_ddy`` the acceleration is the backward difference
 ``(dy_k - dy_{k-1})/dt`` (0 at the first sample).
+
+The delay line is part of the law's memory and is advanced by the compiled law
+(:func:`controller._law_kernels.law_step`); :class:`TDELawBase` holds it.
 """
 
 from __future__ import annotations
@@ -20,77 +22,36 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["TimeDelayEstimator"]
+from controller._base import LawBase
+from controller.config import TDEiPIDConfig
+
+__all__ = ["TDELawBase"]
 
 
-class TimeDelayEstimator:
-    """Delay line of accelerations and applied torques giving F̂, Eq. (23).
+class TDELawBase(LawBase):
+    """Base of :class:`~controller.TDEiPIDController` and
+    :class:`~controller.TDEiPIDESMCController`.
 
-    Parameters
-    ----------
-    alpha : (n,) array_like [rad/(s²·N·m)]
-        Ultra-local model gain α.
-    eps_steps : int
-        Delay ε in periods (>= 1).
-    dt : float
-        Sample period [s].
-    estimate_ddy : bool
-        Use backward differences of the velocity instead of the measured acceleration.
+    Holds the iPID error gains (``Kp`` [1/s²], ``Ki`` [1/s³], ``Kd`` [1/s]), α
+    [rad/(s²·N·m)] and the delay line of F̂ = ÿ(t−ε) − α u(t−ε) (Eq. 23, fed the applied
+    torque).
     """
 
-    def __init__(self, alpha: NDArray[np.float64], eps_steps: int, dt: float,
-                 estimate_ddy: bool) -> None:
-        self.alpha = np.asarray(alpha, dtype=float)
-        self.eps_steps = int(eps_steps)
-        self.dt = float(dt)
-        self.estimate_ddy = bool(estimate_ddy)
-        self.reset()
+    def __init__(self, config: TDEiPIDConfig) -> None:
+        self._Kp = np.asarray(config.Kp, dtype=float)
+        self._Ki = np.asarray(config.Ki, dtype=float)
+        self._Kd = np.asarray(config.Kd, dtype=float)
+        self._alpha = np.asarray(config.alpha, dtype=float)
+        self._eps_steps = int(config.eps_steps)
+        self._estimate_ddy = bool(config.estimate_ddy)
+        super().__init__(config)
 
-    def reset(self) -> None:
-        """Empty the delay line."""
-        m, n = self.eps_steps, self.alpha.shape[0] if self.alpha.ndim else 1
-        # ring buffers of the last m accelerations / applied torques; meta = [index of the
-        # oldest acceleration, index of the oldest torque, 1 once filled] (shared with the
-        # compiled laws, controller._law_kernels)
-        self.acc_line = np.zeros((m, n))
-        self.tau_line = np.zeros((m, n))
-        self.meta = np.zeros(3, dtype=np.int64)
-        self._dy_last: NDArray[np.float64] | None = None
-        self.F_hat: NDArray[np.float64] = np.zeros(self.alpha.shape)
-        self.acc: NDArray[np.float64] = np.zeros(self.alpha.shape)
+    @property
+    def F_hat(self) -> NDArray[np.float64]:
+        """Last time-delay estimate F̂ [rad/s²] (a copy)."""
+        return self._memory("F_hat").copy()
 
-    def estimate(self, ddy: NDArray[np.float64], dy: NDArray[np.float64]
-                 ) -> NDArray[np.float64]:
-        """Take this sample's acceleration and return F̂ [rad/s²].
-
-        Parameters
-        ----------
-        ddy : (n,) ndarray [rad/s²]
-            Measured acceleration (ignored when ``estimate_ddy``).
-        dy : (n,) ndarray [rad/s]
-            Measured velocity.
-        """
-        if self.estimate_ddy:
-            acc = (np.zeros_like(dy) if self._dy_last is None
-                   else (dy - self._dy_last) / self.dt)
-            self._dy_last = dy.copy()
-        else:
-            acc = ddy.copy()
-        meta = self.meta
-        if not meta[2]:  # first sample: fill the line
-            self.acc_line[:] = acc
-            self.tau_line[:] = 0.0
-            meta[2] = 1
-        else:  # overwrite the oldest
-            self.acc_line[meta[0]] = acc
-            meta[0] = (meta[0] + 1) % self.eps_steps
-        # oldest entries: a_{k-m+1} and u_{k-m}
-        self.acc = acc
-        self.F_hat = self.acc_line[meta[0]] - self.alpha * self.tau_line[meta[1]]
-        return self.F_hat
-
-    def record(self, u_applied: NDArray[np.float64]) -> None:
-        """Store the torque actually applied at this sample [N·m] (after saturation)."""
-        meta = self.meta
-        self.tau_line[meta[1]] = u_applied
-        meta[1] = (meta[1] + 1) % self.eps_steps
+    @property
+    def alpha(self) -> NDArray[np.float64]:
+        """Current α per joint [rad/(s²·N·m)] (a copy)."""
+        return self._alpha.copy()

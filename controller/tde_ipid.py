@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
-from numpy.typing import NDArray
-
-from controller._base import Inputs
-from controller._law_kernels import tde_ipid_step
-from controller.tde_law import TDELawBase
+from controller._law_kernels import TDE_IPID
+from controller.tde import TDELawBase
 
 __all__ = ["TDEiPIDController"]
 
@@ -32,22 +28,4 @@ class TDEiPIDController(TDELawBase):
         Error-dynamics gains (``Kp`` [1/s²], ``Ki`` [1/s³], ``Kd`` [1/s]) and α.
     """
 
-    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
-                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
-                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
-                     ) -> NDArray[np.float64]:
-        d = self._tde
-        return tde_ipid_step(y, dy, ddy, y_ref, dy_ref, ddy_ref, self._G, self.dt,
-                             self._integral, d.acc_line, d.tau_line, d.meta, d.F_hat, d.acc)
-
-    def _law(self, inp: Inputs) -> NDArray[np.float64]:
-        e, de = inp.e, inp.de
-        F_hat = self._tde.estimate(inp.ddy, inp.dy)
-        base = -F_hat + inp.ddy_ref + self._Kp * e + self._Kd * de  # [rad/s²]
-
-        def torque(integral: NDArray[np.float64]) -> NDArray[np.float64]:
-            return (base + self._Ki * integral) / self._alpha
-
-        u = self._saturate(self._update_integral(e, torque))
-        self._tde.record(u)
-        return u
+    _law_id = TDE_IPID

@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from controller._base import Inputs
-from controller._law_kernels import tde_ipidesmc_step
+from controller._law_kernels import TDE_IPIDESMC
 from controller.config import TDEiPIDESMCConfig
-from controller.tde_law import TDELawBase
+from controller.tde import TDELawBase
 
 __all__ = ["TDEiPIDESMCController", "sat"]
 
@@ -54,41 +53,15 @@ class TDEiPIDESMCController(TDELawBase):
     config : TDEiPIDESMCConfig
     """
 
+    _law_id = TDE_IPIDESMC
+
     def __init__(self, config: TDEiPIDESMCConfig) -> None:
         self._c = np.asarray(config.c, dtype=float)
         self._K = np.asarray(config.K, dtype=float)
         self._delta = np.asarray(config.delta, dtype=float)
-        self.s: NDArray[np.float64] = np.zeros(config.n_joints)
         super().__init__(config)
 
-    def _reset_law(self) -> None:
-        super()._reset_law()
-        self.s = np.zeros(self.n_joints)
-
-    def _kernel_step(self, y: NDArray[np.float64], dy: NDArray[np.float64],
-                     ddy: NDArray[np.float64], y_ref: NDArray[np.float64],
-                     dy_ref: NDArray[np.float64], ddy_ref: NDArray[np.float64]
-                     ) -> NDArray[np.float64]:
-        d = self._tde
-        return tde_ipidesmc_step(y, dy, ddy, y_ref, dy_ref, ddy_ref, self._G, self.dt,
-                                 self._integral, d.acc_line, d.tau_line, d.meta, d.F_hat,
-                                 d.acc, self.s)
-
-    def _law(self, inp: Inputs) -> NDArray[np.float64]:
-        e, de = inp.e, inp.de
-        a = self._alpha
-        F_hat = self._tde.estimate(inp.ddy, inp.dy)
-        s = self._c * e + de  # Eq. (29) [rad/s]
-        u_sw = self._K * sat(s, self._delta) / a  # Eq. (33) with (39) [N·m]
-        pd = self._Kp * e + self._Kd * de  # [rad/s²]
-
-        def torque(integral: NDArray[np.float64]) -> NDArray[np.float64]:
-            u_pid = pd + self._Ki * integral  # [rad/s²]
-            u_tde = -(F_hat - inp.ddy_ref - u_pid) / a  # first term of Eq. (26)
-            u_eq = (self._c * de - u_pid) / a  # Eq. (31)
-            return u_tde + (u_eq + u_sw)  # Eq. (26) with (34)
-
-        u = self._saturate(self._update_integral(e, torque))
-        self.s = s
-        self._tde.record(u)
-        return u
+    @property
+    def s(self) -> NDArray[np.float64]:
+        """Sliding variable s = c e + ė of the last sample, Eq. (29) [rad/s] (a copy)."""
+        return self._memory("s").copy()
