@@ -95,12 +95,12 @@ class LawBase:
     @property
     def integral(self) -> NDArray[np.float64]:
         """Current error integral ∫e dt per joint [rad·s] (a copy)."""
-        return self._mem[self._rows["integral"]][0].copy()
+        return self._mem[self._rows["integral"]].copy()
 
     # ------------------------------------------------------------------ helpers
     def _memory(self, row: str) -> NDArray[np.float64]:
         """A view of one row of the law's memory (:func:`~controller._law_kernels.memory_rows`)."""
-        return self._mem[self._rows[row]][0]
+        return self._mem[self._rows[row]]
 
     def _raise_bad_input(self, t: float, x: tuple[NDArray[np.float64], ...]) -> None:
         """Raise the :class:`ControllerError` naming the first bad input and joint."""

@@ -36,8 +36,9 @@ the line is filled, 1 once a velocity is remembered, 1 when the acceleration is 
 backward difference of the velocity (``estimate_ddy``)."""
 
 
-def memory_rows(eps_steps: int) -> dict[str, slice]:
-    """Rows of the memory ``mem`` (2·m + 5, n) for a delay of ``m = eps_steps`` periods.
+def memory_rows(eps_steps: int) -> dict[str, int]:
+    """First row of each part of the memory ``mem`` (2·m + 5, n) for a delay of
+    ``m = eps_steps`` periods.
 
     ``acc``/``tau``: the ring buffers of the last m accelerations [rad/s²] and applied
     torques [N·m] (Eq. 23); ``dy_last`` [rad/s]; ``F_hat`` [rad/s²] and ``acc_now``
@@ -45,9 +46,9 @@ def memory_rows(eps_steps: int) -> dict[str, slice]:
     sliding variable (TDE-iPIDESMC).
     """
     m = int(eps_steps)
-    rows = {"acc": slice(0, m), "tau": slice(m, 2 * m)}
+    rows = {"acc": 0, "tau": m}
     for i, name in enumerate(("dy_last", "F_hat", "acc_now", "integral", "s")):
-        rows[name] = slice(2 * m + i, 2 * m + i + 1)
+        rows[name] = 2 * m + i
     return rows
 
 
