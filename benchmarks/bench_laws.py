@@ -1,8 +1,10 @@
-"""Benchmark of the compiled per-step kernels against their numpy references (one run).
+"""Benchmark of the compiled per-step kernels against the numpy oracles of ``tests/`` (one run).
 
-- one 10-joint step of each control law (``step``, compiled, vs ``step_numpy``) on random
-  inputs that sometimes saturate, TDE laws with the walking tuning;
-- one stabiliser step (``Stabilizer.step`` vs ``step_numpy``) replaying measurements around
+- one 10-joint step of each control law (``step``, compiled, vs the numpy equations of
+  ``tests/controller/reference_laws.py``) on random inputs that sometimes saturate, TDE
+  laws with the walking tuning;
+- one stabiliser step (``Stabilizer.step`` vs the numpy oracle of
+  ``tests/controller/stabilizer/reference_stabilizer.py``) replaying measurements around
   the default walking reference.
 
 Printed: µs per call, fastest of ``--rounds`` blocks, wall-clock | this thread's CPU time,
@@ -15,10 +17,12 @@ Run: ``python benchmarks/bench_laws.py [--rounds 5] [--n 2000]``.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from collections.abc import Callable
 
 import numpy as np
+from _results import REPO
 
 
 def _best(fn: Callable[[], None], rounds: int, n: int) -> tuple[float, float]:
@@ -38,12 +42,16 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=2000, help="calls per timed block")
     a = ap.parse_args()
     t0 = time.perf_counter()
-    from controller.factory import make_controller
+    from controller.factory import KINDS, make_config, make_controller
     from controller.gait.planner import plan_gait
     from controller.stabilizer.config import StabilizerConfig
     from controller.stabilizer.reference import walking_reference
     from controller.stabilizer.stabilizer import Stabilizer
     from plant_fmu.params import ExoParams
+
+    sys.path.insert(0, str(REPO))  # the numpy oracles live in tests/
+    from tests.controller.reference_laws import ReferenceLaw
+    from tests.controller.stabilizer.reference_stabilizer import ReferenceStabilizer
 
     params = ExoParams()
     ref = walking_reference(plan_gait(None, params), params, StabilizerConfig())
@@ -51,7 +59,7 @@ def main() -> None:
     t1 = time.perf_counter()
     Stabilizer(ref, params, StabilizerConfig(), 1e-3).step(0, ref.q[0], np.zeros(3),
                                                            (1.0, 1.0), (z[:2], z[:2]))
-    for law in ("pid", "tde-ipid", "tde-ipidesmc"):
+    for law in KINDS:
         make_controller(law, dt=1e-3).step(0.0, z, z, z, z, z, z)
     print(f"imports + planning {t1 - t0:.1f} s; first kernel calls (cache load or compile) "
           f"{time.perf_counter() - t1:.1f} s")
@@ -60,7 +68,7 @@ def main() -> None:
     scale = np.array([[0.05], [1.0], [50.0], [0.05], [1.0], [50.0]])
     X = rng.standard_normal((n, 6, 10)) * scale
     print(f"µs per call, fastest of {a.rounds} blocks of {n}: wall | CPU")
-    for law in ("pid", "tde-ipid", "tde-ipidesmc"):
+    for law in KINDS:
         c = make_controller(law, dt=1e-3, params=params)
         rows = [list(x) for x in X]
 
@@ -70,8 +78,9 @@ def main() -> None:
                 step(k * 1e-3, *r)
 
         fw, fc = _best(lambda c=c, run=run: run(c.step), a.rounds, n)
-        nw, nc = _best(lambda c=c, run=run: run(c.step_numpy), a.rounds, n)
-        print(f"{law:14s} step {fw:6.1f} | {fc:6.1f}   step_numpy {nw:6.1f} | {nc:6.1f}   "
+        oracle = ReferenceLaw(make_config(law, dt=1e-3, params=params))
+        nw, nc = _best(lambda o=oracle, rows=rows: [o.step(*r) for r in rows], a.rounds, n)
+        print(f"{law:14s} step {fw:6.1f} | {fc:6.1f}   numpy {nw:6.1f} | {nc:6.1f}   "
               f"speed-up {nc / fc:5.1f}x (target: compiled <= 5 µs)")
     st = Stabilizer(ref, params, StabilizerConfig(), 1e-3)
     k0 = 1500
@@ -80,14 +89,16 @@ def main() -> None:
              (ref.plan.ankle_right[k, :2].copy(), ref.plan.ankle_left[k, :2].copy()))
             for k in range(k0, k0 + n)]
 
-    def run_stab(step: Callable[..., object]) -> None:
-        st.reset()
-        for m in meas:
-            step(*m)
+    slow = ReferenceStabilizer(ref, params, StabilizerConfig(), 1e-3)
 
-    fw, fc = _best(lambda: run_stab(st.step), a.rounds, n)
-    nw, nc = _best(lambda: run_stab(st.step_numpy), a.rounds, n)
-    print(f"{'stabiliser':14s} step {fw:6.1f} | {fc:6.1f}   step_numpy {nw:6.1f} | {nc:6.1f}   "
+    def run_stab(stab: Stabilizer | ReferenceStabilizer) -> None:
+        stab.reset()
+        for m in meas:
+            stab.step(*m)
+
+    fw, fc = _best(lambda: run_stab(st), a.rounds, n)
+    nw, nc = _best(lambda: run_stab(slow), a.rounds, n)
+    print(f"{'stabiliser':14s} step {fw:6.1f} | {fc:6.1f}   numpy {nw:6.1f} | {nc:6.1f}   "
           f"speed-up {nc / fc:5.1f}x")
 
 

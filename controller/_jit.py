@@ -1,7 +1,8 @@
 """numba helpers of the compiled kernels (private): ``njit`` with a disk cache, and ``fma``.
 
-The kernels reproduce numpy's arithmetic operation by operation, so that the compiled path
-gives the same numbers as the numpy reference it replaces (a walk is chaotic: a difference
+The kernels are the controller's only implementation of its laws and stabiliser. They were
+written from numpy forms (now the test oracles in ``tests/``) operation by operation, so
+that they give the same numbers (a walk is chaotic: a difference
 of one unit in the last place of the CoM estimate changes the joint angles by ~0.1 rad after
 12 s). Elementwise numpy arithmetic is IEEE arithmetic, the same in numba (no ``fastmath``,
 so LLVM fuses no multiply-add by itself). The products that numpy hands to OpenBLAS are
@@ -15,10 +16,11 @@ accumulate with fused multiply-adds in an order fixed per routine. :func:`fma` (
 - ``np.einsum("nij,nj->ni")`` over 3 entries (numpy's SSE2 loop, two lanes):
   ``0 + ((0 + p_0 + p_2) + (0 + p_1 + 0))``.
 
-Where numpy runs the Haswell kernels, kernel and reference agree bit for bit. Under another
-kernel (SkylakeX …) or with numba compiling for another CPU they differ in the last bits;
-``tests/controller/test_kernels.py`` checks every kernel against its numpy reference to
-1e-12 per step, which holds on any CPU.
+Where numpy runs the Haswell kernels, a kernel and its numpy oracle (kept in ``tests/``)
+agree bit for bit. Under another kernel (SkylakeX …) or with numba compiling for another
+CPU they differ in the last bits; ``tests/controller/stabilizer/test_kernels.py`` and
+``tests/controller/test_law_kernel.py`` check every kernel against its oracle to 1e-12 per
+step, which holds on any CPU.
 """
 
 from __future__ import annotations

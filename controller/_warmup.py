@@ -15,19 +15,18 @@ __all__ = ["warm_up"]
 
 def warm_up() -> None:
     """Call each compiled kernel once (results discarded)."""
-    from controller.factory import make_controller
+    from controller.factory import KINDS, make_controller
     from controller.stabilizer import _kernels as K
     from controller.stabilizer.estimator import ComEstimator
     from plant_fmu.params import ExoParams
 
     z = np.zeros(10)
-    for law in ("pid", "tde-ipid", "tde-ipidesmc"):
+    for law in KINDS:
         make_controller(law, dt=1e-3).step(0.0, z, z, z, z, z, z)
     z3 = np.zeros(3)
     ComEstimator(ExoParams()).estimate(z, z3, (z3, z3.copy()), (1.0, 1.0))
     K.reanchor_ik(z3, np.zeros(2), z3, z3, z3, np.zeros((2, 2)), np.zeros((2, 3)), 0.4, 0.4, z,
                   0.2, np.zeros(10))
-    cf = np.ones(K.C_WIDTH)
-    K.stabilizer_step(0, z, z3, 1.0, 1.0, np.zeros(2), np.zeros(2), np.zeros((1, K.T_WIDTH)),
-                      cf, np.zeros(K.I_WIDTH, dtype=np.int64), np.zeros(K.S_WIDTH),
-                      np.zeros((15, 4, 4)), np.zeros(K.O_WIDTH))
+    K.stabilizer_step(0, z, z3, 1.0, 1.0, np.zeros(2), np.zeros(2), np.zeros((1, K.TAB.width)),
+                      np.ones(K.CONST.width), np.zeros(K.ICONST.width, dtype=np.int64),
+                      np.zeros(K.STATE.width), np.zeros((15, 4, 4)), np.zeros(K.OUT.width))

@@ -93,7 +93,8 @@ class ExoController:
         s = self.stabilizer
         shared = {"reference": self.reference, "plan": self.plan, "params": p,
                   "stabilizer_config": settings.stabilizer, "law_config": self.law.config,
-                  "q_ik": s._q_ik, "ankle_right": s._ankles[0], "ankle_left": s._ankles[1]}
+                  "stabilizer_table": s.table, "stabilizer_constants": s.constants[0],
+                  "stabilizer_int_constants": s.constants[1]}
         self._shared_by_name: dict[str, object] = shared
         self._shared_ids = {id(v): k for k, v in shared.items()}
         self.q_ref = np.array(self.reference.q[0], dtype=float)

@@ -1,18 +1,19 @@
 """Compiled kernels of the stabiliser: CoM estimate, re-anchoring IK, the whole step (private).
 
-Each kernel is the scalar form of a numpy reference kept in the code, written operation by
-operation so that it gives the same numbers (bit for bit where numpy runs OpenBLAS's
-Haswell kernels, to 1e-12 per step elsewhere: :mod:`controller._jit`):
+These are the stabiliser's only implementation (:class:`controller.stabilizer.Stabilizer`
+packs their arguments). Each was written from a numpy form, now the test oracle
+``tests/controller/stabilizer/reference_stabilizer.py``, operation by operation (bit for
+bit where numpy runs OpenBLAS's Haswell kernels, to 1e-12 per step elsewhere:
+:mod:`controller._jit`):
 
-- :func:`estimate_com` ↔ :meth:`controller.stabilizer.estimator.ComEstimator.estimate_numpy`
-  (D-H chain of Eq. 1 from the right ankle, seven segment CoMs, anchoring at the feet);
-- :func:`reanchor_ik` ↔ :func:`controller.gait.kinematics.leg_ik` (Eq. 2-3) for one sample,
-  plus the bounded difference to the unshifted reference IK of
-  :meth:`controller.stabilizer.stabilizer.Stabilizer._ik`;
-- :func:`stabilizer_step` ↔ :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
-  (both of the above, the swing-foot correction, re-anchoring with the double-support
-  settling, the ZMP target (DCM gains), the ankle admittance, sole and pelvis levelling, the
-  limits), on packed arguments (:mod:`controller.stabilizer._fast`).
+- :func:`estimate_com`: the D-H chain of Eq. 1 from the right ankle, seven segment CoMs,
+  anchoring at the feet;
+- :func:`reanchor_ik`: :func:`controller.gait.kinematics.leg_ik` (Eq. 2-3) for one sample,
+  minus the unshifted reference IK, bounded;
+- :func:`stabilizer_step`: both of the above, the swing-foot correction, re-anchoring with
+  the double-support settling (:func:`_reanchor`), the ZMP target (DCM gains), the ankle
+  admittance, sole and pelvis levelling and the limits (:func:`_offsets`), on the packed
+  arrays laid out by :data:`TAB`, :data:`CONST`, :data:`ICONST`, :data:`STATE`, :data:`OUT`.
 
 Units: SI (m, rad); shapes in each docstring.
 """
@@ -25,8 +26,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controller._jit import fma, njit
+from controller._layout import Layout
 
-__all__ = ["estimate_com", "reanchor_ik", "stabilizer_step"]
+__all__ = ["CONST", "ICONST", "OUT", "STATE", "TAB", "estimate_com", "reanchor_ik",
+           "stabilizer_step"]
 
 
 @njit
@@ -210,8 +213,15 @@ def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
                       a_left: NDArray[np.float64], R_model: NDArray[np.float64],
                       T_swing: float, lim: float, T_reanchor: float, dt: float,
                       scratch: NDArray[np.float64], sc: NDArray[np.float64]) -> None:
-    """:meth:`controller.stabilizer.stabilizer.Stabilizer._swing_correction`: update the
-    swing-foot corrections ``sc`` (2, 3) [m] in place.
+    """The swing-foot correction: update ``sc`` (2, 3) [m] in place.
+
+    With foot ``s`` loaded and foot ``f`` not, the measured vector from ``s``'s ankle to
+    the pelvis origin (nominal FK of ``q``, rotated by the measured pelvis roll and pitch;
+    yaw is left out, the legs cannot steer it) gives where ``f``'s ankle must be relative
+    to the pelvis to sit at its planned place relative to ``s``; expressed in the pelvis
+    frame (the IK's frame) that is the IK target, and the correction is its difference to
+    the planned one, low-passed with ``T_swing`` and bounded by ``lim``. Otherwise it fades
+    with ``T_reanchor``.
 
     ``rpy`` (3,) [rad] measured pelvis attitude (yaw unused), ``ld`` the loaded feet,
     ``ank`` (2, 3) [m] the re-anchored ankles before this sample's re-anchoring,
@@ -249,176 +259,137 @@ def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
                 sc[f, i] -= sc[f, i] * dt / T_reanchor
 
 
-# Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch).
-# tab (N, T_WIDTH): one row per reference sample
-T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM = 0, 10, 20, 30, 33, 36, 39, 41, 43
-T_STANCE, T_Q_IK, T_WIDTH = 45, 47, 57
-# cf: float constants (parameters P_*, signs, geometry, the estimator's model)
-P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS = range(8)
-P_MAX_OFFSET, P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT = 8, 9, 10, 11, 12, 16
-P_L2, P_L3, P_MAX_IK, P_REANCHOR, P_STAIRS = 17, 18, 19, 20, 21
-P_T_SWING, P_MAX_SWING, P_T_SETTLE = 22, 23, 24
-C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C, C_R0, C_LOCAL, C_M, C_M_TOTAL = (
-    25, 37, 40, 50, 60, 90, 189, 198, 219, 226)
-C_WIDTH = 227
-# ci: int constants: ankle and hip joint indices (2, 2, 2), the estimator's frames (7,)
-I_IDX, I_FRAMES, I_WIDTH = 0, 8, 15
-# st: state (views of it are the Stabilizer's and the estimator's attributes)
-S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA = 0, 4, 8, 12, 14, 16
-S_DCOM, S_C_LAST, S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET = 26, 29, 32, 33, 36
-S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL, S_WIDTH = 54, 60, 61, 64
-# out: the step's results
-O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET, O_WIDTH = 0, 10, 20, 30, 33, 35
+# Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch),
+# declared once; the offsets below are generated from these tables.
+TAB = Layout(("q", 10), ("dq", 10), ("ddq", 10), ("plan_r", 3), ("plan_l", 3), ("hip", 3),
+             ("zmp", 2), ("com", 2), ("dcom", 2), ("stance", 2), ("q_ik", 10))
+"""``tab`` (N, TAB.width): the reference, one row per sample [rad, rad/s, rad/s², m]."""
+CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle", ()),
+               ("T_ankle", ()), ("T_level", ()), ("T_pelvis", ()), ("max_offset", ()),
+               ("T_reanchor", ()), ("max_reanchor", ()), ("c_off", ()), ("box", 4),
+               ("dt", ()), ("l_2", ()), ("l_3", ()), ("max_ik", ()), ("reanchor", ()),
+               ("stairs", ()), ("T_swing", ()), ("max_swing", ()), ("T_settle", ()),
+               ("signs", (3, 2, 2)), ("half", 3), ("q_lo", 10), ("q_hi", 10),
+               ("dh", (10, 3)), ("C", (11, 3, 3)), ("R0", (3, 3)), ("local", (7, 3)),
+               ("m", 7), ("m_total", ()))
+"""``cf``: float constants (configuration, signs, geometry, the estimator's model)."""
+ICONST = Layout(("idx", (2, 2, 2)), ("frames", 7))
+"""``ci`` (int64): ankle and hip joint indices, the estimator's D-H frames."""
+STATE = Layout(("offset", (2, 2)), ("hip_offset", (2, 2)), ("foot_shift", (2, 2)),
+               ("hip_shift", 2), ("loaded", 2), ("ik_delta", 10), ("dcom", 3), ("c_last", 3),
+               ("has_c_last", ()), ("feet_vector", 3), ("R_feet", (2, 3, 3)),
+               ("swing_corr", (2, 3)), ("newest", ()), ("pelvis_model", 3))
+"""``st``: the stabiliser's state (:class:`~controller.stabilizer.Stabilizer` reads views)."""
+OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_target", 2))
+"""``out``: the step's results."""
+
+(T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM, T_STANCE,
+ T_Q_IK) = TAB.starts()
+(P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS, P_MAX_OFFSET,
+ P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT, P_L2, P_L3, P_MAX_IK, P_REANCHOR,
+ P_STAIRS, P_T_SWING, P_MAX_SWING, P_T_SETTLE, C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C,
+ C_R0, C_LOCAL, C_M, C_M_TOTAL) = CONST.starts()
+I_IDX, I_FRAMES = ICONST.starts()
+(S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA, S_DCOM, S_C_LAST,
+ S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL) = STATE.starts()
+O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET = OUT.starts()
 
 
 @njit
-def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
-                    F_r: float, F_l: float, cop_r: NDArray[np.float64],
-                    cop_l: NDArray[np.float64], tab: NDArray[np.float64],
-                    cf: NDArray[np.float64], ci: NDArray[np.int64], st: NDArray[np.float64],
-                    work: NDArray[np.float64], out: NDArray[np.float64]) -> None:
-    """One enabled step of :meth:`controller.stabilizer.stabilizer.Stabilizer.step_numpy`
-    at reference sample ``k`` (same operations in the same order: the same bits).
+def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.float64],
+              cf: NDArray[np.float64], st: NDArray[np.float64]) -> None:
+    """Re-anchoring of :meth:`controller.stabilizer.Stabilizer.step`: footprint shifts at a
+    touchdown (the measured minus the referenced foot-to-foot vector), double-support
+    settling of the newest foot, relaxation of a swinging foot's shift, the loaded flags
+    and the hip shift (state ``st`` updated in place).
 
-    Measured: ``q`` (10,) [rad], ``rpy`` (3,) [rad], foot loads ``F_r``, ``F_l`` [N], CoPs
-    (2,) [m]. ``tab`` (N, T_WIDTH): the reference per sample (``T_*`` columns); ``cf``,
-    ``ci``: constants (``P_*``, ``C_*``, ``I_*``); ``st`` (S_WIDTH,): the state, updated in
-    place (``S_*``); ``work`` (15, 4, 4): scratch of :func:`estimate_com`.
-
-    Writes ``out`` (O_WIDTH,): ``q_ref``, ``dq_ref``, ``ddq_ref`` (10,) [rad, rad/s, rad/s²],
-    the CoM estimate (3,) [m] and the ZMP target (2,) [m] (``O_*`` offsets; filling
-    preallocated memory is cheaper than returning new arrays to Python).
+    ``ld``: the loaded feet; ``ank`` (2, 3) [m]: the re-anchored ankles before this sample;
+    ``row``: this sample's row of ``tab``.
     """
-    prm = cf
-    row = tab[k]
+    dt = cf[P_DT]
+    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
+    feet_vector = st[S_FEET_VECTOR:S_FEET_VECTOR + 3]
+    for f in range(2):
+        if ld[f] and st[S_LOADED + f] == 0.0 and ld[1 - f]:
+            for i in range(2):
+                err = feet_vector[i] - (ank[1, i] - ank[0, i])
+                sh[f, i] += err if f == 1 else -err
+            st[S_NEWEST] = f
+    nw = int(st[S_NEWEST])
+    if cf[P_T_SETTLE] > 0.0 and ld[0] and ld[1] and nw >= 0:
+        g = dt / cf[P_T_SETTLE]
+        for i in range(2):
+            err = (feet_vector[i] - (ank[1, i] - ank[0, i])) * g
+            sh[nw, i] += err if nw == 1 else -err
+    stairs = cf[P_STAIRS] != 0.0
+    for f in range(2):
+        if row[T_STANCE + f] == 0.0 and not ld[f]:
+            t0 = 0.0 if stairs else sh[1 - f, 0]
+            t1 = 0.0 if stairs else sh[1 - f, 1]
+            sh[f, 0] += (t0 - sh[f, 0]) * dt / cf[P_T_REANCHOR]
+            sh[f, 1] += (t1 - sh[f, 1]) * dt / cf[P_T_REANCHOR]
+    mr = cf[P_MAX_REANCHOR]
+    for f in range(2):
+        for i in range(2):
+            sh[f, i] = _clip(sh[f, i], -mr, mr)
+    st[S_LOADED] = 1.0 if ld[0] else 0.0
+    st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
+    plan_r = row[T_PLAN_R:T_PLAN_R + 3]
+    plan_l = row[T_PLAN_L:T_PLAN_L + 3]
+    d0 = plan_l[0] - plan_r[0]
+    d1 = plan_l[1] - plan_r[1]
+    zr = row[T_ZMP:T_ZMP + 2]
+    num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
+    dd = d0 * d0 + d1 * d1
+    w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (max)
+    hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
+    hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
+    hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
+
+
+@njit
+def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.float64],
+             zmp_ref: NDArray[np.float64], cop_r: NDArray[np.float64],
+             cop_l: NDArray[np.float64], rpy: NDArray[np.float64], cf: NDArray[np.float64],
+             ci: NDArray[np.int64], st: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+    """Ankle admittance (a loaded foot's CoP to its target), sole levelling (an unloaded
+    foot), pelvis levelling through the stance hips, and the joint limits: adds the
+    offsets and their rates to ``out``'s ``q_ref``/``dq_ref`` (state ``st`` in place).
+
+    ``F`` [N]: the foot loads; ``ank`` (2, 3) [m]: the re-anchored ankles; ``p``,
+    ``zmp_ref`` (2,) [m]: the ZMP target and the (shifted) ZMP reference; CoPs (2,) [m];
+    ``rpy`` (3,) [rad].
+    """
+    dt, f_min = cf[P_DT], cf[P_F_MIN]
     signs = cf[C_SIGNS:C_SIGNS + 12].reshape((3, 2, 2))
     idx = ci[I_IDX:I_IDX + 8].reshape((2, 2, 2))
     offset = st[S_OFFSET:S_OFFSET + 4].reshape((2, 2))
     hip_offset = st[S_HIP_OFFSET:S_HIP_OFFSET + 4].reshape((2, 2))
-    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
-    hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
-    ik_delta = st[S_IK_DELTA:S_IK_DELTA + 10]
-    dcom = st[S_DCOM:S_DCOM + 3]
-    feet_vector = st[S_FEET_VECTOR:S_FEET_VECTOR + 3]
     R_feet = st[S_R_FEET:S_R_FEET + 18].reshape((2, 3, 3))
-    sc = st[S_SWING_CORR:S_SWING_CORR + 6].reshape((2, 3))
-    pelvis = st[S_PELVIS_MODEL:S_PELVIS_MODEL + 3]
-    plan_r = row[T_PLAN_R:T_PLAN_R + 3]
-    plan_l = row[T_PLAN_L:T_PLAN_L + 3]
-    dt = prm[P_DT]
-    f_min = prm[P_F_MIN]
     q_ref = out[O_Q_REF:O_Q_REF + 10]
     dq_ref = out[O_DQ_REF:O_DQ_REF + 10]
-    q_ref[:] = row[T_Q:T_Q + 10]
-    dq_ref[:] = row[T_DQ:T_DQ + 10]
-    out[O_DDQ_REF:O_DDQ_REF + 10] = row[T_DDQ:T_DDQ + 10]
-    ank = np.empty((2, 3))
-    for i in range(2):
-        ank[0, i] = plan_r[i] + sh[0, i]
-        ank[1, i] = plan_l[i] + sh[1, i]
-    ank[0, 2] = plan_r[2] + 0.0
-    ank[1, 2] = plan_l[2] + 0.0
-    c = estimate_com(q, rpy, ank[0], ank[1], F_r, F_l, cf[C_DH:C_DH + 30].reshape((10, 3)),
-                     cf[C_C:C_C + 99].reshape((11, 3, 3)), cf[C_R0:C_R0 + 9].reshape((3, 3)),
-                     ci[I_FRAMES:I_FRAMES + 7], cf[C_LOCAL:C_LOCAL + 21].reshape((7, 3)),
-                     cf[C_M:C_M + 7], cf[C_M_TOTAL], work, R_feet, feet_vector)
-    F = (F_r, F_l)
-    ld = (F_r > f_min, F_l > f_min)
-    # the estimator's pelvis origin with the right foot flat (ComEstimator.shape)
-    half = cf[C_HALF:C_HALF + 3]
-    _gemv3(work[5][:3, :3], half[0], half[1], half[2], pelvis)
-    for i in range(3):
-        pelvis[i] = work[5][i, 3] + pelvis[i]
-    swing = prm[P_T_SWING] > 0.0
-    if swing:  # Stabilizer._swing_correction
-        _swing_correction(rpy, ld, ank, row[T_HIP:T_HIP + 3], hip_shift, pelvis,
-                          work[10][:3, 3], work[5][:3, :3], prm[P_T_SWING],
-                          prm[P_MAX_SWING], prm[P_T_REANCHOR], dt, work[11], sc)
-    reanchor = prm[P_REANCHOR] != 0.0
-    if reanchor or swing:
-        if reanchor:  # Stabilizer._reanchor
-            for f in range(2):
-                if ld[f] and st[S_LOADED + f] == 0.0 and ld[1 - f]:
-                    for i in range(2):
-                        err = feet_vector[i] - (ank[1, i] - ank[0, i])
-                        sh[f, i] += err if f == 1 else -err
-                    st[S_NEWEST] = f
-            nw = int(st[S_NEWEST])
-            if prm[P_T_SETTLE] > 0.0 and ld[0] and ld[1] and nw >= 0:
-                g = dt / prm[P_T_SETTLE]
-                for i in range(2):
-                    err = (feet_vector[i] - (ank[1, i] - ank[0, i])) * g
-                    sh[nw, i] += err if nw == 1 else -err
-            stairs = prm[P_STAIRS] != 0.0
-            for f in range(2):
-                if row[T_STANCE + f] == 0.0 and not ld[f]:
-                    t0 = 0.0 if stairs else sh[1 - f, 0]
-                    t1 = 0.0 if stairs else sh[1 - f, 1]
-                    sh[f, 0] += (t0 - sh[f, 0]) * dt / prm[P_T_REANCHOR]
-                    sh[f, 1] += (t1 - sh[f, 1]) * dt / prm[P_T_REANCHOR]
-            mr = prm[P_MAX_REANCHOR]
-            for f in range(2):
-                for i in range(2):
-                    sh[f, i] = _clip(sh[f, i], -mr, mr)
-            st[S_LOADED] = 1.0 if ld[0] else 0.0
-            st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
-            d0 = plan_l[0] - plan_r[0]
-            d1 = plan_l[1] - plan_r[1]
-            zr = row[T_ZMP:T_ZMP + 2]
-            num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
-            dd = d0 * d0 + d1 * d1
-            w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (max)
-            hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
-            hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
-        shifted = False  # Stabilizer._ik: any footprint shift or swing correction
-        for f in range(2):
-            for i in range(3):
-                if (i < 2 and sh[f, i] != 0.0) or sc[f, i] != 0.0:
-                    shifted = True
-        if shifted:
-            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, sc,
-                        prm[P_L2], prm[P_L3], row[T_Q_IK:T_Q_IK + 10], prm[P_MAX_IK],
-                        ik_delta)
-            for j in range(10):
-                q_ref[j] = q_ref[j] + ik_delta[j]
-        for i in range(2):
-            ank[0, i] = plan_r[i] + sh[0, i]
-            ank[1, i] = plan_l[i] + sh[1, i]
-    if st[S_HAS_C_LAST] != 0.0:
-        a = dt / (prm[P_T_VEL] + dt)
-        for i in range(3):
-            dcom[i] += a * ((c[i] - st[S_C_LAST + i]) / dt - dcom[i])
-    st[S_C_LAST:S_C_LAST + 3] = c
-    st[S_HAS_C_LAST] = 1.0
-    out[O_COM:O_COM + 3] = c
-    zmp_ref = np.empty(2)
-    p = out[O_ZMP_TARGET:O_ZMP_TARGET + 2]
-    for i in range(2):
-        zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
-        p[i] = (zmp_ref[i] + prm[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
-                + prm[P_K2] * (dcom[i] - row[T_DCOM + i]))
     rate = np.zeros((2, 2))
     for f in range(2):
         if F[f] > f_min:
             cop = cop_r if f == 0 else cop_l
-            want0 = (ank[f, 0] + prm[P_C_OFF]) + (p[0] - zmp_ref[0])
+            want0 = (ank[f, 0] + cf[P_C_OFF]) + (p[0] - zmp_ref[0])
             want1 = ank[f, 1] + (p[1] - zmp_ref[1])
-            tg0 = ank[f, 0] + _clip(want0 - ank[f, 0], prm[P_BOX], prm[P_BOX + 1])
-            tg1 = ank[f, 1] + _clip(want1 - ank[f, 1], prm[P_BOX + 2], prm[P_BOX + 3])
-            rate[f, 0] = signs[0, f, 0] * prm[P_K_ANKLE] * F[f] * (cop[0] - tg0)
-            rate[f, 1] = signs[0, f, 1] * prm[P_K_ANKLE] * F[f] * (cop[1] - tg1)
-            rate[f, 0] -= offset[f, 0] / prm[P_T_ANKLE]
-            rate[f, 1] -= offset[f, 1] / prm[P_T_ANKLE]
-        elif prm[P_T_LEVEL] > 0.0:  # unloaded: keep the sole parallel to the ground
+            tg0 = ank[f, 0] + _clip(want0 - ank[f, 0], cf[P_BOX], cf[P_BOX + 1])
+            tg1 = ank[f, 1] + _clip(want1 - ank[f, 1], cf[P_BOX + 2], cf[P_BOX + 3])
+            rate[f, 0] = signs[0, f, 0] * cf[P_K_ANKLE] * F[f] * (cop[0] - tg0)
+            rate[f, 1] = signs[0, f, 1] * cf[P_K_ANKLE] * F[f] * (cop[1] - tg1)
+            rate[f, 0] -= offset[f, 0] / cf[P_T_ANKLE]
+            rate[f, 1] -= offset[f, 1] / cf[P_T_ANKLE]
+        elif cf[P_T_LEVEL] > 0.0:  # unloaded: keep the sole parallel to the ground
             R = R_feet[f]
             tilt0 = math.asin(-_clip(R[2, 0], -1.0, 1.0))
             tilt1 = math.atan2(R[2, 1], R[2, 2])
-            rate[f, 0] = signs[1, f, 0] * tilt0 / prm[P_T_LEVEL]
-            rate[f, 1] = signs[1, f, 1] * tilt1 / prm[P_T_LEVEL]
+            rate[f, 0] = signs[1, f, 0] * tilt0 / cf[P_T_LEVEL]
+            rate[f, 1] = signs[1, f, 1] * tilt1 / cf[P_T_LEVEL]
         else:
-            rate[f, 0] -= offset[f, 0] / prm[P_T_ANKLE]
-            rate[f, 1] -= offset[f, 1] / prm[P_T_ANKLE]
-    mo = prm[P_MAX_OFFSET]
+            rate[f, 0] -= offset[f, 0] / cf[P_T_ANKLE]
+            rate[f, 1] -= offset[f, 1] / cf[P_T_ANKLE]
+    mo = cf[P_MAX_OFFSET]
     for f in range(2):
         for i in range(2):
             new = _clip(offset[f, i] + dt * rate[f, i], -mo, mo)
@@ -429,10 +400,10 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
     tilt = (rpy[1], rpy[0])  # pelvis (pitch, roll) [rad]
     for f in range(2):
         for i in range(2):
-            if prm[P_T_PELVIS] > 0.0 and F[f] > f_min:
-                hr = signs[2, f, i] * tilt[i] / prm[P_T_PELVIS]
+            if cf[P_T_PELVIS] > 0.0 and F[f] > f_min:
+                hr = signs[2, f, i] * tilt[i] / cf[P_T_PELVIS]
             else:
-                hr = -hip_offset[f, i] / prm[P_T_ANKLE]
+                hr = -hip_offset[f, i] / cf[P_T_ANKLE]
             new = _clip(hip_offset[f, i] + dt * hr, -mo, mo)
             hr = (new - hip_offset[f, i]) / dt
             hip_offset[f, i] = new
@@ -440,3 +411,92 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
             dq_ref[idx[1, f, i]] += hr
     for j in range(10):
         q_ref[j] = _clip(q_ref[j], cf[C_Q_LO + j], cf[C_Q_HI + j])
+
+
+@njit
+def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
+                    F_r: float, F_l: float, cop_r: NDArray[np.float64],
+                    cop_l: NDArray[np.float64], tab: NDArray[np.float64],
+                    cf: NDArray[np.float64], ci: NDArray[np.int64], st: NDArray[np.float64],
+                    work: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+    """One enabled step of :meth:`controller.stabilizer.Stabilizer.step` at reference
+    sample ``k``.
+
+    Measured: ``q`` (10,) [rad], ``rpy`` (3,) [rad], foot loads ``F_r``, ``F_l`` [N], CoPs
+    (2,) [m]. ``tab`` (N, TAB.width): the reference per sample (:data:`TAB`); ``cf``, ``ci``:
+    constants (:data:`CONST`, :data:`ICONST`); ``st`` (STATE.width,): the state, updated in
+    place (:data:`STATE`); ``work`` (15, 4, 4): scratch of :func:`estimate_com`.
+
+    Writes ``out`` (OUT.width,): ``q_ref``, ``dq_ref``, ``ddq_ref`` (10,) [rad, rad/s,
+    rad/s²], the CoM estimate (3,) [m] and the ZMP target (2,) [m] (:data:`OUT`; filling
+    preallocated memory is cheaper than returning new arrays to Python).
+    """
+    row = tab[k]
+    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
+    hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
+    dcom = st[S_DCOM:S_DCOM + 3]
+    sc = st[S_SWING_CORR:S_SWING_CORR + 6].reshape((2, 3))
+    pelvis = st[S_PELVIS_MODEL:S_PELVIS_MODEL + 3]
+    plan_r = row[T_PLAN_R:T_PLAN_R + 3]
+    plan_l = row[T_PLAN_L:T_PLAN_L + 3]
+    dt = cf[P_DT]
+    q_ref = out[O_Q_REF:O_Q_REF + 10]
+    q_ref[:] = row[T_Q:T_Q + 10]
+    out[O_DQ_REF:O_DQ_REF + 10] = row[T_DQ:T_DQ + 10]
+    out[O_DDQ_REF:O_DDQ_REF + 10] = row[T_DDQ:T_DDQ + 10]
+    ank = np.empty((2, 3))
+    for i in range(2):
+        ank[0, i] = plan_r[i] + sh[0, i]
+        ank[1, i] = plan_l[i] + sh[1, i]
+    ank[0, 2] = plan_r[2] + 0.0
+    ank[1, 2] = plan_l[2] + 0.0
+    c = estimate_com(q, rpy, ank[0], ank[1], F_r, F_l, cf[C_DH:C_DH + 30].reshape((10, 3)),
+                     cf[C_C:C_C + 99].reshape((11, 3, 3)), cf[C_R0:C_R0 + 9].reshape((3, 3)),
+                     ci[I_FRAMES:I_FRAMES + 7], cf[C_LOCAL:C_LOCAL + 21].reshape((7, 3)),
+                     cf[C_M:C_M + 7], cf[C_M_TOTAL], work,
+                     st[S_R_FEET:S_R_FEET + 18].reshape((2, 3, 3)),
+                     st[S_FEET_VECTOR:S_FEET_VECTOR + 3])
+    ld = (F_r > cf[P_F_MIN], F_l > cf[P_F_MIN])
+    # the estimator's pelvis origin with the right foot flat (ComEstimator.shape)
+    half = cf[C_HALF:C_HALF + 3]
+    _gemv3(work[5][:3, :3], half[0], half[1], half[2], pelvis)
+    for i in range(3):
+        pelvis[i] = work[5][i, 3] + pelvis[i]
+    swing = cf[P_T_SWING] > 0.0
+    if swing:
+        _swing_correction(rpy, ld, ank, row[T_HIP:T_HIP + 3], hip_shift, pelvis,
+                          work[10][:3, 3], work[5][:3, :3], cf[P_T_SWING],
+                          cf[P_MAX_SWING], cf[P_T_REANCHOR], dt, work[11], sc)
+    reanchor = cf[P_REANCHOR] != 0.0
+    if reanchor or swing:
+        if reanchor:
+            _reanchor(ld, ank, row, cf, st)
+        shifted = False  # any footprint shift or swing correction
+        for f in range(2):
+            for i in range(3):
+                if (i < 2 and sh[f, i] != 0.0) or sc[f, i] != 0.0:
+                    shifted = True
+        if shifted:
+            ik_delta = st[S_IK_DELTA:S_IK_DELTA + 10]
+            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, sc,
+                        cf[P_L2], cf[P_L3], row[T_Q_IK:T_Q_IK + 10], cf[P_MAX_IK],
+                        ik_delta)
+            for j in range(10):
+                q_ref[j] = q_ref[j] + ik_delta[j]
+        for i in range(2):
+            ank[0, i] = plan_r[i] + sh[0, i]
+            ank[1, i] = plan_l[i] + sh[1, i]
+    if st[S_HAS_C_LAST] != 0.0:
+        a = dt / (cf[P_T_VEL] + dt)
+        for i in range(3):
+            dcom[i] += a * ((c[i] - st[S_C_LAST + i]) / dt - dcom[i])
+    st[S_C_LAST:S_C_LAST + 3] = c
+    st[S_HAS_C_LAST] = 1.0
+    out[O_COM:O_COM + 3] = c
+    zmp_ref = np.empty(2)
+    p = out[O_ZMP_TARGET:O_ZMP_TARGET + 2]
+    for i in range(2):
+        zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
+        p[i] = (zmp_ref[i] + cf[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
+                + cf[P_K2] * (dcom[i] - row[T_DCOM + i]))
+    _offsets((F_r, F_l), ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st, out)

@@ -26,9 +26,9 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    measured pelvis attitude and ``q`` through the nominal FK), ``T_level``.
 6. Optional (``T_pelvis`` > 0): the loaded legs' hip offsets keep the pelvis level.
 7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
-   (:meth:`Stabilizer._reanchor`); with it the swing-foot correction (``T_swing``): an
+   (:func:`~controller.stabilizer._kernels._reanchor`); with it the swing-foot correction (``T_swing``): an
    unloaded foot follows its planned position relative to the loaded one, measured through
-   the pelvis IMU and the nominal FK (:meth:`Stabilizer._swing_correction`), so a tilted
+   the pelvis IMU and the nominal FK (:func:`~controller.stabilizer._kernels._swing_correction`), so a tilted
    body does not land it high or late.
 8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
@@ -39,13 +39,13 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from controller.errors import PlanningError
 from controller.gait.kinematics import leg_ik
-from controller.stabilizer._fast import FastStep
+from controller.stabilizer import _kernels as K
 from controller.stabilizer.config import StabilizerConfig
-from controller.stabilizer.estimator import ComEstimator, rpy_matrix
+from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.preview import GRAVITY
 from controller.stabilizer.reference import WalkingReference
+from plant_fmu.kinematics import R_WORLD_FRAME0
 from plant_fmu.params import ExoParams
 
 __all__ = ["ANKLE_JOINTS", "ANKLE_SIGN", "HIP_JOINTS", "Stabilizer"]
@@ -76,6 +76,13 @@ FK: with the right foot fixed +q4/+q5 pitch/roll the pelvis up, with the left fo
 class Stabilizer:
     """ZMP/CoM stabiliser over a :class:`WalkingReference` (see the module docstring).
 
+    The step is one compiled kernel (:func:`controller.stabilizer._kernels.stabilizer_step`)
+    on packed arrays laid out by :data:`~controller.stabilizer._kernels.TAB` (the reference),
+    :data:`~controller.stabilizer._kernels.CONST` (constants) and
+    :data:`~controller.stabilizer._kernels.STATE` (the state); the state attributes below
+    are views of that state vector, so a copy of the stabiliser (``copy.deepcopy``, pickle)
+    is a complete state.
+
     Parameters
     ----------
     reference : WalkingReference
@@ -86,72 +93,149 @@ class Stabilizer:
         Sample period [s] (the reference's grid step).
     """
 
-    _use_kernel: bool = True
-    """False: :meth:`step` runs :meth:`step_numpy` (a switch for checks of the kernel)."""
-
     def __init__(self, reference: WalkingReference, params: ExoParams,
                  config: StabilizerConfig, dt: float) -> None:
         self.ref = reference
         self.params = params
         self.config = config
         self.dt = float(dt)
-        self._est = ComEstimator(params)
+        est = ComEstimator(params)
         plan = reference.plan
-        self._ankles = (plan.ankle_right, plan.ankle_left)
         m = config.cop_margin
-        self._box = (-params.l_fb + m, params.l_ff - m, -0.5 * params.foot_width + m,
-                     0.5 * params.foot_width - m)
-        self._idx = np.array([[j - 1 for j in pair] for pair in ANKLE_JOINTS])
-        self._c_off = 0.5 * (params.l_ff - params.l_fb)
-        self._q_lo = np.asarray(params.q_min, dtype=float)
-        self._q_hi = np.asarray(params.q_max, dtype=float)
-        self._half = np.array([0.0, 0.5 * params.l_1, 0.0])
-        # the leg IK of the unshifted reference, once for all samples (re-anchoring adds
-        # the difference to the shifted IK, so planned foot pitch etc. are kept)
-        self._q_ik = leg_ik(params, reference.hip - self._half, reference.hip + self._half,
-                            plan.ankle_right, plan.ankle_left)
-        self._hip_idx = np.array([[j - 1 for j in pair] for pair in HIP_JOINTS])
+        half = np.array([0.0, 0.5 * params.l_1, 0.0])
         ground = np.minimum(plan.ankle_right[:, 2], plan.ankle_left[:, 2]) - params.l_fh
         z_c = float(np.median(reference.com[:, 2] - ground))  # [m]
         self.omega = float(np.sqrt(GRAVITY / z_c))  # LIPM natural frequency [1/s]
         K1 = config.K1 if config.K1 is not None else 1.0 + config.dcm_gain / self.omega
         self.K1 = float(K1)  # [-]
         self.K2 = float(config.K2 if config.K2 is not None else K1 / self.omega)  # [s]
-        self._fast = FastStep(self, ANKLE_SIGN, LEVEL_SIGN, HIP_SIGN, MAX_IK_DELTA)
+        self._tab = np.zeros((reference.t.size, K.TAB.width))
+        # the leg IK of the unshifted reference, once for all samples (re-anchoring adds
+        # the difference to the shifted IK, so planned foot pitch etc. are kept)
+        q_ik = leg_ik(params, reference.hip - half, reference.hip + half, plan.ankle_right,
+                      plan.ankle_left)
+        K.TAB.pack(self._tab, q=reference.q, dq=reference.dq, ddq=reference.ddq,
+                   plan_r=plan.ankle_right, plan_l=plan.ankle_left, hip=reference.hip,
+                   zmp=reference.zmp, com=reference.com[:, :2], dcom=reference.dcom[:, :2],
+                   stance=plan.stance_flags, q_ik=q_ik)
+        self._cf = np.zeros(K.CONST.width)
+        K.CONST.pack(
+            self._cf, f_min=config.f_min, T_vel=config.T_vel, K1=self.K1, K2=self.K2,
+            k_ankle=config.k_ankle, T_ankle=config.T_ankle, T_level=config.T_level,
+            T_pelvis=config.T_pelvis, max_offset=config.max_ankle_offset,
+            T_reanchor=config.T_reanchor, max_reanchor=config.max_reanchor,
+            c_off=0.5 * (params.l_ff - params.l_fb),
+            box=(-params.l_fb + m, params.l_ff - m, -0.5 * params.foot_width + m,
+                 0.5 * params.foot_width - m),
+            dt=self.dt, l_2=params.l_2, l_3=params.l_3, max_ik=MAX_IK_DELTA,
+            reanchor=float(config.reanchor), stairs=float(plan.config.terrain != "flat"),
+            T_swing=config.T_swing, max_swing=config.max_swing_correction,
+            T_settle=config.T_settle,
+            signs=np.stack([ANKLE_SIGN, np.repeat(LEVEL_SIGN[:, None], 2, axis=1),
+                            np.repeat(HIP_SIGN[:, None], 2, axis=1)]),
+            half=half, q_lo=params.q_min, q_hi=params.q_max, dh=est.dh, C=est.C,
+            R0=R_WORLD_FRAME0, local=est.local, m=est.masses, m_total=est.m_total)
+        self._ci = np.zeros(K.ICONST.width, dtype=np.int64)
+        K.ICONST.pack(self._ci, frames=est.frames_used,
+                      idx=[[[j - 1 for j in pair] for pair in ANKLE_JOINTS],
+                           [[j - 1 for j in pair] for pair in HIP_JOINTS]])
+        self._st = np.zeros(K.STATE.width)
+        self._work = np.zeros((15, 4, 4))
+        self._out = np.zeros(K.OUT.width)
         self.reset()
 
     def reset(self) -> None:
-        """Zero the ankle offsets and the CoM-rate filter."""
-        self.offset = np.zeros((2, 2))  # [foot, (pitch, roll)] [rad]
-        self.hip_offset = np.zeros((2, 2))  # [leg, (pitch, roll)] [rad]
-        self.foot_shift = np.zeros((2, 2))  # [foot, (x, y)] re-anchored footprints [m]
-        self.hip_shift = np.zeros(2)  # [m]
-        self.swing_corr = np.zeros((2, 3))  # [foot, (x, y, z)] swing-foot IK correction [m]
-        self._loaded = np.array([True, True])
-        self._newest = -1  # foot that touched down last (-1: none yet)
-        self._ik_delta = np.zeros(10)
-        self.com = self.ref.com[0].copy()
-        self.dcom = np.zeros(3)
-        self.zmp_target = self.ref.zmp[0].copy()
-        self._c_last: NDArray[np.float64] | None = None
-        self._fast.pull()
+        """Zero the offsets, shifts and corrections and the CoM-rate filter."""
+        self._st[:] = 0.0
+        K.STATE.pack(self._st, loaded=1.0, newest=-1.0, R_feet=np.eye(3))
+        self._work[:] = 0.0
+        K.OUT.pack(self._out, com=self.ref.com[0], zmp_target=self.ref.zmp[0])
 
+    @property
+    def table(self) -> NDArray[np.float64]:
+        """The packed reference, one row per sample (N, ``TAB.width``) (read-only data,
+        shared by copies of a controller state)."""
+        return self._tab
+
+    @property
+    def constants(self) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+        """The packed float and int constants (``CONST``, ``ICONST``) (read-only data)."""
+        return self._cf, self._ci
+
+    # ------------------------------------------------------------------ state (views)
+    def _state(self, name: str) -> NDArray[np.float64]:
+        return K.STATE.view(self._st, name)
+
+    @property
+    def offset(self) -> NDArray[np.float64]:
+        """Ankle offsets [foot, (pitch, roll)] (2, 2) [rad] (a view of the state)."""
+        return self._state("offset")
+
+    @property
+    def hip_offset(self) -> NDArray[np.float64]:
+        """Hip offsets [leg, (pitch, roll)] (2, 2) [rad] (a view)."""
+        return self._state("hip_offset")
+
+    @property
+    def foot_shift(self) -> NDArray[np.float64]:
+        """Re-anchored footprint shifts [foot, (x, y)] (2, 2) [m] (a view)."""
+        return self._state("foot_shift")
+
+    @property
+    def hip_shift(self) -> NDArray[np.float64]:
+        """Hip shift following the re-anchored feet (2,) [m] (a view)."""
+        return self._state("hip_shift")
+
+    @property
+    def swing_corr(self) -> NDArray[np.float64]:
+        """Swing-foot IK-target corrections [foot, (x, y, z)] (2, 3) [m] (a view)."""
+        return self._state("swing_corr")
+
+    @property
+    def ik_delta(self) -> NDArray[np.float64]:
+        """Last re-anchoring correction of the joint reference (10,) [rad] (a view)."""
+        return self._state("ik_delta")
+
+    @property
+    def dcom(self) -> NDArray[np.float64]:
+        """Low-passed CoM rate estimate (3,) [m/s] (a view)."""
+        return self._state("dcom")
+
+    @property
+    def loaded(self) -> NDArray[np.bool_]:
+        """Feet (right, left) loaded above ``f_min`` at the last re-anchoring (a copy)."""
+        return self._state("loaded") != 0.0
+
+    @property
+    def newest(self) -> int:
+        """Foot (0 right, 1 left) that touched down last; -1 before any touchdown."""
+        return int(self._state("newest"))
+
+    @property
+    def feet_vector(self) -> NDArray[np.float64]:
+        """Left minus right ankle from the last CoM estimate, world axes (3,) [m] (a view)."""
+        return self._state("feet_vector")
+
+    @property
+    def R_feet(self) -> NDArray[np.float64]:
+        """World rotations of the right and left foot from the last estimate (2, 3, 3)."""
+        return self._state("R_feet")
+
+    @property
+    def com(self) -> NDArray[np.float64]:
+        """CoM estimate of the last step (3,) [m] (a copy)."""
+        return K.OUT.view(self._out, "com").copy()
+
+    @property
+    def zmp_target(self) -> NDArray[np.float64]:
+        """ZMP target of the last step (2,) [m] (a copy)."""
+        return K.OUT.view(self._out, "zmp_target").copy()
+
+    # ------------------------------------------------------------------ step
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
              F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Joint references for sample ``k``: :meth:`step_numpy` compiled, the same numbers
-        (:mod:`controller.stabilizer._fast`); arguments and results as there. The state
-        arrays (``offset``, ``hip_offset``, ``foot_shift``, ``hip_shift``, ``swing_corr``,
-        ``dcom``) are updated in place."""
-        if not self._use_kernel:
-            return self.step_numpy(k, q, pelvis_rpy, F_z, cop)
-        return self._fast.step(k, q, pelvis_rpy, F_z, cop)
-
-    def step_numpy(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
-                   F_z: tuple[float, float],
-                   cop: tuple[NDArray[np.float64], NDArray[np.float64]]
-                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Joint references for sample ``k`` (numpy reference of :meth:`step`).
+        """Joint references for sample ``k`` (the state is updated in place).
 
         Parameters
         ----------
@@ -168,165 +252,21 @@ class Stabilizer:
         -------
         q_ref, dq_ref, ddq_ref : (10,) ndarray [rad], [rad/s], [rad/s²]
         """
-        r = self.ref
-        k = min(max(int(k), 0), r.t.size - 1)
-        q_ref, dq_ref, ddq_ref = r.q[k].copy(), r.dq[k].copy(), r.ddq[k].copy()
+        k = min(max(int(k), 0), self._tab.shape[0] - 1)
         if not self.config.enabled:
-            return q_ref, dq_ref, ddq_ref
-        cfg, dt = self.config, self.dt
-        plan_ankles = (self._ankles[0][k], self._ankles[1][k])
-        sh = self.foot_shift
-        ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
-        c = self._est.estimate_numpy(q, pelvis_rpy, ankles, F_z)
-        if cfg.T_swing > 0.0:
-            self._swing_correction(k, pelvis_rpy, F_z, ankles)
-        if cfg.reanchor or cfg.T_swing > 0.0:
-            q_ref = self._reanchor(k, F_z, ankles, q_ref)
-            ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
-                      plan_ankles[1] + np.append(sh[1], 0.0))
-        if self._c_last is not None:
-            a = dt / (cfg.T_vel + dt)
-            self.dcom += a * ((c - self._c_last) / dt - self.dcom)
-        self._c_last = c
-        self.com = c
-        zmp_ref = r.zmp[k] + self.hip_shift
-        p = (zmp_ref + self.K1 * (c[:2] - r.com[k, :2] - self.hip_shift)
-             + self.K2 * (self.dcom[:2] - r.dcom[k, :2]))
-        self.zmp_target = p
-        x0, x1, y0, y1 = self._box
-        rate = np.zeros((2, 2))
-        for f in (0, 1):
-            if F_z[f] > cfg.f_min:
-                a = ankles[f]
-                # the foot's own share: its sole centre moved by the ZMP-target correction
-                want = np.array([a[0] + self._c_off, a[1]]) + (p - zmp_ref)
-                target = np.array([a[0] + np.clip(want[0] - a[0], x0, x1),
-                                   a[1] + np.clip(want[1] - a[1], y0, y1)])
-                rate[f] = ANKLE_SIGN[f] * cfg.k_ankle * F_z[f] * (np.asarray(cop[f]) - target)
-                rate[f] -= self.offset[f] / cfg.T_ankle
-            elif cfg.T_level > 0.0:  # unloaded: keep the sole parallel to the ground
-                R = self._est.R_feet[f]
-                tilt = np.array([np.arcsin(-np.clip(R[2, 0], -1.0, 1.0)),
-                                 np.arctan2(R[2, 1], R[2, 2])])  # (pitch, roll) [rad]
-                rate[f] = LEVEL_SIGN[f] * tilt / cfg.T_level
-            else:
-                rate[f] -= self.offset[f] / cfg.T_ankle
-        new = np.clip(self.offset + dt * rate, -cfg.max_ankle_offset, cfg.max_ankle_offset)
-        rate = (new - self.offset) / dt
-        self.offset = new
-        q_ref[self._idx.ravel()] += new.ravel()
-        dq_ref[self._idx.ravel()] += rate.ravel()
-        # pelvis levelling through the stance hip(s)
-        h_rate = np.zeros((2, 2))
-        tilt = np.array([pelvis_rpy[1], pelvis_rpy[0]])  # (pitch, roll) [rad]
-        for f in (0, 1):
-            if cfg.T_pelvis > 0.0 and F_z[f] > cfg.f_min:
-                h_rate[f] = HIP_SIGN[f] * tilt / cfg.T_pelvis
-            else:
-                h_rate[f] = -self.hip_offset[f] / cfg.T_ankle
-        new_h = np.clip(self.hip_offset + dt * h_rate, -cfg.max_ankle_offset,
-                        cfg.max_ankle_offset)
-        h_rate = (new_h - self.hip_offset) / dt
-        self.hip_offset = new_h
-        q_ref[self._hip_idx.ravel()] += new_h.ravel()
-        dq_ref[self._hip_idx.ravel()] += h_rate.ravel()
-        np.clip(q_ref, self._q_lo, self._q_hi, out=q_ref)  # never command past a limit
-        return q_ref, dq_ref, ddq_ref
+            row = self._tab[k]
+            return (K.TAB.view(row, "q").copy(), K.TAB.view(row, "dq").copy(),
+                    K.TAB.view(row, "ddq").copy())
+        out = self._out
+        K.stabilizer_step(k, _f64(q), _f64(pelvis_rpy), float(F_z[0]), float(F_z[1]),
+                          _f64(cop[0]), _f64(cop[1]), self._tab, self._cf, self._ci,
+                          self._st, self._work, out)
+        return (K.OUT.view(out, "q_ref").copy(), K.OUT.view(out, "dq_ref").copy(),
+                K.OUT.view(out, "ddq_ref").copy())
 
-    def _swing_correction(self, k: int, pelvis_rpy: NDArray[np.float64],
-                          F_z: tuple[float, float],
-                          ankles: tuple[NDArray[np.float64], NDArray[np.float64]]) -> None:
-        """Update :attr:`swing_corr`: the unloaded foot's IK-target correction [m].
 
-        With foot ``s`` loaded and foot ``f`` not, the measured vector from ``s``'s ankle to
-        the pelvis origin (nominal FK of ``q``, rotated by the measured pelvis roll and
-        pitch; yaw is left out, the legs cannot steer it) gives where ``f``'s ankle must be
-        relative to the pelvis to sit at its planned place relative to ``s``; expressed in
-        the pelvis frame (the IK's frame, level pelvis at the planned hip) that is the IK
-        target, and the correction is its difference to the planned one, low-passed with
-        ``T_swing`` and bounded by ``max_swing_correction``. Otherwise it fades with
-        ``T_reanchor``.
-        """
-        cfg, dt, est = self.config, self.dt, self._est
-        loaded = (F_z[0] > cfg.f_min, F_z[1] > cfg.f_min)
-        Rp = rpy_matrix(float(pelvis_rpy[0]), float(pelvis_rpy[1]), 0.0)
-        Rh = Rp @ est.R_model.T  # model (right foot flat at the origin) -> level world
-        hip = self.ref.hip[k] + np.append(self.hip_shift, 0.0)
-        lim = cfg.max_swing_correction
-        for f in (0, 1):
-            s = 1 - f
-            if loaded[s] and not loaded[f]:
-                anchor = est.a_left_model if s == 1 else 0.0
-                v = Rh @ (est.pelvis_model - anchor)  # stance ankle -> pelvis, world [m]
-                d = ankles[f] - ankles[s]  # planned stance ankle -> swing ankle [m]
-                corr = np.clip(hip + Rp.T @ (d - v) - ankles[f], -lim, lim)
-                self.swing_corr[f] += (corr - self.swing_corr[f]) * dt / (cfg.T_swing + dt)
-            else:
-                self.swing_corr[f] -= self.swing_corr[f] * dt / cfg.T_reanchor
-
-    def _reanchor(self, k: int, F_z: tuple[float, float],
-                  ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
-                  q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Move the footprints to where the feet landed; shift the joint reference to match.
-
-        At a touchdown (a foot's load rises above ``f_min`` while the other foot is loaded)
-        the landing foot's shift takes the difference between the measured foot-to-foot
-        vector (nominal FK with the pelvis attitude, :attr:`ComEstimator.feet_vector`) and
-        the referenced one. A swinging foot's shift relaxes (``T_reanchor``) towards the
-        stance foot's on flat ground, so the next step keeps its planned length, and
-        towards zero on stairs, whose treads are fixed in the world; the hip follows the
-        feet, weighted by where the ZMP reference lies between them. The joint reference
-        gets the difference of the leg IK (Eq. 2-3) with and without the shifts.
-        """
-        cfg, dt, r = self.config, self.dt, self.ref
-        sh = self.foot_shift
-        if not cfg.reanchor:
-            return self._ik(k, q_ref)
-        loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
-        for f in (0, 1):
-            if loaded[f] and not self._loaded[f] and loaded[1 - f]:
-                err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2]
-                sh[f] += err if f == 1 else -err
-                self._newest = f
-        if cfg.T_settle > 0.0 and loaded[0] and loaded[1] and self._newest >= 0:
-            # double support: the newest foot's footprint keeps following the measured
-            # foot-to-foot vector while it settles (a foot that slides after first contact)
-            f = self._newest
-            err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2] * (dt / cfg.T_settle)
-            sh[f] += err if f == 1 else -err
-        swing = ~r.plan.stance_flags[k]
-        stairs = r.plan.config.terrain != "flat"
-        for f in (0, 1):
-            if swing[f] and not loaded[f]:
-                # flat: keep the step length from the stance foot; stairs: the treads are
-                # fixed in the world, so the swing foot goes back to its planned footprint
-                target = np.zeros(2) if stairs else sh[1 - f]
-                sh[f] += (target - sh[f]) * dt / cfg.T_reanchor
-        np.clip(sh, -cfg.max_reanchor, cfg.max_reanchor, out=sh)
-        self._loaded = loaded
-        c_r = r.plan.ankle_right[k, :2]
-        c_l = r.plan.ankle_left[k, :2]
-        d = c_l - c_r
-        w = float(np.clip(np.dot(r.zmp[k] - c_r, d) / max(float(np.dot(d, d)), 1e-12),
-                          0.0, 1.0))
-        self.hip_shift = (1.0 - w) * sh[0] + w * sh[1]
-        return self._ik(k, q_ref)
-
-    def _ik(self, k: int, q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``q_ref`` plus the leg-IK difference of the footprint/hip shifts and the
-        swing-foot correction (bounded by :data:`MAX_IK_DELTA` per joint)."""
-        r, sh, sc = self.ref, self.foot_shift, self.swing_corr
-        if not np.any(sh) and not np.any(sc):
-            return q_ref
-        hip = r.hip[k]
-        a_r, a_l = r.plan.ankle_right[k], r.plan.ankle_left[k]
-        hs = np.append(self.hip_shift, 0.0)
-        try:
-            q1 = leg_ik(self.params, hip + hs - self._half, hip + hs + self._half,
-                        a_r + np.append(sh[0], 0.0) + sc[0],
-                        a_l + np.append(sh[1], 0.0) + sc[1])
-        except PlanningError:  # a shifted foot out of reach: keep the last correction
-            return q_ref + self._ik_delta
-        # near a stretched knee the IK is steep: bound the correction per joint
-        self._ik_delta = np.clip(q1 - self._q_ik[k], -MAX_IK_DELTA, MAX_IK_DELTA)
-        return q_ref + self._ik_delta
+def _f64(a: object) -> NDArray[np.float64]:
+    """``a`` as a float64 array (no copy when it already is one)."""
+    if type(a) is np.ndarray and a.dtype == np.float64:
+        return a
+    return np.asarray(a, dtype=np.float64)

@@ -54,9 +54,9 @@ def test_walking_reference_zmp_is_inside_the_support_polygon(reference):
 def test_walking_reference_keeps_footprints_and_a_level_pelvis(reference):
     """The corrected joint angles put the ankles on the plan's ankle paths (nominal FK) and
     keep Eq. 2's level-pelvis/flat-feet relations."""
-    from controller.stabilizer.estimator import ComEstimator
+    from tests.controller.stabilizer.reference_stabilizer import ReferenceComEstimator
     plan, ref = reference
-    est = ComEstimator(ExoParams())
+    est = ReferenceComEstimator(ExoParams())
     for k in range(0, plan.t.size, 997):
         _, a_left, R_pel = est.shape(ref.q[k])
         assert np.allclose(a_left, plan.ankle_left[k] - plan.ankle_right[k], atol=1e-9)

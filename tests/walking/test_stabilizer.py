@@ -81,7 +81,7 @@ def test_references_are_clipped_to_the_plants_joint_limits_under_unreachable_shi
     for k in range(2000, 2400):
         q_ref, dq_ref, _ = st.step(k, ref.q[k], np.array([0.2, -0.2, 0.0]), (900.0, 0.0),
                                    (np.array([5.0, 5.0]), np.array([-5.0, -5.0])))
-        unclipped = ref.q[k] + st._ik_delta
+        unclipped = ref.q[k] + st.ik_delta
         unclipped[ankle] += st.offset.ravel()
         unclipped[hip] += st.hip_offset.ravel()
         over = float(np.max(np.maximum(unclipped - hi, lo - unclipped)))
