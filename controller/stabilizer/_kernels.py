@@ -25,43 +25,12 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from controller._jit import fma, njit
+from controller._jit import njit
 from controller._layout import Layout
+from controller.stabilizer._linalg import clip, gemm, gemv3, rotation_rpy
 
 __all__ = ["CONST", "ICONST", "OUT", "STATE", "TAB", "estimate_com", "reanchor_ik",
            "stabilizer_step"]
-
-
-@njit
-def _gemm(A: NDArray[np.float64], B: NDArray[np.float64], out: NDArray[np.float64],
-          transpose_b: bool) -> None:
-    """``out = A @ B`` (or ``A @ B.T``) as OpenBLAS's dgemm rounds it (square, n ≤ 4)."""
-    n = A.shape[0]
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s = fma(A[i, k], B[j, k] if transpose_b else B[k, j], s)
-            out[i, j] = s
-
-
-@njit
-def _gemv3(A: NDArray[np.float64], x0: float, x1: float, x2: float,
-           out: NDArray[np.float64]) -> None:
-    """``out = A @ x`` for a 3 × 3 ``A``, as OpenBLAS's dgemv rounds it."""
-    for i in range(3):
-        out[i] = 0.0 + fma(A[i, 2], x2, fma(A[i, 0], x0, A[i, 1] * x1))
-
-
-@njit
-def _rpy(roll: float, pitch: float, yaw: float, R: NDArray[np.float64]) -> None:
-    """``R`` (3, 3) = ``Rz(yaw) Ry(pitch) Rx(roll)``, as
-    :func:`controller.stabilizer.estimator.rpy_matrix` rounds it."""
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch),
-                              math.sin(pitch), math.cos(yaw), math.sin(yaw))
-    R[0, 0], R[0, 1], R[0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
-    R[1, 0], R[1, 1], R[1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
-    R[2, 0], R[2, 1], R[2, 2] = -sp, cp * sr, cp * cr
 
 
 @njit
@@ -94,13 +63,13 @@ def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
             A[1, 0], A[1, 1], A[1, 2], A[1, 3] = st * ca, ct * ca, -sa, 0.0
             A[2, 0], A[2, 1], A[2, 2], A[2, 3] = st * sa, ct * sa, ca, 0.0
             A[3, 0], A[3, 1], A[3, 2], A[3, 3] = 0.0, 0.0, 0.0, 1.0
-            _gemm(T, A, P, False)
+            gemm(T, A, P, False)
             T[:, :] = P
         # body transform of frame f: rotation R0 · R_f · C_f, origin R0 · p_f
         B = work[f]
-        _gemm(R0, T[:3, :3], S[:3, :3], False)
-        _gemm(S[:3, :3], C[f], B[:3, :3], False)
-        _gemv3(R0, T[0, 3], T[1, 3], T[2, 3], S[3, :3])
+        gemm(R0, T[:3, :3], S[:3, :3], False)
+        gemm(S[:3, :3], C[f], B[:3, :3], False)
+        gemv3(R0, T[0, 3], T[1, 3], T[2, 3], S[3, :3])
         B[:3, 3] = S[3, :3]
         B[3, :3] = 0.0
         B[3, 3] = 1.0
@@ -121,11 +90,11 @@ def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
     R_model = work[5][:3, :3]
     # pelvis attitude: model (right foot flat) -> world
     Rp = S[:3, :3]
-    _rpy(rpy[0], rpy[1], rpy[2], Rp)
+    rotation_rpy(rpy[0], rpy[1], rpy[2], Rp)
     Rw = R_feet[0]
-    _gemm(Rp, R_model, Rw, True)
-    _gemm(Rw, work[10][:3, :3], R_feet[1], False)
-    _gemv3(Rw, a_left[0], a_left[1], a_left[2], feet_vector)
+    gemm(Rp, R_model, Rw, True)
+    gemm(Rw, work[10][:3, :3], R_feet[1], False)
+    gemv3(Rw, a_left[0], a_left[1], a_left[2], feet_vector)
     # Python's max(w, 0.0) in the numpy path: the first argument unless the second is larger
     wr = 0.0 if 0.0 > w_r else w_r  # noqa: FURB136
     wl = 0.0 if 0.0 > w_l else w_l  # noqa: FURB136
@@ -133,8 +102,8 @@ def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
         wr = wl = 1.0
     est_r = np.empty(3)
     est_l = np.empty(3)
-    _gemv3(Rw, com[0], com[1], com[2], est_r)
-    _gemv3(Rw, com[0] - a_left[0], com[1] - a_left[1], com[2] - a_left[2], est_l)
+    gemv3(Rw, com[0], com[1], com[2], est_r)
+    gemv3(Rw, com[0] - a_left[0], com[1] - a_left[1], com[2] - a_left[2], est_l)
     out = np.empty(3)
     for i in range(3):
         out[i] = (wr * (ankle_r[i] + est_r[i]) + wl * (ankle_l[i] + est_l[i])) / (wr + wl)
@@ -200,13 +169,6 @@ def reanchor_ik(hip: NDArray[np.float64], hip_shift: NDArray[np.float64],
 
 
 @njit
-def _clip(x: float, lo: float, hi: float) -> float:
-    """``np.clip`` of one float (NaN-propagating max, then min)."""
-    x = x if (math.isnan(x) or x > lo) else lo
-    return x if (math.isnan(x) or x < hi) else hi
-
-
-@njit
 def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
                       ank: NDArray[np.float64], hip_ref: NDArray[np.float64],
                       hip_shift: NDArray[np.float64], pelvis: NDArray[np.float64],
@@ -230,9 +192,9 @@ def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
     pelvis rotation with the right foot flat at the origin; ``scratch`` (4, 4).
     """
     Rp = scratch[0:3, 0:3]
-    _rpy(rpy[0], rpy[1], 0.0, Rp)
+    rotation_rpy(rpy[0], rpy[1], 0.0, Rp)
     Rh = np.empty((3, 3))
-    _gemm(Rp, R_model, Rh, True)  # model (right foot flat) -> level world
+    gemm(Rp, R_model, Rh, True)  # model (right foot flat) -> level world
     hip = np.empty(3)
     hip[0] = hip_ref[0] + hip_shift[0]
     hip[1] = hip_ref[1] + hip_shift[1]
@@ -242,17 +204,17 @@ def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
         s = 1 - f
         if ld[s] and not ld[f]:
             if s == 1:
-                _gemv3(Rh, pelvis[0] - a_left[0], pelvis[1] - a_left[1],
+                gemv3(Rh, pelvis[0] - a_left[0], pelvis[1] - a_left[1],
                        pelvis[2] - a_left[2], v)
             else:
-                _gemv3(Rh, pelvis[0] - 0.0, pelvis[1] - 0.0, pelvis[2] - 0.0, v)
+                gemv3(Rh, pelvis[0] - 0.0, pelvis[1] - 0.0, pelvis[2] - 0.0, v)
             w0 = (ank[f, 0] - ank[s, 0]) - v[0]
             w1 = (ank[f, 1] - ank[s, 1]) - v[1]
             w2 = (ank[f, 2] - ank[s, 2]) - v[2]
             for i in range(3):
                 # Rp.T @ w: numpy's own loop (not BLAS) for the transposed view
                 m = ((0.0 + Rp[0, i] * w0) + Rp[1, i] * w1) + Rp[2, i] * w2
-                corr = _clip((hip[i] + m) - ank[f, i], -lim, lim)
+                corr = clip((hip[i] + m) - ank[f, i], -lim, lim)
                 sc[f, i] += (corr - sc[f, i]) * dt / (T_swing + dt)
         else:
             for i in range(3):
@@ -267,7 +229,7 @@ TAB = Layout(("q", 10), ("dq", 10), ("ddq", 10), ("plan_r", 3), ("plan_l", 3), (
 CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle", ()),
                ("T_ankle", ()), ("T_level", ()), ("T_pelvis", ()), ("max_offset", ()),
                ("T_reanchor", ()), ("max_reanchor", ()), ("c_off", ()), ("box", 4),
-               ("dt", ()), ("l_2", ()), ("l_3", ()), ("max_ik", ()), ("reanchor", ()),
+               ("dt", ()), ("l2", ()), ("l3", ()), ("max_ik", ()), ("reanchor", ()),
                ("stairs", ()), ("T_swing", ()), ("max_swing", ()), ("T_settle", ()),
                ("signs", (3, 2, 2)), ("half", 3), ("q_lo", 10), ("q_hi", 10),
                ("dh", (10, 3)), ("C", (11, 3, 3)), ("R0", (3, 3)), ("local", (7, 3)),
@@ -331,7 +293,7 @@ def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.f
     mr = cf[P_MAX_REANCHOR]
     for f in range(2):
         for i in range(2):
-            sh[f, i] = _clip(sh[f, i], -mr, mr)
+            sh[f, i] = clip(sh[f, i], -mr, mr)
     st[S_LOADED] = 1.0 if ld[0] else 0.0
     st[S_LOADED + 1] = 1.0 if ld[1] else 0.0
     plan_r = row[T_PLAN_R:T_PLAN_R + 3]
@@ -341,7 +303,7 @@ def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.f
     zr = row[T_ZMP:T_ZMP + 2]
     num = (zr[0] - plan_r[0]) * d0 + (zr[1] - plan_r[1]) * d1
     dd = d0 * d0 + d1 * d1
-    w = _clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (max)
+    w = clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (max)
     hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
     hip_shift[0] = (1.0 - w) * sh[0, 0] + w * sh[1, 0]
     hip_shift[1] = (1.0 - w) * sh[0, 1] + w * sh[1, 1]
@@ -374,15 +336,15 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
             cop = cop_r if f == 0 else cop_l
             want0 = (ank[f, 0] + cf[P_C_OFF]) + (p[0] - zmp_ref[0])
             want1 = ank[f, 1] + (p[1] - zmp_ref[1])
-            tg0 = ank[f, 0] + _clip(want0 - ank[f, 0], cf[P_BOX], cf[P_BOX + 1])
-            tg1 = ank[f, 1] + _clip(want1 - ank[f, 1], cf[P_BOX + 2], cf[P_BOX + 3])
+            tg0 = ank[f, 0] + clip(want0 - ank[f, 0], cf[P_BOX], cf[P_BOX + 1])
+            tg1 = ank[f, 1] + clip(want1 - ank[f, 1], cf[P_BOX + 2], cf[P_BOX + 3])
             rate[f, 0] = signs[0, f, 0] * cf[P_K_ANKLE] * F[f] * (cop[0] - tg0)
             rate[f, 1] = signs[0, f, 1] * cf[P_K_ANKLE] * F[f] * (cop[1] - tg1)
             rate[f, 0] -= offset[f, 0] / cf[P_T_ANKLE]
             rate[f, 1] -= offset[f, 1] / cf[P_T_ANKLE]
         elif cf[P_T_LEVEL] > 0.0:  # unloaded: keep the sole parallel to the ground
             R = R_feet[f]
-            tilt0 = math.asin(-_clip(R[2, 0], -1.0, 1.0))
+            tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0))
             tilt1 = math.atan2(R[2, 1], R[2, 2])
             rate[f, 0] = signs[1, f, 0] * tilt0 / cf[P_T_LEVEL]
             rate[f, 1] = signs[1, f, 1] * tilt1 / cf[P_T_LEVEL]
@@ -392,7 +354,7 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
     mo = cf[P_MAX_OFFSET]
     for f in range(2):
         for i in range(2):
-            new = _clip(offset[f, i] + dt * rate[f, i], -mo, mo)
+            new = clip(offset[f, i] + dt * rate[f, i], -mo, mo)
             r = (new - offset[f, i]) / dt
             offset[f, i] = new
             q_ref[idx[0, f, i]] += new
@@ -404,13 +366,13 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
                 hr = signs[2, f, i] * tilt[i] / cf[P_T_PELVIS]
             else:
                 hr = -hip_offset[f, i] / cf[P_T_ANKLE]
-            new = _clip(hip_offset[f, i] + dt * hr, -mo, mo)
+            new = clip(hip_offset[f, i] + dt * hr, -mo, mo)
             hr = (new - hip_offset[f, i]) / dt
             hip_offset[f, i] = new
             q_ref[idx[1, f, i]] += new
             dq_ref[idx[1, f, i]] += hr
     for j in range(10):
-        q_ref[j] = _clip(q_ref[j], cf[C_Q_LO + j], cf[C_Q_HI + j])
+        q_ref[j] = clip(q_ref[j], cf[C_Q_LO + j], cf[C_Q_HI + j])
 
 
 @njit
@@ -459,7 +421,7 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
     ld = (F_r > cf[P_F_MIN], F_l > cf[P_F_MIN])
     # the estimator's pelvis origin with the right foot flat (ComEstimator.shape)
     half = cf[C_HALF:C_HALF + 3]
-    _gemv3(work[5][:3, :3], half[0], half[1], half[2], pelvis)
+    gemv3(work[5][:3, :3], half[0], half[1], half[2], pelvis)
     for i in range(3):
         pelvis[i] = work[5][i, 3] + pelvis[i]
     swing = cf[P_T_SWING] > 0.0

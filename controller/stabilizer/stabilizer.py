@@ -127,7 +127,7 @@ class Stabilizer:
             c_off=0.5 * (params.l_ff - params.l_fb),
             box=(-params.l_fb + m, params.l_ff - m, -0.5 * params.foot_width + m,
                  0.5 * params.foot_width - m),
-            dt=self.dt, l_2=params.l_2, l_3=params.l_3, max_ik=MAX_IK_DELTA,
+            dt=self.dt, l2=params.l_2, l3=params.l_3, max_ik=MAX_IK_DELTA,
             reanchor=float(config.reanchor), stairs=float(plan.config.terrain != "flat"),
             T_swing=config.T_swing, max_swing=config.max_swing_correction,
             T_settle=config.T_settle,

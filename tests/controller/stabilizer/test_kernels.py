@@ -28,6 +28,7 @@ from controller.errors import PlanningError
 from controller.gait.kinematics import leg_ik
 from controller.gait.planner import plan_gait
 from controller.stabilizer import _kernels as K
+from controller.stabilizer._linalg import gemm, gemv3
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.reference import walking_reference
@@ -48,14 +49,14 @@ def _fma_kernel(a: float, b: float, c: float) -> float:
 @njit
 def _gemm_kernel(A: np.ndarray, B: np.ndarray, transpose_b: bool) -> np.ndarray:
     out = np.empty(A.shape)
-    K._gemm(A, B, out, transpose_b)
+    gemm(A, B, out, transpose_b)
     return out
 
 
 @njit
 def _gemv_kernel(A: np.ndarray, x: np.ndarray) -> np.ndarray:
     out = np.empty(3)
-    K._gemv3(A, x[0], x[1], x[2], out)
+    gemv3(A, x[0], x[1], x[2], out)
     return out
 
 
