@@ -16,12 +16,12 @@ import dataclasses
 
 from controller.gait.config import GaitConfig
 from controller.stabilizer.config import StabilizerConfig
-from plant_fmu.fmu_variables import Variable, indexed
+from fmukit.model_description import UNITS as MECHANICS_UNITS
+from fmukit.variables import Declaration, Variable, VariableTable, indexed
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["GAIT_UNITS", "INPUTS", "NOMINAL_KEYS", "OPTIONAL_ZERO", "STABILIZER_OPTIONAL_ZERO",
-           "STABILIZER_UNITS",
-           "VARIABLES", "by_name", "parameter_names"]
+           "STABILIZER_UNITS", "TABLE", "UNITS", "VARIABLES", "by_name", "parameter_names"]
 
 INPUTS: tuple[tuple[str, str], ...] = tuple(
     [(n, "rad") for n in indexed("q", N_JOINTS)]
@@ -63,83 +63,83 @@ STABILIZER_UNITS: dict[str, str] = {
     "T_swing": _S, "max_swing_correction": _M}
 """Unit of every Real :class:`StabilizerConfig` field."""
 
+UNITS: dict[str, dict[str, int]] = {
+    **MECHANICS_UNITS, "rad/(s.N.m)": {"kg": -1, "m": -2, "s": 1, "rad": 1}, "1/s": {"s": -1}}
+"""The FMU's units: the kit's mechanics units plus the stabiliser's admittance gain."""
+
 STABILIZER_OPTIONAL_ZERO: tuple[str, ...] = ("K1", "K2")
 """Stabiliser fields that may be ``None`` (derived from ``dcm_gain``: the DCM law); the FMU
 parameter 0.0 stands for ``None``."""
 
 
-def _build() -> tuple[Variable, ...]:
-    reals: list[Variable] = []
-    for name, unit in INPUTS:
-        reals.append(Variable(name, "Real", "input", unit,
-                              f"measured plant output {name} [{unit}]", 0.0))
-    for j, name in enumerate(indexed("tau", N_JOINTS), start=1):
-        reals.append(Variable(name, "Real", "output", "N.m",
-                              f"joint torque command of joint {j}, computed from the inputs "
-                              "at the start of the step and held over it [N.m]"))
-    for j, name in enumerate(indexed("q_ref", N_JOINTS), start=1):
-        reals.append(Variable(name, "Real", "output", "rad",
-                              f"stabilised reference of joint {j} tracked over the step [rad]"))
+def _declarations() -> list[Declaration]:
+    out = [Declaration(name, "Real", "input", unit, f"measured plant output {name} [{unit}]",
+                       0.0) for name, unit in INPUTS]
+    out += [
+        Declaration("tau", "Real", "output", "N.m", size=N_JOINTS,
+                    description=lambda j: f"joint torque command of joint {j}, computed from "
+                                          "the inputs at the start of the step and held over "
+                                          "it [N.m]"),
+        Declaration("q_ref", "Real", "output", "rad", size=N_JOINTS,
+                    description=lambda j: f"stabilised reference of joint {j} tracked over "
+                                          "the step [rad]"),
+        Declaration("dt", "Real", "parameter", "s",
+                    "sample period = communication step size [s]", 1e-3),
+    ]
     p = ExoParams()
-    reals.append(Variable("dt", "Real", "parameter", "s",
-                          "sample period = communication step size [s]", 1e-3))
-    for key, unit, desc in NOMINAL_KEYS:
-        reals.append(Variable(key, "Real", "parameter", unit, f"{desc} [{unit}]",
-                              float(getattr(p, key))))
+    out += [Declaration(key, "Real", "parameter", unit, f"{desc} [{unit}]",
+                        float(getattr(p, key))) for key, unit, desc in NOMINAL_KEYS]
+    out.append(Declaration("controller_type", "String", "parameter", None,
+                           "joint law: pid, tde-ipid or tde-ipidesmc", "tde-ipidesmc"))
     g, s = GaitConfig(), StabilizerConfig()
-    bools, ints, strings = [], [], [Variable("controller_type", "String", "parameter", None,
-                                             "joint law: pid, tde-ipid or tde-ipidesmc",
-                                             "tde-ipidesmc")]
     for f in dataclasses.fields(GaitConfig):
         v = getattr(g, f.name)
-        name = f"gait.{f.name}"
         if f.name in GAIT_UNITS:
             unit = GAIT_UNITS[f.name]
             extra = " (0 = derived default)" if f.name in OPTIONAL_ZERO else ""
-            reals.append(Variable(name, "Real", "parameter", unit,
-                                  f"gait planner {f.name}{extra} [{unit}]",
-                                  0.0 if v is None else float(v)))
-        elif isinstance(v, bool):
-            bools.append(Variable(name, "Boolean", "parameter", None, f"gait planner {f.name}",
-                                  v))
-        elif isinstance(v, int):
-            ints.append(Variable(name, "Integer", "parameter", None, f"gait planner {f.name}",
-                                 v))
+            out.append(Declaration(f"gait.{f.name}", "Real", "parameter", unit,
+                                   f"gait planner {f.name}{extra} [{unit}]",
+                                   0.0 if v is None else float(v)))
         else:
-            strings.append(Variable(name, "String", "parameter", None,
-                                    f"gait planner {f.name}", v))
+            out.append(Declaration(f"gait.{f.name}", _fmi_type(v), "parameter", None,
+                                   f"gait planner {f.name}", v))
     for key, unit in (("bandwidth", "rad/s"), ("alpha_margin", "1"), ("s_pole_ratio", "1")):
-        reals.append(Variable(f"controller.{key}", "Real", "parameter", unit,
-                              f"joint-law tuning override {key}, 0 = tuning default [{unit}]",
-                              0.0))
+        out.append(Declaration(f"controller.{key}", "Real", "parameter", unit,
+                               f"joint-law tuning override {key}, 0 = tuning default [{unit}]",
+                               0.0))
     for f in dataclasses.fields(StabilizerConfig):
         v = getattr(s, f.name)
-        name = f"stabilizer.{f.name}"
-        if isinstance(v, bool):
-            bools.append(Variable(name, "Boolean", "parameter", None, f"stabiliser {f.name}",
-                                  v))
-        elif isinstance(v, int):
-            ints.append(Variable(name, "Integer", "parameter", None, f"stabiliser {f.name}",
-                                 v))
+        if isinstance(v, (bool, int)):
+            out.append(Declaration(f"stabilizer.{f.name}", _fmi_type(v), "parameter", None,
+                                   f"stabiliser {f.name}", v))
         else:
             unit = STABILIZER_UNITS[f.name]
             extra = (" (0 = derived from dcm_gain)" if f.name in STABILIZER_OPTIONAL_ZERO
                      else "")
-            reals.append(Variable(name, "Real", "parameter", unit,
-                                  f"stabiliser {f.name}{extra} [{unit}]",
-                                  0.0 if v is None else float(v)))
-    return tuple(reals + bools + ints + strings)
+            out.append(Declaration(f"stabilizer.{f.name}", "Real", "parameter", unit,
+                                   f"stabiliser {f.name}{extra} [{unit}]",
+                                   0.0 if v is None else float(v)))
+    return out
 
 
-VARIABLES: tuple[Variable, ...] = _build()
+def _fmi_type(value: object) -> str:
+    """FMI type of a non-Real configuration value."""
+    return ("Boolean" if isinstance(value, bool) else "Integer" if isinstance(value, int)
+            else "String")
+
+
+TABLE = VariableTable(_declarations())
+"""The controller FMU's variable table."""
+
+VARIABLES: tuple[Variable, ...] = TABLE.variables
 """All variables; the value reference of ``VARIABLES[i]`` is ``i``."""
 
 
 def by_name() -> dict[str, int]:
     """Value reference of every variable by name."""
-    return {v.name: i for i, v in enumerate(VARIABLES)}
+    return TABLE.by_name()
 
 
 def parameter_names() -> tuple[str, ...]:
     """Names of all parameters, in value-reference order."""
-    return tuple(v.name for v in VARIABLES if v.causality == "parameter")
+    return TABLE.names(causality="parameter")

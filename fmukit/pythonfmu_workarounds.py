@@ -1,13 +1,13 @@
 """Workarounds for pythonfmu 0.7's reference-count defects, shared by both FMUs.
 
-README.md, "pythonfmu 0.7 defects and the workarounds here": pythonfmu's C++ ``findClass``
+docs/plant.md, "pythonfmu 0.7 defects and the workarounds here": pythonfmu's C++ ``findClass``
 ``Py_DECREF``\\ s the borrowed slave-module dict at every instantiation, and on any Python
 exception it drops its references to the instance, class and log queue and drops them again
 in ``fmi2FreeInstance``. :func:`balance_decref` adds the missing count back with
 ``Py_IncRef`` (an ownerless reference: the object is leaked, never freed early);
 :func:`guarded` routes every exception of an FMI entry point through the slave's
 ``_on_error`` (which logs it and balances the references) before it reaches pythonfmu.
-Imports nothing but the standard library (the controller FMU bundles it without DART).
+Imports nothing but the standard library.
 """
 
 from __future__ import annotations

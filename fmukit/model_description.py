@@ -1,10 +1,10 @@
-"""Post-processing of pythonfmu's modelDescription.xml: units, ModelStructure, experiment.
+"""FMI 2 packaging: pythonfmu's builder, then its modelDescription.xml completed.
 
 pythonfmu 0.7 writes no units and an Outputs list without ``dependencies`` (read as "depends
 on everything": masters then see an algebraic loop plant ↔ controller) and no
 InitialUnknowns. :func:`complete_model_description` adds
 
-- ``UnitDefinitions`` and ``unit=`` on every Real (from :mod:`plant_fmu.fmu_variables`);
+- ``UnitDefinitions`` and ``unit=`` on every Real (from the FMU's variable table);
 - ``Outputs`` with ``dependencies=""``: every output is a function of the state reached at
   the end of the last step, so an input set at a communication point affects the outputs
   only after the next ``fmi2DoStep`` (no direct feedthrough);
@@ -12,8 +12,8 @@ InitialUnknowns. :func:`complete_model_description` adds
   placement and model), not on the inputs;
 - a ``DefaultExperiment`` (0 … 5 s, 1 ms) if missing.
 
-The function is generic over the variable table and the unit table, so the controller FMU
-(:mod:`controller_fmu.build`) completes its modelDescription with the same code.
+:func:`build_with_pythonfmu` runs pythonfmu's builder and rewrites the archive with the
+completed modelDescription and any extra resources (the source stamp of :mod:`fmukit.build`).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import zipfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from plant_fmu.fmu_variables import VARIABLES, Variable
+from fmukit.variables import Variable
 
 __all__ = ["UNITS", "build_with_pythonfmu", "complete_model_description"]
 
@@ -41,7 +41,7 @@ UNITS: dict[str, dict[str, int]] = {
     "s": {"s": 1},
     "1": {},
 }
-"""Units used by the FMU and their SI base-unit exponents."""
+"""Units of rigid-body mechanics and their SI base-unit exponents (an FMU may add its own)."""
 
 _ORDER = ("ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
           "LogCategories", "DefaultExperiment", "VendorAnnotations", "ModelVariables",
@@ -57,7 +57,7 @@ def _insert_ordered(root: ET.Element, elem: ET.Element) -> None:
     root.append(elem)
 
 
-def complete_model_description(xml: bytes, variables: Sequence[Variable] = VARIABLES,
+def complete_model_description(xml: bytes, variables: Sequence[Variable],
                                units: Mapping[str, Mapping[str, int]] = UNITS) -> bytes:
     """Return ``xml`` (pythonfmu's modelDescription) completed as described above.
 
@@ -65,7 +65,7 @@ def complete_model_description(xml: bytes, variables: Sequence[Variable] = VARIA
     ----------
     xml : bytes
     variables : sequence of Variable
-        The FMU's variable table, in value-reference order (default: the plant's).
+        The FMU's variables, in value-reference order (a :class:`~fmukit.variables.VariableTable`).
     units : mapping
         Unit name -> SI base-unit exponents; must cover every Real's unit.
 
@@ -116,12 +116,13 @@ def complete_model_description(xml: bytes, variables: Sequence[Variable] = VARIA
 
 
 def build_with_pythonfmu(script: Path, work: Path, dest: Path, project_files: Sequence[Path], *,
-                         variables: Sequence[Variable] = VARIABLES,
+                         variables: Sequence[Variable],
                          units: Mapping[str, Mapping[str, int]] = UNITS,
-                         variable_step: bool = True) -> Path:
+                         variable_step: bool = True,
+                         extra: Mapping[str, bytes] | None = None) -> Path:
     """Build an FMU with pythonfmu's builder in ``work`` and write it into ``dest`` with its
-    ``modelDescription.xml`` completed (:func:`complete_model_description`), atomically
-    (a ``.part`` file renamed); returns the FMU's path.
+    ``modelDescription.xml`` completed (:func:`complete_model_description`) and the
+    ``extra`` entries added, atomically (a ``.part`` file renamed); returns the FMU's path.
 
     Parameters
     ----------
@@ -135,6 +136,8 @@ def build_with_pythonfmu(script: Path, work: Path, dest: Path, project_files: Se
         The FMU's variable table and unit table.
     variable_step : bool
         ``canHandleVariableCommunicationStepSize``.
+    extra : mapping, optional
+        Archive name -> content of further entries (``resources/fmukit_stamp.txt``).
     """
     from pythonfmu.builder import FmuBuilder
 
@@ -153,5 +156,7 @@ def build_with_pythonfmu(script: Path, work: Path, dest: Path, project_files: Se
             if info.filename == "modelDescription.xml":
                 data = complete_model_description(data, variables, units)
             zout.writestr(info.filename, data)
+        for name, data in (extra or {}).items():
+            zout.writestr(name, data)
     tmp_target.replace(target)
     return target.resolve()
