@@ -40,7 +40,8 @@ def controller_fmu_path() -> Path:
 
 
 def ensure_controller_fmu() -> Path:
-    """Return the controller FMU, building it with ``python -m controller_fmu.build`` if missing.
+    """Return the controller FMU, building it with ``python -m controller_fmu.build`` if missing
+    or stale (:func:`~orchestrator.exo.scenario.build.ensure_built`).
 
     Raises
     ------

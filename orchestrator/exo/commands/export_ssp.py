@@ -15,7 +15,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Write FILE.ssp: SystemStructure.ssd with the plant and controller FMUs, "
                     "every connection, units, one .ssv parameter set per FMU and the default "
                     "experiment. Runs in exocosim (run --ssp, simulate), libcosim and "
-                    "OMSimulator. Builds dist/ExoController.fmu if it is missing.")
+                    "OMSimulator. (Re)builds dist/ExoController.fmu if it is missing or older "
+                    "than its sources.")
     p.add_argument("--config", type=Path, default=None, metavar="SCENARIO.toml",
                    help="scenario file (default: the default walk)")
     p.add_argument("--controller", choices=("pid", "tde-ipid", "tde-ipidesmc"), default=None,

@@ -65,8 +65,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "run", help="run a scenario: plant FMU + reference + controller",
         description="Run a co-simulation scenario and write DIR/results.csv, "
-                    "DIR/summary.json and figures. Builds dist/ExoPlant.fmu if it is "
-                    "missing. Exit status 0 only when the run completed.")
+                    "DIR/summary.json and figures. (Re)builds dist/ExoPlant.fmu if it is "
+                    "missing or older than its sources. Exit status 0 only when the run "
+                    "completed.")
     add_scenario_options(p)
     p.add_argument("--animate", action="store_true",
                    help="also write the walking animation (GIF), where available")

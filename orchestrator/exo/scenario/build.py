@@ -11,6 +11,7 @@ with a push force), ``plant``. The plant's ``fallen`` output, if it has one, is 
 
 from __future__ import annotations
 
+import importlib
 import os
 import subprocess
 import sys
@@ -23,6 +24,7 @@ import numpy as np
 import plant_fmu
 from controller.factory import make_controller
 from controller.gait.planner import plan_gait
+from fmukit.build import is_stale
 from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.isolated import ChildLimits
@@ -68,7 +70,8 @@ def exo_fmu_path() -> Path:
 
 
 def ensure_exo_fmu() -> Path:
-    """Return the exoskeleton FMU, building it with ``python -m plant_fmu.build`` if missing.
+    """Return the exoskeleton FMU, building it with ``python -m plant_fmu.build`` if missing or
+    stale (:func:`ensure_built`).
 
     Raises
     ------
@@ -80,14 +83,17 @@ def ensure_exo_fmu() -> Path:
 
 def ensure_built(path: Path, module: str) -> Path:
     """Return the FMU ``path`` (``<repo>/dist/…``), building it first with
-    ``python -m <module> --dest <repo>/dist`` if it is missing.
+    ``python -m <module> --dest <repo>/dist`` if it is missing or stale: its source stamp
+    differs from the hash of the sources ``<module>.SPEC`` packs (:func:`fmukit.build.is_stale`;
+    content decides, not modification times).
 
     Raises
     ------
     RuntimeError
         The build failed (its last output line is in the message).
     """
-    if path.is_file():
+    spec = importlib.import_module(module).SPEC
+    if path.is_file() and not is_stale(path, spec.files()):
         return path
     proc = subprocess.run([sys.executable, "-m", module, "--dest", str(path.parent)],
                           cwd=path.parents[1],
