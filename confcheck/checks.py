@@ -1,7 +1,7 @@
 """Typed readers of configuration values; each returns the value or raises ConfigError.
 
 Every reader takes the dotted ``key`` of the entry first (``gait.T_d``,
-``controller.Kp``) and raises :class:`~confcheck.errors.ConfigError` naming it; list
+``controller.Kp``) and raises :class:`~confcheck.ConfigError` naming it; list
 entries are named ``key[i]`` with ``i`` counted from 1 (the paper's joint numbers). The
 messages show the bad value with a bounded ``repr`` (:func:`shown`), so an error stays
 one short line whatever it was given.

@@ -1,11 +1,13 @@
-"""Exceptions of the controller package (:class:`ConfigError` is :mod:`confcheck`'s, the
-project's one configuration error)."""
+"""Exceptions of the controller package (configuration problems raise
+:class:`confcheck.ConfigError`, the project's one configuration error)."""
 
 from __future__ import annotations
 
-from confcheck import ConfigError
+# not a public name of this module: controller_fmu/settings.py, which this branch may not
+# edit, still imports it from here; delete this line when that import reads ``confcheck``
+from confcheck import ConfigError  # noqa: F401
 
-__all__ = ["ConfigError", "ControllerError", "PlanningError"]
+__all__ = ["ControllerError", "PlanningError"]
 
 
 class ControllerError(ArithmeticError):

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from confcheck import ConfigError
 from confcheck.checks import choice, integer, joint_tuple, per_joint, reject_unknown
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
-from controller.errors import ConfigError
 from controller.law_tables import law_overrides
 from controller.nominal import min_joint_inertia, tde_coupling_number
 from controller.pid import PIDController

@@ -24,8 +24,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from confcheck import ConfigError
 from confcheck.checks import per_joint
-from controller.errors import ConfigError
 
 __all__ = ["LAW_KEYS", "law_overrides"]
 

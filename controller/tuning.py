@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from confcheck import ConfigError
 from confcheck.checks import number
-from controller.errors import ConfigError
 
 __all__ = ["COMMON", "MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains",
            "load_tuning", "section_value"]

@@ -4,7 +4,8 @@ import pickle
 
 import pytest
 
-from controller.errors import ConfigError, ControllerError, PlanningError
+from confcheck import ConfigError
+from controller.errors import ControllerError, PlanningError
 from plant_fmu.errors import DivergenceError, ParameterError
 
 

@@ -3,7 +3,7 @@
 Random values of every type TOML can carry (and Python-only ones for the mapping entry
 points), random nested tables and arrays, near-valid numbers around the defaults, unknown
 keys and raw text: a loader must return a valid config or raise
-:class:`controller.errors.ConfigError` naming a key, never another exception, and must not
+:class:`confcheck.ConfigError` naming a key, never another exception, and must not
 hang (hypothesis ``deadline``).
 """
 
@@ -24,9 +24,9 @@ from typing import Any
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
+from confcheck import ConfigError
 from controller import KINDS, OVERRIDE_KEYS, make_config
 from controller.config import TDEiPIDConfig, TDEiPIDESMCConfig
-from controller.errors import ConfigError
 from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
 from controller.stabilizer.config import StabilizerConfig
 from controller.tuning import MODELS

@@ -22,8 +22,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from confcheck import checks
-from controller.errors import ConfigError
+from confcheck import ConfigError, checks
 from plant_fmu.params import STAIR_START
 
 __all__ = ["DEFAULTS_FILE", "MAX_COUNT", "TERRAINS", "GaitConfig", "load_gait_config",

@@ -24,7 +24,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import differential_evolution
 
-from controller.errors import ConfigError, PlanningError
+from confcheck import ConfigError
+from controller.errors import PlanningError
 from controller.gait.config import GaitConfig
 from controller.gait.footsteps import build_timeline
 from controller.gait.planner import (

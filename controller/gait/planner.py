@@ -42,7 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 from controller.gait.config import GaitConfig
 from controller.gait.footsteps import Timeline, build_timeline
 from controller.gait.kinematics import leg_ik, segment_coms, segment_masses

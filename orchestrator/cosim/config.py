@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from orchestrator.cosim.errors import ConfigError
+from confcheck import ConfigError
 
 __all__ = ["ALGORITHMS", "MasterConfig"]
 

@@ -1,7 +1,7 @@
 """Exceptions of the orchestrator; each carries the data that locates the problem.
 
-Configuration problems raise :class:`confcheck.ConfigError` (re-exported here), the
-project's one configuration error.
+Configuration problems raise :class:`confcheck.ConfigError`, the project's one configuration
+error (imported from :mod:`confcheck`, not from here).
 """
 
 from __future__ import annotations
@@ -9,11 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import NamedTuple
 
-from confcheck import ConfigError
-
 __all__ = [
     "ComponentError",
-    "ConfigError",
     "ConnectionCheckError",
     "FMIStatusError",
     "FMUProcessError",

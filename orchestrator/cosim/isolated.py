@@ -41,8 +41,9 @@ from pathlib import Path
 
 import numpy as np
 
+from confcheck import ConfigError
 from orchestrator.cosim import isolated_wire as wire
-from orchestrator.cosim.errors import ComponentError, ConfigError, FMUProcessError
+from orchestrator.cosim.errors import ComponentError, FMUProcessError
 from orchestrator.cosim.fmu_archive import extract_fmu
 from orchestrator.cosim.variables import Variable, parse_start
 

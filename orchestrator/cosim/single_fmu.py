@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Collection, Mapping, Sequence
 
-from orchestrator.cosim.errors import ConfigError
+from confcheck import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.interrupt import StopRequest
 from orchestrator.cosim.isolated import ChildLimits

@@ -19,9 +19,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from confcheck import ConfigError
 from controller_fmu.settings import OVERRIDE_PARAMETERS, ControllerSettings
 from controller_fmu.variables import INPUTS
-from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.ssp.write import ComponentSpec, write_ssp
 from orchestrator.exo.scenario.build import build_system, ensure_built, exo_fmu_path
 from orchestrator.exo.scenario.config import Scenario

@@ -41,8 +41,11 @@ def test_pickle_round_trip_keeps_all_three_fields():
         err.source, err.key, err.message, str(err))
 
 
-def test_controller_and_engine_raise_the_same_class():
-    """There is one ConfigError: the controller's and the engine's names are that class."""
-    from controller.errors import ConfigError as C
-    from orchestrator.cosim.errors import ConfigError as O
-    assert C is ConfigError and O is ConfigError
+def test_config_error_has_one_import_path():
+    """There is one ConfigError, imported from confcheck: the engine's errors module does
+    not re-export it, and the controller's does not list it as its own."""
+    import controller.errors
+    import orchestrator.cosim.errors
+    assert not hasattr(orchestrator.cosim.errors, "ConfigError")
+    assert "ConfigError" not in controller.errors.__all__
+    assert ConfigError.__module__ == "confcheck.errors"

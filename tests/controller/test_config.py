@@ -10,6 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import controller
+from confcheck import ConfigError
 from controller import (
     KINDS,
     PIDConfig,
@@ -18,7 +19,6 @@ from controller import (
     make_controller,
     min_joint_inertia,
 )
-from controller.errors import ConfigError
 from controller.nominal import tde_coupling_number
 from controller.tuning import load_tuning
 from plant_fmu.params import ExoParams

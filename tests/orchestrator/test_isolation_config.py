@@ -6,7 +6,8 @@ import pickle
 
 import pytest
 
-from orchestrator.cosim.errors import ConfigError, FMIStatusError, FMUProcessError, LogRecord
+from confcheck import ConfigError
+from orchestrator.cosim.errors import FMIStatusError, FMUProcessError, LogRecord
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.isolated import IsolatedFMUComponent
 from orchestrator.cosim.open_fmu import model_identifier, open_fmu

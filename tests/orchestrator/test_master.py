@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from confcheck import ConfigError
 from orchestrator.cosim.component import PythonComponent
-from orchestrator.cosim.errors import ComponentError, ConfigError, ConnectionCheckError
+from orchestrator.cosim.errors import ComponentError, ConnectionCheckError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.master import Master, MasterConfig
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from lxml import etree
 
-from orchestrator.cosim.errors import ConfigError
+from confcheck import ConfigError
 from orchestrator.cosim.ssp.load import run_ssp
 from orchestrator.exo.scenario import run_scenario, scenario_from_mapping
 from orchestrator.exo.ssp_export import export_ssp

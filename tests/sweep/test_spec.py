@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from controller.errors import ConfigError
-from orchestrator.exo.sweep import plan_runs, sweep_spec_from_mapping
+from confcheck import ConfigError
 from orchestrator.cosim.sweep.paths import get_path
+from orchestrator.exo.sweep import plan_runs, sweep_spec_from_mapping
 
 
 def _plan(data: dict) -> list:

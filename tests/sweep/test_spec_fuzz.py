@@ -6,7 +6,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 from orchestrator.exo.sweep import plan_runs, sweep_spec_from_mapping
 
 _scalar = st.one_of(st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True),

@@ -21,7 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from orchestrator.cosim.errors import ConfigError
+from confcheck import ConfigError
 from orchestrator.cosim.fmu_archive import (
     DEFAULT_LIMITS,
     ArchiveLimits,

@@ -6,7 +6,7 @@ import argparse
 import math
 from pathlib import Path
 
-from orchestrator.cosim.errors import ConfigError
+from confcheck import ConfigError
 from orchestrator.cosim.interrupt import deferred_interrupts
 from orchestrator.cosim.isolated import ChildLimits
 from orchestrator.cosim.single_fmu import simulate_single_fmu

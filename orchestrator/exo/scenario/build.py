@@ -21,9 +21,9 @@ from typing import Any
 import numpy as np
 
 import plant_fmu
+from confcheck import ConfigError
 from controller.factory import make_controller
 from controller.gait.planner import plan_gait
-from orchestrator.cosim.errors import ConfigError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.isolated import ChildLimits
 from orchestrator.cosim.master import MasterConfig

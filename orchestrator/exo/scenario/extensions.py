@@ -7,7 +7,7 @@ the extensions were registered:
 
 ``parse(table, where) -> config``
     Validates the extension's own TOML section (``where`` is its name; raise
-    :class:`~controller.errors.ConfigError`). Called also when the section is absent (with
+    :class:`~confcheck.ConfigError`). Called also when the section is absent (with
     ``{}``), so defaults apply. The result is in ``scenario.extras[section]``.
 ``build(ctx: BuildContext) -> None``
     Adds components and rewires connections in ``ctx.system`` (a

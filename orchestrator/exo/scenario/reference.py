@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
-from orchestrator.cosim.errors import ConfigError
+from confcheck import ConfigError
 from orchestrator.cosim.recording import read_csv
 
 __all__ = ["Reference", "grid", "reference_from_csv", "resample"]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 from controller.gait import GaitConfig, default_config, load_gait_config, plan_gait
 
 
