@@ -38,7 +38,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=2000, help="calls per timed block")
     a = ap.parse_args()
     t0 = time.perf_counter()
-    from controller.factory import make_controller
+    from controller.factory import KINDS, make_controller
     from controller.gait.planner import plan_gait
     from controller.stabilizer.config import StabilizerConfig
     from controller.stabilizer.reference import walking_reference
@@ -51,7 +51,7 @@ def main() -> None:
     t1 = time.perf_counter()
     Stabilizer(ref, params, StabilizerConfig(), 1e-3).step(0, ref.q[0], np.zeros(3),
                                                            (1.0, 1.0), (z[:2], z[:2]))
-    for law in ("pid", "tde-ipid", "tde-ipidesmc"):
+    for law in KINDS:
         make_controller(law, dt=1e-3).step(0.0, z, z, z, z, z, z)
     print(f"imports + planning {t1 - t0:.1f} s; first kernel calls (cache load or compile) "
           f"{time.perf_counter() - t1:.1f} s")
@@ -60,7 +60,7 @@ def main() -> None:
     scale = np.array([[0.05], [1.0], [50.0], [0.05], [1.0], [50.0]])
     X = rng.standard_normal((n, 6, 10)) * scale
     print(f"µs per call, fastest of {a.rounds} blocks of {n}: wall | CPU")
-    for law in ("pid", "tde-ipid", "tde-ipidesmc"):
+    for law in KINDS:
         c = make_controller(law, dt=1e-3, params=params)
         rows = [list(x) for x in X]
 

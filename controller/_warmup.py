@@ -15,13 +15,13 @@ __all__ = ["warm_up"]
 
 def warm_up() -> None:
     """Call each compiled kernel once (results discarded)."""
-    from controller.factory import make_controller
+    from controller.factory import KINDS, make_controller
     from controller.stabilizer import _kernels as K
     from controller.stabilizer.estimator import ComEstimator
     from plant_fmu.params import ExoParams
 
     z = np.zeros(10)
-    for law in ("pid", "tde-ipid", "tde-ipidesmc"):
+    for law in KINDS:
         make_controller(law, dt=1e-3).step(0.0, z, z, z, z, z, z)
     z3 = np.zeros(3)
     ComEstimator(ExoParams()).estimate(z, z3, (z3, z3.copy()), (1.0, 1.0))

@@ -7,8 +7,9 @@ import json
 import numpy as np
 import pytest
 
+from controller.factory import KINDS
 from orchestrator.cli import main
-from orchestrator.exo.commands.compare import CONTROLLERS, comparison_table
+from orchestrator.exo.commands.compare import comparison_table
 
 
 def test_comparison_table_lists_every_controller_in_degrees():
@@ -27,9 +28,9 @@ def _compare(tmp_path, fmu, *extra: str, dq0: float = 0.0) -> dict:
     out = tmp_path / "cmp"
     assert main(["compare", "--config", str(cfg), "--out", str(out), *extra]) == 0
     data = json.loads((out / "comparison.json").read_text())
-    assert list(data) == list(CONTROLLERS)
+    assert list(data) == list(KINDS)
     md = (out / "comparison.md").read_text()
-    assert all(f"| {c} |" in md for c in CONTROLLERS)
+    assert all(f"| {c} |" in md for c in KINDS)
     return data
 
 
@@ -54,7 +55,7 @@ def test_compare_flat_tde_ipidesmc_beats_pid_and_tde_ipid(plant_fmu_path, tmp_pa
         assert data[law]["walk_success"] is True, (law, data[law]["fall_time_s"])
     assert data["pid"]["walk_success"] is False  # the common procedure's PID falls (~2 s)
     assert np.all(esmc <= 0.5 * np.asarray(data["pid"]["rms_error_rad"][:5]))
-    assert all(data[c]["peak_torque_Nm"] is not None for c in CONTROLLERS)
+    assert all(data[c]["peak_torque_Nm"] is not None for c in KINDS)
     if not nominal:
         return
     assert (tmp_path / "cmp" / "compare_tracking.png").is_file()

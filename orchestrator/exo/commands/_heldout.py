@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+
+from controller.factory import KINDS
 from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 
 __all__ = ["add_heldout_options", "heldout_compare"]
@@ -27,11 +29,10 @@ def add_heldout_options(p: argparse.ArgumentParser) -> None:
 
 def heldout_compare(args: argparse.Namespace) -> int:
     """Validate every walk, run them, write the tables; 0 when every walk has a summary."""
-    from orchestrator.exo.commands.compare import CONTROLLERS
+    from orchestrator.cosim.files import write_json
     from orchestrator.exo.scenario import scenario_from_mapping
     from orchestrator.exo.scenario.build import ensure_exo_fmu
     from orchestrator.exo.sweep import dask_client, run_sweep
-    from orchestrator.cosim.files import write_json
     from orchestrator.exo.tuning.heldout import (
         heldout_stats,
         heldout_table,
@@ -60,7 +61,7 @@ def heldout_compare(args: argparse.Namespace) -> int:
     tuning = center_tuning(args.tuning, base)
     seeds = list(HELDOUT_SEEDS[:args.seeds]) + [HELDOUT_SEEDS[-1] + k for k in
                                                 range(1, args.seeds - len(HELDOUT_SEEDS) + 1)]
-    tasks = heldout_tasks(base, base_dir, CONTROLLERS, seeds, tuning)
+    tasks = heldout_tasks(base, base_dir, KINDS, seeds, tuning)
     check_disjoint(list(case_documents(base, TRAINING, TRAINING_SEED).values()),
                    [t.document for t in tasks])
     for t in tasks:  # every walk validates before the first runs

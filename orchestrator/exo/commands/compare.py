@@ -15,16 +15,14 @@ import math
 from pathlib import Path
 from typing import Any
 
+from controller.factory import KINDS
 from orchestrator.cosim.files import write_json, write_text
-from orchestrator.exo.commands._heldout import heldout_compare
+from orchestrator.exo.commands._heldout import add_heldout_options, heldout_compare
 from orchestrator.exo.commands.run import add_scenario_options, scenario_overrides
 from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
 from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
-__all__ = ["CONTROLLERS", "compare", "comparison_table", "register"]
-
-CONTROLLERS: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
-"""The laws compared, in table order."""
+__all__ = ["compare", "comparison_table", "register"]
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -34,7 +32,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Run the scenario with each controller and write DIR/comparison.json, "
                     "DIR/comparison.md and overlaid tracking/torque figures.")
     add_scenario_options(p)
-    from orchestrator.exo.commands._heldout import add_heldout_options
     add_heldout_options(p)
     p.set_defaults(func=compare)
 
@@ -90,7 +87,7 @@ def compare(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     summaries: dict[str, dict[str, Any]] = {}
     records = {}
-    for kind in CONTROLLERS:
+    for kind in KINDS:
         ov = {k: dict(v) for k, v in base.items()}
         ov.setdefault("controller", {})["type"] = kind
         ov.setdefault("output", {})["dir"] = str(out / kind)
@@ -101,8 +98,8 @@ def compare(args: argparse.Namespace) -> int:
         print(f"{kind}: {sr.summary['status']}, steps {sr.summary.get('steps_completed')}, "
               f"{sr.summary['sim_time_s']:.3f} s")
     write_json(out / "comparison.json", summaries)
-    title = (f"# Controller comparison ({summaries[CONTROLLERS[-1]].get('terrain')}, "
-             f"{summaries[CONTROLLERS[-1]].get('base')} base, tuning: "
+    title = (f"# Controller comparison ({summaries[KINDS[-1]].get('terrain')}, "
+             f"{summaries[KINDS[-1]].get('base')} base, tuning: "
              f"{base.get('controller', {}).get('tuning') or 'default'})\n\n")
     write_text(out / "comparison.md", title + comparison_table(summaries))
     if not args.no_figures and all(len(r) > 1 for r in records.values()):

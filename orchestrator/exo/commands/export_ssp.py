@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from controller.factory import KINDS
+
 __all__ = ["register", "run"]
 
 
@@ -18,7 +20,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "OMSimulator. Builds dist/ExoController.fmu if it is missing.")
     p.add_argument("--config", type=Path, default=None, metavar="SCENARIO.toml",
                    help="scenario file (default: the default walk)")
-    p.add_argument("--controller", choices=("pid", "tde-ipid", "tde-ipidesmc"), default=None,
+    p.add_argument("--controller", choices=KINDS, default=None,
                    help="joint controller (overrides [controller] type)")
     p.add_argument("--steps", type=int, default=None, metavar="N",
                    help="number of walking steps (overrides [gait] steps)")

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from controller.factory import KINDS
 from orchestrator.cosim.interrupt import deferred_interrupts
 from orchestrator.exo.commands._common import raise_for_result
 from orchestrator.exo.commands.ssp_run import run_ssp_command
@@ -22,7 +23,7 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", type=Path, default=None, metavar="FILE.toml",
                    help="scenario file (default: flat ground, floating base, tde-ipidesmc, "
                         "planned gait, h = 1 ms)")
-    p.add_argument("--controller", choices=("pid", "tde-ipid", "tde-ipidesmc"), default=None,
+    p.add_argument("--controller", choices=KINDS, default=None,
                    help="joint controller (overrides [controller] type)")
     p.add_argument("--terrain", choices=("flat", "stairs", "stairs_down"), default=None,
                    help="terrain (overrides [plant] terrain)")

@@ -9,6 +9,8 @@ import argparse
 import time
 from pathlib import Path
 from typing import Any
+
+from controller.factory import KINDS
 from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
@@ -30,7 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "'exocosim run --tuning DIR/tuned.toml'), DIR/tune.csv, "
                     "DIR/convergence_<law>.png and the study DIR/optuna.journal.")
     p.add_argument("--controller", default="all", metavar="LAW",
-                   help="pid, tde-ipid, tde-ipidesmc or all (default all, one after another)")
+                   help=f"{', '.join(KINDS)} or all (default all, one after another)")
     p.add_argument("--budget", type=int, default=DEFAULT_BUDGET, metavar="N",
                    help=f"walks per law (trials = N // training walks; default "
                         f"{DEFAULT_BUDGET})")
@@ -92,7 +94,7 @@ def tune_command(args: argparse.Namespace) -> int:
         storage = open_storage(out)
         names = {s.study_name for s in optuna.get_all_study_summaries(storage)}
         return {k: optuna.load_study(study_name=study_name(k), storage=storage)
-                for k in ("pid", "tde-ipid", "tde-ipidesmc") if study_name(k) in names}
+                for k in KINDS if study_name(k) in names}
 
     def write_reports(study: Any) -> None:
         everything = stored_studies()

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from controller.factory import KINDS
 from controller.tuning import COMMON
 from orchestrator.exo.tuning.scenarios import TRAINING, TRAINING_SEED, case_documents
 from orchestrator.exo.tuning.space import FAMILIES, default_gains
@@ -19,7 +20,7 @@ from orchestrator.exo.tuning.study import LawSetup
 
 __all__ = ["CHOICES", "base_of", "center_tuning", "law_setups", "parse_laws"]
 
-CHOICES = ("pid", "tde-ipid", "tde-ipidesmc", "all")
+CHOICES = (*KINDS, "all")
 """``--controller`` values."""
 
 _GAIN_KEYS = {k for fams in FAMILIES.values() for keys in fams.values() for k in keys}
@@ -29,7 +30,7 @@ def parse_laws(name: str) -> list[str]:
     """The laws of ``--controller`` (``all`` = the three, in table order)."""
     if name not in CHOICES:
         raise ValueError(f"unknown controller {name!r}; choose one of {', '.join(CHOICES)}")
-    return list(CHOICES[:3]) if name == "all" else [name]
+    return list(KINDS) if name == "all" else [name]
 
 
 def base_of(config: Path | None) -> tuple[dict[str, Any], str]:
@@ -87,7 +88,6 @@ def law_setups(laws: Sequence[str], *, base: dict[str, Any], base_dir: str,
     if tuning is not None:
         ctrl["tuning"] = tuning
     if tuning is not None:  # every law's table of the file, not only the tuned ones
-        from controller.factory import KINDS
         for kind in KINDS:
             make_config(kind, dt=1e-3, tuning=tuning)
     setups = []
