@@ -7,8 +7,9 @@ Python code (pythonfmu runs the slave in this interpreter), which turns it into
 ``interrupted``. A second signal raises ``KeyboardInterrupt`` immediately.
 
 A tick that never comes (an FMU hung inside a call) would need that second signal; so when
-the master is still inside its loop ``ESCALATE_AFTER`` seconds after the first signal, the
-signal is sent again to the main thread, once. That ends a call that waits in Python (an
+the master is still inside its loop ``ESCALATE_AFTER`` seconds after the first signal (the
+master says so through :meth:`StopRequest.stepping`), the signal is sent again to the main
+thread, once. That ends a call that waits in Python (an
 isolated FMU's proxy, a pythonfmu slave); a call hung in native code of an in-process FMU
 never returns to Python, and only isolation can end it.
 """
@@ -17,10 +18,9 @@ from __future__ import annotations
 
 import contextlib
 import signal
-import sys
 import threading
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = ["ESCALATE_AFTER", "StopRequest", "deferred_interrupts"]
 
@@ -38,10 +38,24 @@ class StopRequest:
         Whether a stop was asked for.
     signal_name : str or None
         ``SIGINT`` / ``SIGTERM`` when a signal asked.
+    stepping_thread : int or None
+        Identifier of the thread whose master is calling its components (starting them and
+        stepping), ``None`` outside that part of a run; set by :meth:`stepping`.
     """
 
     requested: bool = False
     signal_name: str | None = None
+    stepping_thread: int | None = field(default=None, compare=False)
+
+    @contextlib.contextmanager
+    def stepping(self) -> Iterator[None]:
+        """Mark the block (the master's start-up and loop, not its shutdown) as the one in
+        which a repeated signal may end a component call that does not return."""
+        self.stepping_thread = threading.get_ident()
+        try:
+            yield
+        finally:
+            self.stepping_thread = None
 
 
 @contextlib.contextmanager
@@ -60,7 +74,7 @@ def deferred_interrupts(signals: Sequence[int] = (signal.SIGINT, signal.SIGTERM)
             raise KeyboardInterrupt
         request.requested = True
         request.signal_name = signal.Signals(signum).name
-        threading.Thread(target=_escalate, args=(signum, done), daemon=True,
+        threading.Thread(target=_escalate, args=(signum, request, done), daemon=True,
                          name="exocosim-escalate").start()
 
     previous = {}
@@ -79,18 +93,11 @@ def deferred_interrupts(signals: Sequence[int] = (signal.SIGINT, signal.SIGTERM)
             signal.signal(s, h)
 
 
-def _escalate(signum: int, done: threading.Event) -> None:
-    """Repeat ``signum`` to the main thread if, after the grace time, it is still stuck in a
-    component call of :meth:`Master.run` (not shutting down, not writing outputs)."""
+def _escalate(signum: int, request: StopRequest, done: threading.Event) -> None:
+    """Repeat ``signum`` to the main thread if, after the grace time, its master is still
+    in :meth:`StopRequest.stepping` (not shutting down, not writing outputs)."""
     if done.wait(ESCALATE_AFTER):
         return
-    from orchestrator.cosim.master import Master
-    main = threading.main_thread()
-    frame = sys._current_frames().get(main.ident or -1)
-    codes = set()
-    while frame is not None:
-        codes.add(frame.f_code)
-        frame = frame.f_back
-    if Master.run.__code__ in codes and Master._shutdown.__code__ not in codes \
-            and not done.is_set() and main.ident is not None:
-        signal.pthread_kill(main.ident, signum)
+    main = threading.main_thread().ident
+    if main is not None and request.stepping_thread == main and not done.is_set():
+        signal.pthread_kill(main, signum)

@@ -193,8 +193,10 @@ class Master:
         progress : callable, optional
             Called with the number of steps done every ``progress_every`` ticks.
         stop_request : StopRequest, optional
-            Checked once per tick; when ``requested`` the run ends as ``interrupted``
-            (see :mod:`orchestrator.cosim.interrupt`).
+            Checked once per tick; when ``requested`` the run ends as ``interrupted``. The
+            start-up and the loop run inside its :meth:`~StopRequest.stepping`, which tells
+            a repeated signal that a component call may be hung (see
+            :mod:`orchestrator.cosim.interrupt`).
 
         Returns
         -------
@@ -212,26 +214,28 @@ class Master:
                        rec_idx=self._rec_idx, record_every=cfg.record_every, n_steps=n, h=h,
                        value_names=self._value_names)
         tick = run.jacobi_tick if cfg.algorithm == "jacobi" else run.gauss_seidel_tick
+        request = stop_request if stop_request is not None else StopRequest()
         status, reason, signal, err = "completed", "", None, None
         t = t0
         wall0 = _time.perf_counter()
         try:
-            run.start(t0, cfg.time(n), self.start_values)
-            for k in range(n + 1):
-                t = t0 + k * h
-                if stop_request is not None and stop_request.requested:
-                    status = "interrupted"
-                    reason = (f"interrupted by {stop_request.signal_name or 'request'} "
-                              f"at t = {t:.6f} s")
-                    break
-                if not tick(k, t):
-                    break
-                if progress is not None and (k + 1) % progress_every == 0:
-                    progress(k + 1)
+            with request.stepping():
+                run.start(t0, cfg.time(n), self.start_values)
+                for k in range(n + 1):
+                    t = t0 + k * h
+                    if request.requested:
+                        status = "interrupted"
+                        reason = (f"interrupted by {request.signal_name or 'request'} "
+                                  f"at t = {t:.6f} s")
+                        break
+                    if not tick(k, t):
+                        break
+                    if progress is not None and (k + 1) % progress_every == 0:
+                        progress(k + 1)
             if run.ending is not None:
                 status, reason, signal = run.ending.status, run.ending.reason, run.ending.signal
         except KeyboardInterrupt as exc:
-            by = f" by {stop_request.signal_name}" if stop_request and stop_request.signal_name else ""
+            by = f" by {request.signal_name}" if request.signal_name else ""
             status, reason, err = "interrupted", f"interrupted{by} at t = {t:.6f} s", exc
         except Exception as exc:  # noqa: BLE001 (any failure ends the run with its status)
             if not isinstance(exc, (FMIStatusError, ComponentError)):
@@ -240,11 +244,11 @@ class Master:
                 wrapped.__cause__ = exc
                 exc = wrapped
             status, reason, err = "error", str(exc), exc
-            if stop_request is not None and stop_request.requested:
+            if request.requested:
                 # a repeated signal ended a call that never returned (a hung Python FMU
                 # turns the KeyboardInterrupt into fmi2Fatal): still an interruption
                 status = "interrupted"
-                reason = (f"interrupted by {stop_request.signal_name or 'request'} "
+                reason = (f"interrupted by {request.signal_name or 'request'} "
                           f"at t = {t:.6f} s ({exc})")
         finally:
             self._shutdown(run.started, status)
