@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 from confcheck import ConfigError
 
@@ -30,6 +31,10 @@ class MasterConfig:
         Coupling order (see :mod:`orchestrator.cosim.master`).
     record_every : int
         Record every n-th tick (1 = all) [-].
+    keys : mapping of str to str, optional
+        The caller's configuration key of a field, named by :class:`ConfigError`
+        (``{"record_every": "output.record_every"}``); a field not in it is
+        ``master.<field>``.
     """
 
     step: float
@@ -37,25 +42,29 @@ class MasterConfig:
     start_time: float = 0.0
     algorithm: str = "gauss-seidel"
     record_every: int = 1
+    keys: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        for key in ("step", "stop_time", "start_time"):
-            v = getattr(self, key)
+        for name in ("step", "stop_time", "start_time"):
+            v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise ConfigError(f"master.{key}", f"must be a finite number of seconds, "
+                raise ConfigError(self._key(name), f"must be a finite number of seconds, "
                                                    f"got {v!r}")
         if self.step <= 0:
-            raise ConfigError("master.step", f"must be > 0 s, got {self.step!r}")
+            raise ConfigError(self._key("step"), f"must be > 0 s, got {self.step!r}")
         if self.stop_time < self.start_time:
-            raise ConfigError("master.stop_time", f"{self.stop_time!r} s is before the start "
-                                                  f"time {self.start_time!r} s")
+            raise ConfigError(self._key("stop_time"), f"{self.stop_time!r} s is before the "
+                                                      f"start time {self.start_time!r} s")
         if self.algorithm not in ALGORITHMS:
-            raise ConfigError("master.algorithm", f"{self.algorithm!r} is not one of "
-                                                  f"{', '.join(ALGORITHMS)}")
+            raise ConfigError(self._key("algorithm"), f"{self.algorithm!r} is not one of "
+                                                      f"{', '.join(ALGORITHMS)}")
         if (isinstance(self.record_every, bool) or not isinstance(self.record_every, int)
                 or self.record_every < 1):
-            raise ConfigError("output.record_every",
+            raise ConfigError(self._key("record_every"),
                               f"must be an integer >= 1, got {self.record_every!r}")
+
+    def _key(self, name: str) -> str:
+        return self.keys.get(name, f"master.{name}")
 
     @property
     def n_steps(self) -> int:

@@ -36,7 +36,7 @@ import tempfile
 import time as _time
 import weakref
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -65,16 +65,30 @@ class ChildLimits:
     cpu_s : float
         CPU-time limit ``RLIMIT_CPU`` [s] (rounded up to whole seconds); the kernel sends
         SIGXCPU when it is used up, which kills the child.
+    keys : mapping of str to str, optional
+        The caller's configuration key of ``memory_mb``, ``cpu_s`` and of the component's
+        ``step_timeout`` (``{"cpu_s": "plant.cpu_limit_s"}``), named by :class:`ConfigError`;
+        its last dotted part names the limit in run-time messages. A name not in it stands
+        for itself.
     """
 
     memory_mb: float = 0.0
     cpu_s: float = 0.0
+    keys: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
-        for key, v in (("memory_limit_mb", self.memory_mb), ("cpu_limit_s", self.cpu_s)):
+        for name, v in (("memory_mb", self.memory_mb), ("cpu_s", self.cpu_s)):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not v >= 0 \
                     or v == float("inf"):
-                raise ConfigError(f"plant.{key}", f"must be a finite number >= 0, got {v!r}")
+                raise ConfigError(self.key(name), f"must be a finite number >= 0, got {v!r}")
+
+    def key(self, name: str) -> str:
+        """The caller's key of ``name`` (``memory_mb``, ``cpu_s``, ``step_timeout``)."""
+        return self.keys.get(name, name)
+
+    def label(self, name: str) -> str:
+        """The limit's name in a run-time message: the last part of :meth:`key`."""
+        return self.key(name).rsplit(".", 1)[-1]
 
 
 def _variables(md: object) -> dict[str, Variable]:
@@ -128,12 +142,13 @@ class IsolatedFMUComponent:
                  transport: str = "shm") -> None:
         if transport not in wire.TRANSPORTS:
             raise ConfigError("transport", f"{transport!r} is not one of {wire.TRANSPORTS}")
+        self.limits = limits if limits is not None else ChildLimits()
         if isinstance(step_timeout, bool) or not isinstance(step_timeout, (int, float)) \
                 or not step_timeout >= 0:
-            raise ConfigError("master.step_timeout", f"must be >= 0 s, got {step_timeout!r}")
+            raise ConfigError(self.limits.key("step_timeout"),
+                              f"must be >= 0 s, got {step_timeout!r}")
         self.name = name
         self.path = Path(path)
-        self.limits = limits if limits is not None else ChildLimits()
         self.step_timeout = float(step_timeout)
         self.transport = transport
         self.time: float | None = None  # [s] time of the FMI call in progress
@@ -239,9 +254,9 @@ class IsolatedFMUComponent:
     def _limit_hint(self, code: int) -> str:
         lim = self.limits
         if code == -signal.SIGXCPU and lim.cpu_s:
-            return f": CPU-time limit cpu_limit_s = {lim.cpu_s:g} s reached"
+            return f": CPU-time limit {lim.label('cpu_s')} = {lim.cpu_s:g} s reached"
         if code == -signal.SIGABRT and lim.memory_mb:
-            return (f" (with memory_limit_mb = {lim.memory_mb:g}: an allocation may have "
+            return (f" (with {lim.label('memory_mb')} = {lim.memory_mb:g}: an allocation may have "
                     "failed)")
         if code == -signal.SIGKILL:
             return " (not by exocosim: the kernel's OOM killer or another process)"
@@ -266,7 +281,8 @@ class IsolatedFMUComponent:
                     deadline = _time.monotonic() + limit
                     while not self._poll.poll(max(0.0, deadline - _time.monotonic()) * 1e3):
                         if _time.monotonic() >= deadline:
-                            raise self._fail(function, f"no answer within step_timeout = "
+                            raise self._fail(function, f"no answer within "
+                                             f"{self.limits.label('step_timeout')} = "
                                              f"{limit:g} s; the FMU's process was killed")
                 kind, payload = self._reader.read()
             else:

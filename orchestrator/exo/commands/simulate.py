@@ -12,7 +12,7 @@ from orchestrator.cosim.isolated import ChildLimits
 from orchestrator.cosim.single_fmu import simulate_single_fmu
 from orchestrator.exo.commands._common import raise_for_result, write_run_outputs
 from orchestrator.exo.commands.run import add_isolation_option
-from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIER
+from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIER, ISOLATION_KEYS
 
 __all__ = ["register", "run"]
 
@@ -76,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
                                      algorithm=args.algorithm, stop_request=stop,
                                      isolate=args.isolate, trusted=(EXO_MODEL_IDENTIFIER,),
                                      limits=ChildLimits(memory_mb=args.memory_limit_mb,
-                                                        cpu_s=args.cpu_limit_s),
+                                                        cpu_s=args.cpu_limit_s,
+                                                        keys=ISOLATION_KEYS),
                                      step_timeout=args.step_timeout)
         summary = {"status": result.status, "reason": result.reason, "fmu": str(args.fmu),
                    "comm_step_s": result.comm_step,

@@ -16,6 +16,7 @@ import subprocess
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -41,12 +42,16 @@ from orchestrator.exo.scenario.reference import Reference, grid, on_grid, refere
 from orchestrator.exo.scenario.system import SystemBuilder
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "Built", "build_system", "ensure_built",
-           "ensure_exo_fmu", "exo_fmu_path", "open_plant"]
+__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "ISOLATION_KEYS", "Built", "build_system",
+           "ensure_built", "ensure_exo_fmu", "exo_fmu_path", "open_plant"]
 
 
 EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction", "foot_width")
 """``[plant] parameters`` that also shape the nominal model (planner, controller α)."""
+ISOLATION_KEYS = MappingProxyType({"memory_mb": "plant.memory_limit_mb",
+                                   "cpu_s": "plant.cpu_limit_s",
+                                   "step_timeout": "master.step_timeout"})
+"""The scenario keys of an isolated plant's limits (:class:`ChildLimits` ``keys``)."""
 _STAIR_KEYS = ("stair_count", "stair_rise", "stair_run", "stair_start")
 
 
@@ -135,7 +140,8 @@ def build_system(scenario: Scenario) -> Built:
         ref[0][-1])
     config = MasterConfig(step=h, stop_time=stop, start_time=t0,
                           algorithm=scenario.master.algorithm,
-                          record_every=scenario.output.record_every)
+                          record_every=scenario.output.record_every,
+                          keys={"record_every": "output.record_every"})
     t_grid = grid(t0, h, config.n_steps)
     if scenario.reference is not None:
         ref_grid = reference_from_csv(scenario.reference.csv, n, t_grid)
@@ -187,7 +193,8 @@ def open_plant(scenario: Scenario, path: str | Path) -> Any:
     :func:`orchestrator.cosim.open_fmu.open_fmu`), with the scenario's limits."""
     pl = scenario.plant
     return open_fmu("plant", path, isolate=pl.isolate, trusted=(EXO_MODEL_IDENTIFIER,),
-                    limits=ChildLimits(memory_mb=pl.memory_limit_mb, cpu_s=pl.cpu_limit_s),
+                    limits=ChildLimits(memory_mb=pl.memory_limit_mb, cpu_s=pl.cpu_limit_s,
+                                       keys=ISOLATION_KEYS),
                     step_timeout=scenario.master.step_timeout)
 
 
