@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from controller.gait.zmp import foot_rectangle
 from controller.stabilizer.estimator import rpy_matrix
+from orchestrator.exo.figure_files import pyplot
 from plant_fmu.kinematics import body_frames_from_right_foot
 
 __all__ = ["stick_points", "write_gif"]
@@ -52,9 +53,7 @@ def write_gif(rec: np.ndarray, params: Any, plan: Any, path: Path | str, *,
         Frames per second of the GIF [1/s]; frames are ``1/fps`` of simulated time apart
         (fewer if the run is longer than ``max_frames / fps``).
     """
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     t = np.asarray(rec["time"], dtype=float)

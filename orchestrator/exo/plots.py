@@ -18,17 +18,11 @@ from typing import Any
 import numpy as np
 
 from controller.gait.zmp import foot_rectangle
+from orchestrator.exo.figure_files import pyplot, save_figure
 
 __all__ = ["plot_torque_overlay", "plot_tracking_overlay", "walking_figures"]
 
 _JOINTS = (1, 2, 3, 4, 5)
-
-
-def _plt() -> Any:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    return plt
 
 
 def _has(rec: np.ndarray, *names: str) -> bool:
@@ -40,7 +34,7 @@ def plot_tracking_overlay(runs: Mapping[str, np.ndarray], path: Path,
                           joints: Sequence[int] = _JOINTS) -> Path:
     """Fig. 10: reference and measured angle [deg] and error [deg] of ``joints``, one line
     per run (label → records)."""
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(len(joints), 2, figsize=(10, 1.7 * len(joints) + 0.6),
                              sharex=True, squeeze=False)
     longest = max(runs.values(), key=len)  # the reference over the longest run
@@ -61,16 +55,13 @@ def plot_tracking_overlay(runs: Mapping[str, np.ndarray], path: Path,
     axes[-1, 0].set_xlabel("t [s]")
     axes[-1, 1].set_xlabel("t [s]")
     fig.suptitle("joint tracking (Fig. 10)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=70)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=70)
 
 
 def plot_torque_overlay(runs: Mapping[str, np.ndarray], path: Path,
                         joints: Sequence[int] = _JOINTS) -> Path:
     """Fig. 11: torques [N·m] of ``joints``, one line per run."""
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(len(joints), 1, figsize=(8, 1.5 * len(joints) + 0.6),
                              sharex=True, squeeze=False)
     for label, rec in runs.items():
@@ -80,14 +71,11 @@ def plot_torque_overlay(runs: Mapping[str, np.ndarray], path: Path,
     axes[0, 0].legend(loc="upper right", fontsize=7)
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle("joint torques (Fig. 11)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=70)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=70)
 
 
 def _plot_zmp(rec: np.ndarray, params: Any, plan: Any, path: Path) -> Path:
-    plt = _plt()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(10, 3.2))
     for fs in plan.footsteps:
         r = foot_rectangle((fs.x, fs.y), params.l_ff, params.l_fb, params.foot_width, fs.yaw)
@@ -104,14 +92,11 @@ def _plot_zmp(rec: np.ndarray, params: Any, plan: Any, path: Path) -> Path:
     ax.set_ylim(-0.35, 0.35)
     ax.legend(loc="upper right", fontsize=7)
     ax.set_title("ZMP in the support polygons (Fig. 9 b, measured)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=70)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=70)
 
 
 def _plot_com(rec: np.ndarray, path: Path) -> Path:
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(9, 4.5), sharex=True)
     t = rec["time"]
     for ax, j, name in zip(axes, (1, 2), ("x", "y")):
@@ -125,10 +110,7 @@ def _plot_com(rec: np.ndarray, path: Path) -> Path:
     axes[0].legend(loc="upper left", fontsize=7)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("CoM and ZMP")
-    fig.tight_layout()
-    fig.savefig(path, dpi=70)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, dpi=70)
 
 
 def walking_figures(rec: np.ndarray, params: Any, plan: Any, out_dir: Path | str

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from orchestrator.exo.figure_files import pyplot, save_figure
 from orchestrator.exo.scenario.extensions import Extension, PostContext, register_extension
 
 __all__ = ["plot_torques", "plot_tracking"]
@@ -27,9 +28,7 @@ def _joints(rec: np.ndarray, prefix: str) -> list[int]:
 
 def plot_tracking(ctx: PostContext) -> Path | None:
     """Plot q_ref and q [deg] and the error [deg] per joint; returns the file or None."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     rec, pos = ctx.records, ctx.scenario.plant.position
     joints = [i for i in _joints(rec, "reference.q_ref")
@@ -51,18 +50,12 @@ def plot_tracking(ctx: PostContext) -> Path | None:
     axes[-1, 0].set_xlabel("t [s]")
     axes[-1, 1].set_xlabel("t [s]")
     fig.suptitle(f"joint tracking, {ctx.scenario.controller.type}")
-    fig.tight_layout()
-    path = Path(ctx.out_dir) / "tracking.png"
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return save_figure(fig, Path(ctx.out_dir) / "tracking.png", dpi=80)
 
 
 def plot_torques(ctx: PostContext) -> Path | None:
     """Plot the controller's torques u [N·m] per joint; returns the file or None."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     rec = ctx.records
     joints = _joints(rec, "controller.u")
@@ -75,11 +68,7 @@ def plot_torques(ctx: PostContext) -> Path | None:
     ax.set_ylabel("torque [N·m]")
     ax.legend(ncol=5, fontsize=7)
     ax.set_title(f"joint torques, {ctx.scenario.controller.type}")
-    fig.tight_layout()
-    path = Path(ctx.out_dir) / "torque.png"
-    fig.savefig(path, dpi=80)
-    plt.close(fig)
-    return path
+    return save_figure(fig, Path(ctx.out_dir) / "torque.png", dpi=80)
 
 
 def _postprocess(ctx: PostContext) -> None:

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from orchestrator.cosim.sweep.spec import CASE_PATH, SweepSpec
+from orchestrator.exo.figure_files import pyplot, save_figure
 
 __all__ = ["GroupStats", "aggregate", "markdown_table", "plot_axes", "write_sweep_report"]
 
@@ -173,9 +174,7 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
         return written
     if x is None or not any(s.n_summary for s in stats):
         return written
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     fig, (ax1, ax2, ax3) = plt.subplots(1, 3, figsize=(14, 4))
     groups = list(dict.fromkeys(repr(s.group) for s in stats))
     for g in groups:
@@ -208,19 +207,13 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     n = sum(s.n for s in stats)
     fig.suptitle(f"sweep: {n} runs ({spec.count} draw{'s' if spec.count != 1 else ''} per "
                  "point, common random numbers)")
-    fig.tight_layout()
-    png = out_dir / "sweep_plot.png"
-    fig.savefig(png, dpi=100)
-    plt.close(fig)
-    written.append(png)
+    written.append(save_figure(fig, out_dir / "sweep_plot.png", dpi=100))
     return written
 
 
 def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Path:
     """Grouped bars per case: success rate (left) and mean RMS joint error (right)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     cases = list(dict.fromkeys(str(s.x) for s in stats))
     groups = list(dict.fromkeys(repr(s.group) for s in stats))
     width = 0.8 / max(1, len(groups))
@@ -242,7 +235,4 @@ def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Pa
                       bbox_to_anchor=(0.5, 1.0), frameon=False)
     ax1.set_ylim(0.0, 1.05)
     fig.suptitle(f"sweep by case: {sum(s.n for s in stats)} runs")
-    fig.tight_layout()
-    fig.savefig(png, dpi=100)
-    plt.close(fig)
-    return png
+    return save_figure(fig, png, dpi=100)

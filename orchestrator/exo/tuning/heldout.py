@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from orchestrator.exo.figure_files import pyplot, save_figure
 from orchestrator.exo.sweep.plan import RunTask, run_id_of
 from orchestrator.exo.tuning.scenarios import HELDOUT, case_documents
 
@@ -153,9 +154,7 @@ def heldout_table(stats: Mapping[str, Mapping[str, Any]], test: Mapping[str, Any
 def write_heldout_plot(stats: Mapping[str, Mapping[str, Any]], path: Any, tuning: str) -> None:
     """``heldout.png``: RMS error per joint, mean ± std over each law's walks [deg] (left),
     and the success rate per held-out case (right), grouped bars per law."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     deg = 180.0 / math.pi
     laws = list(stats)
     width = 0.8 / max(1, len(laws))
@@ -181,6 +180,4 @@ def write_heldout_plot(stats: Mapping[str, Mapping[str, Any]], path: Any, tuning
     for ax in (ax1, ax2):
         ax.grid(True, axis="y", alpha=0.3)
     fig.suptitle(f"exocosim compare --heldout (tuning: {tuning})", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save_figure(fig, path, dpi=100)

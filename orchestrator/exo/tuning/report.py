@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.cosim.files import write_toml
+from orchestrator.exo.figure_files import pyplot, save_figure
 
 __all__ = ["convergence", "write_convergence_plot", "write_trials_csv", "write_tuned_toml"]
 
@@ -36,9 +37,7 @@ def convergence(study: Any) -> tuple[list[int], list[float], list[float]]:
 
 def write_convergence_plot(study: Any, kind: str, path: Path) -> None:
     """Cost of every trial (dots) and the best so far (line), log scale."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     _, costs, best = convergence(study)
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(range(1, len(costs) + 1), costs, "o", ms=4, label="trial")
@@ -50,9 +49,7 @@ def write_convergence_plot(study: Any, kind: str, path: Path) -> None:
     ax.set_ylabel("cost [rad]")
     ax.set_title(f"exocosim tune: {kind}")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    save_figure(fig, path, dpi=100)
 
 
 def write_trials_csv(studies: Mapping[str, Any], path: Path) -> None:
