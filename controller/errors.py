@@ -1,11 +1,9 @@
-"""Exceptions of the controller package (:class:`ConfigError` is :mod:`confcheck`'s, the
-project's one configuration error)."""
+"""Exceptions of the controller package (configuration problems raise
+:class:`confcheck.ConfigError`, the project's one configuration error)."""
 
 from __future__ import annotations
 
-from confcheck import ConfigError
-
-__all__ = ["ConfigError", "ControllerError", "PlanningError"]
+__all__ = ["ControllerError", "PlanningError"]
 
 
 class ControllerError(ArithmeticError):

@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from controller.errors import ConfigError
+from confcheck import ConfigError
 from controller.factory import KINDS
 from controller.gait.config import GaitConfig
 from controller.stabilizer.config import StabilizerConfig

@@ -18,7 +18,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
-__all__ = ["main", "run", "build_parser", "COMMAND_MODULES"]
+__all__ = ["COMMAND_MODULES", "build_parser", "main", "run"]
 
 COMMAND_MODULES: tuple[str, ...] = (
     # each module appends itself here when it lands

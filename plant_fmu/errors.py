@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["PlantError", "ParameterError", "DivergenceError"]
+__all__ = ["DivergenceError", "ParameterError", "PlantError"]
 
 
 class PlantError(RuntimeError):

@@ -29,12 +29,12 @@ from numpy.typing import ArrayLike, NDArray
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = [
+    "BODY_OF_FRAME",
     "R_WORLD_FRAME0",
+    "body_frames_from_right_foot",
+    "chain_transforms",
     "dh_matrix",
     "dh_table",
-    "chain_transforms",
-    "body_frames_from_right_foot",
-    "BODY_OF_FRAME",
 ]
 
 R_WORLD_FRAME0: NDArray[np.float64] = np.array(

@@ -38,11 +38,11 @@ from dataclasses import dataclass, field
 from plant_fmu.errors import ParameterError
 
 __all__ = [
+    "JOINT_NAMES",
     "N_JOINTS",
     "STAIR_START",
-    "JOINT_NAMES",
-    "Segment",
     "ExoParams",
+    "Segment",
 ]
 
 N_JOINTS = 10

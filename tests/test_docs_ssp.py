@@ -14,7 +14,7 @@ DOC = Path(__file__).resolve().parents[1] / "docs" / "ssp.md"
 
 
 def _lines() -> list[str]:
-    blocks = re.findall(r"^```bash\n(.*?)^```", DOC.read_text(), flags=re.M | re.S)
+    blocks = re.findall(r"^```bash\n(.*?)^```", DOC.read_text(), flags=re.MULTILINE | re.DOTALL)
     return [re.sub(r"\s+#.*$", "", ln).strip() for b in blocks for ln in b.splitlines()
             if ln.strip().startswith("exocosim ")]
 

@@ -18,7 +18,7 @@ PAGES = sorted((ROOT / "docs").glob("*.md"))
 
 
 def _shell_blocks(text: str) -> list[str]:
-    return re.findall(r"^```(?:bash|sh|console)\n(.*?)^```", text, flags=re.M | re.S)
+    return re.findall(r"^```(?:bash|sh|console)\n(.*?)^```", text, flags=re.MULTILINE | re.DOTALL)
 
 
 def _command_lines(path: Path = README) -> list[str]:
@@ -51,7 +51,7 @@ def test_quick_start_holds_exactly_two_commands():
 def test_readme_has_command_examples():
     """The README shows at least one concrete example of every sub-command."""
     shown = {shlex.split(line)[1] for line in _command_lines()}
-    commands = set(build_parser()._subparsers._group_actions[0].choices)  # noqa: SLF001
+    commands = set(build_parser()._subparsers._group_actions[0].choices)
     assert commands <= shown, f"commands without an example: {sorted(commands - shown)}"
 
 

@@ -67,7 +67,7 @@ def instance_cycles(fmu: str, n: int, isolate: bool = False) -> dict:
     [bytes]. The native memory a lifecycle leaves behind depends on what the host process
     imported before (docs/reliability.md, "Long runs and memory"), so the probe measures the
     process users run."""
-    import orchestrator.cli  # noqa: F401  (the modules an exocosim process has loaded)
+    import orchestrator.cli
     from orchestrator.cosim.single_fmu import simulate_single_fmu
 
     orchestrator.cli.build_parser()

@@ -12,13 +12,13 @@ from controller.gait.planner import plan_gait
 from orchestrator.cosim.files import write_json, write_toml
 from orchestrator.cosim.sweep.dask_map import DaskMap
 from orchestrator.cosim.sweep.spec import SweepSpec
+from orchestrator.exo.commands._common import add_cluster_options
 from orchestrator.exo.scenario import load_scenario
 from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
 from orchestrator.exo.sweep import dask_client
 from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
 from orchestrator.exo.sweep.plan import base_document
 from plant_fmu.params import ExoParams
-from orchestrator.exo.commands._common import add_cluster_options
 
 __all__ = ["optimize_gait_command", "register"]
 

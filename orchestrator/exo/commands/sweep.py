@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
 from orchestrator.exo.sweep.report import write_sweep_report
-from orchestrator.exo.commands._common import add_cluster_options, runs_progress
 
 __all__ = ["register", "sweep"]
 

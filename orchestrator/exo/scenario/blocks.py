@@ -8,7 +8,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controller.protocol import JointController
-
 from orchestrator.cosim.component import PythonComponent
 
 __all__ = [

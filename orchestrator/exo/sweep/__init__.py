@@ -11,10 +11,10 @@ Dask task in a worker process, and writes ``DIR/sweep.csv`` (:mod:`.execute`,
 from orchestrator.cosim.sweep.cluster import dask_client, default_workers
 from orchestrator.cosim.sweep.distributions import Distribution, parse_distribution
 from orchestrator.cosim.sweep.errors import SchedulerUnreachableError
-from orchestrator.exo.sweep.execute import SweepOutcome, run_sweep
-from orchestrator.exo.sweep.plan import RunTask, plan_runs, run_id_of, validate_runs
 from orchestrator.cosim.sweep.spec import SweepSpec, load_sweep_spec, sweep_spec_from_mapping
 from orchestrator.cosim.sweep.table import flatten_summary, read_sweep_csv, write_sweep_csv
+from orchestrator.exo.sweep.execute import SweepOutcome, run_sweep
+from orchestrator.exo.sweep.plan import RunTask, plan_runs, run_id_of, validate_runs
 from orchestrator.exo.sweep.worker import execute_run
 
 __all__ = [

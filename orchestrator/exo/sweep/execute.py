@@ -17,9 +17,15 @@ from pathlib import Path
 from typing import Any
 
 from orchestrator.cosim.sweep.cluster import total_threads
-from orchestrator.exo.sweep.plan import RunTask
 from orchestrator.cosim.sweep.table import write_sweep_csv
-from orchestrator.exo.sweep.worker import execute_run, failed_row, prepare_run_dir, run_dir_of, store_row
+from orchestrator.exo.sweep.plan import RunTask
+from orchestrator.exo.sweep.worker import (
+    execute_run,
+    failed_row,
+    prepare_run_dir,
+    run_dir_of,
+    store_row,
+)
 
 __all__ = ["SweepOutcome", "finished_row", "run_sweep"]
 

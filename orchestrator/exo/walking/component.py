@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from controller.stabilizer.stabilizer import Stabilizer
-
 from orchestrator.cosim.component import PythonComponent
 from orchestrator.exo.scenario.blocks import joint_names
 
