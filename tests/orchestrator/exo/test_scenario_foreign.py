@@ -14,9 +14,8 @@ import pytest
 
 from orchestrator.cli import main
 from orchestrator.cosim.recording import read_csv
+from tests.orchestrator.conftest import write_two_joint_scenario
 from tests.same_text import assert_same_text
-
-from .conftest import write_two_joint_scenario
 
 SUMMARY_KEYS = ("status", "controller", "terrain", "base", "comm_step_s", "n_comm_steps",
                 "sim_time_s", "wall_time_s", "real_time_factor", "steps_completed",

@@ -13,7 +13,7 @@ from pythonfmu.builder import FmuBuilder
 from orchestrator.cli import main
 from orchestrator.exo.scenario import load_scenario
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 SWEEP_KEYS = {"base", "grid", "random", "plot"}  # sweep specs live there too (tests/sweep)
 TUNING_KEYS = {"exoskeleton", "generic"}  # and tuning files (examples/tuned.toml)
 EXAMPLES = sorted(p for p in (ROOT / "examples").rglob("*.toml")
