@@ -1,11 +1,13 @@
-"""Helpers shared by the commands: the Dask cluster options, the progress bar of a set of
-runs, writing (partial) results, re-raising failures."""
+"""Helpers shared by the commands: the Dask cluster and output options, command-line
+overrides of a scenario document, the progress bar of a set of runs, writing (partial)
+results, re-raising failures."""
 
 from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
+from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Any
 
@@ -13,7 +15,8 @@ from orchestrator.cosim.files import write_json
 from orchestrator.cosim.master import RunResult
 from orchestrator.cosim.recording import write_csv
 
-__all__ = ["add_cluster_options", "raise_for_result", "runs_progress", "write_run_outputs"]
+__all__ = ["add_cluster_options", "add_out_option", "check_counts", "cluster_client",
+           "put_overrides", "raise_for_result", "runs_progress", "write_run_outputs"]
 
 
 def add_cluster_options(p: argparse.ArgumentParser, prefix: str = "") -> None:
@@ -27,6 +30,38 @@ def add_cluster_options(p: argparse.ArgumentParser, prefix: str = "") -> None:
                         "cluster)")
     p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
                    help=f"{prefix}seconds to wait for --scheduler (default 5)")
+
+
+def cluster_client(args: argparse.Namespace) -> AbstractContextManager[Any]:
+    """The Dask client of the options of :func:`add_cluster_options` (a context manager)."""
+    from orchestrator.exo.sweep import dask_client
+    return dask_client(workers=args.workers, scheduler=args.scheduler,
+                       connect_timeout=args.connect_timeout)
+
+
+def check_counts(args: argparse.Namespace, *names: str) -> None:
+    """Raise ``ValueError`` for the first of the options ``names`` given a value below 1."""
+    for name in names:
+        v = getattr(args, name)
+        if v is not None and v < 1:
+            raise ValueError(f"--{name} must be >= 1, got {v}")
+
+
+def add_out_option(p: argparse.ArgumentParser, default: str,
+                   what: str = "output directory") -> None:
+    """``--out DIR``, by default ``./default``; ``what`` starts the help text."""
+    p.add_argument("--out", type=Path, default=Path(default), metavar="DIR",
+                   help=f"{what} (default ./{default})")
+
+
+def put_overrides(document: dict[str, dict[str, Any]],
+                  items: Iterable[tuple[str, str, Any]]) -> dict[str, dict[str, Any]]:
+    """Set ``document[section][key] = value`` for each ``(section, key, value)`` whose value
+    is not None (options left out keep the file's value); returns ``document``."""
+    for section, key, value in items:
+        if value is not None:
+            document.setdefault(section, {})[key] = value
+    return document
 
 
 def runs_progress(total: int, desc: str, unit: str,

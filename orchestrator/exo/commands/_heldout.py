@@ -7,7 +7,13 @@ import argparse
 from pathlib import Path
 
 from controller.factory import KINDS
-from orchestrator.exo.commands._common import add_cluster_options, runs_progress
+from orchestrator.exo.commands._common import (
+    add_cluster_options,
+    check_counts,
+    cluster_client,
+    put_overrides,
+    runs_progress,
+)
 
 __all__ = ["add_heldout_options", "heldout_compare"]
 
@@ -32,7 +38,7 @@ def heldout_compare(args: argparse.Namespace) -> int:
     from orchestrator.cosim.files import write_json
     from orchestrator.exo.scenario import scenario_from_mapping
     from orchestrator.exo.scenario.build import ensure_exo_fmu
-    from orchestrator.exo.sweep import dask_client, run_sweep
+    from orchestrator.exo.sweep import run_sweep
     from orchestrator.exo.tuning.heldout import (
         heldout_stats,
         heldout_table,
@@ -51,13 +57,9 @@ def heldout_compare(args: argparse.Namespace) -> int:
 
     if args.seeds < 2:
         raise ValueError(f"--seeds must be >= 2 (a test needs pairs), got {args.seeds}")
-    if args.workers is not None and args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    check_counts(args, "workers")
     base, base_dir = base_of(args.config)
-    for section, key, value in (("master", "step", args.step),
-                                ("master", "stop_time", args.stop)):
-        if value is not None:
-            base.setdefault(section, {})[key] = value
+    put_overrides(base, (("master", "step", args.step), ("master", "stop_time", args.stop)))
     tuning = center_tuning(args.tuning, base)
     seeds = list(HELDOUT_SEEDS[:args.seeds]) + [HELDOUT_SEEDS[-1] + k for k in
                                                 range(1, args.seeds - len(HELDOUT_SEEDS) + 1)]
@@ -74,8 +76,7 @@ def heldout_compare(args: argparse.Namespace) -> int:
         lambda row, _: f"{row['values'].get('controller.type')} {row['values'].get('case')} "
                        f"{row['status']}")
     try:
-        with dask_client(workers=args.workers, scheduler=args.scheduler,
-                         connect_timeout=args.connect_timeout) as client:
+        with cluster_client(args) as client:
             outcome = run_sweep(client, tasks, out / "heldout",
                                 ["controller.type", "case", "disturbance.seed",
                                  "controller.tuning"], resume=args.resume, on_row=update)

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from controller.factory import KINDS
+from orchestrator.exo.commands._common import put_overrides
 
 __all__ = ["register", "run"]
 
@@ -37,13 +38,9 @@ def run(args: argparse.Namespace) -> int:
     from orchestrator.exo.scenario import load_scenario
     from orchestrator.exo.ssp_export import export_ssp
 
-    overrides: dict[str, dict[str, object]] = {}
-    if args.controller is not None:
-        overrides.setdefault("controller", {})["type"] = args.controller
-    if args.steps is not None:
-        overrides.setdefault("gait", {})["steps"] = args.steps
-    if args.stop is not None:
-        overrides.setdefault("master", {})["stop_time"] = args.stop
+    overrides = put_overrides({}, (("controller", "type", args.controller),
+                                   ("gait", "steps", args.steps),
+                                   ("master", "stop_time", args.stop)))
     scenario = load_scenario(args.config, overrides)
     print(export_ssp(scenario, args.out))
     return 0

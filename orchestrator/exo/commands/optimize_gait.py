@@ -12,10 +12,14 @@ from controller.gait.planner import plan_gait
 from orchestrator.cosim.files import write_json, write_toml
 from orchestrator.cosim.sweep.dask_map import DaskMap
 from orchestrator.cosim.sweep.spec import SweepSpec
-from orchestrator.exo.commands._common import add_cluster_options
+from orchestrator.exo.commands._common import (
+    add_cluster_options,
+    add_out_option,
+    check_counts,
+    cluster_client,
+)
 from orchestrator.exo.scenario import load_scenario
 from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
-from orchestrator.exo.sweep import dask_client
 from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
 from orchestrator.exo.sweep.plan import base_document
 from plant_fmu.params import ExoParams
@@ -45,8 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--popsize", type=int, default=None, metavar="N",
                    help="population per parameter (default 10 planned, 3 in physics)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    p.add_argument("--out", type=Path, default=Path("optimize"), metavar="DIR",
-                   help="output directory (default ./optimize)")
+    add_out_option(p, "optimize")
     p.set_defaults(func=optimize_gait_command)
 
 
@@ -61,10 +64,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     import numpy as np
     from scipy.optimize import differential_evolution
 
-    for name in ("workers", "maxiter", "popsize"):
-        v = getattr(args, name)
-        if v is not None and v < 1:
-            raise ValueError(f"--{name} must be >= 1, got {v}")
+    check_counts(args, "workers", "maxiter", "popsize")
     scenario = load_scenario(args.config)
     if scenario.gait is None:
         raise ValueError(f"{args.config}: the scenario has no [gait] (a CSV reference "
@@ -77,8 +77,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     if args.in_physics and scenario.plant.fmu is None:
         ensure_exo_fmu()  # build once here, not in every worker at the same time
     t0 = time.perf_counter()
-    with dask_client(workers=args.workers, scheduler=args.scheduler,
-                     connect_timeout=args.connect_timeout) as client:
+    with cluster_client(args) as client:
         if not args.in_physics:
             res = optimize_gait(gait, params, seed=args.seed, maxiter=maxiter,
                                 popsize=popsize, workers=DaskMap(client))

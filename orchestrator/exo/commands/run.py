@@ -9,7 +9,7 @@ from typing import Any
 
 from controller.factory import KINDS
 from orchestrator.cosim.interrupt import deferred_interrupts
-from orchestrator.exo.commands._common import raise_for_result
+from orchestrator.exo.commands._common import put_overrides, raise_for_result
 from orchestrator.exo.commands.ssp_run import run_ssp_command
 from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 from orchestrator.exo.scenario.sections import COMMON_TUNING
@@ -82,31 +82,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
     """The ``{section: {key: value}}`` overrides given on the command line."""
-    o: dict[str, dict[str, Any]] = {}
-
-    def put(section: str, key: str, value: Any) -> None:
-        if value is not None:
-            o.setdefault(section, {})[key] = value
-
-    put("controller", "type", args.controller)
     tuning = getattr(args, "tuning", None)
     if tuning is not None and tuning != COMMON_TUNING:  # a path here is relative to the cwd
         tuning = str(Path(tuning).expanduser().resolve())
-    put("controller", "tuning", tuning)
-    put("plant", "terrain", args.terrain)
-    put("plant", "base", args.base)
-    put("gait", "steps", args.steps)
-    put("master", "step", args.step)
-    put("master", "stop_time", args.stop)
-    put("plant", "isolate", getattr(args, "isolate", None))
-    put("output", "dir", str(args.out) if args.out is not None else None)
-    if getattr(args, "animate", False):
-        put("output", "animate", True)
-    if args.record is not None:
-        put("output", "record", list(args.record))
-    if args.no_figures:
-        put("output", "figures", False)
-    return o
+    return put_overrides({}, (
+        ("controller", "type", args.controller),
+        ("controller", "tuning", tuning),
+        ("plant", "terrain", args.terrain),
+        ("plant", "base", args.base),
+        ("gait", "steps", args.steps),
+        ("master", "step", args.step),
+        ("master", "stop_time", args.stop),
+        ("plant", "isolate", getattr(args, "isolate", None)),
+        ("output", "dir", str(args.out) if args.out is not None else None),
+        ("output", "animate", True if getattr(args, "animate", False) else None),
+        ("output", "record", list(args.record) if args.record is not None else None),
+        ("output", "figures", False if args.no_figures else None),
+    ))
 
 
 def _progress_bar(total_hint: str) -> tuple[Any, Any]:

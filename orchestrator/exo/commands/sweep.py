@@ -5,8 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from orchestrator.exo.commands._common import add_cluster_options, runs_progress
-from orchestrator.exo.sweep import dask_client, load_sweep_spec, plan_runs, run_sweep, validate_runs
+from orchestrator.exo.commands._common import (
+    add_cluster_options,
+    add_out_option,
+    check_counts,
+    cluster_client,
+    runs_progress,
+)
+from orchestrator.exo.sweep import load_sweep_spec, plan_runs, run_sweep, validate_runs
 from orchestrator.exo.sweep.report import write_sweep_report
 
 __all__ = ["register", "sweep"]
@@ -22,8 +28,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "and plots. All runs are validated before the first one starts.")
     p.add_argument("spec", type=Path, metavar="SPEC.toml", help="sweep spec file")
     add_cluster_options(p)
-    p.add_argument("--out", type=Path, default=Path("sweep"), metavar="DIR",
-                   help="results directory (default ./sweep)")
+    add_out_option(p, "sweep", "results directory")
     p.add_argument("--resume", action="store_true",
                    help="skip runs whose results are already in DIR (same values)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
@@ -34,8 +39,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def sweep(args: argparse.Namespace) -> int:
     """Validate all runs, then run them; 0 when every run produced a summary."""
-    if args.workers is not None and args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    check_counts(args, "workers")
     spec = load_sweep_spec(args.spec)
     tasks = plan_runs(spec)
     validate_runs(spec, tasks)
@@ -48,8 +52,7 @@ def sweep(args: argparse.Namespace) -> int:
         len(tasks), "exocosim sweep", "run",
         lambda row, skipped: f"{row['run_id']} {'resumed' if skipped else row['status']}")
     try:
-        with dask_client(workers=args.workers, scheduler=args.scheduler,
-                         connect_timeout=args.connect_timeout) as client:
+        with cluster_client(args) as client:
             outcome = run_sweep(client, tasks, args.out, [p for p, _ in tasks[0].values],
                                 resume=args.resume, on_row=update)
     finally:

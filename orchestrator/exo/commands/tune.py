@@ -11,7 +11,13 @@ from pathlib import Path
 from typing import Any
 
 from controller.factory import KINDS
-from orchestrator.exo.commands._common import add_cluster_options, runs_progress
+from orchestrator.exo.commands._common import (
+    add_cluster_options,
+    add_out_option,
+    check_counts,
+    cluster_client,
+    runs_progress,
+)
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
 
@@ -46,8 +52,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="tuning file whose gains the search is centred on (default: the "
                         "scenario's [controller] tuning, else the packaged procedure)")
     add_cluster_options(p)
-    p.add_argument("--out", type=Path, default=Path("tune"), metavar="DIR",
-                   help="output directory (default ./tune)")
+    add_out_option(p, "tune")
     p.add_argument("--resume", action="store_true",
                    help="continue the studies stored in DIR (no trial is walked again)")
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
@@ -59,7 +64,6 @@ def tune_command(args: argparse.Namespace) -> int:
     """Validate everything, then tune each law in turn; 0 when every law has its trials."""
     from controller.tuning import load_tuning
     from orchestrator.exo.scenario.build import ensure_exo_fmu
-    from orchestrator.exo.sweep import dask_client
     from orchestrator.exo.tuning.report import (
         write_convergence_plot,
         write_trials_csv,
@@ -69,8 +73,7 @@ def tune_command(args: argparse.Namespace) -> int:
     from orchestrator.exo.tuning.study import open_storage, study_name, tune_law
 
     laws = parse_laws(args.controller)
-    if args.workers is not None and args.workers < 1:
-        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    check_counts(args, "workers")
     base, base_dir = base_of(args.config)
     tuning = center_tuning(args.tuning, base)
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
@@ -106,8 +109,7 @@ def tune_command(args: argparse.Namespace) -> int:
                 write_convergence_plot(s, kind, out / f"convergence_{kind}.png")
 
     t0 = time.perf_counter()
-    with dask_client(workers=args.workers, scheduler=args.scheduler,
-                     connect_timeout=args.connect_timeout) as client:
+    with cluster_client(args) as client:
         for setup in setups:
             n_cases = len(setup.cases)
             t_law = time.perf_counter()
