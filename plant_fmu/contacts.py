@@ -10,7 +10,8 @@ centre (soles do not overlap); when another body touches too (a fall), a contact
 a foot only if it lies within its sole box (± :data:`SOLE_TOL`).
 
 The sums are accumulated in one pass over the contacts, in DART's contact order, as plain
-Python floats (each contact's point and force are converted once). dartpy 6.20 binds no
+Python floats (each contact's point and force are converted once); the three rules differ
+only in the function that names a contact's foot. dartpy 6.20 binds no
 ``BodyNode.getConstraintImpulse``, so a per-foot wrench cannot be read from DART directly.
 """
 
@@ -26,6 +27,10 @@ SOLE_TOL = 0.01
 FootLoads = tuple[float, float, tuple[float, float] | None, tuple[float, float] | None,
                   tuple[float, float] | None]
 """``(F_z_right [N], F_z_left [N], cop_right, cop_left, zmp)``; a CoP is None when unloaded."""
+
+
+_RIGHT, _LEFT, _NEITHER = 0, 1, 2
+"""Which foot a contact counts for."""
 
 
 def foot_loads(contacts: Sequence[object], sign: float, T_right: list[list[float]],
@@ -54,52 +59,45 @@ def foot_loads(contacts: Sequence[object], sign: float, T_right: list[list[float
     FootLoads
         CoPs as ``(x, y)`` tuples of floats [m].
     """
-    fa = xa = ya = 0.0  # all contacts: Σ f_z [N], Σ x f_z, Σ y f_z [N·m]
-    if not other_body and touching[0] != touching[1]:
-        for c in contacts:
-            x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
-            f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
-            fa += f
-            xa += x * f
-            ya += y * f
-        if fa <= 0.0:
-            return 0.0, 0.0, None, None, None
-        zmp = (xa / fa, ya / fa)
-        return (fa, 0.0, zmp, None, zmp) if touching[0] else (0.0, fa, None, zmp, zmp)
-    fr = xr = yr = fl = xl = yl = 0.0
-    if other_body:
+    one_foot = not other_body and touching[0] != touching[1]
+    if one_foot:
+        owner = _RIGHT if touching[0] else _LEFT
+
+        def foot_of(x: float, y: float) -> int:
+            return owner
+    elif other_body:
         rr, rl = _sole_frame(T_right, sole_centre), _sole_frame(T_left, sole_centre)
         hx, hy = sole_half[0] + SOLE_TOL, sole_half[1] + SOLE_TOL
-        for c in contacts:
-            x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
-            f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
-            fa += f
-            xa += x * f
-            ya += y * f
-            if _within(x, y, rr, hx, hy):
-                fr += f
-                xr += x * f
-                yr += y * f
-            elif _within(x, y, rl, hx, hy):
-                fl += f
-                xl += x * f
-                yl += y * f
+
+        def foot_of(x: float, y: float) -> int:
+            return (_RIGHT if _within(x, y, rr, hx, hy) else
+                    _LEFT if _within(x, y, rl, hx, hy) else _NEITHER)
     else:
         cr, cl = _sole_xy(T_right, sole_centre), _sole_xy(T_left, sole_centre)
-        for c in contacts:
-            x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
-            f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
-            fa += f
-            xa += x * f
-            ya += y * f
-            if (x - cr[0]) ** 2 + (y - cr[1]) ** 2 <= (x - cl[0]) ** 2 + (y - cl[1]) ** 2:
-                fr += f
-                xr += x * f
-                yr += y * f
-            else:
-                fl += f
-                xl += x * f
-                yl += y * f
+
+        def foot_of(x: float, y: float) -> int:
+            nearer_right = ((x - cr[0]) ** 2 + (y - cr[1]) ** 2
+                            <= (x - cl[0]) ** 2 + (y - cl[1]) ** 2)
+            return _RIGHT if nearer_right else _LEFT
+    fa = xa = ya = 0.0  # all contacts: Σ f_z [N], Σ x f_z, Σ y f_z [N·m]
+    fr = xr = yr = fl = xl = yl = 0.0  # the same per foot
+    for c in contacts:
+        x, y, _ = c.point.tolist()  # type: ignore[attr-defined]
+        f = sign * c.force.tolist()[2]  # type: ignore[attr-defined]
+        fa += f
+        xa += x * f
+        ya += y * f
+        foot = foot_of(x, y)
+        if foot == _RIGHT:
+            fr += f
+            xr += x * f
+            yr += y * f
+        elif foot == _LEFT:
+            fl += f
+            xl += x * f
+            yl += y * f
+    if one_foot and fa <= 0.0:
+        return 0.0, 0.0, None, None, None
     return (fr, fl, (xr / fr, yr / fr) if fr > 0.0 else None,
             (xl / fl, yl / fl) if fl > 0.0 else None,
             (xa / fa, ya / fa) if fa > 0.0 else None)
