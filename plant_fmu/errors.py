@@ -1,6 +1,9 @@
-"""Exceptions of the plant package; each carries the data that locates the problem."""
+"""Exceptions of the plant package; each carries the data that locates the problem
+(:class:`fmukit.errors.DataError`: the constructor's arguments are the data)."""
 
 from __future__ import annotations
+
+from fmukit.errors import DataError
 
 __all__ = ["DivergenceError", "ParameterError", "PlantError"]
 
@@ -9,7 +12,7 @@ class PlantError(RuntimeError):
     """Base class of the plant's run-time errors."""
 
 
-class ParameterError(ValueError):
+class ParameterError(DataError, ValueError):
     """A physical or simulation parameter has a bad value.
 
     Attributes
@@ -22,17 +25,14 @@ class ParameterError(ValueError):
         What is wrong with it.
     """
 
-    def __init__(self, name: str, value: object, reason: str) -> None:
-        self.name = name
-        self.value = value
-        self.reason = reason
-        super().__init__(f"parameter {name} = {value!r}: {reason}")
-
-    def __reduce__(self) -> tuple:  # picklable (Dask workers)
-        return (type(self), (self.name, self.value, self.reason))
+    name: str
+    value: object
+    reason: str
+    _fields = ("name", "value", "reason")
+    _template = "parameter {name} = {value!r}: {reason}"
 
 
-class DivergenceError(PlantError):
+class DivergenceError(DataError, PlantError):
     """The DART state became non-finite or exploded.
 
     Attributes
@@ -43,15 +43,17 @@ class DivergenceError(PlantError):
         Paper joint number (1..10) whose state diverged, or ``None`` for the base.
     value : float
         The offending value.
+    what : str
+        Which quantity diverged (``position``, ``velocity`` …).
     """
 
-    def __init__(self, time: float, joint: int | None, value: float, what: str) -> None:
-        self.time = time
-        self.joint = joint
-        self.value = value
-        self.what = what
-        where = f"joint {joint}" if joint is not None else "floating base"
-        super().__init__(f"plant diverged at t = {time:.6f} s: {what} of {where} = {value!r}")
+    time: float
+    joint: int | None
+    value: float
+    what: str
+    _fields = ("time", "joint", "value", "what")
 
-    def __reduce__(self) -> tuple:  # picklable (Dask workers)
-        return (type(self), (self.time, self.joint, self.value, self.what))
+    def _message(self) -> str:
+        where = f"joint {self.joint}" if self.joint is not None else "floating base"
+        return (f"plant diverged at t = {self.time:.6f} s: {self.what} of {where} = "
+                f"{self.value!r}")
