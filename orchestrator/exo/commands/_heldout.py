@@ -7,13 +7,7 @@ import argparse
 from pathlib import Path
 
 from controller.factory import KINDS
-from orchestrator.exo.commands._common import (
-    add_cluster_options,
-    check_counts,
-    cluster_client,
-    put_overrides,
-    runs_progress,
-)
+from orchestrator.exo.commands import _common
 
 __all__ = ["add_heldout_options", "heldout_compare"]
 
@@ -28,7 +22,7 @@ def add_heldout_options(p: argparse.ArgumentParser) -> None:
                         "figure DIR/heldout.png")
     p.add_argument("--seeds", type=int, default=5, metavar="N",
                    help="noise seeds per held-out scenario (default 5, at least 2)")
-    add_cluster_options(p, "--heldout: ")
+    _common.add_cluster_options(p, "--heldout: ")
     p.add_argument("--resume", action="store_true",
                    help="--heldout: keep the walks already finished in DIR")
 
@@ -57,9 +51,10 @@ def heldout_compare(args: argparse.Namespace) -> int:
 
     if args.seeds < 2:
         raise ValueError(f"--seeds must be >= 2 (a test needs pairs), got {args.seeds}")
-    check_counts(args, "workers")
+    _common.check_counts(args, "workers")
     base, base_dir = base_of(args.config)
-    put_overrides(base, (("master", "step", args.step), ("master", "stop_time", args.stop)))
+    _common.put_overrides(base, (("master", "step", args.step),
+                                 ("master", "stop_time", args.stop)))
     tuning = center_tuning(args.tuning, base)
     seeds = list(HELDOUT_SEEDS[:args.seeds]) + [HELDOUT_SEEDS[-1] + k for k in
                                                 range(1, args.seeds - len(HELDOUT_SEEDS) + 1)]
@@ -71,12 +66,12 @@ def heldout_compare(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out is not None else Path("results") / "compare-heldout"
     if base.get("plant", {}).get("fmu") is None:
         ensure_exo_fmu()
-    bar, update = runs_progress(
+    bar, update = _common.runs_progress(
         len(tasks), "compare --heldout", "walk",
         lambda row, _: f"{row['values'].get('controller.type')} {row['values'].get('case')} "
                        f"{row['status']}")
     try:
-        with cluster_client(args) as client:
+        with _common.cluster_client(args) as client:
             outcome = run_sweep(client, tasks, out / "heldout",
                                 ["controller.type", "case", "disturbance.seed",
                                  "controller.tuning"], resume=args.resume, on_row=update)

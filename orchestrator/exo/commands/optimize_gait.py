@@ -12,12 +12,7 @@ from controller.gait.planner import plan_gait
 from orchestrator.cosim.files import write_json, write_toml
 from orchestrator.cosim.sweep.dask_map import DaskMap
 from orchestrator.cosim.sweep.spec import SweepSpec
-from orchestrator.exo.commands._common import (
-    add_cluster_options,
-    add_out_option,
-    check_counts,
-    cluster_client,
-)
+from orchestrator.exo.commands import _common
 from orchestrator.exo.scenario import load_scenario
 from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
 from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
@@ -43,13 +38,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         "(default: the default scenario)")
     p.add_argument("--in-physics", action="store_true",
                    help="measure each candidate in the DART plant (slow: one walk each)")
-    add_cluster_options(p)
+    _common.add_cluster_options(p)
     p.add_argument("--maxiter", type=int, default=None, metavar="N",
                    help="generations (default 30 planned, 5 in physics)")
     p.add_argument("--popsize", type=int, default=None, metavar="N",
                    help="population per parameter (default 10 planned, 3 in physics)")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    add_out_option(p, "optimize")
+    _common.add_out_option(p, "optimize")
     p.set_defaults(func=optimize_gait_command)
 
 
@@ -64,7 +59,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     import numpy as np
     from scipy.optimize import differential_evolution
 
-    check_counts(args, "workers", "maxiter", "popsize")
+    _common.check_counts(args, "workers", "maxiter", "popsize")
     scenario = load_scenario(args.config)
     if scenario.gait is None:
         raise ValueError(f"{args.config}: the scenario has no [gait] (a CSV reference "
@@ -77,7 +72,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     if args.in_physics and scenario.plant.fmu is None:
         ensure_exo_fmu()  # build once here, not in every worker at the same time
     t0 = time.perf_counter()
-    with cluster_client(args) as client:
+    with _common.cluster_client(args) as client:
         if not args.in_physics:
             res = optimize_gait(gait, params, seed=args.seed, maxiter=maxiter,
                                 popsize=popsize, workers=DaskMap(client))

@@ -5,13 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from orchestrator.exo.commands._common import (
-    add_cluster_options,
-    add_out_option,
-    check_counts,
-    cluster_client,
-    runs_progress,
-)
+from orchestrator.exo.commands import _common
 from orchestrator.exo.sweep import load_sweep_spec, plan_runs, run_sweep, validate_runs
 from orchestrator.exo.sweep.report import write_sweep_report
 
@@ -27,8 +21,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "existing scheduler. Writes DIR/sweep.csv, DIR/runs/<id>/summary.json "
                     "and plots. All runs are validated before the first one starts.")
     p.add_argument("spec", type=Path, metavar="SPEC.toml", help="sweep spec file")
-    add_cluster_options(p)
-    add_out_option(p, "sweep", "results directory")
+    _common.add_cluster_options(p)
+    _common.add_out_option(p, "sweep", "results directory")
     p.add_argument("--resume", action="store_true",
                    help="skip runs whose results are already in DIR (same values)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
@@ -39,7 +33,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def sweep(args: argparse.Namespace) -> int:
     """Validate all runs, then run them; 0 when every run produced a summary."""
-    check_counts(args, "workers")
+    _common.check_counts(args, "workers")
     spec = load_sweep_spec(args.spec)
     tasks = plan_runs(spec)
     validate_runs(spec, tasks)
@@ -48,11 +42,11 @@ def sweep(args: argparse.Namespace) -> int:
             print(t.run_id, " ".join(f"{p}={v!r}" for p, v in t.values))
         print(f"{len(tasks)} runs valid ({spec.n_grid} grid points × {spec.count} draws)")
         return 0
-    bar, update = runs_progress(
+    bar, update = _common.runs_progress(
         len(tasks), "exocosim sweep", "run",
         lambda row, skipped: f"{row['run_id']} {'resumed' if skipped else row['status']}")
     try:
-        with cluster_client(args) as client:
+        with _common.cluster_client(args) as client:
             outcome = run_sweep(client, tasks, args.out, [p for p, _ in tasks[0].values],
                                 resume=args.resume, on_row=update)
     finally:

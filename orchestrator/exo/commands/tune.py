@@ -11,13 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from controller.factory import KINDS
-from orchestrator.exo.commands._common import (
-    add_cluster_options,
-    add_out_option,
-    check_counts,
-    cluster_client,
-    runs_progress,
-)
+from orchestrator.exo.commands import _common
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]
 
@@ -51,8 +45,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--tuning", default=None, metavar="FILE",
                    help="tuning file whose gains the search is centred on (default: the "
                         "scenario's [controller] tuning, else the packaged procedure)")
-    add_cluster_options(p)
-    add_out_option(p, "tune")
+    _common.add_cluster_options(p)
+    _common.add_out_option(p, "tune")
     p.add_argument("--resume", action="store_true",
                    help="continue the studies stored in DIR (no trial is walked again)")
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
@@ -73,7 +67,7 @@ def tune_command(args: argparse.Namespace) -> int:
     from orchestrator.exo.tuning.study import open_storage, study_name, tune_law
 
     laws = parse_laws(args.controller)
-    check_counts(args, "workers")
+    _common.check_counts(args, "workers")
     base, base_dir = base_of(args.config)
     tuning = center_tuning(args.tuning, base)
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
@@ -109,11 +103,11 @@ def tune_command(args: argparse.Namespace) -> int:
                 write_convergence_plot(s, kind, out / f"convergence_{kind}.png")
 
     t0 = time.perf_counter()
-    with cluster_client(args) as client:
+    with _common.cluster_client(args) as client:
         for setup in setups:
             n_cases = len(setup.cases)
             t_law = time.perf_counter()
-            bar, update = runs_progress(
+            bar, update = _common.runs_progress(
                 setup.n_trials * n_cases, f"tune {setup.kind}", "walk",
                 lambda row, cached: f"{row['values'].get('case')} "
                                     f"{'cached' if cached else row['status']}")
