@@ -73,6 +73,27 @@ FK: with the right foot fixed +q4/+q5 pitch/roll the pelvis up, with the left fo
 +q7/+q6 pitch/roll it down)."""
 
 
+class _StateView:
+    """A read-only attribute of :class:`Stabilizer` that is a view of the state-vector field
+    of the attribute's name (``K.STATE``); ``doc`` is its docstring."""
+
+    def __init__(self, doc: str) -> None:
+        self.__doc__ = f"{doc[:-1]} (a view of the state)."
+        self._name = ""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self._name = name
+
+    def __get__(self, obj: Stabilizer | None, objtype: type | None = None
+                ) -> NDArray[np.float64]:
+        if obj is None:
+            return self  # type: ignore[return-value]  # the class attribute: for docs
+        return K.STATE.view(obj._st, self._name)
+
+    def __set__(self, obj: Stabilizer, value: object) -> None:
+        raise AttributeError(f"{self._name} is read-only (write into the view instead)")
+
+
 class Stabilizer:
     """ZMP/CoM stabiliser over a :class:`WalkingReference` (see the module docstring).
 
@@ -163,43 +184,21 @@ class Stabilizer:
         return self._cf, self._ci
 
     # ------------------------------------------------------------------ state (views)
+    # each a view of the state field of its own name
+    offset = _StateView("Ankle offsets [foot, (pitch, roll)] (2, 2) [rad].")
+    hip_offset = _StateView("Hip offsets [leg, (pitch, roll)] (2, 2) [rad].")
+    foot_shift = _StateView("Re-anchored footprint shifts [foot, (x, y)] (2, 2) [m].")
+    hip_shift = _StateView("Hip shift following the re-anchored feet (2,) [m].")
+    swing_corr = _StateView("Swing-foot IK-target corrections [foot, (x, y, z)] (2, 3) [m].")
+    ik_delta = _StateView("Last re-anchoring correction of the joint reference (10,) [rad].")
+    dcom = _StateView("Low-passed CoM rate estimate (3,) [m/s].")
+    feet_vector = _StateView("Left minus right ankle from the last CoM estimate, world axes "
+                             "(3,) [m].")
+    R_feet = _StateView("World rotations of the right and left foot from the last estimate "
+                        "(2, 3, 3).")
+
     def _state(self, name: str) -> NDArray[np.float64]:
         return K.STATE.view(self._st, name)
-
-    @property
-    def offset(self) -> NDArray[np.float64]:
-        """Ankle offsets [foot, (pitch, roll)] (2, 2) [rad] (a view of the state)."""
-        return self._state("offset")
-
-    @property
-    def hip_offset(self) -> NDArray[np.float64]:
-        """Hip offsets [leg, (pitch, roll)] (2, 2) [rad] (a view)."""
-        return self._state("hip_offset")
-
-    @property
-    def foot_shift(self) -> NDArray[np.float64]:
-        """Re-anchored footprint shifts [foot, (x, y)] (2, 2) [m] (a view)."""
-        return self._state("foot_shift")
-
-    @property
-    def hip_shift(self) -> NDArray[np.float64]:
-        """Hip shift following the re-anchored feet (2,) [m] (a view)."""
-        return self._state("hip_shift")
-
-    @property
-    def swing_corr(self) -> NDArray[np.float64]:
-        """Swing-foot IK-target corrections [foot, (x, y, z)] (2, 3) [m] (a view)."""
-        return self._state("swing_corr")
-
-    @property
-    def ik_delta(self) -> NDArray[np.float64]:
-        """Last re-anchoring correction of the joint reference (10,) [rad] (a view)."""
-        return self._state("ik_delta")
-
-    @property
-    def dcom(self) -> NDArray[np.float64]:
-        """Low-passed CoM rate estimate (3,) [m/s] (a view)."""
-        return self._state("dcom")
 
     @property
     def loaded(self) -> NDArray[np.bool_]:
@@ -210,16 +209,6 @@ class Stabilizer:
     def newest(self) -> int:
         """Foot (0 right, 1 left) that touched down last; -1 before any touchdown."""
         return int(self._state("newest"))
-
-    @property
-    def feet_vector(self) -> NDArray[np.float64]:
-        """Left minus right ankle from the last CoM estimate, world axes (3,) [m] (a view)."""
-        return self._state("feet_vector")
-
-    @property
-    def R_feet(self) -> NDArray[np.float64]:
-        """World rotations of the right and left foot from the last estimate (2, 3, 3)."""
-        return self._state("R_feet")
 
     @property
     def com(self) -> NDArray[np.float64]:
