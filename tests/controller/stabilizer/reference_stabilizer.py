@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from controller.errors import PlanningError
 from controller.gait.kinematics import leg_ik
 from controller.stabilizer.config import StabilizerConfig
-from controller.stabilizer.estimator import rpy_matrix
+from controller.stabilizer.estimator import ComEstimator, rpy_matrix
 from controller.stabilizer.preview import GRAVITY
 from controller.stabilizer.reference import WalkingReference
 from controller.stabilizer.stabilizer import (
@@ -29,8 +29,8 @@ from controller.stabilizer.stabilizer import (
     LEVEL_SIGN,
     MAX_IK_DELTA,
 )
-from plant_fmu.kinematics import R_WORLD_FRAME0, chain_transforms, dh_table
-from plant_fmu.params import N_JOINTS, ExoParams
+from plant_fmu.kinematics import R_WORLD_FRAME0
+from plant_fmu.params import ExoParams
 
 __all__ = ["ReferenceComEstimator", "ReferenceStabilizer"]
 
@@ -47,27 +47,13 @@ class ReferenceComEstimator:
     def __init__(self, params: ExoParams) -> None:
         self.params = params
         p = params
-        segs = {s.name: s for s in p.segments()}
-        # frame index, body-origin offset from the frame origin (body axes), segment
-        self._parts = (
-            (5, np.array([0.0, 0.5 * p.l_1, 0.0]), segs["pelvis"]),
-            (3, np.array([0.0, 0.0, p.l_2]), segs["right_thigh"]),
-            (2, np.array([0.0, 0.0, p.l_3]), segs["right_shank"]),
-            (0, np.zeros(3), segs["right_foot"]),
-            (7, np.zeros(3), segs["left_thigh"]),
-            (8, np.zeros(3), segs["left_shank"]),
-            (10, np.zeros(3), segs["left_foot"]),
-        )
-        self._frames = np.array([f for f, _, _ in self._parts])
-        self._local = np.array([off + np.asarray(s.com) for _, off, s in self._parts])
-        self._m = np.array([s.mass for _, _, s in self._parts])
-        self._m_total = float(self._m.sum())
-        tab = dh_table(params)
-        self._dh = [(float(tab["alpha"][i]), float(tab["a"][i]), float(tab["offset"][i]))
-                    for i in range(N_JOINTS)]
-        T0 = chain_transforms(params, np.zeros(N_JOINTS))
-        C = np.swapaxes(R_WORLD_FRAME0 @ T0[:, :3, :3], -1, -2)  # D-H frame -> body axes
-        self._C = C
+        # the model's constants (segments, D-H table, frame -> body axes) are the product's
+        # (ComEstimator; checked against DART in test_estimator.py); the arithmetic is ours
+        model = ComEstimator(params)
+        self._frames = model.frames_used
+        self._local, self._m, self._m_total = model.local, model.masses, model.m_total
+        self._dh = [tuple(float(x) for x in row) for row in model.dh]
+        self._C = model.C
         self._need = frozenset(int(i) for i in self._frames) | {5, 10}
         self.R_left_model = np.eye(3)
         self.R_feet = (np.eye(3), np.eye(3))
