@@ -23,29 +23,28 @@ class LawBase:
     """Common part of the three laws: checks the call and runs the compiled law.
 
     The law itself is :func:`controller._law_kernels.law_step` (saturation at ``tau_max``,
-    conditional-integration anti-windup, the TDE delay line). Subclasses set ``_law_id``
-    and their gains as ``_<row>`` attributes named by :data:`~controller._law_kernels.G_ROWS`
-    before calling this ``__init__``.
+    conditional-integration anti-windup, the TDE delay line). Subclasses set ``_law_id``;
+    the gains are the configuration's fields named by
+    :data:`~controller._law_kernels.G_ROWS` (those it has).
 
     The memory (error integral, delay line, sliding variable) is one array, so a copy of
     the controller (``copy.deepcopy``, pickle) is a complete state.
     """
 
     _law_id: int = -1
-    _eps_steps: int = 1  # delay-line length of the TDE laws [periods]
-    _estimate_ddy: bool = False  # ÿ from backward differences of ẏ
 
     def __init__(self, config: PIDConfig) -> None:
         self.config = config
         self.dt: float = config.dt
         self.n_joints: int = config.n_joints
-        self._tau_max = np.asarray(config.tau_max, dtype=float)
         n = self.n_joints
         self._G = np.zeros((len(G_ROWS), n))  # gains of the compiled law (rows G_ROWS)
         for i, name in enumerate(G_ROWS):
-            v = getattr(self, f"_{name}", None)
+            v = getattr(config, name, None)
             if v is not None:
-                self._G[i] = v
+                self._G[i] = np.asarray(v, dtype=float)
+        self._eps_steps = int(getattr(config, "eps_steps", 1))  # delay line [periods]
+        self._estimate_ddy = bool(getattr(config, "estimate_ddy", False))  # ÿ from ẏ
         self._rows = memory_rows(self._eps_steps)
         self._mem = np.zeros((2 * self._eps_steps + 5, n))
         self._meta = np.zeros(len(META), dtype=np.int64)
@@ -93,11 +92,21 @@ class LawBase:
         return u.copy()
 
     @property
+    def gains(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """``(Kp, Ki, Kd)`` per joint (copies): torque gains [N·m/rad, N·m/(rad·s),
+        N·m·s/rad] for PID, error-dynamics gains [1/s², 1/s³, 1/s] for the TDE laws."""
+        return self._gain("Kp"), self._gain("Ki"), self._gain("Kd")
+
+    @property
     def integral(self) -> NDArray[np.float64]:
         """Current error integral ∫e dt per joint [rad·s] (a copy)."""
         return self._mem[self._rows["integral"]].copy()
 
     # ------------------------------------------------------------------ helpers
+    def _gain(self, name: str) -> NDArray[np.float64]:
+        """A copy of the gain row ``name`` of :data:`~controller._law_kernels.G_ROWS`."""
+        return self._G[G_ROWS.index(name)].copy()
+
     def _memory(self, row: str) -> NDArray[np.float64]:
         """A view of one row of the law's memory (:func:`~controller._law_kernels.memory_rows`)."""
         return self._mem[self._rows[row]]

@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-import numpy as np
-from numpy.typing import NDArray
-
 from controller._base import LawBase
 from controller._law_kernels import PID
-from controller.config import PIDConfig
 
 __all__ = ["PIDController"]
 
@@ -31,14 +27,3 @@ class PIDController(LawBase):
     """
 
     _law_id = PID
-
-    def __init__(self, config: PIDConfig) -> None:
-        self._Kp = np.asarray(config.Kp, dtype=float)
-        self._Ki = np.asarray(config.Ki, dtype=float)
-        self._Kd = np.asarray(config.Kd, dtype=float)
-        super().__init__(config)
-
-    @property
-    def gains(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Current torque gains ``(Kp, Ki, Kd)`` [N·m/rad, N·m/(rad·s), N·m·s/rad] (copies)."""
-        return self._Kp.copy(), self._Ki.copy(), self._Kd.copy()

@@ -23,7 +23,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controller._base import LawBase
-from controller.config import TDEiPIDConfig
 
 __all__ = ["TDELawBase"]
 
@@ -37,15 +36,6 @@ class TDELawBase(LawBase):
     torque).
     """
 
-    def __init__(self, config: TDEiPIDConfig) -> None:
-        self._Kp = np.asarray(config.Kp, dtype=float)
-        self._Ki = np.asarray(config.Ki, dtype=float)
-        self._Kd = np.asarray(config.Kd, dtype=float)
-        self._alpha = np.asarray(config.alpha, dtype=float)
-        self._eps_steps = int(config.eps_steps)
-        self._estimate_ddy = bool(config.estimate_ddy)
-        super().__init__(config)
-
     @property
     def F_hat(self) -> NDArray[np.float64]:
         """Last time-delay estimate F̂ [rad/s²] (a copy)."""
@@ -54,4 +44,4 @@ class TDELawBase(LawBase):
     @property
     def alpha(self) -> NDArray[np.float64]:
         """Current α per joint [rad/(s²·N·m)] (a copy)."""
-        return self._alpha.copy()
+        return self._gain("alpha")

@@ -6,7 +6,6 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from controller._law_kernels import TDE_IPIDESMC
-from controller.config import TDEiPIDESMCConfig
 from controller.tde import TDELawBase
 
 __all__ = ["TDEiPIDESMCController", "sat"]
@@ -54,12 +53,6 @@ class TDEiPIDESMCController(TDELawBase):
     """
 
     _law_id = TDE_IPIDESMC
-
-    def __init__(self, config: TDEiPIDESMCConfig) -> None:
-        self._c = np.asarray(config.c, dtype=float)
-        self._K = np.asarray(config.K, dtype=float)
-        self._delta = np.asarray(config.delta, dtype=float)
-        super().__init__(config)
 
     @property
     def s(self) -> NDArray[np.float64]:

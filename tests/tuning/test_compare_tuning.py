@@ -44,10 +44,10 @@ def test_compare_tuning_builds_the_laws_from_the_file(plant_fmu_path, tmp_path, 
                  "--no-figures", "--out", str(out)]) == 0
     assert set(built) == {"pid", "tde-ipid", "tde-ipidesmc"}
     assert np.array_equal(built["pid"].gains[0], kp)
-    assert np.array_equal(built["tde-ipid"]._Kd, [150.0] * 10)
-    assert np.array_equal(built["tde-ipidesmc"]._c, c)
+    assert np.array_equal(built["tde-ipid"].gains[2], [150.0] * 10)
+    assert np.array_equal(built["tde-ipidesmc"]._gain("c"), c)
     common = factory.make_config("tde-ipid", dt=1e-3, tuning="common")
-    assert np.array_equal(built["tde-ipid"]._Kp, common.Kp)  # not in the file: procedure
+    assert np.array_equal(built["tde-ipid"].gains[0], common.Kp)  # not in the file: procedure
     assert f"tuning: {path}" in (out / "comparison.md").read_text()
 
 
