@@ -114,22 +114,9 @@ class ReferenceComEstimator:
         return com, F[10][:3, 3].copy(), F[5][:3, :3].copy()
 
     def estimate(self, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
-                       ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
-                       weights: tuple[float, float]) -> NDArray[np.float64]:
-        """World CoM estimate [m] (numpy form of :meth:`controller.stabilizer.ComEstimator.estimate`).
-
-        Parameters
-        ----------
-        q : (10,) ndarray [rad]
-            Measured joint angles.
-        pelvis_rpy : (3,) ndarray [rad]
-            Measured pelvis roll, pitch, yaw.
-        ankles : pair of (3,) ndarray [m]
-            World positions where the right and left foot rest (from the reference).
-        weights : pair of float
-            Anchoring weights of the right and left foot (vertical forces [N]); both 0
-            falls back to equal weights.
-        """
+                 ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
+                 weights: tuple[float, float]) -> NDArray[np.float64]:
+        """:meth:`controller.stabilizer.ComEstimator.estimate` in numpy (same arguments)."""
         com, a_left, R_model = self.shape(q)
         self.a_left_model, self.R_model = a_left, R_model
         R = rpy_matrix(*pelvis_rpy) @ R_model.T  # model (right foot flat) -> world
@@ -194,26 +181,10 @@ class ReferenceStabilizer:
 
 
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
-                   F_z: tuple[float, float],
-                   cop: tuple[NDArray[np.float64], NDArray[np.float64]]
-                   ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-        """Joint references for sample ``k`` (numpy form of :meth:`Stabilizer.step`).
-
-        Parameters
-        ----------
-        k : int
-            Sample index on the reference grid (held at the last sample beyond it).
-        q : (10,) ndarray [rad]
-        pelvis_rpy : (3,) ndarray [rad]
-        F_z : (float, float) [N]
-            Vertical load of the right and left foot.
-        cop : pair of (2,) ndarray [m]
-            Measured CoP of the right and left foot.
-
-        Returns
-        -------
-        q_ref, dq_ref, ddq_ref : (10,) ndarray [rad], [rad/s], [rad/s²]
-        """
+             F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
+             ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """:meth:`controller.stabilizer.Stabilizer.step` in numpy (same arguments and
+        results)."""
         r = self.ref
         k = min(max(int(k), 0), r.t.size - 1)
         q_ref, dq_ref, ddq_ref = r.q[k].copy(), r.dq[k].copy(), r.ddq[k].copy()
