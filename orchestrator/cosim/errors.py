@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from typing import NamedTuple
 
 __all__ = [
+    "PROCESS_DIED",
     "ComponentError",
     "ConnectionCheckError",
     "FMIStatusError",
@@ -130,6 +131,11 @@ def _rebuild(cls: type[BaseException], fields: dict[str, object], text: str) -> 
     return exc
 
 
+PROCESS_DIED = "the FMU's process "
+"""How :attr:`FMUProcessError.cause` starts when the FMU's process died (was killed or
+exited), as opposed to a time limit."""
+
+
 class FMUProcessError(ComponentError):
     """The process that runs an isolated FMU died, or an FMI call exceeded its time limit.
 
@@ -153,6 +159,12 @@ class FMUProcessError(ComponentError):
         ComponentError.__init__(self, component, f"{function}{when}: {cause}")
         # the one line starts with the component, then the call and the time
         BaseException.__init__(self, f"{component}: {function}{when}: {cause}")
+
+    @property
+    def process_died(self) -> bool:
+        """True when the FMU's process died (killed by a signal or exited), False when a
+        call exceeded its time limit."""
+        return self.cause.startswith(PROCESS_DIED)
 
 
 class SimulationError(RuntimeError):

@@ -43,7 +43,7 @@ import numpy as np
 
 from confcheck import ConfigError
 from orchestrator.cosim import isolated_wire as wire
-from orchestrator.cosim.errors import ComponentError, FMUProcessError
+from orchestrator.cosim.errors import PROCESS_DIED, ComponentError, FMUProcessError
 from orchestrator.cosim.fmu_archive import extract_fmu
 from orchestrator.cosim.variables import Variable, parse_start
 
@@ -244,9 +244,9 @@ class IsolatedFMUComponent:
                 sig = signal.Signals(-code).name
             except ValueError:
                 sig = f"signal {-code}"
-            cause = f"the FMU's process was killed by {sig}"
+            cause = f"{PROCESS_DIED}was killed by {sig}"
         else:
-            cause = f"the FMU's process exited with status {code}"
+            cause = f"{PROCESS_DIED}exited with status {code}"
         hint = self._limit_hint(code)
         last = self._last_log_line()
         return cause + hint + (f" (its last output: {last})" if last else "")

@@ -93,3 +93,20 @@ def test_dry_run_validates_and_lists_runs_without_running(sweep_fmu, tmp_path, c
     assert status == 0 and len(lines) == 4
     assert lines[-1] == "3 runs valid (3 grid points × 1 draws)"
     assert "plant.parameters.mgl=2.0" in lines[1] and not out.exists()
+
+
+@pytest.mark.parametrize(("options", "words"), [
+    (["--retries", "-1"], ["--retries", ">= 0", "-1"]),
+    (["--retry-failed"], ["--retry-failed", "--resume"]),
+])
+def test_bad_retry_options_are_one_line_errors_before_any_run(sweep_fmu, tmp_path, capsys,
+                                                              options, words):
+    """A negative --retries, or --retry-failed without --resume, exits 1 with one line
+    naming the option, before any run."""
+    write_base(tmp_path, sweep_fmu)
+    status, _, out = _sweep(tmp_path, '[grid]\n"plant.parameters.mgl" = [1.0]\n', *options)
+    err = capsys.readouterr().err.strip()
+    assert status == 1 and len(err.splitlines()) == 1 and "Traceback" not in err
+    for w in words:
+        assert w in err
+    assert not (out / "runs").exists()

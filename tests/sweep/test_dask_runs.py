@@ -68,11 +68,12 @@ def test_sweep_rows_equal_in_process_runs(sweep_fmu, tmp_path, client):
         assert row["peak_torque_Nm[1]"] == _cell(alone["peak_torque_Nm"][0])
 
 
-def test_failures_and_a_killed_worker_are_recorded_and_resume_finishes_them(
+def test_failures_are_recorded_a_killed_worker_is_retried_and_resume_keeps_them(
         sweep_fmu, tmp_path, client):
-    """A raising run is 'failed', a worker killed by os._exit is 'crashed' (the FMU runs in
-    the worker's process: isolate = false), the others complete; --resume reruns only those
-    two and leaves finished runs untouched."""
+    """A raising run is 'failed' after one attempt (not retried); a run whose FMU ends its
+    worker with os._exit (in the worker's process: isolate = false) is run again with its
+    FMU isolated and completes with attempts = 2; the others complete. --resume keeps the
+    failed runs (exit 1, nothing rerun); --resume --retry-failed runs exactly those again."""
     write_base(tmp_path, sweep_fmu)
     (tmp_path / "broken.csv").write_text("time,q[1]\n0.0,not-a-number\n")
     flag = tmp_path / "crash.flag"
@@ -92,31 +93,34 @@ def test_failures_and_a_killed_worker_are_recorded_and_resume_finishes_them(
     by_status: dict[str, list[str]] = {}
     for row in first.rows:
         by_status.setdefault(row["status"], []).append(row["run_id"])
-    # (absent, ref) × 2 controllers complete; broken.csv × 4 fail; (flag, ref): one crashes,
-    # the other runs after the flag is gone (or before it is reached) and completes
+    # (absent, ref) × 2 controllers complete; broken.csv × 4 fail; (flag, ref): one crashes
+    # its worker once and completes on the retry, the other completes
     assert len(by_status["failed"]) == 4
-    assert len(by_status["crashed"]) == 1
-    assert len(by_status["completed"]) == 3
+    assert "crashed" not in by_status
+    assert len(by_status["completed"]) == 4
     rows = {r["run_id"]: r for r in read_sweep_csv(out / "sweep.csv")}
-    crashed = by_status["crashed"][0]
-    assert rows[crashed]["status"] == "crashed" and "died" in rows[crashed]["error"]
-    assert rows[crashed]["rms_error_rad[1]"] == ""
+    assert sorted(r["attempts"] for r in rows.values()) == ["1"] * 7 + ["2"]
+    retried = next(rid for rid, r in rows.items() if r["attempts"] == "2")
+    assert rows[retried]["plant.parameters.crash_flag"] == str(flag)
+    assert float(rows[retried]["rms_error_rad[1]"]) > 0.0
     assert not flag.exists()
     for rid in by_status["failed"]:
         assert "broken.csv" in rows[rid]["reference.csv"] and rows[rid]["error"]
+        assert rows[rid]["attempts"] == "1"
         assert not (out / "runs" / rid / "summary.json").exists()
-    for rid in by_status["completed"]:
-        assert float(rows[rid]["rms_error_rad[1]"]) > 0.0
-    stamps = {rid: (out / "runs" / rid / "summary.json").stat().st_mtime_ns
-              for rid in by_status["completed"]}
+    stamps = {rid: (out / "runs" / rid / "row.json").stat().st_mtime_ns for rid in rows}
 
-    assert main(["sweep", str(spec.source), "--out", str(out), "--resume", "--workers", "2",
-                 "--no-plots"]) == 1  # the broken.csv runs still fail
+    args = ["sweep", str(spec.source), "--out", str(out), "--resume", "--workers", "2",
+            "--no-plots"]
+    assert main(args) == 1  # the kept failed runs
+    assert {rid: (out / "runs" / rid / "row.json").stat().st_mtime_ns
+            for rid in rows} == stamps
+    assert main([*args, "--retry-failed"]) == 1  # the broken.csv runs fail again
     rows = {r["run_id"]: r for r in read_sweep_csv(out / "sweep.csv")}
-    assert rows[crashed]["status"] == "completed"
     assert sorted(r["status"] for r in rows.values()) == ["completed"] * 4 + ["failed"] * 4
     for rid, stamp in stamps.items():
-        assert (out / "runs" / rid / "summary.json").stat().st_mtime_ns == stamp
+        moved = (out / "runs" / rid / "row.json").stat().st_mtime_ns != stamp
+        assert moved == (rid in by_status["failed"]), rid
 
 
 def test_an_isolated_crash_costs_one_run_not_the_worker(sweep_fmu, tmp_path, client):

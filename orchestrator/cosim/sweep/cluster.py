@@ -1,11 +1,14 @@
 """The Dask client of a sweep: an embedded ``LocalCluster`` or an existing scheduler.
 
 Every run is one task in a worker *process* (``processes=True``, one thread per worker, so
-each run has its own FMU instance and interpreter). A worker that dies mid-run (a
-crashing FMU) is not retried: the scheduler's ``distributed.scheduler.allowed-failures``
-is set to 0 for the embedded cluster, so the task fails at once with ``KilledWorker``
-(an external scheduler uses its own setting; start it with
-``DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=0`` for the same behaviour).
+each run has its own FMU instance and interpreter). A worker that dies mid-run is not
+retried by Dask: the scheduler's ``distributed.scheduler.allowed-failures`` is set to 0
+for the embedded cluster, so the task fails at once with ``KilledWorker`` and the sweep
+decides (it runs it again with its FMU isolated, up to ``--retries`` times:
+:mod:`orchestrator.exo.sweep.execute`). An external scheduler uses its own setting: with
+Dask's default (3) it reruns a task whose worker died up to 3 times itself, in process,
+before the sweep sees ``KilledWorker``; start it with
+``DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=0`` for the sweep's behaviour.
 """
 
 from __future__ import annotations
@@ -18,7 +21,11 @@ from typing import Any
 
 from orchestrator.cosim.sweep.errors import SchedulerUnreachableError
 
-__all__ = ["DASK_CONFIG", "dask_client", "default_workers", "total_threads"]
+__all__ = ["DASK_CONFIG", "DEFAULT_RETRIES", "dask_client", "default_workers",
+           "total_threads"]
+
+DEFAULT_RETRIES = 2
+"""Tries after the first for a run whose worker process died (``--retries``)."""
 
 DASK_CONFIG: dict[str, Any] = {
     "distributed.scheduler.allowed-failures": 0,

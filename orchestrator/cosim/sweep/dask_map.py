@@ -7,7 +7,7 @@ import itertools
 from collections.abc import Callable, Iterable
 from typing import Any
 
-from orchestrator.cosim.sweep.cluster import total_threads
+from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES, total_threads
 
 __all__ = ["DaskMap"]
 
@@ -24,16 +24,26 @@ class DaskMap:
     has worker threads (``chunked=True``, for cheap evaluations like the planned-ZMP cost)
     or sent one per task (``chunked=False``, for co-simulations of seconds each).
 
+    A chunk whose worker process died (``KilledWorker``) is submitted again, up to
+    ``retries`` times; after that, or on any other error, the error is raised.
+
     Parameters
     ----------
     client : distributed.Client
     chunked : bool
         Group items into one task per worker thread.
+    retries : int
+        Tries after the first for a chunk whose worker died (>= 0).
     """
 
-    def __init__(self, client: Any, *, chunked: bool = True) -> None:
+    def __init__(self, client: Any, *, chunked: bool = True,
+                 retries: int = DEFAULT_RETRIES) -> None:
+        if int(retries) < 0:
+            raise ValueError(f"retries must be >= 0, got {retries}")
         self.client = client
         self.chunked = chunked
+        self.retries = int(retries)
+        self.resubmitted = 0  # chunks run again after their worker died
         self.calls = 0
         self._func: Any = None
         self._future: Any = None
@@ -54,8 +64,23 @@ class DaskMap:
         n = len(items) if not self.chunked else min(len(items), total_threads(self.client))
         bounds = [round(i * len(items) / n) for i in range(n + 1)]
         chunks = [items[a:b] for a, b in itertools.pairwise(bounds)]
+        from distributed import as_completed
+
         futures = self.client.map(_apply_chunk, [f] * len(chunks), chunks, pure=False)
-        out: list[Any] = []
-        for part in self.client.gather(futures):
-            out.extend(part)
-        return out
+        which = {fut.key: i for i, fut in enumerate(futures)}
+        tries = [1] * len(chunks)
+        parts: list[list[Any]] = [[] for _ in chunks]
+        done = as_completed(futures)
+        for fut in done:
+            i = which.pop(fut.key)
+            try:
+                parts[i] = fut.result()
+            except Exception as exc:
+                if "KilledWorker" not in type(exc).__name__ or tries[i] > self.retries:
+                    raise
+                tries[i] += 1
+                self.resubmitted += 1
+                again = self.client.submit(_apply_chunk, f, chunks[i], pure=False)
+                which[again.key] = i
+                done.add(again)
+        return [y for part in parts for y in part]

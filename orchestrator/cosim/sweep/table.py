@@ -2,7 +2,8 @@
 
 Columns, in order: ``run_id, index, grid, draw, seed``, the varied dotted paths, ``status``
 (``completed`` | ``fallen`` | ``error`` | ``interrupted`` from the run's summary, or
-``failed`` = the run raised, ``crashed`` = its worker process died), ``error`` (first line),
+``failed`` = the run raised, ``crashed`` = its worker process died on every try),
+``attempts`` (how many times the run was started), ``error`` (first line),
 ``run_wall_s`` and ``run_cpu_s`` [s] (wall-clock and CPU time of the run in its worker),
 then every summary key; lists over joints become ``key[1]`` … ``key[n]``
 (1-based, as the joints), nested tables ``key.sub``. Empty cell = null / not applicable.
@@ -63,7 +64,8 @@ def _cell(value: Any) -> str:
 
 def row_columns(rows: Sequence[Mapping[str, Any]], varied: Sequence[str]) -> list[str]:
     """All columns of ``rows`` in the documented order (metrics in first-seen order)."""
-    cols = list(FIXED_COLUMNS) + list(varied) + ["status", "error", "run_wall_s", "run_cpu_s"]
+    cols = list(FIXED_COLUMNS) + list(varied) + ["status", "attempts", "error", "run_wall_s",
+                                                 "run_cpu_s"]
     seen = set(cols)
     for row in rows:
         for key in flatten_summary(row.get("summary") or {}):
@@ -84,7 +86,8 @@ def write_sweep_csv(path: Path, rows: Sequence[Mapping[str, Any]],
         for row in rows:
             flat = {**{k: row.get(k) for k in FIXED_COLUMNS},
                     **dict(row.get("values") or {}),
-                    "status": row.get("status"), "error": row.get("error"),
+                    "status": row.get("status"), "attempts": row.get("attempts"),
+                    "error": row.get("error"),
                     "run_wall_s": row.get("run_wall_s"), "run_cpu_s": row.get("run_cpu_s"),
                     **flatten_summary(row.get("summary") or {})}
             w.writerow([_cell(flat.get(c)) for c in cols])

@@ -14,8 +14,10 @@ from typing import Any
 from orchestrator.cosim.files import write_json
 from orchestrator.cosim.master import RunResult
 from orchestrator.cosim.recording import write_csv
+from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES
 
-__all__ = ["add_cluster_options", "add_out_option", "check_counts", "cluster_client",
+__all__ = ["add_cluster_options", "add_out_option", "add_retry_failed_option", "check_counts",
+           "check_retries", "cluster_client",
            "put_overrides", "raise_for_result", "runs_progress", "write_run_outputs"]
 
 
@@ -30,6 +32,25 @@ def add_cluster_options(p: argparse.ArgumentParser, prefix: str = "") -> None:
                         "cluster)")
     p.add_argument("--connect-timeout", type=float, default=5.0, metavar="S",
                    help=f"{prefix}seconds to wait for --scheduler (default 5)")
+    p.add_argument("--retries", type=int, default=DEFAULT_RETRIES, metavar="N",
+                   help=f"{prefix}tries after the first for a walk whose worker process died, "
+                        f"with its FMU isolated (default {DEFAULT_RETRIES}; 0: none)")
+
+
+def add_retry_failed_option(p: argparse.ArgumentParser, prefix: str = "") -> None:
+    """``--retry-failed``: with ``--resume``, run again what ended crashed/failed/error."""
+    p.add_argument("--retry-failed", action="store_true",
+                   help=f"{prefix}with --resume: run again the walks stored as crashed, "
+                        "failed or error (plain --resume keeps them)")
+
+
+def check_retries(args: argparse.Namespace) -> None:
+    """Raise ``ValueError`` for ``--retries`` below 0 or ``--retry-failed`` without
+    ``--resume``."""
+    if args.retries < 0:
+        raise ValueError(f"--retries must be >= 0, got {args.retries}")
+    if getattr(args, "retry_failed", False) and not getattr(args, "resume", False):
+        raise ValueError("--retry-failed needs --resume")
 
 
 def cluster_client(args: argparse.Namespace) -> AbstractContextManager[Any]:

@@ -25,6 +25,7 @@ def add_heldout_options(p: argparse.ArgumentParser) -> None:
     _common.add_cluster_options(p, "--heldout: ")
     p.add_argument("--resume", action="store_true",
                    help="--heldout: keep the walks already finished in DIR")
+    _common.add_retry_failed_option(p, "--heldout: ")
 
 
 def heldout_compare(args: argparse.Namespace) -> int:
@@ -52,6 +53,7 @@ def heldout_compare(args: argparse.Namespace) -> int:
     if args.seeds < 2:
         raise ValueError(f"--seeds must be >= 2 (a test needs pairs), got {args.seeds}")
     _common.check_counts(args, "workers")
+    _common.check_retries(args)
     base, base_dir = base_of(args.config)
     _common.put_overrides(base, (("master", "step", args.step),
                                  ("master", "stop_time", args.stop)))
@@ -74,7 +76,9 @@ def heldout_compare(args: argparse.Namespace) -> int:
         with _common.cluster_client(args) as client:
             outcome = run_sweep(client, tasks, out / "heldout",
                                 ["controller.type", "case", "disturbance.seed",
-                                 "controller.tuning"], resume=args.resume, on_row=update)
+                                 "controller.tuning"], resume=args.resume,
+                                retry_failed=args.retry_failed, retries=args.retries,
+                                on_row=update)
     finally:
         if bar is not None:
             bar.close()

@@ -60,6 +60,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     from scipy.optimize import differential_evolution
 
     _common.check_counts(args, "workers", "maxiter", "popsize")
+    _common.check_retries(args)
     scenario = load_scenario(args.config)
     if scenario.gait is None:
         raise ValueError(f"{args.config}: the scenario has no [gait] (a CSV reference "
@@ -75,7 +76,7 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     with _common.cluster_client(args) as client:
         if not args.in_physics:
             res = optimize_gait(gait, params, seed=args.seed, maxiter=maxiter,
-                                popsize=popsize, workers=DaskMap(client))
+                                popsize=popsize, workers=DaskMap(client, retries=args.retries))
             best = res.x
             report: dict[str, Any] = {
                 "mode": "planned-zmp", "x": best, "J": res.J, "J_start": res.J_start,
@@ -92,7 +93,8 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
             res_de = differential_evolution(fitness, bounds=list(DEFAULT_BOUNDS),
                                             seed=args.seed, maxiter=maxiter, popsize=popsize,
                                             x0=x0, polish=False, updating="deferred",
-                                            workers=DaskMap(client, chunked=False))
+                                            workers=DaskMap(client, chunked=False,
+                                                            retries=args.retries))
             start_f, best_f = client.gather(client.map(fitness.details, [x0, res_de.x],
                                                        pure=False))
             best = {n: float(v) for n, v in zip(PARAM_NAMES, res_de.x)}

@@ -24,7 +24,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _common.add_cluster_options(p)
     _common.add_out_option(p, "sweep", "results directory")
     p.add_argument("--resume", action="store_true",
-                   help="skip runs whose results are already in DIR (same values)")
+                   help="skip runs whose results are already in DIR (same values; also runs "
+                        "that ended crashed or failed)")
+    _common.add_retry_failed_option(p)
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     p.add_argument("--dry-run", action="store_true",
                    help="validate every run and list them (id and varied values); run none")
@@ -34,6 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def sweep(args: argparse.Namespace) -> int:
     """Validate all runs, then run them; 0 when every run produced a summary."""
     _common.check_counts(args, "workers")
+    _common.check_retries(args)
     spec = load_sweep_spec(args.spec)
     tasks = plan_runs(spec)
     validate_runs(spec, tasks)
@@ -48,14 +51,18 @@ def sweep(args: argparse.Namespace) -> int:
     try:
         with _common.cluster_client(args) as client:
             outcome = run_sweep(client, tasks, args.out, [p for p, _ in tasks[0].values],
-                                resume=args.resume, on_row=update)
+                                resume=args.resume, retry_failed=args.retry_failed,
+                                retries=args.retries, on_row=update)
     finally:
         if bar is not None:
             bar.close()
     if not args.no_plots:
         write_sweep_report(spec, outcome.rows, args.out)
     bad = outcome.count("failed") + outcome.count("crashed")
+    ran = set(outcome.ran)
+    retried = sum(1 for r in outcome.rows if r["run_id"] in ran and r.get("attempts", 1) > 1)
     print(f"{len(outcome.rows)} runs ({len(outcome.ran)} run, {len(outcome.skipped)} "
           f"resumed): {len(outcome.rows) - bad} with results, {outcome.count('failed')} "
-          f"failed, {outcome.count('crashed')} crashed -> {outcome.csv_path}")
+          f"failed, {outcome.count('crashed')} crashed, {retried} retried after their "
+          f"worker died -> {outcome.csv_path}")
     return 0 if bad == 0 else 1

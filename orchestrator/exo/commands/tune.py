@@ -49,6 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     _common.add_out_option(p, "tune")
     p.add_argument("--resume", action="store_true",
                    help="continue the studies stored in DIR (no trial is walked again)")
+    _common.add_retry_failed_option(p)
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
     p.add_argument("--no-plots", action="store_true", help="write no convergence plots")
     p.set_defaults(func=tune_command)
@@ -68,6 +69,7 @@ def tune_command(args: argparse.Namespace) -> int:
 
     laws = parse_laws(args.controller)
     _common.check_counts(args, "workers")
+    _common.check_retries(args)
     base, base_dir = base_of(args.config)
     tuning = center_tuning(args.tuning, base)
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
@@ -113,7 +115,8 @@ def tune_command(args: argparse.Namespace) -> int:
                                     f"{'cached' if cached else row['status']}")
             try:
                 study = tune_law(client, setup, out, resume=args.resume, on_walk=update,
-                                 after_batch=write_reports)
+                                 after_batch=write_reports, retries=args.retries,
+                                 retry_failed=args.retry_failed)
             finally:
                 if bar is not None:
                     bar.close()

@@ -17,11 +17,13 @@ import time
 from pathlib import Path
 from typing import Any
 
+from orchestrator.cosim.errors import FMUProcessError
 from orchestrator.cosim.files import json_safe, write_json, write_toml
 from orchestrator.exo.scenario import run_scenario, scenario_from_mapping, write_outputs
 from orchestrator.exo.sweep.plan import RunTask
 
 __all__ = [
+    "FMU_DIED",
     "execute_run",
     "failed_row",
     "prepare_run_dir",
@@ -29,6 +31,10 @@ __all__ = [
     "run_document",
     "store_row",
 ]
+
+
+FMU_DIED = "_fmu_process_died"
+"""Key of a row from :func:`execute_run` (not stored): the run's isolated FMU process died."""
 
 
 def run_dir_of(out_dir: str | Path, run_id: str) -> Path:
@@ -43,8 +49,9 @@ def _meta(task: RunTask) -> dict[str, Any]:
 
 def failed_row(task: RunTask, status: str, error: str) -> dict[str, Any]:
     """The row of a run that produced no summary (``failed`` or ``crashed``)."""
-    return {**_meta(task), "status": status, "error": error.splitlines()[0] if error else "",
-            "run_wall_s": None, "run_cpu_s": None, "summary": {}}
+    return {**_meta(task), "status": status, "attempts": 1,
+            "error": error.splitlines()[0] if error else "", "run_wall_s": None,
+            "run_cpu_s": None, "summary": {}}
 
 
 def run_document(task: RunTask, out_dir: str | Path) -> dict[str, Any]:
@@ -74,6 +81,7 @@ def prepare_run_dir(task: RunTask, out_dir: str | Path) -> Path:
 def store_row(row: dict[str, Any], out_dir: str | Path) -> None:
     """Write ``row.json`` and then, for a run with a summary, ``summary.json`` (last: its
     presence marks the run as finished for ``--resume``)."""
+    row.pop(FMU_DIED, None)
     run_dir = run_dir_of(out_dir, row["run_id"])
     run_dir.mkdir(parents=True, exist_ok=True)
     write_json(run_dir / "row.json", row)
@@ -116,10 +124,14 @@ def execute_run(task: RunTask, out_dir: str) -> dict[str, Any]:
         return row
     status = str(summary.get("status", sr.result.status))
     error = ""
+    err = sr.result.error
     if status not in ("completed", "fallen"):
-        err = sr.result.error
         error = f"{type(err).__name__}: {err}" if err is not None else sr.result.reason
-    row = {**_meta(task), "status": status, "error": error.splitlines()[0] if error else "",
+    row = {**_meta(task), "status": status, "attempts": 1,
+           "error": error.splitlines()[0] if error else "",
            "run_wall_s": time.perf_counter() - t0, "run_cpu_s": time.process_time() - c0,
            "summary": summary}
-    return json_safe(row)
+    row = json_safe(row)
+    # an isolated FMU whose process died: the submitting process may retry the run
+    row[FMU_DIED] = isinstance(err, FMUProcessError) and err.process_died
+    return row

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES
 from orchestrator.exo.sweep.execute import run_sweep
 from orchestrator.exo.sweep.plan import RunTask, run_id_of
 from orchestrator.exo.tuning.cost import trial_cost, walk_cost, walk_succeeded
@@ -167,7 +168,8 @@ def _load_or_create(storage: Any, setup: LawSetup, resume: bool) -> Any:
 
 def tune_law(client: Any, setup: LawSetup, out_dir: Path, *, resume: bool = False,
              on_walk: Callable[[dict[str, Any], bool], None] | None = None,
-             after_batch: Callable[[Any], None] | None = None) -> Any:
+             after_batch: Callable[[Any], None] | None = None,
+             retries: int = DEFAULT_RETRIES, retry_failed: bool = False) -> Any:
     """Run (or continue) the law's study until it has ``n_trials`` complete trials.
 
     Parameters
@@ -183,6 +185,11 @@ def tune_law(client: Any, setup: LawSetup, out_dir: Path, *, resume: bool = Fals
         ``on_walk(row, cached)`` after each walk of the current batch.
     after_batch : callable, optional
         ``after_batch(study)`` after each batch is told (writes the reports).
+    retries : int
+        Tries after the first for a walk whose worker died (:func:`run_sweep`).
+    retry_failed : bool
+        With ``resume``: walk again, in the first batch, the stored walks that ended
+        crashed, failed or error.
 
     Returns
     -------
@@ -217,7 +224,9 @@ def tune_law(client: Any, setup: LawSetup, out_dir: Path, *, resume: bool = Fals
             if on_walk is not None and row["run_id"] in ids:
                 on_walk(row, cached)
 
-        outcome = run_sweep(client, everything, walks_dir, [], resume=True, on_row=report)
+        outcome = run_sweep(client, everything, walks_dir, [], resume=True, on_row=report,
+                            retries=retries, retry_failed=retry_failed)
+        retry_failed = False  # only the walks stored before this call
         by_id = {r["run_id"]: r for r in outcome.rows}
         for trial, tasks in trials:
             summaries = [by_id[t.run_id].get("summary") or None for t in tasks]

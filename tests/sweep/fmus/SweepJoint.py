@@ -6,10 +6,16 @@ I·q̈ = τ − b·q̇ − mgl·sin(q), semi-implicit Euler on exact sub-steps o
 ``crash_at`` [s] ≥ 0: doStep ends the whole host process with ``os._exit(3)`` (a real crash
 of the Dask worker), but only if it can remove the file ``crash_flag`` (atomic, so exactly
 one run crashes per flag file and a rerun completes).
+``segfault_at`` [s] ≥ 0: doStep kills its host process with SIGSEGV, on every run.
+``step_wall_s`` [s] > 0: each doStep also sleeps that long (a run that takes wall time).
+``mark_file``: at the first doStep, the process id is written to this file if it does not
+exist yet (exclusive create: only the first run to start writes it).
 """
 
 import math
 import os
+import signal
+import time
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
 
@@ -25,15 +31,20 @@ class SweepJoint(Fmi2Slave):
         self.fail_at = -1.0  # [s]
         self.crash_at = -1.0  # [s]
         self.crash_flag = ""
+        self.segfault_at = -1.0  # [s]
+        self.step_wall_s = 0.0  # [s]
+        self.mark_file = ""
+        self._marked = False
         self.tau = 0.0
         self.q = 0.0
         self.dq = 0.0
         self.ddq = 0.0
-        for name in ("I", "mgl", "b", "fail_at", "crash_at"):
+        for name in ("I", "mgl", "b", "fail_at", "crash_at", "segfault_at", "step_wall_s"):
             self.register_variable(Real(name, causality=Fmi2Causality.parameter,
                                         variability=Fmi2Variability.fixed))
-        self.register_variable(String("crash_flag", causality=Fmi2Causality.parameter,
-                                      variability=Fmi2Variability.fixed))
+        for name in ("crash_flag", "mark_file"):
+            self.register_variable(String(name, causality=Fmi2Causality.parameter,
+                                          variability=Fmi2Variability.fixed))
         self.register_variable(Real("tau[1]", causality=Fmi2Causality.input,
                                     getter=lambda: self.tau, setter=self._set_tau))
         for name in ("q", "dq", "ddq"):
@@ -44,6 +55,17 @@ class SweepJoint(Fmi2Slave):
         self.tau = value
 
     def do_step(self, current_time, step_size):
+        if self.mark_file and not self._marked:
+            self._marked = True
+            try:
+                with open(self.mark_file, "x") as fh:  # exclusive: the first run only
+                    fh.write(str(os.getpid()))
+            except FileExistsError:
+                pass
+        if 0.0 <= self.segfault_at <= current_time:
+            os.kill(os.getpid(), signal.SIGSEGV)
+        if self.step_wall_s > 0.0:
+            time.sleep(self.step_wall_s)
         if 0.0 <= self.fail_at <= current_time:
             raise RuntimeError(f"SweepJoint failed on purpose at t = {current_time}")
         if 0.0 <= self.crash_at <= current_time and self.crash_flag:
