@@ -64,30 +64,31 @@ class _Killer(threading.Thread):
             return
 
 
-def _assert_one_retried_run(out: Path, killed: int | None) -> dict[str, str]:
-    """Every row of ``out/sweep.csv`` completed; exactly the killed run took 2 attempts."""
-    assert killed is not None and killed != os.getpid()
+def _sweep_with_a_kill(tmp_path: Path, fmu: Path, *cluster: str) -> tuple[Path, dict[str, str]]:
+    """``exocosim sweep`` of :func:`_kill_spec` with the worker of the first run killed
+    mid-run; asserts exit 0, every row completed and exactly the killed run with 2
+    attempts; returns the results directory and that run's row."""
+    write_base(tmp_path, fmu)
+    marker = tmp_path / "running.pid"
+    spec = _kill_spec(tmp_path, marker)
+    out = tmp_path / "out"
+    killer = _Killer(marker)
+    killer.start()
+    assert main(["sweep", str(spec), "--out", str(out), *cluster, "--no-plots"]) == 0
+    killer.join(1.0)
+    assert killer.killed is not None and killer.killed != os.getpid()
     rows = read_sweep_csv(out / "sweep.csv")
     assert [r["status"] for r in rows] == ["completed"] * 4, rows
     assert sorted(r["attempts"] for r in rows) == ["1", "1", "1", "2"]
-    return next(r for r in rows if r["attempts"] == "2")
+    return out, next(r for r in rows if r["attempts"] == "2")
 
 
 def test_a_worker_killed_mid_run_costs_no_run(sweep_fmu, tmp_path):
     """SIGKILL to a local-cluster worker while it runs a walk: the sweep exits 0, every row
     is completed, the run that was hit has attempts = 2 (retried with its FMU isolated) and
     its metrics equal the same run alone."""
-    write_base(tmp_path, sweep_fmu)
-    marker = tmp_path / "running.pid"
-    spec = _kill_spec(tmp_path, marker)
-    out = tmp_path / "out"
-    killer = _Killer(marker)
-    killer.start()
-    assert main(["sweep", str(spec), "--out", str(out), "--workers", "2", "--no-plots"]) == 0
-    killer.join(1.0)
-    hit = _assert_one_retried_run(out, killer.killed)
+    out, hit = _sweep_with_a_kill(tmp_path, sweep_fmu, "--workers", "2")
     alone = tmp_path / "alone"
-    marker.unlink()  # the rerun alone writes it again (in this process): harmless
     assert main(["run", "--config", str(out / "runs" / hit["run_id"] / "run.toml"),
                  "--out", str(alone), "--no-figures"]) == 0
     summary = json.loads((alone / "summary.json").read_text())
@@ -193,16 +194,7 @@ def test_a_worker_killed_on_an_external_scheduler_costs_no_run(sweep_fmu, tmp_pa
     """The kill test against a separately started scheduler and two workers (allowed
     failures 0, as docs/sweeps.md advises), through --scheduler: the sweep exits 0 and
     every row is completed, the run that was hit with attempts = 2."""
-    write_base(tmp_path, sweep_fmu)
-    marker = tmp_path / "running.pid"
-    spec = _kill_spec(tmp_path, marker)
-    out = tmp_path / "out"
-    killer = _Killer(marker)
-    killer.start()
-    assert main(["sweep", str(spec), "--out", str(out), "--scheduler", external_cluster,
-                 "--no-plots"]) == 0
-    killer.join(1.0)
-    _assert_one_retried_run(out, killer.killed)
+    _sweep_with_a_kill(tmp_path, sweep_fmu, "--scheduler", external_cluster)
 
 
 def _square_or_die_once(x: float, flag: str) -> float:
