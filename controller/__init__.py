@@ -13,13 +13,21 @@ Public API
   tuning of ``controller/tuning.toml``; :func:`min_joint_inertia`, :func:`alpha_from_model`.
 """
 
-from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
-from controller.factory import KINDS, OVERRIDE_KEYS, make_config, make_controller
-from controller.nominal import alpha_from_model, min_joint_inertia, swing_inertia
-from controller.pid import PIDController
-from controller.protocol import JointController
-from controller.tde_ipid import TDEiPIDController
-from controller.tde_ipidesmc import TDEiPIDESMCController, sat
+from controller._lazy import lazy_getattr
+
+_WHERE = {
+    "PIDConfig": "controller.config", "TDEiPIDConfig": "controller.config",
+    "TDEiPIDESMCConfig": "controller.config", "KINDS": "controller.kinds",
+    "OVERRIDE_KEYS": "controller.factory", "make_config": "controller.factory",
+    "make_controller": "controller.factory", "alpha_from_model": "controller.nominal",
+    "min_joint_inertia": "controller.nominal", "swing_inertia": "controller.nominal",
+    "PIDController": "controller.pid", "JointController": "controller.protocol",
+    "TDEiPIDController": "controller.tde_ipid",
+    "TDEiPIDESMCController": "controller.tde_ipidesmc", "sat": "controller.tde_ipidesmc",
+}
+"""Where each public name lives; imported on first use (PEP 562)."""
+
+__getattr__ = lazy_getattr(__name__, globals(), _WHERE)
 
 __all__ = [
     "KINDS",
@@ -38,3 +46,7 @@ __all__ = [
     "sat",
     "swing_inertia",
 ]
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 from confcheck import ConfigError
 from confcheck.checks import choice, integer, joint_tuple, per_joint, reject_unknown
 from controller.config import PIDConfig, TDEiPIDConfig, TDEiPIDESMCConfig
+from controller.kinds import KINDS
 from controller.law_tables import law_overrides
 from controller.nominal import min_joint_inertia, tde_coupling_number
 from controller.pid import PIDController
@@ -23,8 +24,6 @@ from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["KINDS", "MODELS", "OVERRIDE_KEYS", "make_config", "make_controller"]
 
-KINDS: tuple[str, ...] = ("pid", "tde-ipid", "tde-ipidesmc")
-"""Names accepted by :func:`make_controller` (``controller.type`` in a scenario)."""
 
 _PROCEDURE_KEYS = ("bandwidth", "alpha_margin", "s_pole_ratio")
 _PAPER_KEYS = ("Kp", "Ki", "Kd", "alpha", "c", "E", "eta", "delta", "tau_max", "eps_steps",

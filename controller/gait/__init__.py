@@ -12,12 +12,21 @@ Public API (stable)
 - :mod:`controller.gait.optimize`: :func:`optimize_gait` (differential evolution).
 """
 
-from controller.gait.config import TERRAINS, GaitConfig, load_gait_config
-from controller.gait.defaults import default_config
-from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
-from controller.gait.optimize import PAPER_OPTIMUM, optimize_gait
-from controller.gait.planner import Footstep, GaitPlan, plan_gait
-from controller.gait.zmp import cost_J, cost_weights, multimass_zmp, signed_margin, support_polygon
+from controller._lazy import lazy_getattr
+
+_WHERE = {
+    **dict.fromkeys(("TERRAINS", "GaitConfig", "load_gait_config"), "controller.gait.config"),
+    "default_config": "controller.gait.defaults",
+    **dict.fromkeys(("leg_ik", "segment_coms", "segment_masses"), "controller.gait.kinematics"),
+    **dict.fromkeys(("PAPER_OPTIMUM", "optimize_gait"), "controller.gait.optimize"),
+    **dict.fromkeys(("Footstep", "GaitPlan", "plan_gait"), "controller.gait.planner"),
+    **dict.fromkeys(("cost_J", "cost_weights", "multimass_zmp", "signed_margin",
+                     "support_polygon"), "controller.gait.zmp"),
+}
+"""Where each public name lives; imported on first use (PEP 562: planning a gait does not
+load scipy.optimize)."""
+
+__getattr__ = lazy_getattr(__name__, globals(), _WHERE)
 
 __all__ = [
     "PAPER_OPTIMUM",
@@ -38,3 +47,7 @@ __all__ = [
     "signed_margin",
     "support_polygon",
 ]
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -15,10 +15,12 @@ __all__ = [
     "cost_J",
     "cost_weights",
     "foot_rectangle",
+    "foot_rectangles",
     "multimass_zmp",
     "polygon_edges",
     "signed_margin",
     "signed_margin_edges",
+    "signed_margin_hull",
     "support_polygon",
 ]
 
@@ -160,6 +162,68 @@ def signed_margin_edges(points: ArrayLike, A: NDArray[np.float64], E: NDArray[np
     dy = rel[..., 1] - s * E[..., 1]
     seg = np.sqrt((dx * dx + dy * dy).min(axis=1))
     return np.where(inside_d >= 0.0, inside_d, -seg)
+
+
+_CHUNK = 512
+"""Samples per block of :func:`signed_margin_hull`."""
+
+
+def signed_margin_hull(points: ArrayLike, corners: ArrayLike) -> NDArray[np.float64]:
+    """:func:`signed_margin` of each point to the convex hull of its own corner set, for
+    all samples at once [m] (positive inside).
+
+    The hull's edges are the ordered corner pairs ``(i, j)`` with every corner on or left of
+    ``i → j`` (a counter-clockwise hull); collinear corners give overlapping edges on the
+    same boundary line, and repeated corners give zero-length pairs, which are skipped.
+    Neither changes the distance.
+
+    Parameters
+    ----------
+    points : (N, 2) array_like [m]
+    corners : (N, K, 2) array_like [m]
+        Per sample, K >= 3 points whose convex hull has an area (e.g. the corners of the
+        soles in contact; a single sole can be given twice).
+
+    Returns
+    -------
+    d : (N,) ndarray [m]
+    """
+    P = np.asarray(points, dtype=float).reshape(-1, 2)
+    C = np.asarray(corners, dtype=float)
+    if len(P) > _CHUNK:  # blocks that stay in cache (the temporaries are N·K²·2 floats)
+        return np.concatenate([signed_margin_hull(P[a:a + _CHUNK], C[a:a + _CHUNK])
+                               for a in range(0, len(P), _CHUNK)])
+    k = C.shape[1]
+    i, j = np.nonzero(~np.eye(k, dtype=bool))
+    A, E = C[:, i], C[:, j] - C[:, i]  # (N, k(k-1), 2): candidate edges
+    length2 = E[..., 0] ** 2 + E[..., 1] ** 2
+    rel_c = C[:, None, :, :] - A[:, :, None, :]  # every corner relative to each edge start
+    side = E[..., None, 0] * rel_c[..., 1] - E[..., None, 1] * rel_c[..., 0]
+    scale = np.sqrt(length2)
+    tol = 1e-12 * np.maximum(scale, 1e-300) * np.max(np.abs(C), axis=(1, 2))[:, None]
+    edge = (length2 > 0.0) & np.all(side >= -tol[..., None], axis=-1)
+    rel = P[:, None, :] - A
+    cross = E[..., 0] * rel[..., 1] - E[..., 1] * rel[..., 0]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        line = np.where(edge, cross / scale, np.inf)
+        s = np.clip((rel[..., 0] * E[..., 0] + rel[..., 1] * E[..., 1]) / length2, 0.0, 1.0)
+    dx = rel[..., 0] - s * E[..., 0]
+    dy = rel[..., 1] - s * E[..., 1]
+    seg = np.sqrt(np.where(edge, dx * dx + dy * dy, np.inf).min(axis=1))
+    inside_d = line.min(axis=1)
+    return np.where(inside_d >= 0.0, inside_d, -seg)
+
+
+def foot_rectangles(ankle_xy: ArrayLike, l_ff: float, l_fb: float, width: float,
+                    yaw: ArrayLike) -> NDArray[np.float64]:
+    """:func:`foot_rectangle` for N samples at once, (N, 4, 2) [m]."""
+    a = np.asarray(ankle_xy, dtype=float).reshape(-1, 2)
+    y = np.asarray(yaw, dtype=float).reshape(-1)
+    c, s = np.cos(y), np.sin(y)
+    local = np.array([[-l_fb, -width / 2], [l_ff, -width / 2], [l_ff, width / 2],
+                      [-l_fb, width / 2]])
+    R = np.stack([np.stack([c, s], axis=-1), np.stack([-s, c], axis=-1)], axis=-2)  # (N,2,2)
+    return a[:, None, :] + np.einsum("kd,nde->nke", local, R)
 
 
 def cost_weights(foot_width: float, foot_length: float) -> tuple[float, float]:

@@ -9,12 +9,12 @@ import sys
 from collections.abc import Callable, Iterable
 from contextlib import AbstractContextManager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from orchestrator.cosim.files import write_json
-from orchestrator.cosim.master import RunResult
-from orchestrator.cosim.recording import write_csv
 from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES
+
+if TYPE_CHECKING:
+    from orchestrator.cosim.master import RunResult
 
 __all__ = ["add_cluster_options", "add_out_option", "add_retry_failed_option", "check_counts",
            "check_retries", "cluster_client",
@@ -104,6 +104,9 @@ def runs_progress(total: int, desc: str, unit: str,
 
 def write_run_outputs(out: Path, result: RunResult, summary: dict[str, Any]) -> None:
     """Write ``results.csv`` and ``summary.json`` into ``out`` (created if missing)."""
+    from orchestrator.cosim.files import write_json
+    from orchestrator.cosim.recording import write_csv
+
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "results.csv", result.records)
     write_json(out / "summary.json", summary)

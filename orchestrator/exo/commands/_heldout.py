@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from controller.factory import KINDS
+from controller.kinds import KINDS
 from orchestrator.exo.commands import _common
 
 __all__ = ["add_heldout_options", "heldout_compare"]

@@ -15,12 +15,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-from controller.factory import KINDS
-from orchestrator.cosim.files import write_json, write_text
+from controller.kinds import KINDS
 from orchestrator.exo.commands._heldout import add_heldout_options, heldout_compare
 from orchestrator.exo.commands.run import add_scenario_options, scenario_overrides
-from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
-from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
 
 __all__ = ["compare", "comparison_table", "register"]
 
@@ -82,6 +79,10 @@ def compare(args: argparse.Namespace) -> int:
     """Run the three controllers and write the comparison (see the module docstring)."""
     if getattr(args, "heldout", False):
         return heldout_compare(args)
+    from orchestrator.cosim.files import write_json, write_text
+    from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
+    from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
+
     base = scenario_overrides(args)
     out = Path(args.out) if args.out is not None else Path("results") / "compare"
     out.mkdir(parents=True, exist_ok=True)

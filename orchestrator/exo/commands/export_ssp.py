@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from controller.factory import KINDS
+from controller.kinds import KINDS
 from orchestrator.exo.commands._common import put_overrides
 
 __all__ = ["register", "run"]

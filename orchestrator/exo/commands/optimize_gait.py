@@ -7,17 +7,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from controller.gait.optimize import DEFAULT_BOUNDS, PARAM_NAMES, optimize_gait
-from controller.gait.planner import plan_gait
-from orchestrator.cosim.files import write_json, write_toml
-from orchestrator.cosim.sweep.dask_map import DaskMap
-from orchestrator.cosim.sweep.spec import SweepSpec
 from orchestrator.exo.commands import _common
-from orchestrator.exo.scenario import load_scenario
-from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
-from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
-from orchestrator.exo.sweep.plan import base_document
-from plant_fmu.params import ExoParams
 
 __all__ = ["optimize_gait_command", "register"]
 
@@ -49,6 +39,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _document(path: Path | None) -> tuple[dict[str, Any], str]:
+    from orchestrator.cosim.sweep.spec import SweepSpec
+    from orchestrator.exo.sweep.plan import base_document
+
     if path is None:
         return {}, str(Path.cwd())
     return base_document(SweepSpec(base=path)), str(path.parent.resolve())
@@ -58,6 +51,15 @@ def optimize_gait_command(args: argparse.Namespace) -> int:
     """Run the optimisation; prints the optimum and writes DIR/optimum.json, DIR/gait.toml."""
     import numpy as np
     from scipy.optimize import differential_evolution
+
+    from controller.gait.optimize import DEFAULT_BOUNDS, PARAM_NAMES, optimize_gait
+    from controller.gait.planner import plan_gait
+    from orchestrator.cosim.files import write_json, write_toml
+    from orchestrator.cosim.sweep.dask_map import DaskMap
+    from orchestrator.exo.scenario import load_scenario
+    from orchestrator.exo.scenario.build import EXO_PARAM_KEYS, ensure_exo_fmu
+    from orchestrator.exo.sweep.gait_fitness import PhysicsFitness
+    from plant_fmu.params import ExoParams
 
     _common.check_counts(args, "workers", "maxiter", "popsize")
     _common.check_retries(args)

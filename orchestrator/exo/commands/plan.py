@@ -15,10 +15,6 @@ from pathlib import Path
 from typing import Any
 
 from confcheck import ConfigError
-from controller.gait import default_config, plan_gait
-from controller.gait.io import plan_summary, write_plan_csv, write_summary
-from controller.gait.optimize import DEFAULT_BOUNDS, PAPER_OPTIMUM, optimize_gait
-from controller.gait.plots import write_figures
 
 __all__ = ["register", "run"]
 
@@ -59,6 +55,11 @@ def _file_table(path: Path) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns the exit status."""
+    from controller.gait import default_config, plan_gait
+    from controller.gait.io import plan_summary, write_plan_csv, write_summary
+    from controller.gait.optimize import DEFAULT_BOUNDS, PAPER_OPTIMUM, optimize_gait
+    from controller.gait.plots import write_figures
+
     table = _file_table(args.config) if args.config is not None else {}
     terrain = args.terrain or table.get("terrain", "flat")
     base = default_config(terrain if isinstance(terrain, str) else "flat")

@@ -7,12 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from controller.factory import KINDS
-from orchestrator.cosim.interrupt import deferred_interrupts
-from orchestrator.exo.commands._common import put_overrides, raise_for_result
-from orchestrator.exo.commands.ssp_run import run_ssp_command
-from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
-from orchestrator.exo.scenario.sections import COMMON_TUNING
+from controller.kinds import KINDS
+from orchestrator.exo.commands._common import put_overrides
 
 __all__ = ["add_isolation_option", "add_scenario_options", "register", "run",
            "scenario_overrides"]
@@ -82,6 +78,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
     """The ``{section: {key: value}}`` overrides given on the command line."""
+    from orchestrator.exo.scenario.sections import COMMON_TUNING
+
     tuning = getattr(args, "tuning", None)
     if tuning is not None and tuning != COMMON_TUNING:  # a path here is relative to the cwd
         tuning = str(Path(tuning).expanduser().resolve())
@@ -117,6 +115,11 @@ def _progress_bar(total_hint: str) -> tuple[Any, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario; 0 when completed, else raises after writing what was recorded."""
+    from orchestrator.cosim.interrupt import deferred_interrupts
+    from orchestrator.exo.commands._common import raise_for_result
+    from orchestrator.exo.commands.ssp_run import run_ssp_command
+    from orchestrator.exo.scenario import load_scenario, run_scenario, write_outputs
+
     if getattr(args, "ssp", None) is not None:
         given = [f"--{k}" for k in ("config", "controller", "terrain", "base", "steps")
                  if getattr(args, k) is not None] + (["--animate"] if args.animate else [])

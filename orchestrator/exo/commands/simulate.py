@@ -7,12 +7,7 @@ import math
 from pathlib import Path
 
 from confcheck import ConfigError
-from orchestrator.cosim.interrupt import deferred_interrupts
-from orchestrator.cosim.isolated import ChildLimits
-from orchestrator.cosim.single_fmu import simulate_single_fmu
-from orchestrator.exo.commands._common import raise_for_result, write_run_outputs
 from orchestrator.exo.commands.run import add_isolation_option
-from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIER, ISOLATION_KEYS
 
 __all__ = ["register", "run"]
 
@@ -59,6 +54,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the command; returns 0 on a completed run, raises otherwise (after writing)."""
+    from orchestrator.cosim.interrupt import deferred_interrupts
+    from orchestrator.cosim.isolated import ChildLimits
+    from orchestrator.cosim.single_fmu import simulate_single_fmu
+    from orchestrator.exo.commands._common import raise_for_result, write_run_outputs
+    from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIER, ISOLATION_KEYS
+
     for key in ("stop", "step"):
         v = getattr(args, key)
         if v is not None and not math.isfinite(v):

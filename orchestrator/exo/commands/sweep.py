@@ -6,8 +6,6 @@ import argparse
 from pathlib import Path
 
 from orchestrator.exo.commands import _common
-from orchestrator.exo.sweep import load_sweep_spec, plan_runs, run_sweep, validate_runs
-from orchestrator.exo.sweep.report import write_sweep_report
 
 __all__ = ["register", "sweep"]
 
@@ -35,6 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def sweep(args: argparse.Namespace) -> int:
     """Validate all runs, then run them; 0 when every run produced a summary."""
+    from orchestrator.exo.sweep import load_sweep_spec, plan_runs, run_sweep, validate_runs
+    from orchestrator.exo.sweep.report import write_sweep_report
+
     _common.check_counts(args, "workers")
     _common.check_retries(args)
     spec = load_sweep_spec(args.spec)

@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from controller.factory import KINDS
+from controller.kinds import KINDS
 from orchestrator.exo.commands import _common
 
 __all__ = ["DEFAULT_BUDGET", "register", "tune_command"]

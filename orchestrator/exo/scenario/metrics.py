@@ -69,28 +69,30 @@ def cop_metrics(rec: np.ndarray, params: Any) -> dict[str, Any]:
         ``cop_in_support_fraction`` [-] and ``min_cop_margin_m`` [m] (signed, > 0 inside),
         ``None`` when the plant does not report these signals.
     """
-    from controller.gait.zmp import foot_rectangle, signed_margin, support_polygon
+    from controller.gait.zmp import foot_rectangles, signed_margin_hull
     none = {"cop_in_support_fraction": None, "min_cop_margin_m": None}
     zmp = _cols(rec, ["plant.zmp[1]", "plant.zmp[2]"])
-    feet = {}
+    rects, contact = [], []
     for side in ("right", "left"):
         ank = _cols(rec, [f"plant.ankle_{side}[1]", f"plant.ankle_{side}[2]"])
         yaw = _cols(rec, [f"plant.foot_rpy_{side}[3]"])
-        contact = _cols(rec, [f"plant.contact_{side}"])
-        if ank is None or yaw is None or contact is None:
+        c = _cols(rec, [f"plant.contact_{side}"])
+        if ank is None or yaw is None or c is None:
             return none
-        feet[side] = (ank, yaw[:, 0], contact[:, 0] > 0.5)
+        rects.append(foot_rectangles(ank, params.l_ff, params.l_fb, params.foot_width,
+                                     yaw[:, 0]) if params is not None else None)
+        contact.append(c[:, 0] > 0.5)
     if zmp is None or params is None:
         return none
-    margins = []
-    for k in range(len(rec)):
-        rects = [foot_rectangle(a[k], params.l_ff, params.l_fb, params.foot_width, float(y[k]))
-                 for a, y, c in feet.values() if c[k]]
-        if rects:
-            margins.append(float(signed_margin(zmp[k:k + 1], support_polygon(rects))[0]))
-    if not margins:
+    right, left = contact
+    any_contact = right | left
+    if not any_contact.any():
         return none
-    m = np.asarray(margins)
+    # per sample the soles in contact: both, or the one twice (its own hull)
+    first = np.where(right[:, None, None], rects[0], rects[1])
+    second = np.where(left[:, None, None], rects[1], rects[0])
+    corners = np.concatenate([first, second], axis=1)[any_contact]
+    m = signed_margin_hull(zmp[any_contact], corners)
     return {"cop_in_support_fraction": float(np.mean(m >= 0.0)),
             "min_cop_margin_m": float(m.min())}
 

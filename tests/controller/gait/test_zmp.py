@@ -9,8 +9,10 @@ from controller.gait.zmp import (
     cost_J,
     cost_weights,
     foot_rectangle,
+    foot_rectangles,
     multimass_zmp,
     signed_margin,
+    signed_margin_hull,
     support_polygon,
 )
 
@@ -91,3 +93,34 @@ def test_padded_edge_margin_equals_polygon_margin():
     got = signed_margin_edges(pts, *polygon_edges(polys, idx))
     ref = np.array([signed_margin(p[None], polys[i])[0] for p, i in zip(pts, idx)])
     assert np.allclose(got, ref, atol=1e-14)
+
+
+def test_signed_margin_hull_equals_the_hull_then_signed_margin():
+    """signed_margin_hull (all samples at once) equals scipy's ConvexHull of each sample's
+    corners followed by signed_margin, to 1e-12 m, for two random soles (overlapping,
+    apart, one given twice, yawed) and points inside, on and outside."""
+    rng = np.random.default_rng(7)
+    n = 600
+    ank = rng.uniform(-0.3, 0.3, (n, 2, 2))
+    yaw = rng.uniform(-0.6, 0.6, (n, 2))
+    single = rng.random(n) < 0.3
+    pts = rng.uniform(-0.5, 0.5, (n, 2))
+    pts[::7] = ank[::7, 0]  # at an ankle: inside
+    r = [foot_rectangles(ank[:, f], 0.2, 0.05, 0.1, yaw[:, f]) for f in (0, 1)]
+    second = np.where(single[:, None, None], r[0], r[1])
+    got = signed_margin_hull(pts, np.concatenate([r[0], second], axis=1))
+    for k in range(n):
+        rects = [foot_rectangle(ank[k, f], 0.2, 0.05, 0.1, float(yaw[k, f]))
+                 for f in ((0,) if single[k] else (0, 1))]
+        assert np.allclose(rects[0], r[0][k], rtol=0, atol=1e-15)
+        want = signed_margin(pts[k:k + 1], support_polygon(rects))[0]
+        assert abs(got[k] - want) <= 1e-12, (k, got[k], want)
+    assert (got > 0).any() and (got < 0).any()
+
+
+def test_signed_margin_hull_of_a_square_is_analytic():
+    """Unit square given as 8 corners (each twice, one collinear midpoint): the centre is
+    0.5 inside, (2, 0.5) is 1 outside, (2, 2) is √2 outside."""
+    sq = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0.5, 0], [1, 1], [0, 0], [0, 1.0]])
+    got = signed_margin_hull([[0.5, 0.5], [2.0, 0.5], [2.0, 2.0]], np.stack([sq] * 3))
+    assert np.allclose(got, [0.5, -1.0, -np.sqrt(2.0)], rtol=0, atol=1e-15)
