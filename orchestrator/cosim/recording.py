@@ -13,12 +13,18 @@ import os
 import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from orchestrator.cosim.files import atomic_open
 
-__all__ = ["Recorder", "read_csv", "select_names", "write_csv"]
+__all__ = ["RESULT_FORMATS", "Recorder", "read_csv", "read_parquet", "read_results",
+           "select_names", "write_csv", "write_parquet", "write_results"]
+
+RESULT_FORMATS: tuple[str, ...] = ("csv", "parquet")
+"""File formats of a run's results: ``results.csv`` (text) or ``results.parquet``
+(columnar, pyarrow)."""
 
 
 def select_names(available: Sequence[str], patterns: Iterable[str] | None,
@@ -156,3 +162,65 @@ def read_csv(path: str | os.PathLike[str]) -> np.ndarray:
     for j, h in enumerate(header):
         out[h] = data[:, j]
     return out
+
+
+def _pyarrow() -> tuple[Any, Any]:
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise ImportError("the parquet format needs pyarrow: pip install 'exocosim[parquet]'"
+                          ) from None
+    return pa, pq
+
+
+def write_parquet(path: str | os.PathLike[str], records: np.ndarray) -> Path:
+    """Write a structured array as a Parquet file (one column per field, its own dtype,
+    exact values), atomically; returns the path."""
+    pa, pq = _pyarrow()
+    table = pa.table({n: records[n] for n in records.dtype.names or ()})
+    path = Path(path)
+    part = path.with_name(path.name + ".part")
+    pq.write_table(table, part)
+    os.replace(part, path)
+    return path
+
+
+def read_parquet(path: str | os.PathLike[str]) -> np.ndarray:
+    """Read a file of :func:`write_parquet` to a structured array (same names and dtypes)."""
+    _, pq = _pyarrow()
+    table = pq.read_table(path)
+    cols = {n: table.column(n).to_numpy() for n in table.column_names}
+    out = np.empty(table.num_rows, dtype=[(n, c.dtype) for n, c in cols.items()])
+    for n, c in cols.items():
+        out[n] = c
+    return out
+
+
+def write_results(directory: str | os.PathLike[str], records: np.ndarray,
+                  fmt: str = "csv") -> Path:
+    """Write ``directory/results.csv`` or ``directory/results.parquet``; returns the path."""
+    if fmt not in RESULT_FORMATS:
+        raise ValueError(f"unknown results format {fmt!r} (one of {', '.join(RESULT_FORMATS)})")
+    target = Path(directory) / f"results.{fmt}"
+    return write_csv(target, records) if fmt == "csv" else write_parquet(target, records)
+
+
+def read_results(path: str | os.PathLike[str]) -> np.ndarray:
+    """The recorded results of a run: a ``results.csv`` or ``results.parquet`` file, or a
+    results directory holding one (structured array with a ``time`` column).
+
+    Raises
+    ------
+    FileNotFoundError
+        A directory without either file.
+    """
+    p = Path(path)
+    if p.is_dir():
+        for fmt in RESULT_FORMATS:
+            if (p / f"results.{fmt}").is_file():
+                p = p / f"results.{fmt}"
+                break
+        else:
+            raise FileNotFoundError(f"{p}: no results.csv or results.parquet")
+    return read_parquet(p) if p.suffix == ".parquet" else read_csv(p)

@@ -11,7 +11,7 @@ from typing import Any
 from orchestrator.cosim.files import write_json
 from orchestrator.cosim.interrupt import StopRequest
 from orchestrator.cosim.master import RunResult
-from orchestrator.cosim.recording import write_csv
+from orchestrator.cosim.recording import write_results
 from orchestrator.exo.scenario.build import build_system
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import PostContext, extensions
@@ -94,7 +94,7 @@ def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
     """
     out = Path(out_dir) if out_dir is not None else sr.scenario.output.dir
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(out / "results.csv", sr.result.records)
+    write_results(out, sr.result.records, sr.scenario.output.format)
     _write_summary(out, sr.summary)
     if sr.scenario.output.figures and len(sr.result.records) > 1:
         ctx = PostContext(scenario=sr.scenario, records=sr.result.records,

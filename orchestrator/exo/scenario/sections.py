@@ -18,6 +18,7 @@ from confcheck import ConfigError, checks
 from controller.factory import KINDS
 from controller.tuning import COMMON
 from orchestrator.cosim.master import ALGORITHMS
+from orchestrator.cosim.recording import RESULT_FORMATS
 
 COMMON_TUNING = COMMON
 """``[controller] tuning`` value (and ``--tuning`` argument) for the common procedure alone
@@ -157,13 +158,16 @@ class DisturbanceSection:
 class OutputSection:
     """``[output]``: ``dir`` (results directory), ``record`` (``comp.var`` names or glob
     patterns, plus the columns the summary needs; default every output), ``record_every``
-    (every n-th tick), ``figures``, ``animate`` (GIF, when an extension provides it)."""
+    (every n-th tick), ``figures``, ``animate`` (GIF, when an extension provides it),
+    ``format`` (``"csv"``: ``results.csv``; ``"parquet"``: ``results.parquet``, with
+    pyarrow)."""
 
     dir: Path = Path("results")
     record: tuple[str, ...] | None = None
     record_every: int = 1
     figures: bool = True
     animate: bool = False
+    format: str = "csv"
 
     def __post_init__(self) -> None:
         if not isinstance(self.dir, Path):
@@ -174,6 +178,7 @@ class OutputSection:
             "output.record_every", self.record_every, lower=1))
         checks.boolean("output.figures", self.figures)
         checks.boolean("output.animate", self.animate)
+        checks.choice("output.format", self.format, RESULT_FORMATS)
 
     @classmethod
     def from_table(cls, value: Any) -> OutputSection:
@@ -181,7 +186,7 @@ class OutputSection:
         directory, not to the scenario file."""
         table = dict(checks.table("output", value))
         checks.reject_unknown("output", table, ("dir", "record", "record_every", "figures",
-                                                "animate"))
+                                                "animate", "format"))
         if "dir" in table:
             table["dir"] = checks.path("output.dir", table["dir"])
         return cls(**table)

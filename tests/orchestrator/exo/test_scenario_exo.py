@@ -10,7 +10,7 @@ import pytest
 from confcheck import ConfigError
 from controller.factory import make_config
 from orchestrator.cli import main
-from orchestrator.cosim.recording import read_csv
+from orchestrator.cosim.recording import read_csv, read_results
 from orchestrator.exo.scenario import load_scenario, run_scenario
 from plant_fmu.params import ExoParams
 from tests.controller.unclipped import esmc_unclipped
@@ -61,6 +61,27 @@ def test_exo_run_twice_is_byte_identical(exo_fmu, tmp_path):
         data.append((tmp_path / name / "results.csv").read_bytes())
     assert len(data[0]) > 10_000
     assert_same_text(data[0], data[1], "results.csv of the two runs")
+
+
+def test_parquet_results_hold_the_csv_run_exactly(exo_fmu, tmp_path):
+    """[output] format = "parquet" writes results.parquet (no results.csv) whose columns
+    equal the CSV run's bit for bit; a format that does not exist is a ConfigError naming
+    output.format."""
+    body = 'base = "fixed"\n[master]\nstop_time = 0.3\n[output]\nfigures = false\n'
+    runs = {}
+    for fmt in ("csv", "parquet"):
+        cfg = _toml(tmp_path, exo_fmu, body + f'format = "{fmt}"\n')
+        assert main(["run", "--config", cfg, "--out", str(tmp_path / fmt)]) == 0
+        runs[fmt] = read_results(tmp_path / fmt)
+    assert not (tmp_path / "parquet" / "results.csv").exists()
+    assert runs["csv"].dtype.names == runs["parquet"].dtype.names
+    assert len(runs["csv"]) == 301
+    for name in runs["csv"].dtype.names:
+        a = np.asarray(runs["csv"][name], dtype=float)
+        b = np.asarray(runs["parquet"][name], dtype=float)
+        assert np.array_equal(a.view(np.int64), b.view(np.int64)), name
+    with pytest.raises(ConfigError, match="output.format"):
+        load_scenario(_toml(tmp_path, exo_fmu, '[output]\nformat = "hdf5"\n'))
 
 
 def test_floating_base_without_torque_stops_fallen(exo_fmu, tmp_path, capsys):
