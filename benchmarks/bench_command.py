@@ -60,6 +60,7 @@ def _in_process(out: Path) -> dict[str, float]:
     from orchestrator.exo.scenario.extensions import PostContext, extensions
     from orchestrator.exo.scenario.metrics import summarize
 
+    out.mkdir(parents=True, exist_ok=True)
     sr = run_scenario(load_scenario(None, {"output": {"dir": str(out)}}))
     rec = sr.result.records
     t = {}

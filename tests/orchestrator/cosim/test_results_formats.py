@@ -53,3 +53,33 @@ def test_read_results_names_a_directory_without_results(tmp_path):
         read_results(tmp_path)
     with pytest.raises(ValueError, match="'hdf5'"):
         write_results(tmp_path, _records(8), "hdf5")
+
+
+def _digits(text: str) -> int:
+    """Significant digits of a float's text (mantissa without sign, point, leading zeros)."""
+    mantissa = text.lower().split("e")[0].replace("-", "").replace(".", "").lstrip("0")
+    return len(mantissa) or 1
+
+
+def test_csv_float_format_is_the_documented_shortest_round_trip_text(tmp_path):
+    """results.csv writes each float as the shortest decimal that reads back to the same
+    double, in the documented form (whole numbers without '.0', signed exponents), ints as
+    ints, the header as the csv module writes it; every cell parses back to its exact
+    value, and has no more significant digits than Python's repr."""
+    values = [0.0, -0.0, 0.1, 0.1 + 0.2, 1e-05, 1e-07, 123456789.0, 1.5e300, 5e-324,
+              float("nan"), float("inf"), -float("inf")]
+    rec = np.zeros(len(values), dtype=[("time", "f8"), ("a, b", "f8"), ("n", "i1")])
+    rec["a, b"] = values
+    rec["n"] = np.arange(len(values)) % 2
+    write_results(tmp_path, rec)
+    lines = (tmp_path / "results.csv").read_text().splitlines()
+    assert lines[0] == 'time,"a, b",n'
+    cells = [ln.split(",")[1] for ln in lines[1:]]
+    assert cells == ["0", "-0", "0.1", "0.30000000000000004", "0.00001", "1e-7", "123456789",
+                     "1.5e+300", "5e-324", "nan", "inf", "-inf"]
+    assert [ln.split(",")[2] for ln in lines[1:4]] == ["0", "1", "0"]
+    for text, v in zip(cells, values):
+        back = float(text)
+        assert (np.isnan(back) and np.isnan(v)) or np.float64(back).view(np.int64) == \
+            np.float64(v).view(np.int64)
+        assert _digits(text) <= _digits(repr(v)), (text, repr(v))
