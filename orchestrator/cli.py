@@ -18,7 +18,7 @@ import sys
 import traceback
 from collections.abc import Sequence
 
-__all__ = ["COMMAND_MODULES", "build_parser", "main", "run"]
+__all__ = ["COMMAND_MODULES", "build_parser", "exit_now", "main", "run"]
 
 COMMAND_MODULES: tuple[str, ...] = (
     # each module appends itself here when it lands
@@ -91,6 +91,13 @@ def run() -> None:
     except BaseException:  # noqa: BLE001 - --debug re-raises: show it as Python would
         traceback.print_exc()
         code = 1
+    exit_now(code)
+
+
+def exit_now(code: int) -> None:
+    """End the process with ``code`` after the streams are flushed and the ``atexit``
+    functions have run, without the interpreter's teardown (see :func:`run`): for any
+    process that has loaded the pythonfmu plant FMU and is done."""
     _flush()
     atexit._run_exitfuncs()
     _flush()

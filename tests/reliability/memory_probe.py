@@ -103,4 +103,8 @@ def main(argv: list[str]) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    from orchestrator.cli import exit_now
+
+    # like the exocosim command: no interpreter teardown, where pythonfmu 0.7's destructor
+    # can abort a process that has loaded the plant (docs/reliability.md)
+    exit_now(main(sys.argv[1:]))
