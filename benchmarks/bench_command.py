@@ -12,11 +12,14 @@ Measured, best of ``--repeat`` (numba's cache warm: one ``exocosim run`` first):
 - ``exocosim run --no-figures`` and ``exocosim run`` (the default walk): the whole
   command's wall time against the master loop's own (``summary.json`` ``wall_time_s``);
 - in this process, on the default walk's recorded results: writing ``results.csv``, the
-  metrics (``summarize`` and the walking extension), the default figure set.
+  metrics (``summarize`` and the walking extension), the default figure set;
+- a sweep of ``--sweep-runs`` default walks on a 2-worker ``LocalCluster`` (started, not
+  warmed: a sweep pays the first run's imports in every worker): its wall time against the
+  sum of the runs' loop times (``wall_time_s``) divided by the workers.
 
 Targets (issue "Speed, second pass"): whole run ≤ 1.5× the loop (``--no-figures`` ≤ 1.2×),
 startup ≤ 0.5 s, ``--help`` ≤ 0.3 s CPU, ``results.csv`` ≤ 0.2 s, metrics ≤ 0.1 s, figures
-≤ 1 s. Writes ``docs/results/bench_command.md``.
+≤ 1 s, sweep ≤ 1.2× the loops per worker. Writes ``docs/results/bench_command.md``.
 """
 
 from __future__ import annotations
@@ -84,9 +87,32 @@ def _in_process(out: Path) -> dict[str, float]:
     return t
 
 
+def _sweep_ratio(n: int, out: Path) -> tuple[float, float]:
+    """Wall time of a 2-worker sweep of ``n`` default walks [s] and Σ loop times / 2 [s]."""
+    from orchestrator.exo.sweep import (
+        dask_client,
+        plan_runs,
+        run_sweep,
+        sweep_spec_from_mapping,
+        validate_runs,
+    )
+
+    spec = sweep_spec_from_mapping({"grid": {"disturbance.seed": list(range(n))}})
+    tasks = plan_runs(spec)
+    validate_runs(spec, tasks)
+    with dask_client(workers=2) as client:
+        t0 = time.perf_counter()
+        outcome = run_sweep(client, tasks, out, [])
+        wall = time.perf_counter() - t0
+    loops = sum(r["summary"]["wall_time_s"] for r in outcome.rows)
+    return wall, loops / 2
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--sweep-runs", type=int, default=8, metavar="N",
+                    help="default walks in the sweep measurement (0: none)")
     ap.add_argument("--no-write", action="store_true", help="print only")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="bench_command_") as tmp:
@@ -107,6 +133,7 @@ def main() -> None:
         fig_wall, fig_loop = _best(lambda: whole(True), a.repeat)
         steps = min((_in_process(tmp_p / f"post{i}") for i in range(a.repeat)),
                     key=lambda d: sum(d.values()))
+        sweep = _sweep_ratio(a.sweep_runs, tmp_p / "sweep") if a.sweep_runs else None
     rows = [
         ("`exocosim --help`", f"{help_wall:.2f} s wall, {help_cpu:.2f} s CPU",
          "≤ 0.3 s CPU", "met" if help_cpu <= 0.3 else "not met"),
@@ -125,6 +152,10 @@ def main() -> None:
         ("default figure set", f"{steps['figures']:.2f} s", "≤ 1 s",
          "met" if steps["figures"] <= 1.0 else "not met"),
     ]
+    if sweep is not None:
+        rows.append((f"sweep of {a.sweep_runs} default walks, 2 workers / (Σ loops ÷ 2)",
+                     f"{sweep[0]:.1f} / {sweep[1]:.1f} s = {sweep[0] / sweep[1]:.2f}×",
+                     "≤ 1.2×", "met" if sweep[0] <= 1.2 * sweep[1] else "not met"))
     for r in rows:
         print(" | ".join(r))
     if not a.no_write:
