@@ -35,13 +35,17 @@ class Layout:
 
     def __init__(self, *fields: tuple[str, int | tuple[int, ...]]) -> None:
         self._fields: dict[str, tuple[int, tuple[int, ...]]] = {}
+        self._slices: dict[str, tuple[slice, tuple[int, ...] | None]] = {}
         start = 0
         for name, shape in fields:
             if name in self._fields:
                 raise ValueError(f"field {name!r} is declared twice")
             shp = (shape,) if isinstance(shape, int) else tuple(shape)
             self._fields[name] = (start, shp)
-            start += math.prod(shp)
+            size = math.prod(shp)
+            # a 1-D field is a plain slice of a 1-D vector (no reshape: ~0.2 µs, not ~1 µs)
+            self._slices[name] = (slice(start, start + size), None if len(shp) == 1 else shp)
+            start += size
         self.width = start
         """Length of the packed axis (the sum of the fields' sizes)."""
 
@@ -61,9 +65,10 @@ class Layout:
     def view(self, packed: NDArray[np.float64], name: str) -> NDArray[np.float64]:
         """The field ``name`` of ``packed`` (..., width) as a view of shape
         ``(..., *shape)``; a scalar field of a 1-D ``packed`` is a 0-d view."""
-        start, shape = self._fields[name]
-        size = math.prod(shape)
-        return packed[..., start:start + size].reshape(packed.shape[:-1] + shape)
+        cut, shape = self._slices[name]
+        if shape is None:
+            return packed[..., cut]
+        return packed[..., cut].reshape(packed.shape[:-1] + shape)
 
     def pack(self, packed: NDArray[np.float64], **values: object) -> None:
         """Write fields by name into ``packed`` (broadcast to each field's shape)."""
