@@ -22,7 +22,7 @@ from typing import Any
 from orchestrator.cosim.sweep.errors import SchedulerUnreachableError
 
 __all__ = ["DASK_CONFIG", "DEFAULT_RETRIES", "dask_client", "default_workers",
-           "total_threads"]
+           "total_threads", "worker_died"]
 
 DEFAULT_RETRIES = 2
 """Tries after the first for a run whose worker process died (``--retries``)."""
@@ -36,6 +36,13 @@ DASK_CONFIG: dict[str, Any] = {
 """Dask settings of the embedded cluster: no retry of a task whose worker died; no
 statistical profiler (it samples the run's Python stack every 10 ms and took ~20 % of a
 run's CPU time here) and no GIL-contention monitor in the workers."""
+
+
+def worker_died(exc: BaseException) -> bool:
+    """True when ``exc`` is Dask's report that a task's worker process died
+    (``distributed.KilledWorker``), as opposed to an error raised by the task."""
+    from distributed import KilledWorker
+    return isinstance(exc, KilledWorker)
 
 
 def default_workers() -> int:

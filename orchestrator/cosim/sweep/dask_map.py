@@ -7,7 +7,7 @@ import itertools
 from collections.abc import Callable, Iterable
 from typing import Any
 
-from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES, total_threads
+from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES, total_threads, worker_died
 
 __all__ = ["DaskMap"]
 
@@ -76,7 +76,7 @@ class DaskMap:
             try:
                 parts[i] = fut.result()
             except Exception as exc:
-                if "KilledWorker" not in type(exc).__name__ or tries[i] > self.retries:
+                if not worker_died(exc) or tries[i] > self.retries:
                     raise
                 tries[i] += 1
                 self.resubmitted += 1

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES, total_threads
+from orchestrator.cosim.sweep.cluster import DEFAULT_RETRIES, total_threads, worker_died
 from orchestrator.cosim.sweep.table import write_sweep_csv
 from orchestrator.exo.sweep.plan import RunTask
 from orchestrator.exo.sweep.worker import (
@@ -111,8 +111,7 @@ def isolated(task: RunTask) -> RunTask:
 
 
 def _error_line(exc: BaseException) -> str:
-    from distributed import KilledWorker
-    if isinstance(exc, KilledWorker):
+    if worker_died(exc):
         return "worker process died during the run (KilledWorker)"
     text = str(exc).splitlines()[0] if str(exc) else ""
     return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
@@ -202,7 +201,7 @@ def run_sweep(client: Any, tasks: Sequence[RunTask], out_dir: Path, varied: Sequ
             died = n > 1 and bool(row.get(FMU_DIED))  # the isolated retry's FMU died again
         # KilledWorker (crash) or a transport error
         except Exception as exc:  # noqa: BLE001
-            died = "KilledWorker" in type(exc).__name__
+            died = worker_died(exc)
             row = failed_row(task, "crashed" if died else "failed", _error_line(exc))
         fut.release()
         if died and n <= retries:
