@@ -26,21 +26,25 @@ __all__ = ["atomic_open", "json_safe", "write_json", "write_text", "write_toml"]
 
 
 @contextmanager
-def atomic_open(path: str | os.PathLike[str], *, newline: str | None = None
-                ) -> Iterator[IO[str]]:
-    """Open ``<path>.part`` for writing UTF-8 text; on a clean exit it replaces ``path``.
+def atomic_open(path: str | os.PathLike[str], *, newline: str | None = None,
+                binary: bool = False) -> Iterator[IO[Any]]:
+    """Open ``<path>.part`` for writing UTF-8 text (or bytes); on a clean exit it replaces
+    ``path``.
 
     Parameters
     ----------
     path : str or os.PathLike
         The final file; its directory must exist.
     newline : str, optional
-        As for :func:`open` (``""`` for :mod:`csv` writers).
+        As for :func:`open` (``""`` for :mod:`csv` writers); text only.
+    binary : bool
+        Open for bytes instead of text.
     """
     path = Path(path)
     part = path.with_name(path.name + ".part")
     try:
-        with open(part, "w", encoding="utf-8", newline=newline) as fh:
+        with (open(part, "wb") if binary
+              else open(part, "w", encoding="utf-8", newline=newline)) as fh:
             yield fh
         os.replace(part, path)
     finally:

@@ -15,6 +15,7 @@ import os
 import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -128,14 +129,11 @@ def write_csv(path: str | os.PathLike[str], records: np.ndarray) -> Path:
     ``1.5e+300``, ``nan``, ``inf``. Integer fields are plain integers. The write goes
     through :func:`orchestrator.cosim.files.atomic_open` (``<path>.part``, then renamed).
     """
-    import pyarrow as pa
     import pyarrow.csv as pa_csv
 
-    names = list(records.dtype.names or ())
     head = io.StringIO()
-    csv.writer(head, lineterminator="\n").writerow(names)
-    table = pa.table([pa.array(records[n]) for n in names],
-                     names=[f"c{j}" for j in range(len(names))])
+    csv.writer(head, lineterminator="\n").writerow(records.dtype.names or ())
+    table = _arrow_table(records)
     with atomic_open(path, newline="") as fh:
         fh.write(head.getvalue())
         fh.flush()
@@ -174,18 +172,20 @@ def read_csv(path: str | os.PathLike[str]) -> np.ndarray:
     return out
 
 
+def _arrow_table(records: np.ndarray) -> Any:
+    """A pyarrow table of the structured array's fields (same names, dtypes, values)."""
+    import pyarrow as pa
+    return pa.table({n: records[n] for n in records.dtype.names or ()})
+
+
 def write_parquet(path: str | os.PathLike[str], records: np.ndarray) -> Path:
     """Write a structured array as a Parquet file (one column per field, its own dtype,
     exact values), atomically; returns the path."""
-    import pyarrow as pa
     import pyarrow.parquet as pq
 
-    table = pa.table({n: records[n] for n in records.dtype.names or ()})
-    path = Path(path)
-    part = path.with_name(path.name + ".part")
-    pq.write_table(table, part)
-    os.replace(part, path)
-    return path
+    with atomic_open(path, binary=True) as fh:
+        pq.write_table(_arrow_table(records), fh)
+    return Path(path)
 
 
 def read_parquet(path: str | os.PathLike[str]) -> np.ndarray:
