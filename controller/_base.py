@@ -46,7 +46,7 @@ class LawBase:
         self._eps_steps = int(getattr(config, "eps_steps", 1))  # delay line [periods]
         self._estimate_ddy = bool(getattr(config, "estimate_ddy", False))  # ÿ from ẏ
         self._rows = memory_rows(self._eps_steps)
-        self._mem = np.zeros((2 * self._eps_steps + 5, n))
+        self._mem = np.zeros((self._rows["size"], n))
         self._meta = np.zeros(len(META), dtype=np.int64)
         self._u = np.zeros(n)
         self._t_last: float | None = None
@@ -60,6 +60,7 @@ class LawBase:
         self._mem[:] = 0.0
         self._meta[:] = 0
         self._meta[META.index("estimate_ddy")] = int(self._estimate_ddy)
+        self._meta[META.index("delay")] = self._eps_steps
         self.u_last = np.zeros(self.n_joints)
 
     def step(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike, y_ref: ArrayLike,

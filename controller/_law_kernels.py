@@ -7,7 +7,7 @@ numpy form of the equations as the oracle it is checked against (to 1e-12 per st
 Arguments: the law (:data:`PID`, :data:`TDE_IPID`, :data:`TDE_IPIDESMC`), the six input
 arrays (n,) of ``JointController.step``, the gains ``G`` (8, n) (rows :data:`G_ROWS`,
 unused rows ignored), the sample period ``dt`` [s], the law's memory ``mem`` (rows of
-:func:`memory_rows`) and ``meta`` (5,) (:data:`META`), and ``u`` (n,), which receives the
+:func:`memory_rows`) and ``meta`` (6,) (:data:`META`), and ``u`` (n,), which receives the
 torque [N·m].
 
 Units: SI (rad, s, N·m); α in rad/(s²·N·m).
@@ -30,15 +30,26 @@ PID, TDE_IPID, TDE_IPIDESMC = 0, 1, 2
 G_ROWS = ("Kp", "Ki", "Kd", "tau_max", "alpha", "c", "K", "delta")
 """Rows of the gain matrix ``G``."""
 
-META = ("oldest_acc", "oldest_tau", "filled", "has_dy_last", "estimate_ddy")
+META = ("oldest_acc", "oldest_tau", "filled", "has_dy_last", "estimate_ddy", "delay")
 """Entries of ``meta`` (int64): the delay line's oldest acceleration and torque slots, 1 once
 the line is filled, 1 once a velocity is remembered, 1 when the acceleration is the
-backward difference of the velocity (``estimate_ddy``)."""
+backward difference of the velocity (``estimate_ddy``), and the delay line's length m
+(``eps_steps``)."""
+
+
+_ROW_NAMES = ("dy_last", "F_hat", "acc_now", "integral", "s")
+
+
+@njit
+def _rows(m: int) -> tuple[int, int, int, int, int, int]:
+    """Rows ``dy_last, F_hat, acc_now, integral, s`` of the memory for a delay line of ``m``
+    samples (after the two ring buffers of m rows each), and the memory's row count."""
+    return 2 * m, 2 * m + 1, 2 * m + 2, 2 * m + 3, 2 * m + 4, 2 * m + 5
 
 
 def memory_rows(eps_steps: int) -> dict[str, int]:
-    """First row of each part of the memory ``mem`` (2·m + 5, n) for a delay of
-    ``m = eps_steps`` periods.
+    """First row of each part of the memory ``mem`` for a delay of ``m = eps_steps``
+    periods, and its row count under ``"size"``.
 
     ``acc``/``tau``: the ring buffers of the last m accelerations [rad/s²] and applied
     torques [N·m] (Eq. 23); ``dy_last`` [rad/s]; ``F_hat`` [rad/s²] and ``acc_now``
@@ -46,10 +57,8 @@ def memory_rows(eps_steps: int) -> dict[str, int]:
     sliding variable (TDE-iPIDESMC).
     """
     m = int(eps_steps)
-    rows = {"acc": 0, "tau": m}
-    for i, name in enumerate(("dy_last", "F_hat", "acc_now", "integral", "s")):
-        rows[name] = 2 * m + i
-    return rows
+    *single, size = _rows(m)
+    return {"acc": 0, "tau": m, **dict(zip(_ROW_NAMES, single, strict=True)), "size": size}
 
 
 @njit
@@ -121,8 +130,8 @@ def law_step(law: int, y: NDArray[np.float64], dy: NDArray[np.float64],
     est = meta[4] != 0
     if not _inputs_ok(n, y, dy, ddy, y_ref, dy_ref, ddy_ref, tde and not est):
         return -1
-    m = (mem.shape[0] - 5) // 2
-    r_dy, r_F, r_acc, r_int, r_s = 2 * m, 2 * m + 1, 2 * m + 2, 2 * m + 3, 2 * m + 4
+    m = meta[5]
+    r_dy, r_F, r_acc, r_int, r_s, _ = _rows(m)
     acc = np.zeros(n)
     F = np.zeros(n)
     slot = 0
