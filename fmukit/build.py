@@ -26,7 +26,9 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from fmukit.arrays import array_view
 from fmukit.model_description import UNITS, build_with_pythonfmu
+from fmukit.model_description3 import build_with_pythonfmu3
 from fmukit.variables import VariableTable
 
 __all__ = ["STAMP", "FmuSpec", "build_fmu", "entry_points", "is_stale", "read_stamp",
@@ -65,6 +67,9 @@ class FmuSpec:
         Unit name -> SI base-unit exponents; must cover every Real's unit.
     variable_step : bool
         ``canHandleVariableCommunicationStepSize``.
+    fmi_version : int
+        2 (pythonfmu, :mod:`fmukit.fmi2`) or 3 (pythonfmu3, :mod:`fmukit.fmi3`; the slave
+        class is then an ``Fmi3Slave``).
     """
 
     name: str
@@ -77,6 +82,7 @@ class FmuSpec:
     table: VariableTable
     units: Mapping[str, Mapping[str, int]] = field(default_factory=lambda: dict(UNITS))
     variable_step: bool = True
+    fmi_version: int = 2
 
     def package_dirs(self) -> list[Path]:
         """Directory of every packed package, the kit's last (unless listed)."""
@@ -85,7 +91,7 @@ class FmuSpec:
 
     def files(self) -> dict[str, bytes]:
         """Every packed file by its path under ``resources/`` (the stamp's input)."""
-        out = {f"{self.script}.py": slave_script(self.slave).encode("utf-8"),
+        out = {f"{self.script}.py": slave_script(self.slave, self.fmi_version).encode("utf-8"),
                "requirements.txt": self.requirements.encode("utf-8")}
         for pkg in self.package_dirs():
             for path in sorted(pkg.rglob("*")):
@@ -96,9 +102,20 @@ class FmuSpec:
         return out
 
 
-def slave_script(slave: str) -> str:
-    """Source of the thin slave script that imports ``module:Class`` (module docstring)."""
+def slave_script(slave: str, fmi_version: int = 2) -> str:
+    """Source of the thin slave script that imports ``module:Class`` (module docstring).
+
+    For FMI 3 the script defines the class it exports, ``class Class(_Class, Fmi3Slave)``:
+    pythonfmu3's loader finds the slave class by reading the script for a ``class`` line
+    naming ``Fmi3Slave`` (it imports the module once, so the class is made once)."""
     module, cls = slave.split(":")
+    if fmi_version == 3:
+        return (f'"""Slave module of this FMU (written by fmukit.build): exports {cls}."""\n\n'
+                "from pythonfmu3 import Fmi3Slave\n\n"
+                f"from {module} import {cls} as _{cls}\n\n"
+                f'__all__ = ["{cls}"]\n\n\n'
+                f"class {cls}(_{cls}, Fmi3Slave):\n"
+                f'    """{cls} of :mod:`{module}` (named here for pythonfmu3\'s loader)."""\n')
     return (f'"""Slave module of this FMU (written by fmukit.build): imports {cls}."""\n\n'
             f"from fmukit.pythonfmu_workarounds import balance_decref as _balance_decref\n"
             f"from {module} import {cls}\n\n"
@@ -151,6 +168,11 @@ def build_fmu(spec: FmuSpec, dest: str | Path = "dist") -> Path:
         script = work / f"{spec.script}.py"
         top = sorted({work / Path(name).parts[0] for name in files} - {script})
         stamp = f"{source_hash(files)}\n".encode()
+        if spec.fmi_version == 3:
+            return build_with_pythonfmu3(script, work, dest, top,
+                                         variables=array_view(spec.table), units=spec.units,
+                                         variable_step=spec.variable_step,
+                                         extra={STAMP: stamp})
         return build_with_pythonfmu(script, work, dest, top, variables=spec.table.variables,
                                     units=spec.units, variable_step=spec.variable_step,
                                     extra={STAMP: stamp})

@@ -21,12 +21,12 @@ from __future__ import annotations
 import sys
 import xml.etree.ElementTree as ET
 import zipfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from fmukit.variables import Variable
 
-__all__ = ["UNITS", "build_with_pythonfmu", "complete_model_description"]
+__all__ = ["UNITS", "build_with_pythonfmu", "complete_model_description", "repack"]
 
 UNITS: dict[str, dict[str, int]] = {
     "rad": {"rad": 1},
@@ -147,6 +147,15 @@ def build_with_pythonfmu(script: Path, work: Path, dest: Path, project_files: Se
         canInterpolateInputs=False, canBeInstantiatedOnlyOncePerProcess=False,
         canGetAndSetFMUstate=True, canSerializeFMUstate=True))
     sys.modules.pop(script.stem, None)
+    return repack(raw, dest, lambda xml: complete_model_description(xml, variables, units),
+                  extra)
+
+
+def repack(raw: Path, dest: Path, complete: Callable[[bytes], bytes],
+           extra: Mapping[str, bytes] | None = None) -> Path:
+    """Write the FMU ``raw`` into the directory ``dest`` with ``complete`` applied to its
+    ``modelDescription.xml`` and the ``extra`` entries added, atomically (a ``.part`` file
+    renamed); returns the new FMU's path."""
     target = dest / raw.name
     tmp_target = dest / (raw.name + ".part")
     with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(tmp_target, "w",
@@ -154,7 +163,7 @@ def build_with_pythonfmu(script: Path, work: Path, dest: Path, project_files: Se
         for info in zin.infolist():
             data = zin.read(info.filename)
             if info.filename == "modelDescription.xml":
-                data = complete_model_description(data, variables, units)
+                data = complete(data)
             zout.writestr(info.filename, data)
         for name, data in (extra or {}).items():
             zout.writestr(name, data)

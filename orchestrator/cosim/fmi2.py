@@ -5,7 +5,8 @@ the platform rules of finding and loading it); the calls then go through ctypes 
 declared here on fresh function pointers of that library (``dll[name]``), not through
 fmpy's Python wrappers nor its internal function table, so they cost one ctypes call each
 and do not depend on how a given fmpy version builds its own. Every status passes through
-:meth:`FMI2Instance._check`: anything but ``fmi2OK``/``fmi2Warning`` raises
+:meth:`FMI2Instance._check` (:class:`~orchestrator.cosim.fmi_client.FMIClient`, shared with
+the FMI 3.0 client): anything but ``fmi2OK``/``fmi2Warning`` raises
 :class:`~orchestrator.cosim.errors.FMIStatusError` with the instance, function, status, time
 and the FMU's last log records; only :meth:`FMI2Instance.do_step` turns ``fmi2Discard``
 into ``False``.
@@ -14,10 +15,8 @@ into ``False``.
 from __future__ import annotations
 
 import ctypes
-import os
-from collections import deque
 from ctypes import POINTER, c_char, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
-from typing import Any
+from typing import Any, ClassVar
 
 from fmpy.fmi1 import calloc, free
 from fmpy.fmi2 import (
@@ -28,12 +27,12 @@ from fmpy.fmi2 import (
     fmi2CallbackLoggerTYPE,
 )
 
-from orchestrator.cosim.errors import ComponentError, FMIStatusError, LogRecord
+from orchestrator.cosim.errors import ComponentError
+from orchestrator.cosim.fmi_client import FMIClient, missing_function
 
 __all__ = ["CTYPES", "FMI2Instance"]
 
-_OK, _WARNING, _DISCARD, _ERROR, _FATAL = 0, 1, 2, 3, 4
-_LOG_LENGTH = 50  # log records kept per instance (most recent)
+_DISCARD = 2
 
 CTYPES = {"Real": c_double, "Integer": c_int, "Boolean": c_int, "String": c_char_p}
 """ctypes element type of an FMI 2.0 value array, by the type in the function names."""
@@ -64,13 +63,7 @@ _OPTIONAL = frozenset(f for f in _PROTOTYPES if "FMUstate" in f)
 """Functions some FMUs leave out of their library (FMU states); calling one then fails."""
 
 
-def _missing(name: str, function: str) -> Any:
-    def fail(*args: object) -> int:
-        raise ComponentError(name, f"the FMU's library lacks {function}")
-    return fail
-
-
-class FMI2Instance:
+class FMI2Instance(FMIClient):
     """A loaded FMI 2.0 Co-Simulation library and (after :meth:`instantiate`) its instance.
 
     Parameters
@@ -99,13 +92,16 @@ class FMI2Instance:
         The library cannot be loaded or lacks an FMI 2.0 function.
     """
 
+    PREFIX = "fmi2"
+    CTYPES = CTYPES
+    N_VALUES = False  # get/set calls carry no separate number of values
+    NAMES: ClassVar[dict[str, str]] = {"terminate": "fmi2Terminate", "free": "fmi2FreeInstance",
+        "get_state": "fmi2GetFMUstate", "set_state": "fmi2SetFMUstate",
+        "free_state": "fmi2FreeFMUstate", "state_size": "fmi2SerializedFMUstateSize",
+        "serialize": "fmi2SerializeFMUstate", "deserialize": "fmi2DeSerializeFMUstate"}
+
     def __init__(self, name: str, unzip_dir: str, *, guid: str, model_identifier: str) -> None:
-        self.name = name
-        self.guid = guid
-        self.time: float | None = None
-        self.log: deque[LogRecord] = deque(maxlen=_LOG_LENGTH)
-        self.state = "loaded"
-        self._component: int | None = None
+        super().__init__(name, guid)
         try:
             self._library: FMU2Slave | None = FMU2Slave(
                 guid=guid, unzipDirectory=unzip_dir, modelIdentifier=model_identifier,
@@ -113,7 +109,6 @@ class FMI2Instance:
         except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
             raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
         dll = self._library.dll
-        self._fn: dict[str, Any] = {}
         for function, (restype, argtypes) in _PROTOTYPES.items():
             try:
                 fn = dll[function]  # a new function pointer: fmpy's prototypes stay fmpy's
@@ -121,7 +116,7 @@ class FMI2Instance:
                 if function not in _OPTIONAL:
                     self.unload()
                     raise ComponentError(name, f"the FMU's library lacks {function}") from None
-                fn = _missing(name, function)
+                fn = missing_function(name, function)
             else:
                 fn.restype, fn.argtypes = restype, argtypes
             self._fn[function] = fn
@@ -131,9 +126,7 @@ class FMI2Instance:
     def _make_callbacks(self) -> fmi2CallbackFunctions:
         def logger(env: object, instance: bytes | None, status: int, category: bytes | None,
                    message: bytes | None) -> None:
-            self.log.append(LogRecord(
-                status, None if category is None else category.decode("utf-8", "replace"),
-                (message or b"").decode("utf-8", "replace").strip()))
+            self._log(status, category, message)
 
         cb = fmi2CallbackFunctions()
         cb.logger = fmi2CallbackLoggerTYPE(logger)
@@ -145,22 +138,6 @@ class FMI2Instance:
         except (ImportError, OSError, AttributeError):
             pass
         return cb
-
-    # ------------------------------------------------------------------ the status check
-    def _check(self, function: str, status: int) -> None:
-        """Raise :class:`FMIStatusError` unless ``status`` is ``fmi2OK`` or ``fmi2Warning``."""
-        if status > _WARNING:
-            if status >= _FATAL:
-                self.state = "fatal"
-            elif status == _ERROR:
-                self.state = "failed"
-            raise FMIStatusError(self.name, function, status, self.time, tuple(self.log))
-
-    def call(self, function: str, *args: object) -> int:
-        """Call FMI function ``function`` on the instance with ``args``; check its status."""
-        status = self._fn[function](self._component, *args)
-        self._check(function, status)
-        return status
 
     # ------------------------------------------------------------------ lifecycle
     def instantiate(self, resource_uri: str, *, logging_on: bool = True) -> None:
@@ -198,53 +175,3 @@ class FMI2Instance:
             return False
         self._check("fmi2DoStep", status)
         return True
-
-    def terminate(self) -> None:
-        """``fmi2Terminate``, only in a state that allows it."""
-        if self.state in ("initialized", "instantiated"):
-            self.state = "terminating"
-            self.call("fmi2Terminate")
-            self.state = "terminated"
-
-    def free_instance(self) -> None:
-        """``fmi2FreeInstance`` (skipped after ``fmi2Fatal``); idempotent."""
-        if self._component and self.state != "fatal":
-            self._fn["fmi2FreeInstance"](self._component)
-        self._component = None
-        self.state = "freed"
-
-    def unload(self) -> None:
-        """Unload the library (kept when ``EXOCOSIM_KEEP_FMU_LIBRARY=1``); idempotent."""
-        library, self._library = self._library, None
-        if library is not None and os.environ.get("EXOCOSIM_KEEP_FMU_LIBRARY") != "1":
-            library.freeLibrary()
-
-    # ------------------------------------------------------------------ FMU state
-    def get_fmu_state(self) -> c_void_p:
-        """``fmi2GetFMUstate``: a new state handle (free it with :meth:`free_fmu_state`)."""
-        state = c_void_p()
-        self.call("fmi2GetFMUstate", ctypes.byref(state))
-        return state
-
-    def set_fmu_state(self, state: c_void_p) -> None:
-        """``fmi2SetFMUstate``."""
-        self.call("fmi2SetFMUstate", state)
-
-    def free_fmu_state(self, state: c_void_p) -> None:
-        """``fmi2FreeFMUstate``."""
-        self.call("fmi2FreeFMUstate", ctypes.byref(state))
-
-    def serialize_fmu_state(self, state: c_void_p) -> bytes:
-        """``fmi2SerializedFMUstateSize`` and ``fmi2SerializeFMUstate``: the state's bytes."""
-        size = c_size_t()
-        self.call("fmi2SerializedFMUstateSize", state, ctypes.byref(size))
-        data = ctypes.create_string_buffer(size.value)
-        self.call("fmi2SerializeFMUstate", state, data, size)
-        return data.raw
-
-    def deserialize_fmu_state(self, data: bytes) -> c_void_p:
-        """``fmi2DeSerializeFMUstate``: a new state handle from bytes."""
-        state = c_void_p()
-        self.call("fmi2DeSerializeFMUstate", ctypes.create_string_buffer(data, len(data)),
-                  len(data), ctypes.byref(state))
-        return state

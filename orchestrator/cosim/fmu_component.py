@@ -1,4 +1,4 @@
-"""An FMI 2.0 Co-Simulation FMU as a master component.
+"""An FMI 2.0 or FMI 3.0 Co-Simulation FMU as a master component.
 
 The archive is checked and extracted by :func:`orchestrator.cosim.fmu_archive.extract_fmu`
 into a private ``tempfile.mkdtemp()`` directory that :meth:`FMUComponent.free` removes.
@@ -25,29 +25,14 @@ from typing import Self
 
 import numpy as np
 
-from orchestrator.cosim.errors import ComponentError, FMIStatusError, LogRecord
-from orchestrator.cosim.fmi2 import CTYPES, FMI2Instance
+from orchestrator.cosim.errors import ComponentError, LogRecord
+from orchestrator.cosim.fmi2 import FMI2Instance
+from orchestrator.cosim.fmi3 import FMI3Instance
 from orchestrator.cosim.fmu_archive import extract_fmu
-from orchestrator.cosim.variables import Variable, parse_start
+from orchestrator.cosim.fmu_layout import Block, blocks, layout
+from orchestrator.cosim.variables import Variable
 
 __all__ = ["FMUComponent"]
-
-_FN_TYPE = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer",
-            "Boolean": "Boolean"}
-
-
-class _Block:
-    """Value references and a ctypes buffer for the bound variables of one FMI type."""
-
-    def __init__(self, kind: str, vrs: Sequence[int], index: Sequence[int]) -> None:
-        self.kind = kind
-        self.n = len(vrs)
-        self.vr = (ctypes.c_uint * self.n)(*vrs)
-        self.buf = (CTYPES[kind] * self.n)()
-        self.view = np.ctypeslib.as_array(self.buf) if self.n else np.zeros(0)
-        self.index = np.asarray(index, dtype=np.intp)  # positions in u or y
-        self.set_fn, self.get_fn = f"fmi2Set{kind}", f"fmi2Get{kind}"
-
 
 class FMUComponent:
     """A co-simulation FMU behind the master's component protocol.
@@ -73,7 +58,7 @@ class FMUComponent:
     Raises
     ------
     orchestrator.cosim.fmu_archive.FMUArchiveError
-        The file is not a safe FMI 2.0 Co-Simulation FMU for this platform.
+        The file is not a safe FMI 2.0 or 3.0 Co-Simulation FMU for this platform.
     ComponentError
         The shared library cannot be loaded.
     """
@@ -91,21 +76,19 @@ class FMUComponent:
                 raise ComponentError(name, f"FMU file {str(self.path)!r} does not exist")
             self.model_description = extract_fmu(self.path, Path(self._dir))
             md = self.model_description
-            self._vars = {
-                v.name: Variable(name=v.name, causality=v.causality, type=v.type,
-                                 value_reference=v.valueReference,
-                                 start=parse_start(v.type, v.start),
-                                 variability=v.variability or "continuous",
-                                 unit=getattr(v, "unit", None))
-                for v in md.modelVariables}
-            self.fmi = FMI2Instance(name, self._dir, guid=md.guid,
-                                    model_identifier=md.coSimulation.modelIdentifier)
+            self.fmi_version = 3 if str(md.fmiVersion).startswith("3") else 2
+            self._vars, self._elements = layout(md)
+            self._names = {e.vr: n for n, e in reversed(self._elements.items())}  # first
+            client = FMI3Instance if self.fmi_version == 3 else FMI2Instance
+            self.fmi: FMI2Instance | FMI3Instance = client(
+                name, self._dir, guid=md.guid, model_identifier=md.coSimulation.modelIdentifier)
         except BaseException:
             shutil.rmtree(self._dir, ignore_errors=True)
             raise
         self._call = self.fmi.call
-        self._u_blocks: list[_Block] = []
-        self._y_blocks: list[_Block] = []
+        self._u_blocks: list[Block] = []
+        self._y_blocks: list[Block] = []
+        self._held: dict[int, list[object]] = {}  # FMI 3: last values set, by array vr
         self.u = np.zeros(0)
         self.y = np.zeros(0)
         self._u_direct = self._y_direct = False
@@ -123,34 +106,26 @@ class FMUComponent:
     # ------------------------------------------------------------------ protocol
     def bind(self, inputs: Sequence[str], outputs: Sequence[str]) -> None:
         """Build one value-reference array per FMI type for the bound inputs and outputs."""
-        self._u_blocks = self._blocks(inputs)
-        self._y_blocks = self._blocks(outputs)
-        self._u_direct = len(self._u_blocks) == 1 and self._u_blocks[0].kind == "Real"
-        self._y_direct = len(self._y_blocks) == 1 and self._y_blocks[0].kind == "Real"
+        self._u_blocks = blocks(self.fmi, inputs, self._vars, self._elements, self.name)
+        self._y_blocks = blocks(self.fmi, outputs, self._vars, self._elements, self.name)
+        self._u_direct = len(self._u_blocks) == 1 and self._u_blocks[0].real \
+            and self._u_blocks[0].whole
+        self._y_direct = len(self._y_blocks) == 1 and self._y_blocks[0].real \
+            and self._y_blocks[0].whole
         self.u = self._u_blocks[0].view if self._u_direct else np.zeros(len(inputs))
         self.y = self._y_blocks[0].view if self._y_direct else np.zeros(len(outputs))
         for n in inputs:
             start = self._vars[n].start
             if isinstance(start, (int, float)):
                 self.u[list(inputs).index(n)] = float(start)
-
-    def _blocks(self, names: Sequence[str]) -> list[_Block]:
-        groups: dict[str, tuple[list[int], list[int]]] = {}
-        for i, n in enumerate(names):
-            var = self._vars[n]
-            kind = _FN_TYPE.get(var.type)
-            if kind is None:
-                raise ComponentError(self.name, f"variable {n!r} of type {var.type} cannot "
-                                                "be exchanged by the master")
-            vrs, idx = groups.setdefault(kind, ([], []))
-            vrs.append(var.value_reference)
-            idx.append(i)
-        return [_Block(kind, vrs, idx) for kind, (vrs, idx) in groups.items()]
+        self._fill_inputs()
 
     def setup(self, t0: float, t_stop: float | None) -> None:
-        """Instantiate the FMU and call ``fmi2SetupExperiment`` (start ``t0`` [s])."""
+        """Instantiate the FMU and set up the experiment (start ``t0`` [s])."""
         self.fmi.time = None
-        self.fmi.instantiate(Path(self._dir, "resources").as_uri(), logging_on=self._logging_on)
+        resources = Path(self._dir, "resources")
+        self.fmi.instantiate(str(resources) if self.fmi_version == 3 else resources.as_uri(),
+                             logging_on=self._logging_on)
         self.fmi.setup_experiment(t0, t_stop)
         self.fmi.time = t0
 
@@ -162,6 +137,7 @@ class FMUComponent:
         ComponentError
             A name is unknown, a constant, or its value does not fit the type.
         """
+        touched: dict[int, tuple[str, list[object]]] = {}
         for n, value in values.items():
             var = self._vars.get(n)
             if var is None:
@@ -169,34 +145,59 @@ class FMUComponent:
             if var.variability == "constant" or var.causality == "independent":
                 raise ComponentError(self.name, f"variable {n!r} cannot be set "
                                                 f"({var.causality}, {var.variability})")
-            vr = (ctypes.c_uint * 1)(var.value_reference)
+            e = self._elements[n]
+            if e.fn_type is None:
+                raise ComponentError(self.name, f"variable {n!r} of type {var.type} cannot "
+                                                "be set")
             try:
-                if var.type == "Real":
-                    self._call("fmi2SetReal", vr, 1, (ctypes.c_double * 1)(float(value)))
-                elif var.type in ("Integer", "Enumeration"):
-                    self._call("fmi2SetInteger", vr, 1, (ctypes.c_int * 1)(_as_int(value)))
-                elif var.type == "Boolean":
-                    self._call("fmi2SetBoolean", vr, 1, (ctypes.c_int * 1)(_as_bool(value)))
-                else:
-                    self._call("fmi2SetString", vr, 1,
-                               (ctypes.c_char_p * 1)(str(value).encode()))
-            except (TypeError, ValueError) as exc:
-                if isinstance(exc, FMIStatusError):
-                    raise
+                converted = _CONVERT[var.type](value)
+            except (TypeError, ValueError, KeyError):
                 raise ComponentError(self.name, f"bad value {value!r} for {var.type} "
                                                 f"variable {n!r}") from None
+            held = self._held.get(e.vr)
+            if held is None:
+                held = self._held[e.vr] = self._starts(e.vr, e.size, var.type)
+            held[e.offset] = converted
+            touched[e.vr] = (e.fn_type, held)
+        for vr, (fn_type, held) in touched.items():
+            ctype = self.fmi.CTYPES[fn_type]
+            data = [x.encode() for x in held] if fn_type == "String" else held  # type: ignore[union-attr]
+            args = ((ctypes.c_uint * 1)(vr), 1, (ctype * len(held))(*data))
+            self._call(f"{self.fmi.PREFIX}Set{fn_type}",
+                       *args, *((len(held),) if self.fmi.N_VALUES else ()))
+
+    def _starts(self, vr: int, size: int, type: str) -> list[object]:
+        """The start values of the (array) variable ``vr``, its type's zero where none."""
+        out: list[object] = [_ZERO[type]] * size
+        for n, e in self._elements.items():
+            if e.vr == vr:
+                start = self._vars[n].start
+                if start is not None:
+                    out[e.offset] = _CONVERT[type](start)
+        return out
 
     def initialize(self) -> None:
         """Enter and exit initialisation mode."""
+        self._fill_inputs()
         self.fmi.initialize()
+
+    def _fill_inputs(self) -> None:
+        """FMI 3: the unbound elements of bound input arrays carry their start or set values
+        (a set call writes the whole array)."""
+        for b in self._u_blocks:
+            if not b.whole:
+                for vr, at in b.bases.items():
+                    e = next(e for e in self._elements.values() if e.vr == vr)
+                    held = self._held.get(vr) or self._starts(
+                        vr, e.size, self._vars[self._names[vr]].type)
+                    b.view[at:at + e.size] = held
 
     def write_inputs(self) -> None:
         """Push ``u`` with one ``fmi2Set<Type>`` call per type."""
         for b in self._u_blocks:
             if not self._u_direct:
-                b.view[:] = (self.u[b.index] if b.kind == "Real"
-                             else np.rint(self.u[b.index]).astype(np.int64))
-            self._call(b.set_fn, b.vr, b.n, b.buf)
+                b.put(self.u)
+            self._call(b.set_fn, *b.args)
 
     def do_step(self, t: float, h: float) -> bool:
         """``fmi2DoStep(t, h)``; ``False`` on ``fmi2Discard``."""
@@ -205,9 +206,9 @@ class FMUComponent:
     def read_outputs(self) -> None:
         """Refresh ``y`` with one ``fmi2Get<Type>`` call per type."""
         for b in self._y_blocks:
-            self._call(b.get_fn, b.vr, b.n, b.buf)
+            self._call(b.get_fn, *b.args)
             if not self._y_direct:
-                self.y[b.index] = b.view
+                b.take(self.y)
 
     def terminate(self) -> None:
         """``fmi2Terminate`` (only in a state that allows it)."""
@@ -238,6 +239,10 @@ class FMUComponent:
             self.free()
 
 
+def _as_str(value: object) -> str:
+    return str(value)
+
+
 def _as_int(value: object) -> int:
     if isinstance(value, bool):
         return int(value)
@@ -258,3 +263,9 @@ def _as_bool(value: object) -> int:
     if isinstance(value, str) and value.strip().lower() in ("true", "false", "1", "0"):
         return int(value.strip().lower() in ("true", "1"))
     raise ValueError(value)
+
+
+_CONVERT = {"Real": float, "Integer": _as_int, "Enumeration": _as_int,
+            "Boolean": lambda v: bool(_as_bool(v)), "String": _as_str}
+_ZERO: dict[str, object] = {"Real": 0.0, "Integer": 0, "Enumeration": 0, "Boolean": False,
+                            "String": ""}

@@ -45,7 +45,8 @@ from confcheck import ConfigError
 from orchestrator.cosim import isolated_wire as wire
 from orchestrator.cosim.errors import PROCESS_DIED, ComponentError, FMUProcessError
 from orchestrator.cosim.fmu_archive import extract_fmu
-from orchestrator.cosim.variables import Variable, parse_start
+from orchestrator.cosim.fmu_layout import layout
+from orchestrator.cosim.variables import Variable
 
 __all__ = ["ChildLimits", "IsolatedFMUComponent"]
 
@@ -91,15 +92,6 @@ class ChildLimits:
         return self.key(name).rsplit(".", 1)[-1]
 
 
-def _variables(md: object) -> dict[str, Variable]:
-    return {v.name: Variable(name=v.name, causality=v.causality, type=v.type,
-                             value_reference=v.valueReference,
-                             start=parse_start(v.type, v.start),
-                             variability=v.variability or "continuous",
-                             unit=getattr(v, "unit", None))
-            for v in md.modelVariables}  # type: ignore[attr-defined]
-
-
 def _reap(proc: subprocess.Popen[bytes], directory: str) -> None:
     """Kill the child's process group if it is still there, wait for it, delete its files."""
     if proc.returncode is None:
@@ -130,7 +122,7 @@ class IsolatedFMUComponent:
     Raises
     ------
     orchestrator.cosim.fmu_archive.FMUArchiveError
-        The file is not a safe FMI 2.0 Co-Simulation FMU for this platform.
+        The file is not a safe FMI 2.0 or 3.0 Co-Simulation FMU for this platform.
     ComponentError
         The FMU cannot be loaded (also :class:`FMUProcessError`: the child died loading it).
     """
@@ -168,7 +160,7 @@ class IsolatedFMUComponent:
             md_dir.mkdir(mode=0o700)
             self.model_description = extract_fmu(self.path, md_dir)
             shutil.rmtree(md_dir)
-            self._vars = _variables(self.model_description)
+            self._vars = layout(self.model_description)[0]
             self._spawn()
         except BaseException:
             self._kill_and_clean()

@@ -27,7 +27,7 @@ def model_identifier(path: str | os.PathLike[str]) -> str:
     Raises
     ------
     orchestrator.cosim.fmu_archive.FMUArchiveError
-        The archive is unsafe or not an FMI 2.0 Co-Simulation FMU for this platform.
+        The archive is unsafe or not an FMI 2.0 or 3.0 Co-Simulation FMU for this platform.
     """
     d = tempfile.mkdtemp(prefix="exocosim-fmu-")
     try:

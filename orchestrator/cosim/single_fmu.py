@@ -39,7 +39,7 @@ def simulate_single_fmu(path: str | os.PathLike[str], *, stop_time: float | None
     Parameters
     ----------
     path : str or os.PathLike
-        FMI 2.0 Co-Simulation FMU.
+        FMI 2.0 or 3.0 Co-Simulation FMU.
     stop_time : float, optional
         End time [s]; default the FMU's DefaultExperiment stopTime, else 1 s.
     step : float, optional

@@ -1,4 +1,4 @@
-"""Safe extraction and validation of untrusted FMU archives (FMI 2.0 Co-Simulation only).
+"""Safe extraction and validation of untrusted FMU archives (FMI 2.0 and 3.0 Co-Simulation).
 
 ``zipfile.extractall`` (which ``fmpy.extract`` uses) trusts an archive's entry names, types
 and sizes. :func:`extract_fmu` instead (1) checks every entry **before writing anything**
@@ -6,7 +6,7 @@ and sizes. :func:`extract_fmu` instead (1) checks every entry **before writing a
 characters, symlinks and special files, duplicates, files used as directories,
 encryption, overlapping data, entry count, declared size, compression ratio); (2) checks
 ``modelDescription.xml`` inside the archive (bounded size, hardened parser, no DOCTYPE,
-FMI 2.0, ``CoSimulation``, plain ``modelIdentifier``, a binary for this platform);
+FMI 2.0 or 3.0, ``CoSimulation``, plain ``modelIdentifier``, a binary for this platform);
 (3) extracts into an empty private ``dest`` through directory descriptors with
 ``O_NOFOLLOW | O_EXCL``, streaming each entry up to its declared size; (4) verifies that
 exactly the archive's files, none a link, were written inside ``dest``; (5) returns

@@ -9,7 +9,7 @@ __all__ = ["FMUArchiveError"]
 
 
 class FMUArchiveError(ValueError):
-    """An FMU archive is unsafe or not a usable FMI 2.0 Co-Simulation FMU.
+    """An FMU archive is unsafe or not a usable FMI 2.0 or 3.0 Co-Simulation FMU.
 
     Attributes
     ----------

@@ -134,7 +134,7 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
     Raises
     ------
     FMUArchiveError
-        The archive is unsafe (see the module docstring) or not an FMI 2.0 Co-Simulation FMU
+        The archive is unsafe (see the module docstring) or not an FMI 2.0 or 3.0 Co-Simulation FMU
         with a binary for this platform; raised before anything is written, except for data
         errors (bad CRC, truncated stream) found while unpacking.
     """

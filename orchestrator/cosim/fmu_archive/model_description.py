@@ -1,7 +1,8 @@
 """Checks of ``modelDescription.xml`` read from inside the archive, before extraction.
 
-Bounded size, a hardened parser, no DOCTYPE, FMI 2.0, ``CoSimulation`` with a plain
-``modelIdentifier``, and a binary for this platform.
+Bounded size, a hardened parser, no DOCTYPE, FMI 2.0 or 3.0, ``CoSimulation`` with a plain
+``modelIdentifier``, and a binary for this platform (FMI 2: ``binaries/linux64/``, FMI 3:
+``binaries/x86_64-linux/``).
 """
 
 from __future__ import annotations
@@ -25,9 +26,11 @@ MODEL_DESCRIPTION = "modelDescription.xml"
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
-def binary_entry_name(model_identifier: str) -> str:
-    """Archive path of the shared library this platform loads, e.g. ``binaries/linux64/X.so``."""
-    return f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
+def binary_entry_name(model_identifier: str, fmi_version: str = "2.0") -> str:
+    """Archive path of the shared library this platform loads, e.g. ``binaries/linux64/X.so``
+    (FMI 2) or ``binaries/x86_64-linux/X.so`` (FMI 3)."""
+    platform = fmpy.platform_tuple if fmi_version.startswith("3") else fmpy.platform
+    return f"binaries/{platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
 
 
 def check_model_description(path: str, zf: zipfile.ZipFile, names: set[str]) -> str:
@@ -57,10 +60,10 @@ def check_model_description(path: str, zf: zipfile.ZipFile, names: set[str]) -> 
     version = root.get("fmiVersion")
     if version is None:
         raise fail("no fmiVersion attribute")
-    if version != "2.0":
-        family = "FMI 1.0" if version.startswith("1.") else \
-            "FMI 3.0" if version.startswith("3.") else f"FMI version {version!r}"
-        raise fail(f"{family} FMU (fmiVersion={version!r}); only FMI 2.0 is supported")
+    if version != "2.0" and not version.startswith("3.0"):
+        family = "FMI 1.0" if version.startswith("1.") else f"FMI version {version!r}"
+        raise fail(f"{family} FMU (fmiVersion={version!r}); only FMI 2.0 and 3.0 are "
+                   "supported")
     cs = root.find("CoSimulation")
     if cs is None:
         kind = "Model-Exchange-only FMU" if root.find("ModelExchange") is not None \
@@ -69,10 +72,10 @@ def check_model_description(path: str, zf: zipfile.ZipFile, names: set[str]) -> 
     identifier = cs.get("modelIdentifier") or ""
     if not _IDENTIFIER.match(identifier):
         raise fail(f"CoSimulation modelIdentifier {identifier!r} is not a plain identifier")
-    binary = binary_entry_name(identifier)
+    binary = binary_entry_name(identifier, version)
     if binary not in names or is_dir(zf.getinfo(binary)):
         present = sorted({n.split("/")[1] for n in names
                           if n.startswith("binaries/") and n.count("/") >= 2})
-        raise fail(f"no binary for this platform ({fmpy.platform}); "
+        raise fail(f"no FMI {version} binary for this platform ({binary.split('/')[1]}); "
                    f"platforms present: {present or 'none'}", binary)
     return identifier

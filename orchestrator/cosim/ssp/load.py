@@ -4,7 +4,7 @@
 (:func:`~orchestrator.cosim.fmu_archive.extract_archive`: zip-slip, bombs, links);
 (2) reads the system (:func:`~.ssd.parse_ssd`); (3) checks that every component's FMU is in
 the archive, (4) loads each FMU (:class:`~orchestrator.cosim.fmu_component.FMUComponent`:
-FMI 2.0 Co-Simulation only), (5) checks every connection's connectors against the SSD and
+FMI 2.0 or 3.0 Co-Simulation), (5) checks every connection's connectors against the SSD and
 the FMUs' variables and causalities, every bound parameter against the FMU, and
 (6) that no connection cycle runs through outputs with direct feedthrough. All problems of a
 stage are reported together in one :class:`~.errors.SSPError` before any FMU is

@@ -23,7 +23,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``simulate`` parser."""
     p = subparsers.add_parser(
         "simulate", help="simulate any FMI 2.0 co-simulation FMU with constant inputs",
-        description="Simulate one FMI 2.0 Co-Simulation FMU under exocosim's master with "
+        description="Simulate one FMI 2.0 or 3.0 Co-Simulation FMU under exocosim's master with "
                     "constant inputs; all outputs go to DIR/results.csv, the run's status "
                     "to DIR/summary.json.")
     p.add_argument("fmu", metavar="FMU", help="path of the .fmu file, or of an SSP 1.0 "

@@ -288,7 +288,7 @@ def md_text(real_fmu: Path) -> str:
 @pytest.mark.parametrize("edit, words", [
     (lambda t: t[: len(t) // 2], "not valid XML"),
     (lambda t: t.replace('fmiVersion="2.0"', 'fmiVersion="1.0"'), "FMI 1.0"),
-    (lambda t: t.replace('fmiVersion="2.0"', 'fmiVersion="3.0"'), "FMI 3.0"),
+    (lambda t: t.replace('fmiVersion="2.0"', 'fmiVersion="4.0"'), "FMI version '4.0'"),
     (lambda t: t.replace("<CoSimulation", "<ModelExchange"), "Model-Exchange-only"),
     (lambda t: t.replace('modelIdentifier="Doubler"', 'modelIdentifier="../x"'),
      "not a plain identifier"),
@@ -298,7 +298,8 @@ def md_text(real_fmu: Path) -> str:
 ])
 def test_bad_model_description(real_fmu: Path, box: Path, tmp_path: Path,
                                edit: Callable[[str], str], words: str) -> None:
-    """Invalid XML, FMI 1.0/3.0, ME-only, odd identifier, DTD, schema errors: one-line errors."""
+    """Invalid XML, FMI 1.0/4.0, ME-only, odd identifier, DTD, schema errors: one-line errors
+    (FMI 3.0 archives: tests/orchestrator/cosim/test_fmi3_archive.py)."""
     text = md_text(real_fmu)
     if words == "DOCTYPE":
         text = text.split("?>", 1)[1]
