@@ -58,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     from orchestrator.cosim.isolated import ChildLimits
     from orchestrator.cosim.single_fmu import simulate_single_fmu
     from orchestrator.exo.commands._common import raise_for_result, write_run_outputs
-    from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIER, ISOLATION_KEYS
+    from orchestrator.exo.scenario.build import EXO_MODEL_IDENTIFIERS, ISOLATION_KEYS
 
     for key in ("stop", "step"):
         v = getattr(args, key)
@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
         result = simulate_single_fmu(args.fmu, stop_time=args.stop, step=args.step,
                                      start_values=dict(args.start), record=args.record,
                                      algorithm=args.algorithm, stop_request=stop,
-                                     isolate=args.isolate, trusted=(EXO_MODEL_IDENTIFIER,),
+                                     isolate=args.isolate, trusted=EXO_MODEL_IDENTIFIERS,
                                      limits=ChildLimits(memory_mb=args.memory_limit_mb,
                                                         cpu_s=args.cpu_limit_s,
                                                         keys=ISOLATION_KEYS),

@@ -39,13 +39,13 @@ from orchestrator.exo.scenario.blocks import (
 )
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import BuildContext, extensions
-from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER
+from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER, EXO_MODEL_IDENTIFIERS
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder
 from plant_fmu.params import N_JOINTS, ExoParams
 
-__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "ISOLATION_KEYS", "Built", "build_system",
-           "ensure_built", "ensure_exo_fmu", "exo_fmu_path", "open_plant"]
+__all__ = ["EXO_MODEL_IDENTIFIER", "EXO_MODEL_IDENTIFIERS", "EXO_PARAM_KEYS", "ISOLATION_KEYS",
+           "Built", "build_system", "ensure_built", "ensure_exo_fmu", "exo_fmu_path", "open_plant"]
 
 
 EXO_PARAM_KEYS = ("body_mass", "body_height", "payload_mass", "friction", "foot_width")
@@ -198,7 +198,7 @@ def open_plant(scenario: Scenario, path: str | Path) -> Any:
     """The plant component: in process or isolated as ``[plant] isolate`` says (see
     :func:`orchestrator.cosim.open_fmu.open_fmu`), with the scenario's limits."""
     pl = scenario.plant
-    return open_fmu("plant", path, isolate=pl.isolate, trusted=(EXO_MODEL_IDENTIFIER,),
+    return open_fmu("plant", path, isolate=pl.isolate, trusted=EXO_MODEL_IDENTIFIERS,
                     limits=ChildLimits(memory_mb=pl.memory_limit_mb, cpu_s=pl.cpu_limit_s,
                                        keys=ISOLATION_KEYS),
                     step_timeout=scenario.master.step_timeout)

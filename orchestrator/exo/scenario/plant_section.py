@@ -24,7 +24,8 @@ from controller.gait.config import TERRAINS
 from controller.tuning import MODELS
 from plant_fmu.params import N_JOINTS
 
-__all__ = ["BASES", "EXO_MODEL_IDENTIFIER", "MAX_JOINTS", "PlantSection", "model_of_fmu"]
+__all__ = ["BASES", "EXO_MODEL_IDENTIFIER", "EXO_MODEL_IDENTIFIERS", "MAX_JOINTS", "PlantSection",
+           "model_of_fmu"]
 
 BASES = ("floating", "fixed")
 """Bases of the exoskeleton (its FMU parameter ``base``)."""
@@ -32,6 +33,10 @@ BASES = ("floating", "fixed")
 EXO_MODEL_IDENTIFIER = "ExoPlant"
 """``modelIdentifier`` of the exoskeleton FMU (``plant_fmu.fmu.MODEL_NAME``, which imports
 DART, hence written here; a test checks the two agree)."""
+
+EXO_MODEL_IDENTIFIERS: tuple[str, ...] = (EXO_MODEL_IDENTIFIER, f"{EXO_MODEL_IDENTIFIER}3")
+r"""``modelIdentifier``\ s of the exoskeleton FMUs: FMI 2.0 ``ExoPlant`` and FMI 3.0
+``ExoPlant3`` (``plant_fmu.fmu3.MODEL_NAME``); both are the exoskeleton model and trusted."""
 
 MAX_JOINTS = 1000
 """Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
@@ -55,7 +60,8 @@ def _model_identifier(path: str, mtime_ns: int, size: int) -> str | None:
 
 def model_of_fmu(fmu: Path | None) -> str:
     """The model of the plant FMU ``fmu``: ``exoskeleton`` for ``None`` (the built-in
-    ``ExoPlant.fmu``) or an FMU whose ``modelIdentifier`` is ``ExoPlant``, else ``generic``.
+    ``ExoPlant.fmu``) or an FMU whose ``modelIdentifier`` is ``ExoPlant`` or ``ExoPlant3``
+    (:data:`EXO_MODEL_IDENTIFIERS`), else ``generic``.
 
     An FMU that cannot be read is ``generic`` here; loading it reports why it cannot be.
     """
@@ -66,7 +72,7 @@ def model_of_fmu(fmu: Path | None) -> str:
     except OSError:
         return "generic"
     ident = _model_identifier(str(fmu), st.st_mtime_ns, st.st_size)
-    return "exoskeleton" if ident == EXO_MODEL_IDENTIFIER else "generic"
+    return "exoskeleton" if ident in EXO_MODEL_IDENTIFIERS else "generic"
 
 
 @dataclass(frozen=True, kw_only=True)
