@@ -12,7 +12,10 @@ A concrete FMU mixes a version-free model class (``do_step``'s work in ``_step(t
 the :class:`~fmukit.slave.SlaveLogic` hooks) with this class and sets ``MODEL_NAME`` and
 ``log_categories = log_categories("…")``. Every FMI entry point is routed through
 :meth:`Fmi3KitSlave._on_error` (the exception logged under ``logStatusError``) before
-pythonfmu3 turns it into ``fmi3Error``.
+pythonfmu3 turns it into an FMI error status. pythonfmu3 0.3.4 inherits pythonfmu 0.7's
+reference-count defect on exceptions (its ``handle_py_exception`` drops the instance, class
+and log-queue references, the destructor drops them again): :meth:`Fmi3KitSlave._on_error`
+balances them like :mod:`fmukit.fmi2` (:mod:`fmukit.pythonfmu_workarounds`).
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ from pythonfmu3 import (
 
 from fmukit.arrays import ArrayVariable, array_view
 from fmukit.errors import VariableTypeError
-from fmukit.pythonfmu_workarounds import guarded
+from fmukit.pythonfmu_workarounds import balance_decref, guarded
 from fmukit.slave import SlaveLogic
 
 __all__ = ["FMI3_TYPES", "Fmi3KitSlave", "log_categories"]
@@ -141,8 +144,10 @@ class Fmi3KitSlave(SlaveLogic, Fmi3Slave):
         return out
 
     def _on_error(self, exc: BaseException) -> None:
-        """Log ``exc`` under ``logStatusError`` (the caller re-raises)."""
+        """Log ``exc`` under ``logStatusError`` and balance pythonfmu3's references (the
+        caller re-raises)."""
         self.log(f"{type(exc).__name__}: {exc}", Fmi3Status.error, "logStatusError")
+        balance_decref(self, type(self), self.log_queue)  # dropped twice, as in pythonfmu
 
     # ------------------------------------------------------------------ FMI calls
     def setup_experiment(self, start_time: float) -> None:

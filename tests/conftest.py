@@ -30,3 +30,20 @@ def controller_fmu_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
     from controller_fmu.build import build_fmu
 
     return build_fmu(tmp_path_factory.mktemp("ctrl_fmu"))
+
+
+@pytest.fixture(scope="session")
+def plant3_fmu_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """``ExoPlant3.fmu`` (FMI 3.0, pythonfmu3) built once per session from the repo's
+    sources."""
+    from plant_fmu.build3 import build_fmu
+
+    return build_fmu(tmp_path_factory.mktemp("fmu3"))
+
+
+@pytest.fixture(scope="session")
+def controller3_fmu_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """``ExoController3.fmu`` (FMI 3.0, pythonfmu3) built once per session."""
+    from controller_fmu.build3 import build_fmu
+
+    return build_fmu(tmp_path_factory.mktemp("ctrl_fmu3"))

@@ -19,14 +19,14 @@ __all__ = [
     "SimulationError",
 ]
 
-_STATUS_LABELS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal",
-                  "fmi2Pending")
+_STATUS_LABELS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 
 
-def status_label(status: int) -> str:
-    """Return the FMI 2.0 name of a status code (``fmi2Error`` …)."""
+def status_label(status: int, prefix: str = "fmi2") -> str:
+    """Return the FMI name of a status code (``fmi2Error`` …; ``prefix="fmi3"``:
+    ``fmi3Error`` …)."""
     if 0 <= status < len(_STATUS_LABELS):
-        return _STATUS_LABELS[status]
+        return prefix + _STATUS_LABELS[status]
     return f"illegal status {status}"
 
 
@@ -92,9 +92,12 @@ class FMIStatusError(RuntimeError):
         # the cause), then a generic "Fatal py exception" line
         severe = [r for r in self.log if r.status in (3, 4)][-2:]
         shown = severe or list(self.log[-1:])
-        last = (" (FMU log: " + " | ".join(" | ".join(str(r).split("\n")) for r in shown)
+        prefix = "fmi3" if function.startswith("fmi3") else "fmi2"
+        records = (f"[{status_label(r.status, prefix)}] {r.message}" for r in shown)
+        last = (" (FMU log: " + " | ".join(" | ".join(r.split("\n")) for r in records)
                 + ")" if shown else "")
-        super().__init__(f"{component}: {function} returned {status_label(status)}{when}{last}")
+        super().__init__(f"{component}: {function} returned {status_label(status, prefix)}"
+                         f"{when}{last}")
 
     def __reduce__(self) -> tuple[type, tuple[object, ...]]:
         """Pickle with the constructor's arguments (errors cross process boundaries)."""
