@@ -170,7 +170,7 @@ class Coupling:
         return k != self.n
 
     def _discarded(self, c: Component, t: float) -> bool:
+        why = getattr(c, "end_reason", None) or "fmi2DoStep returned fmi2Discard"
         self.ending = Ending("discarded", f"{c.name} ended the run at t = {t:.6f} s"
-                             if c.in_process else
-                             f"{c.name}: fmi2DoStep returned fmi2Discard at t = {t:.6f} s")
+                             if c.in_process else f"{c.name}: {why} at t = {t:.6f} s")
         return False

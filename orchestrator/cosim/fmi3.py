@@ -101,6 +101,8 @@ class FMI3Instance(FMIClient):
     ----------
     last_step : StepOutcome or None
         The flags of the last :meth:`do_step`.
+    end_reason : str or None
+        Why the last :meth:`do_step` returned ``False`` (discard or ``terminateSimulation``).
     """
 
     PREFIX = "fmi3"
@@ -115,6 +117,7 @@ class FMI3Instance(FMIClient):
     def __init__(self, name: str, unzip_dir: str, *, guid: str, model_identifier: str) -> None:
         super().__init__(name, guid)
         self.last_step: StepOutcome | None = None
+        self.end_reason: str | None = None
         self._start: tuple[float, float | None] = (0.0, None)
         try:
             self._library: FMU3Slave | None = FMU3Slave(
@@ -189,6 +192,9 @@ class FMI3Instance(FMIClient):
         ehn, term, early, last = self._flags
         self.last_step = StepOutcome(ehn.value, term.value, early.value, last.value)
         if status == _DISCARD:
+            self.end_reason = "fmi3DoStep returned fmi3Discard"
             return False
         self._check("fmi3DoStep", status)
+        if term.value:
+            self.end_reason = "fmi3DoStep asked to terminate the simulation"
         return not term.value

@@ -99,6 +99,12 @@ class FMUComponent:
         return self._vars
 
     @property
+    def end_reason(self) -> str | None:
+        """Why the last ``do_step`` returned ``False``, in the FMI version's words (FMI 3:
+        discard or ``terminateSimulation``); None for FMI 2 (always a discard)."""
+        return getattr(self.fmi, "end_reason", None)
+
+    @property
     def log(self) -> deque[LogRecord]:
         """The FMU's last log records, most recent last."""
         return self.fmi.log
