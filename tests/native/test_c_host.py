@@ -99,7 +99,7 @@ def test_fmi2_c_host_matches_fmpy(hosts, plant_fmu_path, tmp_path) -> None:
     args = [str(hosts[2]), str(so), (root / "resources").as_uri(), md.guid, str(STOP),
             str(STEP), "0", str(N_REAL_OUT), str(vr["tau[1]"]), str(TAU1),
             str(vr["payload_mass"]), str(PAYLOAD)]
-    proc = subprocess.run(args, env=_fresh_env(), capture_output=True, text=True,
+    proc = subprocess.run(args, env=_fresh_env(), capture_output=True, text=True, check=False,
                           timeout=300, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
     np.testing.assert_array_equal(_parse(proc.stdout), _reference(plant_fmu_path))
@@ -113,7 +113,7 @@ def test_fmi2_c_host_needs_ld_preload(hosts, plant_fmu_path, tmp_path) -> None:
     del env["LD_PRELOAD"]
     so = root / "binaries" / "linux64" / "ExoPlant.so"
     proc = subprocess.run([str(hosts[2]), str(so), (root / "resources").as_uri(), "x", "0.01",
-                           "0.001", "0", "1", "0", "0", "0", "0"], env=env,
+                           "0.001", "0", "1", "0", "0", "0", "0"], env=env, check=False,
                           capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert proc.returncode == 2 and "undefined symbol: _Py" in proc.stderr
 
@@ -131,7 +131,7 @@ def test_fmi3_c_host_matches_fmpy(hosts, plant3_fmu_path, tmp_path) -> None:
     args = [str(hosts[3]), str(so), str(root / "resources") + "/", md.guid, str(STOP),
             str(STEP), "1", str(len(outs)), str(N_REAL_OUT), str(vr["tau"]), tau,
             str(vr["payload_mass"]), str(PAYLOAD)]
-    proc = subprocess.run(args, env=_fresh_env(), capture_output=True, text=True,
+    proc = subprocess.run(args, env=_fresh_env(), capture_output=True, text=True, check=False,
                           timeout=300, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-2000:]
     np.testing.assert_array_equal(_parse(proc.stdout), _reference(plant3_fmu_path))

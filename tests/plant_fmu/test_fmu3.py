@@ -18,7 +18,7 @@ from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.single_fmu import simulate_single_fmu
 from plant_fmu.fmu_variables import TABLE as PLANT_TABLE
 
-from .test_fmu import INPUTS, OUTPUTS, _plant, _run_fmpy
+from .test_fmu import _plant, _run_fmpy
 
 
 @pytest.mark.parametrize("which", ["plant", "controller"])
