@@ -22,9 +22,11 @@ from pathlib import Path
 from confcheck import ConfigError
 from controller_fmu.settings import OVERRIDE_PARAMETERS, ControllerSettings
 from controller_fmu.variables import INPUTS
+from orchestrator.cosim.open_fmu import model_identifier
 from orchestrator.cosim.ssp.write import ComponentSpec, write_ssp
 from orchestrator.exo.scenario.build import build_system, ensure_built, exo_fmu_path
 from orchestrator.exo.scenario.config import Scenario
+from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER, EXO_MODEL_IDENTIFIERS
 
 __all__ = ["CONTROLLER", "PLANT", "controller_fmu_path", "ensure_controller_fmu",
            "export_ssp", "ssp_connections"]
@@ -78,9 +80,10 @@ def _refuse(scenario: Scenario) -> None:
             model = fmpy.read_model_description(str(scenario.plant.fmu)).modelName
         except Exception:  # noqa: BLE001 - fmpy raises bare Exception; reported just below
             model = None
-        if model != "ExoPlant":
-            raise ConfigError("plant.fmu", "only the exoskeleton plant (ExoPlant.fmu) can be "
-                                           "exported with the controller FMU")
+        if model not in EXO_MODEL_IDENTIFIERS:
+            raise ConfigError("plant.fmu", "only the exoskeleton plant (ExoPlant.fmu or "
+                                           "ExoPlant3.fmu) can be exported with the "
+                                           "controller FMU")
     if scenario.plant.base != "floating":
         raise ConfigError("plant.base", "the controller FMU walks; a fixed base cannot be "
                                         "exported")
@@ -115,7 +118,8 @@ def export_ssp(scenario: Scenario, out: str | os.PathLike[str], *,
                controller_fmu: str | os.PathLike[str] | None = None) -> Path:
     """Write ``scenario`` as an SSP archive ``out`` and return its path.
 
-    ``controller_fmu`` defaults to ``dist/ExoController.fmu`` (built if missing); the plant
+    ``controller_fmu`` defaults to ``dist/ExoController.fmu`` (built if missing), or to
+    ``dist/ExoController3.fmu`` when the plant is the FMI 3.0 ``ExoPlant3.fmu``; the plant
     is the scenario's (``[plant] fmu``, default ``dist/ExoPlant.fmu``).
 
     Raises
@@ -134,7 +138,13 @@ def export_ssp(scenario: Scenario, out: str | os.PathLike[str], *,
         plant_path = built.plant_path
     finally:
         built.system.free()
-    controller = Path(controller_fmu) if controller_fmu is not None else ensure_controller_fmu()
+    if controller_fmu is not None:
+        controller = Path(controller_fmu)
+    elif model_identifier(plant_path) == f"{EXO_MODEL_IDENTIFIER}3":
+        controller = ensure_built(controller_fmu_path().with_name("ExoController3.fmu"),
+                                  "controller_fmu.build3")
+    else:
+        controller = ensure_controller_fmu()
     components = [ComponentSpec(CONTROLLER, controller, settings.to_parameters()),
                   ComponentSpec(PLANT, plant_path, plant_values)]
     return write_ssp(out, "ExoWalk", components, ssp_connections(),

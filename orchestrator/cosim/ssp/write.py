@@ -19,6 +19,7 @@ from pathlib import Path
 import fmpy
 from lxml import etree
 
+from orchestrator.cosim.fmu_layout import layout
 from orchestrator.cosim.ssp.ssd import NS, SSD_FILE, ParameterValue
 
 __all__ = ["ComponentSpec", "ssd_document", "ssv_document", "write_ssp"]
@@ -98,8 +99,9 @@ def ssd_document(name: str, components: Sequence[ComponentSpec],
             "name": c.name, "type": "application/x-fmu-sharedlibrary",
             "source": f"resources/{c.fmu.name}"})
         conns = _e(comp, "ssd", "Connectors")
-        variables[c.name] = {v.name: v for v in md.modelVariables}
-        for v in md.modelVariables:
+        scalars = layout(md)[0]  # FMI 3 arrays as their elements q[1] …, types by family
+        variables[c.name] = dict(scalars)
+        for v in scalars.values():
             if v.causality not in ("input", "output"):
                 continue
             k = _e(conns, "ssd", "Connector", {"name": v.name, "kind": v.causality})
@@ -164,7 +166,7 @@ def write_ssp(out: str | os.PathLike[str], name: str, components: Sequence[Compo
         zf.writestr(SSD_FILE, ssd)
         for c in components:
             md = fmpy.read_model_description(str(c.fmu))
-            units = {v.name: v.unit for v in md.modelVariables}
+            units = {v.name: v.unit for v in layout(md)[0].values()}
             zf.write(c.fmu, f"resources/{c.fmu.name}", compress_type=zipfile.ZIP_STORED)
             zf.writestr(f"resources/{c.name}.ssv",
                         ssv_document(f"{c.name} parameters", c.parameters, units))

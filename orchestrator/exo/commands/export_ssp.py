@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 from controller.kinds import KINDS
@@ -28,6 +29,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="number of walking steps (overrides [gait] steps)")
     p.add_argument("--stop", type=float, default=None, metavar="T",
                    help="stop time [s] (overrides [master] stop_time)")
+    p.add_argument("--fmi", choices=("2", "3"), default="2",
+                   help="FMI version of the two FMUs: 2 (ExoPlant, ExoController; default) "
+                        "or 3 (ExoPlant3, ExoController3, built if missing); a [plant] fmu "
+                        "of the scenario wins")
     p.add_argument("--out", type=Path, required=True, metavar="FILE.ssp",
                    help="the archive to write")
     p.set_defaults(func=run)
@@ -42,5 +47,10 @@ def run(args: argparse.Namespace) -> int:
                                    ("gait", "steps", args.steps),
                                    ("master", "stop_time", args.stop)))
     scenario = load_scenario(args.config, overrides)
+    if args.fmi == "3" and scenario.plant.fmu is None:
+        from orchestrator.exo.scenario.build import ensure_built, exo_fmu_path
+        plant3 = ensure_built(exo_fmu_path().with_name("ExoPlant3.fmu"), "plant_fmu.build3")
+        scenario = dataclasses.replace(scenario, plant=dataclasses.replace(scenario.plant,
+                                                                           fmu=plant3))
     print(export_ssp(scenario, args.out))
     return 0

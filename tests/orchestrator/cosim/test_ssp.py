@@ -106,7 +106,7 @@ def test_jacobi_delays_each_link_by_one_step(tmp_path, test_fmus):
     ("connector", "unknown connector 'v' of component 'gain'"),
     ("cycle", "algebraic loop"),
     ("ssp2", "SSP version '2.0'"),
-    ("fmi3", "FMI 3.0"),
+    ("fmi3", "neither CoSimulation nor ModelExchange declared"),  # a bad FMI 3 FMU
     ("zipslip", "'..' path component"),
 ])
 def test_bad_ssp_is_one_line_error_before_any_step(tmp_path, test_fmus, capsys, case, needle):
