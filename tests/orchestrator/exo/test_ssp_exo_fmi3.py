@@ -12,7 +12,7 @@ from lxml import etree
 from orchestrator.cosim.ssp.load import run_ssp
 from orchestrator.exo.ssp_export import export_ssp
 
-from .test_ssp_exo import _schema, _scenario
+from .test_ssp_exo import _scenario, _schema
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
       "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
