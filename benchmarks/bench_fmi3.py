@@ -22,7 +22,6 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-
 from bench_plant import BLOCK, block_fmu, settled_fmu, settled_plant
 
 REPO = Path(__file__).resolve().parents[1]

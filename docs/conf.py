@@ -57,8 +57,8 @@ def _fmi3_variables_table() -> None:
     lines = ["<!-- written by docs/conf.py from the FMUs' variable tables; do not edit -->", ""]
     for fmu, table in (("ExoPlant3", PLANT), ("ExoController3", CONTROLLER)):
         lines += [f"**{fmu}.fmu** (value reference 0: `time`, independent, [s])", "",
-                  "| vr | name | type | dimension | causality | unit | FMI 2 names | "
-                  "description |", "|---|---|---|---|---|---|---|---|"]
+                  ("| vr | name | type | dimension | causality | unit | FMI 2 names | "
+                   "description |"), "|---|---|---|---|---|---|---|---|"]
         for vr, a in enumerate(array_view(table), start=1):
             first, last = table[a.vrs[0]].name, table[a.vrs[-1]].name
             fmi2 = f"`{first}` … `{last}`" if a.size else f"`{first}`"
