@@ -48,7 +48,7 @@ from orchestrator.cosim.fmu_archive import extract_fmu
 from orchestrator.cosim.fmu_layout import layout
 from orchestrator.cosim.variables import Variable
 
-__all__ = ["ChildLimits", "IsolatedFMUComponent"]
+__all__ = ["ChildLimits", "IsolatedFMUComponent", "fmi3_call"]
 
 _START_TIMEOUT = 60.0  # [s] loading the FMU in the child (imports, extraction, dlopen)
 _EXIT_WAIT = 5.0  # [s] for the child to exit after fmi2FreeInstance
@@ -90,6 +90,14 @@ class ChildLimits:
     def label(self, name: str) -> str:
         """The limit's name in a run-time message: the last part of :meth:`key`."""
         return self.key(name).rsplit(".", 1)[-1]
+
+
+def fmi3_call(label: str) -> str:
+    """A call label of :mod:`~orchestrator.cosim.isolated_wire` in FMI 3 names
+    (``fmi2DoStep`` → ``fmi3DoStep``; FMI 3 sets up the experiment in Initialization Mode)."""
+    return (label.replace("fmi2Instantiate/fmi2SetupExperiment", "fmi3InstantiateCoSimulation")
+            .replace("fmi2Instantiate", "fmi3InstantiateCoSimulation")
+            .replace("fmi2", "fmi3"))
 
 
 def _reap(proc: subprocess.Popen[bytes], directory: str) -> None:
@@ -209,9 +217,12 @@ class IsolatedFMUComponent:
         self.child_pid = int(pid)  # type: ignore[call-overload]
 
     def _fail(self, function: str, cause: str) -> FMUProcessError:
-        """Kill the child, mark it dead and build the error of ``function``."""
+        """Kill the child, mark it dead and build the error of ``function`` (named in the
+        FMU's FMI version: :func:`fmi3_call`)."""
         self._state = "dead"
         self._kill()
+        if str(self.model_description.fmiVersion).startswith("3"):
+            function = fmi3_call(function)
         return FMUProcessError(self.name, function, self.time, cause)
 
     def _kill(self) -> None:
