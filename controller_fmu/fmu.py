@@ -8,11 +8,8 @@ FMI 3.0 twin is :mod:`controller_fmu.fmu3`.
 
 from __future__ import annotations
 
-from pythonfmu.default_experiment import DefaultExperiment
-
-from controller_fmu.fmu_logic import DESCRIPTION, ExoControllerLogic
-from fmukit.fmi2 import Fmi2KitSlave, log_categories
-from fmukit.pythonfmu_workarounds import guarded
+from controller_fmu.fmu_logic import ExoControllerLogic
+from fmukit.fmi2 import Fmi2KitSlave
 
 __all__ = ["MODEL_NAME", "ExoControllerSlave"]
 
@@ -23,12 +20,4 @@ MODEL_NAME = "ExoController"
 class ExoControllerSlave(ExoControllerLogic, Fmi2KitSlave):
     """The ExoController FMU (see :mod:`controller_fmu.variables` for its variables)."""
 
-    MODEL_NAME, FMI = MODEL_NAME, "fmi2"
-    description = DESCRIPTION
-    default_experiment = DefaultExperiment(start_time=0.0, stop_time=5.0, step_size=1e-3)
-    log_categories = log_categories("bad parameter, bad input")
-
-    @guarded
-    def do_step(self, current_time: float, step_size: float) -> bool:
-        self._step(current_time, step_size)
-        return True
+    MODEL_NAME = MODEL_NAME

@@ -8,10 +8,8 @@ the variables of :data:`controller_fmu.variables.TABLE` with arrays (the inputs 
 
 from __future__ import annotations
 
-from pythonfmu3 import DefaultExperiment
-
-from controller_fmu.fmu_logic import DESCRIPTION, ExoControllerLogic
-from fmukit.fmi3 import Fmi3KitSlave, log_categories
+from controller_fmu.fmu_logic import ExoControllerLogic
+from fmukit.fmi3 import Fmi3KitSlave
 
 __all__ = ["MODEL_NAME", "ExoController3Slave"]
 
@@ -22,7 +20,4 @@ MODEL_NAME = "ExoController3"
 class ExoController3Slave(ExoControllerLogic, Fmi3KitSlave):
     """The ExoController3 FMU (the variables of :mod:`controller_fmu.variables`, as arrays)."""
 
-    MODEL_NAME, FMI = MODEL_NAME, "fmi3"
-    description = DESCRIPTION
-    default_experiment = DefaultExperiment(start_time=0.0, stop_time=5.0, step_size=1e-3)
-    log_categories = log_categories("bad parameter, bad input")
+    MODEL_NAME = MODEL_NAME

@@ -43,14 +43,14 @@ DESCRIPTION = ("Walking controller of the 10-DOF exoskeleton (paper sections 3-4
 class ExoControllerLogic(SlaveLogic):
     """Model hooks and the step of the controller FMU (see the module docstring).
 
-    Class attributes
-    ----------------
-    FMI : str
-        ``fmi2`` or ``fmi3``: the prefix of FMI function names in messages.
+    The FMI binding (:mod:`fmukit.fmi2`, :mod:`fmukit.fmi3`) provides ``FMI``, the
+    prefix of FMI function names in messages.
     """
 
     TABLE, MODEL_STATE_KEY = TABLE, "core"
-    FMI: ClassVar[str] = "fmi"
+    FMI: ClassVar[str]
+    ERROR_CAUSES: ClassVar[str] = "bad parameter, bad input"
+    description: ClassVar[str] = DESCRIPTION
     author, version, license = "exocosim", "0.1.0", "MIT"
 
     # ------------------------------------------------------------------ model hooks

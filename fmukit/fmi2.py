@@ -5,9 +5,11 @@ It registers one pythonfmu variable per row of the class's
 get/set calls, the Initialization Mode and the FMU-state calls onto
 :class:`~fmukit.slave.SlaveLogic`, and routes every exception of an FMI entry point through
 :meth:`Fmi2KitSlave._on_error` (logged under ``logStatusError``, pythonfmu's references
-balanced: :mod:`fmukit.pythonfmu_workarounds`). A concrete FMU sets ``TABLE``,
-``MODEL_NAME``, the descriptive class attributes pythonfmu reads and
-``log_categories = log_categories("…")``, and implements ``do_step`` and the model hooks of
+balanced: :mod:`fmukit.pythonfmu_workarounds`). Initialization Mode, the FMU-state bytes,
+``log_categories`` and ``default_experiment`` come from
+:class:`~fmukit.entry_points.KitEntryPoints` (shared with :mod:`fmukit.fmi3`). A concrete
+FMU sets ``TABLE``, ``MODEL_NAME``, ``ERROR_CAUSES``, the descriptive class attributes
+pythonfmu reads, and implements ``_step(t, h)`` and the model hooks of
 :class:`~fmukit.slave.SlaveLogic`.
 """
 
@@ -17,10 +19,12 @@ from collections.abc import Callable
 from typing import Any
 
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real, String
+from pythonfmu.default_experiment import DefaultExperiment
 from pythonfmu.enums import Fmi2Initial, Fmi2Status
 
+from fmukit.entry_points import KitEntryPoints
+from fmukit.entry_points import log_categories as kit_log_categories
 from fmukit.pythonfmu_workarounds import balance_decref, guarded
-from fmukit.slave import SlaveLogic
 from fmukit.variables import Variable
 
 __all__ = ["Fmi2KitSlave", "log_categories"]
@@ -31,13 +35,7 @@ _CLASSES = {"Real": Real, "Boolean": Boolean, "Integer": Integer, "String": Stri
 def log_categories(error_causes: str) -> dict[str, str]:
     """The log categories of a kit FMU; ``error_causes`` names what ``fmi2Error`` reports
     (``"bad parameter, divergence"``)."""
-    return {
-        "logStatusWarning": "Log messages with fmi2Warning status.",
-        "logStatusDiscard": "Log messages with fmi2Discard status.",
-        "logStatusError": f"Log messages with fmi2Error status ({error_causes}).",
-        "logStatusFatal": "Log messages with fmi2Fatal status.",
-        "logAll": "Log all messages.",
-    }
+    return kit_log_categories(error_causes, "fmi2")
 
 
 def _accessors(type: str) -> tuple[Callable[..., list[Any]], Callable[..., None]]:
@@ -55,8 +53,11 @@ def _accessors(type: str) -> tuple[Callable[..., list[Any]], Callable[..., None]
     return get, set_
 
 
-class Fmi2KitSlave(SlaveLogic, Fmi2Slave):
+class Fmi2KitSlave(KitEntryPoints, Fmi2Slave):
     """A pythonfmu FMI 2.0 Co-Simulation slave over :class:`~fmukit.slave.SlaveLogic`."""
+
+    FMI = "fmi2"
+    _EXPERIMENT_CLASS = DefaultExperiment
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
@@ -87,12 +88,9 @@ class Fmi2KitSlave(SlaveLogic, Fmi2Slave):
 
     # ------------------------------------------------------------------ FMI calls
     @guarded
-    def enter_initialization_mode(self) -> None:
-        self._enter_initialization()
-
-    @guarded
-    def exit_initialization_mode(self) -> None:
-        self._exit_initialization()
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        self._step(current_time, step_size)
+        return True
 
     get_real, set_real = _accessors("Real")
     get_boolean, set_boolean = _accessors("Boolean")
@@ -107,13 +105,3 @@ class Fmi2KitSlave(SlaveLogic, Fmi2Slave):
     @guarded
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
         self.restore(state)
-
-    @staticmethod
-    def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:
-        return SlaveLogic.state_to_bytes(state)
-
-    @classmethod
-    def _fmu_state_from_bytes(cls, state: bytes) -> dict[str, Any]:
-        # never raises: an exception here would hit pythonfmu's reference bug without an
-        # instance to balance it; _set_fmu_state reports the problem instead
-        return cls.state_from_bytes(state)

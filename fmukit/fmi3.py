@@ -9,8 +9,10 @@ parameter lifecycle and FMU-state envelope. Types map ``Real`` → ``Float64``, 
 ``Int32``, ``Boolean`` and ``String`` unchanged.
 
 A concrete FMU mixes a version-free model class (``do_step``'s work in ``_step(t, h)``,
-the :class:`~fmukit.slave.SlaveLogic` hooks) with this class and sets ``MODEL_NAME`` and
-``log_categories = log_categories("…")``. Every FMI entry point is routed through
+the :class:`~fmukit.slave.SlaveLogic` hooks, ``ERROR_CAUSES``) with this class and sets
+``MODEL_NAME``; Initialization Mode, the FMU-state bytes, ``log_categories`` and
+``default_experiment`` come from :class:`~fmukit.entry_points.KitEntryPoints`, shared with
+:mod:`fmukit.fmi2`. Every FMI entry point is routed through
 :meth:`Fmi3KitSlave._on_error` (the exception logged under ``logStatusError``) before
 pythonfmu3 turns it into an FMI error status. pythonfmu3 0.3.4 inherits pythonfmu 0.7's
 reference-count defect on exceptions (its ``handle_py_exception`` drops the instance, class
@@ -24,6 +26,7 @@ from typing import Any
 
 from pythonfmu3 import (
     Boolean,
+    DefaultExperiment,
     Dimension,
     Float64,
     Fmi3Causality,
@@ -36,9 +39,10 @@ from pythonfmu3 import (
 )
 
 from fmukit.arrays import ArrayVariable, array_view
+from fmukit.entry_points import KitEntryPoints
+from fmukit.entry_points import log_categories as kit_log_categories
 from fmukit.errors import VariableTypeError
 from fmukit.pythonfmu_workarounds import balance_decref, guarded
-from fmukit.slave import SlaveLogic
 
 __all__ = ["FMI3_TYPES", "Fmi3KitSlave", "log_categories"]
 
@@ -55,13 +59,7 @@ _DESCRIPTIVE = ("author", "description", "version", "license", "copyright",
 
 def log_categories(error_causes: str) -> dict[str, str]:
     """The log categories of a kit FMU; ``error_causes`` names what ``fmi3Error`` reports."""
-    return {
-        "logStatusWarning": "Log messages with fmi3Warning status.",
-        "logStatusDiscard": "Log messages with fmi3Discard status.",
-        "logStatusError": f"Log messages with fmi3Error status ({error_causes}).",
-        "logStatusFatal": "Log messages with fmi3Fatal status.",
-        "logAll": "Log all messages.",
-    }
+    return kit_log_categories(error_causes, "fmi3")
 
 
 def _accessors(type: str) -> tuple[Any, Any]:
@@ -91,8 +89,11 @@ def _accessors(type: str) -> tuple[Any, Any]:
     return get, set_
 
 
-class Fmi3KitSlave(SlaveLogic, Fmi3Slave):
+class Fmi3KitSlave(KitEntryPoints, Fmi3Slave):
     """A pythonfmu3 FMI 3.0 Co-Simulation slave over :class:`~fmukit.slave.SlaveLogic`."""
+
+    FMI = "fmi3"
+    _EXPERIMENT_CLASS = DefaultExperiment
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
@@ -154,22 +155,10 @@ class Fmi3KitSlave(SlaveLogic, Fmi3Slave):
         self._time = float(start_time)
 
     @guarded
-    def enter_initialization_mode(self) -> None:
-        self._enter_initialization()
-
-    @guarded
-    def exit_initialization_mode(self) -> None:
-        self._exit_initialization()
-
-    @guarded
     def do_step(self, current_time: float, step_size: float) -> bool:
         self._step(current_time, step_size)
         self._time = current_time + step_size
         return True
-
-    def _step(self, current_time: float, step_size: float) -> None:
-        """Advance the model from ``current_time`` by ``step_size`` [s] (the FMU's work)."""
-        raise NotImplementedError
 
     get_float64, set_float64 = _accessors("Real")
     get_boolean, set_boolean = _accessors("Boolean")
@@ -185,11 +174,3 @@ class Fmi3KitSlave(SlaveLogic, Fmi3Slave):
     def _set_fmu_state(self, state: dict[str, Any]) -> None:
         self.restore(state)
         self._time = float(state.get("time", self._time))
-
-    @staticmethod
-    def _fmu_state_to_bytes(state: dict[str, Any]) -> bytes:
-        return SlaveLogic.state_to_bytes(state)
-
-    @classmethod
-    def _fmu_state_from_bytes(cls, state: bytes) -> dict[str, Any]:
-        return cls.state_from_bytes(state)

@@ -26,7 +26,8 @@ from pathlib import Path
 
 from fmukit.variables import Variable
 
-__all__ = ["UNITS", "build_with_pythonfmu", "complete_model_description", "repack"]
+__all__ = ["UNITS", "build_with_pythonfmu", "complete_model_description", "repack",
+           "start_completion"]
 
 UNITS: dict[str, dict[str, int]] = {
     "rad": {"rad": 1},
@@ -48,13 +49,39 @@ _ORDER = ("ModelExchange", "CoSimulation", "UnitDefinitions", "TypeDefinitions",
           "ModelStructure")
 
 
-def _insert_ordered(root: ET.Element, elem: ET.Element) -> None:
-    rank = _ORDER.index(elem.tag)
+def _insert_ordered(root: ET.Element, elem: ET.Element, order: Sequence[str] = _ORDER) -> None:
+    rank = order.index(elem.tag)
     for i, child in enumerate(list(root)):
-        if child.tag in _ORDER and _ORDER.index(child.tag) > rank:
+        if child.tag in order and order.index(child.tag) > rank:
             root.insert(i, elem)
             return
     root.append(elem)
+
+
+def start_completion(xml: bytes, used: set[str | None],
+                     units: Mapping[str, Mapping[str, int]], order: Sequence[str]) -> ET.Element:
+    """The parsed ``xml`` without its ``UnitDefinitions`` and ``ModelStructure``, with
+    ``UnitDefinitions`` from ``units`` inserted in the schema's element ``order`` (both
+    FMI versions).
+
+    Raises
+    ------
+    ValueError
+        A unit in ``used`` is not in ``units``.
+    """
+    root = ET.fromstring(xml)
+    for tag in ("UnitDefinitions", "ModelStructure"):
+        for old in root.findall(tag):
+            root.remove(old)
+    missing = sorted(used - set(units), key=str)
+    if missing:
+        raise ValueError(f"units {missing} are not in the unit table")
+    unit_defs = ET.Element("UnitDefinitions")
+    for name, exps in units.items():
+        u = ET.SubElement(unit_defs, "Unit", {"name": name})
+        ET.SubElement(u, "BaseUnit", {k: str(v) for k, v in exps.items()})
+    _insert_ordered(root, unit_defs, order)
+    return root
 
 
 def complete_model_description(xml: bytes, variables: Sequence[Variable],
@@ -74,19 +101,8 @@ def complete_model_description(xml: bytes, variables: Sequence[Variable],
     ValueError
         The variables in ``xml`` do not match ``variables``, or a unit is not in ``units``.
     """
-    root = ET.fromstring(xml)
-    for tag in ("UnitDefinitions", "ModelStructure"):
-        for old in root.findall(tag):
-            root.remove(old)
-    missing = sorted({v.unit for v in variables if v.type == "Real"} - set(units),
-                     key=str)
-    if missing:
-        raise ValueError(f"units {missing} are not in the unit table")
-    unit_defs = ET.Element("UnitDefinitions")
-    for name, exps in units.items():
-        u = ET.SubElement(unit_defs, "Unit", {"name": name})
-        ET.SubElement(u, "BaseUnit", {k: str(v) for k, v in exps.items()})
-    _insert_ordered(root, unit_defs)
+    root = start_completion(xml, {v.unit for v in variables if v.type == "Real"}, units,
+                            _ORDER)
     if root.find("DefaultExperiment") is None:
         _insert_ordered(root, ET.Element("DefaultExperiment", {
             "startTime": "0.0", "stopTime": "5.0", "stepSize": "0.001"}))

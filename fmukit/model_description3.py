@@ -24,7 +24,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from fmukit.arrays import ArrayVariable
-from fmukit.model_description import UNITS, repack
+from fmukit.model_description import UNITS, repack, start_completion
 
 __all__ = ["build_with_pythonfmu3", "complete_model_description3"]
 
@@ -50,21 +50,8 @@ def complete_model_description3(xml: bytes, variables: Sequence[ArrayVariable],
     ValueError
         The variables in ``xml`` do not match ``variables``, or a unit is not in ``units``.
     """
-    root = ET.fromstring(xml)
-    for tag in ("UnitDefinitions", "ModelStructure"):
-        for old in root.findall(tag):
-            root.remove(old)
-    missing = sorted({v.unit for v in variables if v.type == "Real"} - set(units), key=str)
-    if missing or "s" not in units:
-        raise ValueError(f"units {missing or ['s']} are not in the unit table")
-    unit_defs = ET.Element("UnitDefinitions")
-    for name, exps in units.items():
-        u = ET.SubElement(unit_defs, "Unit", {"name": name})
-        ET.SubElement(u, "BaseUnit", {k: str(v) for k, v in exps.items()})
-    rank = _ORDER.index("UnitDefinitions")
-    at = next((i for i, child in enumerate(root)
-               if child.tag in _ORDER and _ORDER.index(child.tag) > rank), len(root))
-    root.insert(at, unit_defs)
+    root = start_completion(xml, {v.unit for v in variables if v.type == "Real"} | {"s"},
+                            units, _ORDER)
 
     listed = list(root.find("ModelVariables"))  # type: ignore[arg-type]
     if [e.get("name") for e in listed[1:]] != [v.name for v in variables]:

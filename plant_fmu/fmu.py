@@ -8,11 +8,8 @@ docs/plant.md). The FMI 3.0 twin is :mod:`plant_fmu.fmu3`.
 
 from __future__ import annotations
 
-from pythonfmu.default_experiment import DefaultExperiment
-
-from fmukit.fmi2 import Fmi2KitSlave, log_categories
-from fmukit.pythonfmu_workarounds import guarded
-from plant_fmu.fmu_logic import DESCRIPTION, ExoPlantLogic
+from fmukit.fmi2 import Fmi2KitSlave
+from plant_fmu.fmu_logic import ExoPlantLogic
 
 __all__ = ["MODEL_NAME", "ExoPlantSlave"]
 
@@ -23,12 +20,4 @@ MODEL_NAME = "ExoPlant"
 class ExoPlantSlave(ExoPlantLogic, Fmi2KitSlave):
     """The ExoPlant FMU (see :mod:`plant_fmu.fmu_variables` for its variables)."""
 
-    MODEL_NAME, FMI = MODEL_NAME, "fmi2"
-    description = DESCRIPTION
-    default_experiment = DefaultExperiment(start_time=0.0, stop_time=5.0, step_size=1e-3)
-    log_categories = log_categories("bad parameter, divergence")
-
-    @guarded
-    def do_step(self, current_time: float, step_size: float) -> bool:
-        self._step(current_time, step_size)
-        return True
+    MODEL_NAME = MODEL_NAME

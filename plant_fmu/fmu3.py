@@ -8,10 +8,8 @@ where FMI 2 has ``q[1]`` … ``q[10]``), after the independent variable ``time``
 
 from __future__ import annotations
 
-from pythonfmu3 import DefaultExperiment
-
-from fmukit.fmi3 import Fmi3KitSlave, log_categories
-from plant_fmu.fmu_logic import DESCRIPTION, ExoPlantLogic
+from fmukit.fmi3 import Fmi3KitSlave
+from plant_fmu.fmu_logic import ExoPlantLogic
 
 __all__ = ["MODEL_NAME", "ExoPlant3Slave"]
 
@@ -22,7 +20,4 @@ MODEL_NAME = "ExoPlant3"
 class ExoPlant3Slave(ExoPlantLogic, Fmi3KitSlave):
     """The ExoPlant3 FMU (the variables of :mod:`plant_fmu.fmu_variables`, as arrays)."""
 
-    MODEL_NAME, FMI = MODEL_NAME, "fmi3"
-    description = DESCRIPTION
-    default_experiment = DefaultExperiment(start_time=0.0, stop_time=5.0, step_size=1e-3)
-    log_categories = log_categories("bad parameter, divergence")
+    MODEL_NAME = MODEL_NAME

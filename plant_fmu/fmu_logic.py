@@ -40,15 +40,14 @@ _F_EXT = TABLE.span("F_ext")
 class ExoPlantLogic(SlaveLogic):
     """Model hooks and the step of the plant FMU (see the module docstring).
 
-    Class attributes
-    ----------------
-    FMI : str
-        ``fmi2`` or ``fmi3``: the prefix of FMI function names in messages (set by the
-        binding).
+    The FMI binding (:mod:`fmukit.fmi2`, :mod:`fmukit.fmi3`) provides ``FMI``, the
+    prefix of FMI function names in messages.
     """
 
     TABLE, MODEL_STATE_KEY = TABLE, "plant"
-    FMI: ClassVar[str] = "fmi"
+    FMI: ClassVar[str]
+    ERROR_CAUSES: ClassVar[str] = "bad parameter, divergence"
+    description: ClassVar[str] = DESCRIPTION
     author, version, license = "exocosim", "0.1.0", "MIT"
 
     def __init__(self, **kwargs: Any) -> None:

@@ -15,7 +15,7 @@ into ``False``.
 from __future__ import annotations
 
 import ctypes
-from ctypes import POINTER, c_char, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
+from ctypes import POINTER, c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
 from typing import Any, ClassVar
 
 from fmpy.fmi1 import calloc, free
@@ -28,7 +28,7 @@ from fmpy.fmi2 import (
 )
 
 from orchestrator.cosim.errors import ComponentError
-from orchestrator.cosim.fmi_client import FMIClient, missing_function
+from orchestrator.cosim.fmi_client import FMIClient, state_prototypes
 
 __all__ = ["CTYPES", "FMI2Instance"]
 
@@ -47,20 +47,9 @@ _PROTOTYPES: dict[str, tuple[Any, list[Any]]] = {
     "fmi2ExitInitializationMode": (c_int, [c_void_p]),
     "fmi2Terminate": (c_int, [c_void_p]),
     "fmi2DoStep": (c_int, [c_void_p, c_double, c_double, c_int]),
-    "fmi2GetFMUstate": (c_int, [c_void_p, POINTER(c_void_p)]),
-    "fmi2SetFMUstate": (c_int, [c_void_p, c_void_p]),
-    "fmi2FreeFMUstate": (c_int, [c_void_p, POINTER(c_void_p)]),
-    "fmi2SerializedFMUstateSize": (c_int, [c_void_p, c_void_p, POINTER(c_size_t)]),
-    "fmi2SerializeFMUstate": (c_int, [c_void_p, c_void_p, POINTER(c_char), c_size_t]),
-    "fmi2DeSerializeFMUstate": (c_int, [c_void_p, POINTER(c_char), c_size_t,
-                                        POINTER(c_void_p)]),
     **{f"fmi2{op}{kind}": (c_int, [c_void_p, _VR, c_size_t, POINTER(ctype)])
        for kind, ctype in CTYPES.items() for op in ("Get", "Set")},
 }
-
-
-_OPTIONAL = frozenset(f for f in _PROTOTYPES if "FMUstate" in f)
-"""Functions some FMUs leave out of their library (FMU states); calling one then fails."""
 
 
 class FMI2Instance(FMIClient):
@@ -108,18 +97,8 @@ class FMI2Instance(FMIClient):
                 instanceName=name)
         except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
             raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
-        dll = self._library.dll
-        for function, (restype, argtypes) in _PROTOTYPES.items():
-            try:
-                fn = dll[function]  # a new function pointer: fmpy's prototypes stay fmpy's
-            except AttributeError:
-                if function not in _OPTIONAL:
-                    self.unload()
-                    raise ComponentError(name, f"the FMU's library lacks {function}") from None
-                fn = missing_function(name, function)
-            else:
-                fn.restype, fn.argtypes = restype, argtypes
-            self._fn[function] = fn
+        self._bind(self._library.dll, {**_PROTOTYPES, **state_prototypes(self.NAMES)},
+                   lambda f: "FMUstate" in f)  # FMU states are optional
         self._do_step = self._fn["fmi2DoStep"]
         self._callbacks = self._make_callbacks()
 

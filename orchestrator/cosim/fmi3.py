@@ -21,7 +21,6 @@ import os
 from ctypes import (
     POINTER,
     c_bool,
-    c_char,
     c_char_p,
     c_double,
     c_float,
@@ -43,7 +42,7 @@ from typing import Any, ClassVar, NamedTuple
 from fmpy.fmi3 import FMU3Slave, fmi3IntermediateUpdateCallback, fmi3LogMessageCallback
 
 from orchestrator.cosim.errors import ComponentError
-from orchestrator.cosim.fmi_client import FMIClient, missing_function
+from orchestrator.cosim.fmi_client import FMIClient, state_prototypes
 
 __all__ = ["CTYPES", "FMI3Instance", "StepOutcome"]
 
@@ -67,19 +66,9 @@ _PROTOTYPES: dict[str, tuple[Any, list[Any]]] = {
     "fmi3Terminate": (c_int, [c_void_p]),
     "fmi3DoStep": (c_int, [c_void_p, c_double, c_double, c_bool, POINTER(c_bool),
                            POINTER(c_bool), POINTER(c_bool), POINTER(c_double)]),
-    "fmi3GetFMUState": (c_int, [c_void_p, POINTER(c_void_p)]),
-    "fmi3SetFMUState": (c_int, [c_void_p, c_void_p]),
-    "fmi3FreeFMUState": (c_int, [c_void_p, POINTER(c_void_p)]),
-    "fmi3SerializedFMUStateSize": (c_int, [c_void_p, c_void_p, POINTER(c_size_t)]),
-    "fmi3SerializeFMUState": (c_int, [c_void_p, c_void_p, POINTER(c_char), c_size_t]),
-    "fmi3DeserializeFMUState": (c_int, [c_void_p, POINTER(c_char), c_size_t,
-                                        POINTER(c_void_p)]),
     **{f"fmi3{op}{kind}": (c_int, [c_void_p, _VR, c_size_t, POINTER(ctype), c_size_t])
        for kind, ctype in CTYPES.items() for op in ("Get", "Set")},
 }
-
-_OPTIONAL = frozenset(f for f in _PROTOTYPES if "FMUState" in f)
-"""Functions an FMU may leave out of its library (FMU states); calling one then fails."""
 
 
 class StepOutcome(NamedTuple):
@@ -125,19 +114,9 @@ class FMI3Instance(FMIClient):
                 instanceName=name)
         except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
             raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
-        dll = self._library.dll
-        for function, (restype, argtypes) in _PROTOTYPES.items():
-            try:
-                fn = dll[function]  # a new function pointer: fmpy's prototypes stay fmpy's
-            except AttributeError:
-                if function not in _OPTIONAL and "Get" not in function \
-                        and "Set" not in function:
-                    self.unload()
-                    raise ComponentError(name, f"the FMU's library lacks {function}") from None
-                fn = missing_function(name, function)
-            else:
-                fn.restype, fn.argtypes = restype, argtypes
-            self._fn[function] = fn
+        # FMU states and the get/set of types an FMU does not use are optional
+        self._bind(self._library.dll, {**_PROTOTYPES, **state_prototypes(self.NAMES)},
+                   lambda f: "FMUState" in f or "Get" in f or "Set" in f)
         self._do_step = self._fn["fmi3DoStep"]
         self._flags = (c_bool(), c_bool(), c_bool(), c_double())
         self._flag_refs = tuple(ctypes.byref(f) for f in self._flags)

@@ -11,16 +11,31 @@ from __future__ import annotations
 import ctypes
 import os
 from collections import deque
-from ctypes import c_size_t, c_void_p
+from collections.abc import Callable, Mapping
+from ctypes import POINTER, c_char, c_int, c_size_t, c_void_p
 from typing import Any, ClassVar
 
 from orchestrator.cosim.errors import ComponentError, FMIStatusError, LogRecord
 
-__all__ = ["FMIClient", "missing_function"]
+__all__ = ["FMIClient", "missing_function", "state_prototypes"]
 
 _WARNING, _ERROR, _FATAL = 1, 3, 4
 LOG_LENGTH = 50
 """Log records kept per instance (most recent)."""
+
+
+def state_prototypes(names: Mapping[str, str]) -> dict[str, tuple[Any, list[Any]]]:
+    """The ctypes prototypes ``(restype, argtypes)`` of the six FMU-state functions, by the
+    version's names (``NAMES`` of a client: ``get_state`` … ``deserialize``)."""
+    return {
+        names["get_state"]: (c_int, [c_void_p, POINTER(c_void_p)]),
+        names["set_state"]: (c_int, [c_void_p, c_void_p]),
+        names["free_state"]: (c_int, [c_void_p, POINTER(c_void_p)]),
+        names["state_size"]: (c_int, [c_void_p, c_void_p, POINTER(c_size_t)]),
+        names["serialize"]: (c_int, [c_void_p, c_void_p, POINTER(c_char), c_size_t]),
+        names["deserialize"]: (c_int, [c_void_p, POINTER(c_char), c_size_t,
+                                       POINTER(c_void_p)]),
+    }
 
 
 def missing_function(name: str, function: str) -> Any:
@@ -64,6 +79,25 @@ class FMIClient:
         self._component: int | None = None
         self._library: Any = None
         self._fn: dict[str, Any] = {}
+
+    def _bind(self, dll: Any, prototypes: Mapping[str, tuple[Any, list[Any]]],
+              optional: Callable[[str], bool]) -> None:
+        """Declare ``prototypes`` on fresh function pointers of ``dll`` into ``_fn`` (fmpy's
+        own prototypes stay fmpy's); a function the library lacks is a stand-in that raises
+        when ``optional(name)``, else the library is unloaded and :class:`ComponentError`
+        raised."""
+        for function, (restype, argtypes) in prototypes.items():
+            try:
+                fn = dll[function]
+            except AttributeError:
+                if not optional(function):
+                    self.unload()
+                    raise ComponentError(self.name,
+                                         f"the FMU's library lacks {function}") from None
+                fn = missing_function(self.name, function)
+            else:
+                fn.restype, fn.argtypes = restype, argtypes
+            self._fn[function] = fn
 
     def _log(self, status: int, category: bytes | None, message: bytes | None) -> None:
         """Keep one log record of the FMU."""
