@@ -5,12 +5,12 @@
  * Outputs are the Reals OUT_VR0 .. OUT_VR0+N_OUT-1; IN_VR is one Real input held at IN_VALUE;
  * PAR_VR is one Real parameter set to PAR_VALUE before initialisation.
  * Compiled by tests/native/test_c_host.py with gcc and fmpy's FMI 2.0 headers. */
-#include <dlfcn.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 
 #include "fmi2Functions.h"
+#include "host_common.h"
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...) {
@@ -23,19 +23,9 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     va_end(ap);
 }
 
-static void *load(void *lib, const char *name) {
-    void *f = dlsym(lib, name);
-    if (!f) { fprintf(stderr, "missing %s\n", name); exit(3); }
-    return f;
-}
-
-#define CHECK(call) do { if ((call) > fmi2Warning) { \
-    fprintf(stderr, "%s failed\n", #call); return 4; } } while (0)
-
 int main(int argc, char **argv) {
     if (argc != 12) { fprintf(stderr, "usage: see the source\n"); return 1; }
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 2; }
+    void *lib = open_library(argv[1]);
     fmi2InstantiateTYPE *instantiate = load(lib, "fmi2Instantiate");
     fmi2SetupExperimentTYPE *setup = load(lib, "fmi2SetupExperiment");
     fmi2EnterInitializationModeTYPE *enter = load(lib, "fmi2EnterInitializationMode");
@@ -66,9 +56,7 @@ int main(int argc, char **argv) {
     for (long k = 0; k <= n; k++) {
         double t = k * h;
         CHECK(get_real(c, vrs, n_out, y));
-        printf("%.17g", t);
-        for (unsigned i = 0; i < n_out; i++) printf(",%.17g", y[i]);
-        putchar('\n');
+        print_row(t, y, n_out);
         if (k == n) break;
         CHECK(set_real(c, &in_vr, 1, &in_value));
         CHECK(do_step(c, t, h, fmi2True));

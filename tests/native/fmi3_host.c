@@ -7,12 +7,12 @@
  * N_OUT_VALUES values in all); IN_VR is one Float64 input (array) held at IN_VALUES
  * (comma-separated); PAR_VR is one scalar Float64 parameter set to PAR_VALUE.
  * Compiled by tests/native/test_c_host.py with gcc and fmpy's FMI 3.0 headers. */
-#include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmi3Functions.h"
+#include "host_common.h"
 
 static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category,
                    fmi3String message) {
@@ -20,19 +20,9 @@ static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String ca
     fprintf(stderr, "[%d] %s: %s\n", (int)status, category ? category : "", message);
 }
 
-static void *load(void *lib, const char *name) {
-    void *f = dlsym(lib, name);
-    if (!f) { fprintf(stderr, "missing %s\n", name); exit(3); }
-    return f;
-}
-
-#define CHECK(call) do { if ((call) > fmi3Warning) { \
-    fprintf(stderr, "%s failed\n", #call); return 4; } } while (0)
-
 int main(int argc, char **argv) {
     if (argc != 13) { fprintf(stderr, "usage: see the source\n"); return 1; }
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "dlopen: %s\n", dlerror()); return 2; }
+    void *lib = open_library(argv[1]);
     fmi3InstantiateCoSimulationTYPE *instantiate = load(lib, "fmi3InstantiateCoSimulation");
     fmi3EnterInitializationModeTYPE *enter = load(lib, "fmi3EnterInitializationMode");
     fmi3ExitInitializationModeTYPE *exit_init = load(lib, "fmi3ExitInitializationMode");
@@ -67,9 +57,7 @@ int main(int argc, char **argv) {
         fmi3Boolean event, term, early;
         fmi3Float64 last;
         CHECK(get_f64(c, vrs, n_vr, y, n_values));
-        printf("%.17g", t);
-        for (size_t i = 0; i < n_values; i++) printf(",%.17g", y[i]);
-        putchar('\n');
+        print_row(t, y, n_values);
         if (k == n) break;
         CHECK(set_f64(c, &in_vr, 1, in_values, n_in));
         CHECK(do_step(c, t, h, fmi3True, &event, &term, &early, &last));

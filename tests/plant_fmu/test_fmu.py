@@ -153,9 +153,11 @@ def test_fmpy_and_libcosim_agree(plant_fmu_path):
     np.testing.assert_array_equal(got, ref)
 
 
-def test_get_set_state_is_bit_identical(plant_fmu_path):
-    """fmi2GetFMUstate → 100 steps → fmi2SetFMUstate → the same 100 steps: identical."""
-    with _plant(plant_fmu_path) as client:
+@pytest.mark.parametrize("fmu", ["plant_fmu_path", "plant3_fmu_path"])
+def test_get_set_state_is_bit_identical(request, fmu):
+    """GetFMUstate → 100 steps → SetFMUstate → the same 100 steps: identical (ExoPlant.fmu
+    through fmi2…FMUstate, ExoPlant3.fmu through fmi3…FMUState)."""
+    with _plant(request.getfixturevalue(fmu)) as client:
         _, t = _run_fmpy(client, 50)
         state = client.fmi.get_fmu_state()
         first, _ = _run_fmpy(client, 100, t0=t)
@@ -165,16 +167,18 @@ def test_get_set_state_is_bit_identical(plant_fmu_path):
     np.testing.assert_array_equal(first, second)
 
 
-def test_serialized_state_restores_in_a_fresh_instance(plant_fmu_path):
+@pytest.mark.parametrize("fmu", ["plant_fmu_path", "plant3_fmu_path"])
+def test_serialized_state_restores_in_a_fresh_instance(request, fmu):
     """State serialised from one instance and deserialised into a new one continues
-    bit-identically."""
-    with _plant(plant_fmu_path) as a:
+    bit-identically (both FMI versions)."""
+    path = request.getfixturevalue(fmu)
+    with _plant(path) as a:
         _, t = _run_fmpy(a, 50)
         state = a.fmi.get_fmu_state()
         data = a.fmi.serialize_fmu_state(state)
         a.fmi.free_fmu_state(state)
         first, _ = _run_fmpy(a, 100, t0=t)
-    with _plant(plant_fmu_path, name="other") as b:
+    with _plant(path, name="other") as b:
         state = b.fmi.deserialize_fmu_state(data)
         b.fmi.set_fmu_state(state)
         b.fmi.free_fmu_state(state)
@@ -220,11 +224,13 @@ def test_sliver_step(plant_fmu_path):
     ({"base": "hanging"}, "base"),
     ({"q0[3]": 3.0}, r"q0\[3\]"),
 ])
-def test_bad_parameter_fails_initialisation_naming_it(plant_fmu_path, params, name):
-    """A bad parameter makes initialisation fail; the categorised error log names it."""
-    with pytest.raises(FMIStatusError) as info, _plant(plant_fmu_path, params):
+@pytest.mark.parametrize("fmu, fmi", [("plant_fmu_path", "fmi2"), ("plant3_fmu_path", "fmi3")])
+def test_bad_parameter_fails_initialisation_naming_it(request, fmu, fmi, params, name):
+    """A bad parameter (for FMI 3 also an element of an array parameter) makes
+    initialisation fail; the categorised error log names it."""
+    with pytest.raises(FMIStatusError) as info, _plant(request.getfixturevalue(fmu), params):
         pass
-    assert info.value.function == "fmi2ExitInitializationMode"
+    assert info.value.function == f"{fmi}ExitInitializationMode"
     ours = [(s, c, m) for s, c, m in info.value.log if c == "logStatusError"]
     assert ours and ours[0][0] == 3
     assert re.search(name, ours[0][2])

@@ -1,9 +1,9 @@
 """The built FMI 3.0 FMUs (ExoPlant3.fmu, ExoController3.fmu): validation, the array view of
-the FMI 2 variables, our master against fmpy's ``simulate_fmu``, FMU state, errors."""
+the FMI 2 variables, our master against fmpy's ``simulate_fmu``, partial array binding (FMU
+state and parameter errors: the parametrised tests of test_fmu.py)."""
 
 from __future__ import annotations
 
-import re
 import zipfile
 
 import fmpy
@@ -13,7 +13,6 @@ from fmpy.validation import validate_fmu
 
 from controller_fmu.variables import TABLE as CONTROLLER_TABLE
 from fmukit.arrays import array_view
-from orchestrator.cosim.errors import FMIStatusError
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.single_fmu import simulate_single_fmu
 from plant_fmu.fmu_variables import TABLE as PLANT_TABLE
@@ -82,45 +81,6 @@ def test_fmi3_outputs_equal_fmi2_outputs(plant3_fmu_path, plant_fmu_path):
     with _plant(plant_fmu_path) as b:
         two, _ = _run_fmpy(b, 200)
     np.testing.assert_array_equal(three, two)
-
-
-def test_get_set_state_is_bit_identical(plant3_fmu_path):
-    """fmi3GetFMUState → 100 steps → fmi3SetFMUState → the same 100 steps: identical."""
-    with _plant(plant3_fmu_path) as client:
-        _, t = _run_fmpy(client, 50)
-        state = client.fmi.get_fmu_state()
-        first, _ = _run_fmpy(client, 100, t0=t)
-        client.fmi.set_fmu_state(state)
-        second, _ = _run_fmpy(client, 100, t0=t)
-        client.fmi.free_fmu_state(state)
-    np.testing.assert_array_equal(first, second)
-
-
-def test_serialized_state_restores_in_a_fresh_instance(plant3_fmu_path):
-    """fmi3SerializeFMUState bytes deserialised into a new instance continue
-    bit-identically, and the restored ``time`` variable is the saved time."""
-    with _plant(plant3_fmu_path) as a:
-        _, t = _run_fmpy(a, 50)
-        state = a.fmi.get_fmu_state()
-        data = a.fmi.serialize_fmu_state(state)
-        a.fmi.free_fmu_state(state)
-        first, _ = _run_fmpy(a, 100, t0=t)
-    with _plant(plant3_fmu_path, name="other") as b:
-        state = b.fmi.deserialize_fmu_state(data)
-        b.fmi.set_fmu_state(state)
-        b.fmi.free_fmu_state(state)
-        second, _ = _run_fmpy(b, 100, t0=t)
-    np.testing.assert_array_equal(first, second)
-
-
-def test_bad_parameter_fails_initialisation_naming_it(plant3_fmu_path):
-    """A bad element of an array parameter (q0[3]) fails fmi3ExitInitializationMode; the
-    categorised error log names it."""
-    with pytest.raises(FMIStatusError) as info, _plant(plant3_fmu_path, {"q0[3]": 3.0}):
-        pass
-    assert info.value.function == "fmi3ExitInitializationMode"
-    ours = [(s, c, m) for s, c, m in info.value.log if c == "logStatusError"]
-    assert ours and ours[0][0] == 3 and re.search(r"q0\[3\]", ours[0][2])
 
 
 def test_partial_array_binding_keeps_the_other_elements(plant3_fmu_path, plant_fmu_path):

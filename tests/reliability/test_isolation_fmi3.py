@@ -3,43 +3,22 @@ one-line error as an FMI 2.0 one, naming the FMI 3 call."""
 
 from __future__ import annotations
 
-import textwrap
 from pathlib import Path
 
 import pytest
-from pythonfmu3.builder import FmuBuilder
 
 from orchestrator.cosim.single_fmu import simulate_single_fmu
-
-SLAVE = textwrap.dedent('''
-    import os
-
-    from pythonfmu3 import Float64, Fmi3Causality, Fmi3Slave, Fmi3Variability
-
-    class Exit3(Fmi3Slave):
-        def __init__(self, **kwargs):
-            super().__init__(**kwargs)
-            self.time = 0.0
-            self.y = 0.0
-            self.register_variable(Float64("time", causality=Fmi3Causality.independent,
-                                           variability=Fmi3Variability.continuous))
-            self.register_variable(Float64("y", causality=Fmi3Causality.output))
-
-        def do_step(self, current_time, step_size):
-            if current_time >= 0.1 - 1e-9:
-                os._exit(3)
-            self.y = current_time
-            return True
-''')
+from tests.fmi3_slaves import build_fmi3_slave
 
 
 @pytest.fixture(scope="module")
 def exit3_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A pythonfmu3 FMU whose fmi3DoStep at t = 0.1 s calls ``_exit(3)``."""
-    folder = tmp_path_factory.mktemp("exit3")
-    script = folder / "Exit3.py"
-    script.write_text(SLAVE)
-    return Path(FmuBuilder.build_FMU(script, dest=folder))
+    return build_fmi3_slave(tmp_path_factory.mktemp("exit3"), "Exit3", """
+        if current_time >= 0.1 - 1e-9:
+            os._exit(3)
+        self.y = current_time
+    """)
 
 
 def test_isolated_fmi3_exit_is_one_line_naming_fmi3_do_step(exit3_fmu):

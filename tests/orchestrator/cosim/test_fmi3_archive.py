@@ -3,37 +3,18 @@
 
 from __future__ import annotations
 
-import textwrap
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from pythonfmu3.builder import FmuBuilder
 
 from orchestrator.cosim.fmu_archive import binary_entry_name, extract_fmu
 from orchestrator.cosim.fmu_component import FMUComponent
+from tests.fmi3_slaves import build_fmi3_slave
 
 from .test_fmu_archive import box, rejected, variant  # noqa: F401 (box: a fixture)
 
-SLAVE = textwrap.dedent('''
-    from pythonfmu3 import Float64, Fmi3Causality, Fmi3Slave, Fmi3Variability
-
-    class Doubler3(Fmi3Slave):
-        def __init__(self, **kwargs):
-            super().__init__(**kwargs)
-            self.time = 0.0
-            self.u = 0.0
-            self.y = 0.0
-            self.register_variable(Float64("time", causality=Fmi3Causality.independent,
-                                           variability=Fmi3Variability.continuous))
-            self.register_variable(Float64("u", causality=Fmi3Causality.input, start=0.0))
-            self.register_variable(Float64("y", causality=Fmi3Causality.output))
-
-        def do_step(self, current_time, step_size):
-            self.y = 2.0 * self.u
-            return True
-''')
 BINARY = binary_entry_name("Doubler3", "3.0")
 XML = "modelDescription.xml"
 
@@ -41,10 +22,8 @@ XML = "modelDescription.xml"
 @pytest.fixture(scope="module")
 def real_fmu3(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A real pythonfmu3-built FMI 3.0 FMU (``Doubler3``: y = 2 u)."""
-    folder = tmp_path_factory.mktemp("fmu3")
-    script = folder / "Doubler3.py"
-    script.write_text(SLAVE)
-    return Path(FmuBuilder.build_FMU(script, dest=folder))
+    return build_fmi3_slave(tmp_path_factory.mktemp("fmu3"), "Doubler3",
+                            "self.y = 2.0 * self.u")
 
 
 def md_text(fmu: Path) -> str:

@@ -1,0 +1,43 @@
+"""Tiny pythonfmu3 FMUs for tests: ``time``, a Float64 input ``u`` and output ``y``, and a
+``do_step`` body given by the test."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+__all__ = ["build_fmi3_slave"]
+
+_TEMPLATE = '''
+import os
+
+from pythonfmu3 import Float64, Fmi3Causality, Fmi3Slave, Fmi3Variability
+
+
+class {name}(Fmi3Slave):
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self.time = 0.0
+        self.u = 0.0
+        self.y = 0.0
+        self.register_variable(Float64("time", causality=Fmi3Causality.independent,
+                                       variability=Fmi3Variability.continuous))
+        self.register_variable(Float64("u", causality=Fmi3Causality.input, start=0.0))
+        self.register_variable(Float64("y", causality=Fmi3Causality.output))
+
+    def do_step(self, current_time, step_size):
+{body}
+        return True
+'''
+
+
+def build_fmi3_slave(folder: Path, name: str, body: str) -> Path:
+    """Build ``<folder>/<name>.fmu`` (FMI 3.0, pythonfmu3) whose ``do_step`` runs ``body``
+    (Python statements over ``self.u``, ``self.y``, ``current_time``, ``step_size``; ``os``
+    is imported)."""
+    from pythonfmu3.builder import FmuBuilder
+
+    script = folder / f"{name}.py"
+    script.write_text(_TEMPLATE.format(name=name, body=textwrap.indent(
+        textwrap.dedent(body).strip(), " " * 8)))
+    return Path(FmuBuilder.build_FMU(script, dest=folder))
