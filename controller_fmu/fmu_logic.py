@@ -42,10 +42,7 @@ DESCRIPTION = ("Walking controller of the 10-DOF exoskeleton (paper sections 3-4
 
 class ExoControllerLogic(SlaveLogic):
     """Model hooks and the step of the controller FMU (see the module docstring).
-
-    The FMI binding (:mod:`fmukit.fmi2`, :mod:`fmukit.fmi3`) provides ``FMI``, the
-    prefix of FMI function names in messages.
-    """
+    (``FMI``, the prefix of FMI names in messages, is the binding's.)"""
 
     TABLE, MODEL_STATE_KEY = TABLE, "core"
     FMI: ClassVar[str]

@@ -91,7 +91,9 @@ class FmuSpec:
 
     def files(self) -> dict[str, bytes]:
         """Every packed file by its path under ``resources/`` (the stamp's input)."""
-        out = {f"{self.script}.py": slave_script(self.slave, self.fmi_version).encode("utf-8"),
+        names = tuple(p.name for p in self.package_dirs())
+        out = {f"{self.script}.py": slave_script(self.slave, self.fmi_version,
+                                                 names).encode("utf-8"),
                "requirements.txt": self.requirements.encode("utf-8")}
         for pkg in self.package_dirs():
             for path in sorted(pkg.rglob("*")):
@@ -102,23 +104,35 @@ class FmuSpec:
         return out
 
 
-def slave_script(slave: str, fmi_version: int = 2) -> str:
+def slave_script(slave: str, fmi_version: int = 2, packages: Sequence[str] = ()) -> str:
     """Source of the thin slave script that imports ``module:Class`` (module docstring).
 
     For FMI 3 the script defines the class it exports, ``class Class(_Class, Fmi3Slave)``:
     pythonfmu3's loader finds the slave class by reading the script for a ``class`` line
-    naming ``Fmi3Slave`` (it imports the module once, so the class is made once)."""
+    naming ``Fmi3Slave`` (it imports the module once, so the class is made once). When the
+    import fails because one of the packed ``packages`` was imported before from another
+    FMU's resources that are gone since (a process that freed ``ExoPlant.fmu`` and loads
+    ``ExoPlant3.fmu``: their packages have the same names), the stale modules are dropped
+    and the import retried from this FMU's resources."""
     module, cls = slave.split(":")
+    alias = f"_{cls}" if fmi_version == 3 else cls
+    fresh = (f"try:\n    from {module} import {cls} as {alias}\n"
+             "except ImportError:  # a packed package imported from since-deleted resources\n"
+             "    for _name in [_n for _n, _m in list(_sys.modules.items())\n"
+             f"                  if _n.split('.')[0] in {tuple(packages)!r}\n"
+             "                  and not _os.path.exists(getattr(_m, '__file__', None) or '')]:\n"
+             "        del _sys.modules[_name]\n"
+             f"    from {module} import {cls} as {alias}\n\n")
+    head = "import os as _os\nimport sys as _sys\n\n"
     if fmi_version == 3:
         return (f'"""Slave module of this FMU (written by fmukit.build): exports {cls}."""\n\n'
-                "from pythonfmu3 import Fmi3Slave\n\n"
-                f"from {module} import {cls} as _{cls}\n\n"
+                f"{head}from pythonfmu3 import Fmi3Slave\n\n{fresh}"
                 f'__all__ = ["{cls}"]\n\n\n'
                 f"class {cls}(_{cls}, Fmi3Slave):\n"
                 f'    """{cls} of :mod:`{module}` (named here for pythonfmu3\'s loader)."""\n')
     return (f'"""Slave module of this FMU (written by fmukit.build): imports {cls}."""\n\n'
-            f"from fmukit.pythonfmu_workarounds import balance_decref as _balance_decref\n"
-            f"from {module} import {cls}\n\n"
+            f"{head}{fresh}"
+            "from fmukit.pythonfmu_workarounds import balance_decref as _balance_decref\n\n"
             f'__all__ = ["{cls}"]\n\n'
             "_balance_decref(globals())  # findClass Py_DECREFs this module's borrowed dict\n")
 

@@ -64,6 +64,11 @@ class KitEntryPoints(SlaveLogic):
                                                            step_size=step)
             cls.log_categories = log_categories(cls.ERROR_CAUSES, cls.FMI)
 
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(**kwargs)  # the library's slave
+        self.modelName = self.MODEL_NAME
+        self._init_values()
+
     def _step(self, current_time: float, step_size: float) -> None:
         """Advance the model from ``current_time`` by ``step_size`` [s] (the FMU's work)."""
         raise NotImplementedError

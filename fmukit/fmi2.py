@@ -61,8 +61,6 @@ class Fmi2KitSlave(KitEntryPoints, Fmi2Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        self.modelName = self.MODEL_NAME
-        self._init_values()
         for v in self.TABLE:
             self.register_variable(self._make_variable(v))
 

@@ -97,10 +97,8 @@ class Fmi3KitSlave(KitEntryPoints, Fmi3Slave):
 
     def __init__(self, **kwargs: Any) -> None:
         super().__init__(**kwargs)
-        self.modelName = self.MODEL_NAME
         for attr in _DESCRIPTIVE:  # pythonfmu3's __init__ shadows them with None
             setattr(self, attr, getattr(type(self), attr, None))
-        self._init_values()
         self._time = 0.0
         self._arrays: list[ArrayVariable | None] = [None]  # by FMI 3 value reference
         self.register_variable(Float64("time", causality=Fmi3Causality.independent,

@@ -39,10 +39,7 @@ _F_EXT = TABLE.span("F_ext")
 
 class ExoPlantLogic(SlaveLogic):
     """Model hooks and the step of the plant FMU (see the module docstring).
-
-    The FMI binding (:mod:`fmukit.fmi2`, :mod:`fmukit.fmi3`) provides ``FMI``, the
-    prefix of FMI function names in messages.
-    """
+    (``FMI``, the prefix of FMI names in messages, is the binding's.)"""
 
     TABLE, MODEL_STATE_KEY = TABLE, "plant"
     FMI: ClassVar[str]

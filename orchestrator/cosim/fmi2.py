@@ -91,13 +91,8 @@ class FMI2Instance(FMIClient):
 
     def __init__(self, name: str, unzip_dir: str, *, guid: str, model_identifier: str) -> None:
         super().__init__(name, guid)
-        try:
-            self._library: FMU2Slave | None = FMU2Slave(
-                guid=guid, unzipDirectory=unzip_dir, modelIdentifier=model_identifier,
-                instanceName=name)
-        except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
-            raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
-        self._bind(self._library.dll, {**_PROTOTYPES, **state_prototypes(self.NAMES)},
+        dll = self._open(FMU2Slave, unzip_dir, model_identifier)
+        self._bind(dll, {**_PROTOTYPES, **state_prototypes(self.NAMES)},
                    lambda f: "FMUstate" in f)  # FMU states are optional
         self._do_step = self._fn["fmi2DoStep"]
         self._callbacks = self._make_callbacks()

@@ -108,14 +108,8 @@ class FMI3Instance(FMIClient):
         self.last_step: StepOutcome | None = None
         self.end_reason: str | None = None
         self._start: tuple[float, float | None] = (0.0, None)
-        try:
-            self._library: FMU3Slave | None = FMU3Slave(
-                guid=guid, unzipDirectory=unzip_dir, modelIdentifier=model_identifier,
-                instanceName=name)
-        except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
-            raise ComponentError(name, f"cannot load the FMU's library: {exc}") from None
-        # FMU states and the get/set of types an FMU does not use are optional
-        self._bind(self._library.dll, {**_PROTOTYPES, **state_prototypes(self.NAMES)},
+        dll = self._open(FMU3Slave, unzip_dir, model_identifier)
+        self._bind(dll, {**_PROTOTYPES, **state_prototypes(self.NAMES)},
                    lambda f: "FMUState" in f or "Get" in f or "Set" in f)
         self._do_step = self._fn["fmi3DoStep"]
         self._flags = (c_bool(), c_bool(), c_bool(), c_double())
@@ -127,6 +121,15 @@ class FMI3Instance(FMIClient):
 
         self._logger = fmi3LogMessageCallback(logger)
         self._intermediate = fmi3IntermediateUpdateCallback()  # NULL: none used
+
+    def unload(self) -> None:
+        """Unload the library, except after ``fmi3Fatal``: the instance may not be freed
+        then (FMI 3), and unloading pythonfmu3 0.3.4's library under a live instance was seen
+        to crash the process (every few fatal runs); the library then stays loaded."""
+        if self.leaked_instance or self.state == "fatal":
+            self._library = None
+            return
+        super().unload()
 
     # ------------------------------------------------------------------ lifecycle
     def instantiate(self, resource_dir: str, *, logging_on: bool = True) -> None:

@@ -66,6 +66,8 @@ class FMIClient:
     state : str
         ``loaded`` → ``instantiated`` → ``initialized`` → ``terminated``, or ``failed``
         (after an FMI error) / ``fatal`` (after a fatal status), then ``freed``.
+    leaked_instance : bool
+        The instance was not freed (it had returned a fatal status).
     """
 
     NAMES: ClassVar[dict[str, str]]
@@ -76,9 +78,26 @@ class FMIClient:
         self.time: float | None = None
         self.log: deque[LogRecord] = deque(maxlen=LOG_LENGTH)
         self.state = "loaded"
+        self.leaked_instance = False
         self._component: int | None = None
         self._library: Any = None
         self._fn: dict[str, Any] = {}
+
+    def _open(self, library: Any, unzip_dir: str, model_identifier: str) -> Any:
+        """fmpy's ``library`` class (``FMU2Slave``/``FMU3Slave``) loaded from ``unzip_dir``
+        into ``_library``; its ``dll``.
+
+        Raises
+        ------
+        ComponentError
+            The shared library cannot be loaded.
+        """
+        try:
+            self._library = library(guid=self.guid, unzipDirectory=unzip_dir,
+                                    modelIdentifier=model_identifier, instanceName=self.name)
+        except Exception as exc:  # noqa: BLE001 (fmpy raises bare Exception here)
+            raise ComponentError(self.name, f"cannot load the FMU's library: {exc}") from None
+        return self._library.dll
 
     def _bind(self, dll: Any, prototypes: Mapping[str, tuple[Any, list[Any]]],
               optional: Callable[[str], bool]) -> None:
@@ -133,6 +152,8 @@ class FMIClient:
         """Free the instance (skipped after a fatal status); idempotent."""
         if self._component and self.state != "fatal":
             self._fn[self.NAMES["free"]](self._component)
+        elif self._component:
+            self.leaked_instance = True  # FMI forbids freeing after a fatal status
         self._component = None
         self.state = "freed"
 

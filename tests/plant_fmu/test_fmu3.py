@@ -123,3 +123,47 @@ def test_archive_holds_the_fmi3_binary_and_sources_stamp(plant3_fmu_path):
     assert "binaries/x86_64-linux/ExoPlant3.so" in names
     assert "resources/fmukit_stamp.txt" in names
     assert "resources/exocosim_exoplant_slave3.py" in names
+
+
+_SEQUENCE = """
+import sys
+from orchestrator.cosim.fmu_component import FMUComponent
+for path in sys.argv[1:]:
+    with FMUComponent("plant", path) as c:
+        c.bind(["tau[1]"], ["q[2]"])
+        c.setup(0.0, None)
+        c.initialize()
+        c.write_inputs()
+        c.do_step(0.0, 1e-3)
+        c.read_outputs()
+        print(repr(float(c.y[0])))
+"""
+
+
+def test_one_process_loads_both_versions_one_after_the_other(plant_fmu_path, plant3_fmu_path,
+                                                             tmp_path):
+    """A process whose only copies of plant_fmu and fmukit are the FMUs' own (freed and
+    deleted after each run) loads ExoPlant.fmu then ExoPlant3.fmu and the reverse: the
+    slave script re-imports packages imported from deleted resources; outputs agree."""
+    import os
+    import site
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import orchestrator
+
+    root = Path(orchestrator.__file__).resolve().parents[1]
+    only = tmp_path / "path"
+    only.mkdir()
+    for pkg in ("orchestrator", "confcheck"):  # the engine, not the FMUs' packages
+        (only / pkg).symlink_to(root / pkg)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(only), *site.getsitepackages()])}
+    outs = []
+    for order in ((plant_fmu_path, plant3_fmu_path), (plant3_fmu_path, plant_fmu_path)):
+        r = subprocess.run([sys.executable, "-S", "-c", _SEQUENCE, *map(str, order)],
+                           env=env, cwd=tmp_path, capture_output=True, text=True, check=False,
+                           timeout=300)
+        assert r.returncode == 0, r.stderr[-2000:]
+        outs.append(r.stdout.split())
+    assert len(set(outs[0] + outs[1])) == 1 and len(outs[0]) == 2
