@@ -344,6 +344,14 @@ class IsolatedFMUComponent:
         return "fmi2DoStep" if flags & wire.STEP else (
             "fmi2Set* (inputs)" if flags & wire.SET else "fmi2Get* (outputs)")
 
+    @property
+    def end_reason(self) -> str | None:
+        """Why ``do_step`` returned ``False``, in FMI 3 words for an FMI 3 FMU (the child
+        does not send the flags); None for FMI 2 (always a discard)."""
+        if str(self.model_description.fmiVersion).startswith("3"):
+            return "fmi3DoStep returned fmi3Discard or asked to terminate the simulation"
+        return None
+
     # ------------------------------------------------------------------ protocol
     @property
     def variables(self) -> Mapping[str, Variable]:

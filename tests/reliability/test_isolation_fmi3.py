@@ -30,3 +30,18 @@ def test_isolated_fmi3_exit_is_one_line_naming_fmi3_do_step(exit3_fmu):
     assert str(r.error).splitlines() == [
         "fmu: fmi3DoStep at t = 0.100000 s: the FMU's process exited with status 3"]
     assert len(r.records) == 11 and r.records["fmu.y"][-1] == pytest.approx(0.09)
+
+
+@pytest.mark.parametrize("isolate", [False, True])
+def test_fmi3_discard_ends_the_run_in_fmi3_words(tmp_path, isolate):
+    """A pythonfmu3 step that returns False (fmi3Discard) at t = 0.05 s ends the run as
+    discarded, in process and isolated, with a reason naming fmi3DoStep; rows before kept."""
+    fmu = build_fmi3_slave(tmp_path, "Stop3", """
+        if current_time >= 0.05 - 1e-9:
+            return False
+        self.y = current_time
+    """)
+    r = simulate_single_fmu(fmu, stop_time=0.3, step=0.01, isolate=isolate)
+    assert r.status == "discarded"
+    assert r.reason.startswith("fmu: fmi3DoStep returned fmi3Discard") and "0.050000 s" in r.reason
+    assert len(r.records) == 6
