@@ -31,6 +31,9 @@ class MasterConfig:
         Coupling order (see :mod:`orchestrator.cosim.master`).
     record_every : int
         Record every n-th tick (1 = all) [-].
+    event_detection : bool
+        End an FMU's step where one of its bound Boolean outputs rises, located by FMU-state
+        rollback and bisection (:mod:`orchestrator.cosim.events`); off by default.
     keys : mapping of str to str, optional
         The caller's configuration key of a field, named by :class:`ConfigError`
         (``{"record_every": "output.record_every"}``); a field not in it is
@@ -42,6 +45,7 @@ class MasterConfig:
     start_time: float = 0.0
     algorithm: str = "gauss-seidel"
     record_every: int = 1
+    event_detection: bool = False
     keys: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -62,6 +66,9 @@ class MasterConfig:
                 or self.record_every < 1):
             raise ConfigError(self._key("record_every"),
                               f"must be an integer >= 1, got {self.record_every!r}")
+        if not isinstance(self.event_detection, bool):
+            raise ConfigError(self._key("event_detection"),
+                              f"must be true or false, got {self.event_detection!r}")
 
     def _key(self, name: str) -> str:
         return self.keys.get(name, f"master.{name}")

@@ -20,6 +20,7 @@ import numpy as np
 from orchestrator.cosim.component import Component
 from orchestrator.cosim.connections import split_name
 from orchestrator.cosim.errors import ComponentError
+from orchestrator.cosim.events import step_to_event
 from orchestrator.cosim.recording import Recorder
 
 __all__ = ["Coupling", "Ending"]
@@ -60,13 +61,22 @@ class Coupling:
         Communication step [s].
     value_names : sequence of str
         Qualified name of each position of ``V`` (for errors).
+    events : mapping of str to (b,) int array, optional
+        Per FMU stepped to its events (:mod:`orchestrator.cosim.events`), the positions in
+        its ``y`` of its bound Boolean outputs; empty: fixed steps only.
+
+    Attributes
+    ----------
+    located : list of (str, float)
+        ``(component, time [s])`` of every event located.
     """
 
     def __init__(self, components: Sequence[Component], *, gather: Mapping[str, np.ndarray],
                  slices: Mapping[str, slice], n_values: int,
                  stops: Sequence[tuple[int, str, str]], recorder: Recorder,
                  rec_idx: np.ndarray, record_every: int, n_steps: int, h: float,
-                 value_names: Sequence[str]) -> None:
+                 value_names: Sequence[str],
+                 events: Mapping[str, np.ndarray] | None = None) -> None:
         self.V = np.zeros(n_values)
         self.components = list(components)
         self.slices = slices
@@ -88,6 +98,8 @@ class Coupling:
         self.started: list[Component] = []
         self.ending: Ending | None = None
         self.last_k = -1
+        self.events = dict(events or {})
+        self.located: list[tuple[str, float]] = []
 
     def start(self, t0: float, t_stop: float,
               start_values: Mapping[str, Mapping[str, object]]) -> None:
@@ -125,7 +137,7 @@ class Coupling:
             self.current = c
             if g is not None:
                 c.write_inputs()
-            if not c.do_step(t, self.h):
+            if not self._step(c, t):
                 return self._discarded(c, t)
         for c, _, sl in self.fmus:
             self.current = c
@@ -143,12 +155,22 @@ class Coupling:
             if g is not None:
                 np.take(src, g, out=c.u)
                 c.write_inputs()
-            if not c.do_step(t, self.h):
+            if not self._step(c, t):
                 return self._discarded(c, t)
             if not c.in_process:
                 c.read_outputs()
             V[sl] = c.y
         return True
+
+    def _step(self, c: Component, t: float) -> bool:
+        """``c.do_step(t, h)``, or stepped to its events when it is one of :attr:`events`."""
+        flags = self.events.get(c.name)
+        if flags is None:
+            return c.do_step(t, self.h)
+        ok, event = step_to_event(c, t, self.h, flags)
+        if event is not None:
+            self.located.append((c.name, event))
+        return ok
 
     def _observe(self, k: int, t: float) -> bool:
         """Stop signals, recording and the finiteness check of tick ``k``; ``False`` when

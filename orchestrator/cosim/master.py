@@ -27,6 +27,7 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
+from confcheck import ConfigError
 from orchestrator.cosim.component import Component
 from orchestrator.cosim.config import ALGORITHMS, MasterConfig
 from orchestrator.cosim.connections import (
@@ -37,6 +38,7 @@ from orchestrator.cosim.connections import (
 )
 from orchestrator.cosim.coupling import Coupling
 from orchestrator.cosim.errors import ComponentError, ConnectionCheckError, FMIStatusError
+from orchestrator.cosim.events import can_roll_back
 from orchestrator.cosim.interrupt import StopRequest
 from orchestrator.cosim.recording import Recorder, select_names
 from orchestrator.cosim.result import RunResult, Status
@@ -178,6 +180,29 @@ class Master:
         self._value_names = [""] * pos
         for n, i in self._index.items():
             self._value_names[i] = n
+        self._events = self._event_flags() if self.config.event_detection else {}
+
+    def _event_flags(self) -> dict[str, np.ndarray]:
+        """Per FMU that can roll back, the positions in its ``y`` of its bound Boolean
+        outputs (the events of ``event_detection``).
+
+        Raises
+        ------
+        ConfigError
+            No FMU of the run can be stepped to its events.
+        """
+        out = {}
+        for c in self.components:
+            sl = self._slices[c.name]
+            names = [self._value_names[i].split(".", 1)[1] for i in range(sl.start, sl.stop)]
+            flags = [j for j, n in enumerate(names) if c.variables[n].type == "Boolean"]
+            if flags and can_roll_back(c):
+                out[c.name] = np.array(flags, dtype=np.intp)
+        if not out:
+            raise ConfigError(self.config._key("event_detection"),
+                              "no in-process FMU of the run can get and set its state and "
+                              "has a Boolean output bound")
+        return out
 
     def value_index(self, qualified: str) -> int:
         """Position of a bound output in the master's value vector (for tests and hooks)."""
@@ -212,7 +237,8 @@ class Master:
         run = Coupling(self.components, gather=self._gather, slices=self._slices,
                        n_values=self._n_values, stops=self._stop, recorder=rec,
                        rec_idx=self._rec_idx, record_every=cfg.record_every, n_steps=n, h=h,
-                       value_names=self._value_names)
+                       value_names=self._value_names,
+                       events=self._events)
         tick = run.jacobi_tick if cfg.algorithm == "jacobi" else run.gauss_seidel_tick
         request = stop_request if stop_request is not None else StopRequest()
         status, reason, signal, err = "completed", "", None, None
@@ -259,7 +285,7 @@ class Master:
         steps = max(run.last_k, 0)
         return RunResult(records=rec.to_array(), status=status, reason=reason,
                          stop_signal=signal, n_steps=steps, end_time=cfg.time(steps),
-                         wall_time=wall, comm_step=h, error=err)
+                         wall_time=wall, comm_step=h, error=err, events=tuple(run.located))
 
     def _shutdown(self, started: list[Component], status: str) -> None:
         """Terminate the started components (where FMI allows) and free all of them.

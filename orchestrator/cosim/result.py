@@ -38,6 +38,9 @@ class RunResult:
         Communication step h [s].
     error : BaseException or None
         The exception that ended the run.
+    events : tuple of (str, float)
+        ``(component, time [s])`` of each event located by ``event_detection`` (empty
+        without it).
     """
 
     records: np.ndarray
@@ -49,3 +52,4 @@ class RunResult:
     wall_time: float = 0.0
     comm_step: float = 0.0
     error: BaseException | None = field(default=None, repr=False)
+    events: tuple[tuple[str, float], ...] = ()

@@ -41,3 +41,14 @@ def test_isolated_fmi3_walk_equals_in_process_fmi2(plant_fmu_path, plant3_fmu_pa
     three = _walk(tmp_path, plant3_fmu_path, "fmi3_isolated", body)
     two = _walk(tmp_path, plant_fmu_path, "fmi2", "[master]\nstop_time = 1.5\n")
     assert_same_text(three, two, "results.csv of the isolated FMI 3 and the FMI 2 walks")
+
+
+@pytest.mark.slow
+def test_event_detection_walk_fmi3_equals_fmi2(plant_fmu_path, plant3_fmu_path, tmp_path):
+    """With [master] event_detection = true the default walk still completes, and the FMI 3
+    plant (rollback through fmi3GetFMUState) gives the FMI 2 plant's results.csv byte for
+    byte."""
+    body = "[master]\nevent_detection = true\n"
+    two = _walk(tmp_path, plant_fmu_path, "ev2", body)
+    three = _walk(tmp_path, plant3_fmu_path, "ev3", body)
+    assert_same_text(three, two, "results.csv of the FMI 3 and FMI 2 walks with events")

@@ -147,6 +147,7 @@ def build_system(scenario: Scenario) -> Built:
     config = MasterConfig(step=h, stop_time=stop, start_time=t0,
                           algorithm=scenario.master.algorithm,
                           record_every=scenario.output.record_every,
+                          event_detection=scenario.master.event_detection,
                           keys={"record_every": "output.record_every"})
     t_grid = grid(t0, h, config.n_steps)
     if scenario.reference is not None:

@@ -86,12 +86,14 @@ class ControllerSection:
 class MasterSection:
     """``[master]``: ``step`` h [s], ``stop_time`` [s] (``None`` = end of the reference),
     ``algorithm`` (``gauss-seidel`` | ``jacobi``), ``step_timeout`` [s] (longest FMI call
-    of an isolated FMU before its process is killed; 0 = none)."""
+    of an isolated FMU before its process is killed; 0 = none), ``event_detection``
+    (end the plant's step at a contact flag's rise: :mod:`orchestrator.cosim.events`)."""
 
     step: float = 1e-3
     stop_time: float | None = None
     algorithm: str = "gauss-seidel"
     step_timeout: float = 60.0
+    event_detection: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "step", checks.number("master.step", self.step, lower=0.0,
@@ -101,6 +103,8 @@ class MasterSection:
         checks.choice("master.algorithm", self.algorithm, ALGORITHMS)
         object.__setattr__(self, "step_timeout", checks.number(
             "master.step_timeout", self.step_timeout, lower=0.0))
+        object.__setattr__(self, "event_detection", checks.boolean(
+            "master.event_detection", self.event_detection))
 
     @classmethod
     def from_table(cls, value: Any) -> MasterSection:
