@@ -15,7 +15,9 @@ table per law with paper-named gains that replace the ones the procedure derives
     delta = [...]
 
 The table acts like ``[controller]`` overrides *beneath* the scenario's own: a scenario value
-of the same key wins. The packaged file has no such tables, so its procedure is unchanged.
+of the same key wins. A table may name the plant preset it was tuned on,
+``actuators = "harmonic-drive"`` (:data:`plant_fmu.actuators.PRESETS`); a table without it
+was tuned on the ``ideal`` plant (:func:`tuned_on`).
 """
 
 from __future__ import annotations
@@ -27,10 +29,21 @@ import numpy as np
 from confcheck import ConfigError
 from confcheck.checks import per_joint
 
-__all__ = ["LAW_KEYS", "law_overrides"]
+__all__ = ["LAW_KEYS", "law_overrides", "tuned_on"]
 
 LAW_KEYS: tuple[str, ...] = ("Kp", "Ki", "Kd", "c", "E", "eta", "delta")
 """Keys a per-law table may hold (scalars or one value per joint)."""
+PRESET_KEY = "actuators"
+"""Key of a per-law table naming the actuator preset it was tuned on."""
+
+
+def tuned_on(section: Mapping[str, object], kind: str) -> str | None:
+    """The actuator preset ``section[kind]``'s gains were tuned on (``"ideal"`` when the
+    table does not say), or ``None`` when the section has no table for ``kind``."""
+    table = section.get(kind)
+    if not isinstance(table, Mapping):
+        return None
+    return str(table.get(PRESET_KEY, "ideal"))
 
 
 def law_overrides(section: Mapping[str, object], kind: str, n_joints: int,
@@ -60,11 +73,15 @@ def law_overrides(section: Mapping[str, object], kind: str, n_joints: int,
     key0 = f"{where}.{kind}"
     if not isinstance(table, Mapping):
         raise ConfigError(key0, f"must be a table of gains, got {table!r}")
-    unknown = sorted(set(table) - set(LAW_KEYS))
+    unknown = sorted(set(table) - set(LAW_KEYS) - {PRESET_KEY})
     if unknown:
         raise ConfigError(f"{key0}.{unknown[0]}", f"unknown gain; known: {', '.join(LAW_KEYS)}")
     out: dict[str, list[float]] = {}
     for key, value in table.items():
+        if key == PRESET_KEY:
+            if not isinstance(value, str):
+                raise ConfigError(f"{key0}.{key}", f"must be a preset name, got {value!r}")
+            continue
         arr = per_joint(f"{key0}.{key}", value, n_joints)
         if not (np.isfinite(arr).all() and (arr >= 0.0).all()):
             raise ConfigError(f"{key0}.{key}", "must be finite numbers >= 0")

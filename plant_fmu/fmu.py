@@ -22,6 +22,7 @@ from pythonfmu.default_experiment import DefaultExperiment
 
 from fmukit.fmi2 import Fmi2KitSlave, log_categories
 from fmukit.pythonfmu_workarounds import guarded
+from plant_fmu.actuators import ActuatorParams
 from plant_fmu.fmu_variables import TABLE
 from plant_fmu.params import N_JOINTS, ExoParams
 from plant_fmu.plant import ExoPlant
@@ -62,7 +63,8 @@ class ExoPlantSlave(Fmi2KitSlave):
         plant = ExoPlant(params, base=r["base"], terrain=r["terrain"],
                          stair_count=r["stair_count"], stair_rise=r["stair_rise"],
                          stair_run=r["stair_run"], stair_start=r["stair_start"],
-                         dart_step=r["dart_step"])
+                         dart_step=r["dart_step"],
+                         actuators=ActuatorParams.from_parameters(r))
         plant.reset(position=(r["start_x"], r["start_y"]))
         self._f_ext_held = [0.0, 0.0, 0.0]  # a fresh plant holds no external force
         return plant

@@ -8,6 +8,7 @@ modelDescription post-processing. Value references (the table's numbering): all 
 from __future__ import annotations
 
 from fmukit.variables import Declaration, Variable, VariableTable
+from plant_fmu.actuators import ActuatorParams
 from plant_fmu.outputs import BOOL_OUTPUTS, REAL_OUTPUTS
 from plant_fmu.params import N_JOINTS, STAIR_START, ExoParams
 
@@ -15,7 +16,7 @@ __all__ = ["REAL_PARAMETERS", "TABLE", "VARIABLES", "by_name"]
 
 
 def _declarations() -> list[Declaration]:
-    p = ExoParams()
+    p, a = ExoParams(), ActuatorParams()
     out: list[Declaration] = []
     for name, n, unit, desc in REAL_OUTPUTS:
         out.append(Declaration(
@@ -54,11 +55,42 @@ def _declarations() -> list[Declaration]:
                     description=lambda j: f"actuator reflected inertia of joint {j} [kg.m2]"),
         Declaration("q0", "Real", "parameter", "rad", size=N_JOINTS, start=tuple(p.q0),
                     description=lambda j: f"initial angle of joint {j} [rad]"),
+        # actuators and sensors (plant_fmu.actuators; defaults: the ideal joint)
+        Declaration("joint_damping", "Real", "parameter", "N.m.s/rad", size=N_JOINTS,
+                    start=a.joint_damping,
+                    description=lambda j: f"viscous friction of joint {j} [N.m.s/rad]"),
+        Declaration("coulomb_friction", "Real", "parameter", "N.m", size=N_JOINTS,
+                    start=a.coulomb_friction,
+                    description=lambda j: f"Coulomb friction of joint {j} [N.m]"),
+        Declaration("torque_time_constant", "Real", "parameter", "s",
+                    "first-order lag from torque command to joint torque, 0 = none [s]",
+                    a.torque_time_constant),
+        Declaration("actuation_delay", "Real", "parameter", "s",
+                    "delay of the torque command, whole DART steps, 0 = none [s]",
+                    a.actuation_delay),
+        Declaration("no_load_speed", "Real", "parameter", "rad/s", size=N_JOINTS,
+                    start=a.no_load_speed,
+                    description=lambda j: f"speed of joint {j} where its available torque "
+                                          "falls to 0, 0 = no limit [rad/s]"),
+        # one FMI name per element, each with its unit (an attitude and a rate)
+        Declaration("imu_noise[1]", "Real", "parameter", "rad",
+                    "standard deviation of the pelvis attitude noise [rad]", a.imu_noise[0]),
+        Declaration("imu_noise[2]", "Real", "parameter", "rad/s",
+                    "standard deviation of the pelvis rate noise [rad/s]", a.imu_noise[1]),
+        Declaration("force_sensor_noise", "Real", "parameter", "N",
+                    "standard deviation of each foot's measured load [N]",
+                    a.force_sensor_noise),
     ]
     out += [Declaration(name, "Boolean", "output", None, desc) for name, desc in BOOL_OUTPUTS]
     out += [
         Declaration("stair_count", "Integer", "parameter", None,
                     "number of stair steps (terrain = stairs)", 4),
+        Declaration("encoder_bits", "Integer", "parameter", None, size=N_JOINTS,
+                    start=a.encoder_bits,
+                    description=lambda j: f"encoder resolution of joint {j} over 2 pi [bit], "
+                                          "0 = exact angle, velocity and acceleration"),
+        Declaration("noise_seed", "Integer", "parameter", None,
+                    "seed of the sensor noise generator", a.noise_seed),
         Declaration("base", "String", "parameter", None,
                     "floating (free pelvis) or fixed (pelvis welded to the world)", "floating"),
         Declaration("terrain", "String", "parameter", None, "flat or stairs", "flat"),

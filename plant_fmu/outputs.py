@@ -24,23 +24,43 @@ __all__ = [
 ]
 
 REAL_OUTPUTS: tuple[tuple[str, int, str, str], ...] = (
-    ("q", 10, "rad", "joint angle theta_i (Table 1 numbering, D-H sign convention)"),
-    ("dq", 10, "rad/s", "joint velocity"),
-    ("ddq", 10, "rad/s2", "joint acceleration over the last DART step, (v1 - v0)/dt"),
+    ("q", 10, "rad", "measured joint angle theta_i (Table 1 numbering, D-H sign "
+                     "convention; the encoder's reading, exact on the ideal plant)"),
+    ("dq", 10, "rad/s", "measured joint velocity"),
+    ("ddq", 10, "rad/s2", "measured joint acceleration (exact: over the last DART step, "
+                          "(v1 - v0)/dt)"),
     ("pelvis_pos", 3, "m", "pelvis origin (hip midpoint) in the world"),
-    ("pelvis_rpy", 3, "rad", "pelvis roll, pitch, yaw (R = Rz(yaw) Ry(pitch) Rx(roll))"),
+    ("pelvis_rpy", 3, "rad", "measured pelvis roll, pitch, yaw (R = Rz(yaw) Ry(pitch) "
+                             "Rx(roll))"),
     ("pelvis_vel", 3, "m/s", "linear velocity of the pelvis origin, world frame"),
     ("com", 3, "m", "whole-body centre of mass in the world"),
-    ("F_z_right", 1, "N", "vertical ground reaction force on the right foot"),
-    ("F_z_left", 1, "N", "vertical ground reaction force on the left foot"),
-    ("cop_right", 2, "m", "right foot centre of pressure x, y (ankle x, y when unloaded)"),
-    ("cop_left", 2, "m", "left foot centre of pressure x, y (ankle x, y when unloaded)"),
+    ("F_z_right", 1, "N", "measured vertical ground reaction force on the right foot"),
+    ("F_z_left", 1, "N", "measured vertical ground reaction force on the left foot"),
+    ("cop_right", 2, "m", "measured right foot centre of pressure x, y (ankle x, y when "
+                          "unloaded)"),
+    ("cop_left", 2, "m", "measured left foot centre of pressure x, y (ankle x, y when "
+                         "unloaded)"),
     ("zmp", 2, "m", "overall measured CoP/ZMP x, y of all ground contacts "
                     "(CoM projection when airborne)"),
     ("ankle_right", 3, "m", "right ankle joint centre in the world"),
     ("ankle_left", 3, "m", "left ankle joint centre in the world"),
     ("foot_rpy_right", 3, "rad", "right foot roll, pitch, yaw"),
     ("foot_rpy_left", 3, "rad", "left foot roll, pitch, yaw"),
+    # the exact values behind the measured ones above (equal on the ideal plant)
+    ("q_true", 10, "rad", "exact joint angle (q is the encoder's reading)"),
+    ("dq_true", 10, "rad/s", "exact joint velocity (dq is the encoder's difference)"),
+    ("ddq_true", 10, "rad/s2", "exact joint acceleration over the last DART step"),
+    ("pelvis_rpy_true", 3, "rad", "exact pelvis roll, pitch, yaw (pelvis_rpy is the IMU's)"),
+    ("pelvis_omega", 3, "rad/s", "pelvis angular velocity, world frame, as the IMU measures "
+                                 "it"),
+    ("pelvis_omega_true", 3, "rad/s", "exact pelvis angular velocity, world frame"),
+    ("F_z_right_true", 1, "N", "exact vertical ground reaction force on the right foot"),
+    ("F_z_left_true", 1, "N", "exact vertical ground reaction force on the left foot"),
+    ("cop_right_true", 2, "m", "exact right foot centre of pressure x, y"),
+    ("cop_left_true", 2, "m", "exact left foot centre of pressure x, y"),
+    ("zmp_true", 2, "m", "exact overall CoP/ZMP x, y of all ground contacts"),
+    ("tau_applied", 10, "N.m", "actuator torque on the joint after delay, lag, torque-speed "
+                               "line and saturation (before joint friction)"),
 )
 """Real outputs in vector order: (name, size, unit, description); units in FMI spelling."""
 
@@ -65,7 +85,7 @@ REAL_SLICES: dict[str, slice] = _slices()
 """Slice of each real output in the flat vector."""
 
 N_REAL_OUTPUTS: int = sum(n for _, n, _, _ in REAL_OUTPUTS)
-"""Length of the flat real output vector (62)."""
+"""Length of the flat real output vector (119)."""
 
 
 def real_output_names() -> list[str]:
@@ -87,6 +107,10 @@ class PlantOutputs:
     F_z_right, F_z_left : float [N]
     cop_right, cop_left, zmp : (2,) ndarray [m]
     ankle_right, ankle_left, foot_rpy_right, foot_rpy_left : (3,) ndarray [m], [rad]
+    q_true, dq_true, ddq_true, tau_applied : (10,) ndarray [rad], [rad/s], [rad/s²], [N·m]
+    pelvis_rpy_true, pelvis_omega, pelvis_omega_true : (3,) ndarray [rad], [rad/s]
+    F_z_right_true, F_z_left_true : float [N]
+    cop_right_true, cop_left_true, zmp_true : (2,) ndarray [m]
     contact_right, contact_left, fallen : bool
     """
 
@@ -106,6 +130,18 @@ class PlantOutputs:
     ankle_left: NDArray[np.float64]
     foot_rpy_right: NDArray[np.float64]
     foot_rpy_left: NDArray[np.float64]
+    q_true: NDArray[np.float64]
+    dq_true: NDArray[np.float64]
+    ddq_true: NDArray[np.float64]
+    pelvis_rpy_true: NDArray[np.float64]
+    pelvis_omega: NDArray[np.float64]
+    pelvis_omega_true: NDArray[np.float64]
+    F_z_right_true: float
+    F_z_left_true: float
+    cop_right_true: NDArray[np.float64]
+    cop_left_true: NDArray[np.float64]
+    zmp_true: NDArray[np.float64]
+    tau_applied: NDArray[np.float64]
     contact_right: bool
     contact_left: bool
     fallen: bool

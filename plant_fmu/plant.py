@@ -27,7 +27,9 @@ import dartpy as dart
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from plant_fmu.actuators import ActuatorParams
 from plant_fmu.contacts import foot_loads
+from plant_fmu.drive import Drive, Sensors
 from plant_fmu.errors import DivergenceError, ParameterError
 from plant_fmu.model import GRAVITY, ExoModel, TerrainSpec, build_model
 from plant_fmu.outputs import N_REAL_OUTPUTS, REAL_SLICES, PlantOutputs
@@ -59,6 +61,10 @@ VELOCITY_LIMIT = 200.0
 
 _S = REAL_SLICES
 _I_FZR, _I_FZL = _S["F_z_right"].start, _S["F_z_left"].start
+# the outputs a sensor measures (the rest are exact)
+_MEASURED = np.r_[tuple(np.arange(_S[n].start, _S[n].stop) for n in (
+    "q", "dq", "ddq", "pelvis_rpy", "F_z_right", "F_z_left", "cop_right", "cop_left", "zmp",
+    "pelvis_omega"))]
 
 
 class ExoPlant:
@@ -80,6 +86,9 @@ class ExoPlant:
         x of the first step's front edge [m] (stairs).
     dart_step : float
         DART time step [s].
+    actuators : ActuatorParams, optional
+        Actuator and sensor figures (:mod:`plant_fmu.actuators`); the ideal joint by
+        default (exact torque source, exact sensing: the plant as before, bit for bit).
 
     Raises
     ------
@@ -90,8 +99,9 @@ class ExoPlant:
     def __init__(self, params: ExoParams | None = None, *, base: str = "floating",
                  terrain: str = "flat", stair_count: int = 4, stair_rise: float = 0.10,
                  stair_run: float = 0.30, stair_start: float = STAIR_START,
-                 dart_step: float = 1e-3) -> None:
+                 dart_step: float = 1e-3, actuators: ActuatorParams | None = None) -> None:
         self.params = params if params is not None else ExoParams()
+        self.actuators = actuators if actuators is not None else ActuatorParams()
         spec = TerrainSpec(kind=terrain, stair_count=stair_count, stair_rise=stair_rise,
                            stair_run=stair_run, stair_start=stair_start)
         self.base = base
@@ -106,6 +116,19 @@ class ExoPlant:
         self._limbs = tuple(m.bodies[n] for n in ("pelvis", "right_thigh", "right_shank",
                                                   "left_thigh", "left_shank"))
         self._joint_of_dof = {int(d): j + 1 for j, d in enumerate(self._idx)}
+        act = self.actuators
+        for j, d in enumerate(self._idx.tolist()):  # joint friction: DART's own models
+            dof = self._skel.getDof(d)
+            if act.joint_damping[j]:
+                dof.setDampingCoefficient(act.joint_damping[j])
+            if act.coulomb_friction[j]:
+                dof.setCoulombFriction(act.coulomb_friction[j])
+        self._drive = (None if act.drive_ideal
+                       else Drive(act, self.params.tau_max, float(dart_step)))
+        self._sensors: Sensors | None = None
+        self._y_meas: NDArray[np.float64] | None = None  # last measured outputs
+        self._u = np.zeros(N_JOINTS)  # torque command held, joint order [N·m]
+        self._tau_max = np.array(self.params.tau_max)
         self._cmd = np.zeros(self._skel.getNumDofs())
         self._f_ext = np.zeros(3)
         self._has_f_ext = False
@@ -207,6 +230,13 @@ class ExoPlant:
         self._flags[:] = False
         self._limb_contact = False
         self._res = self._vl = None
+        self._y_meas = None
+        self._u[:] = 0.0
+        if self._drive is not None:
+            self._drive.reset()
+        act = self.actuators
+        if any(act.encoder_bits) or any(act.imu_noise) or act.force_sensor_noise:
+            self._sensors = Sensors(act, q)
         self._update_outputs(contacts="none")
 
     def _placement(self, x: float, y: float) -> NDArray[np.float64]:
@@ -235,6 +265,7 @@ class ExoPlant:
                 j = int(bad[0]) + 1
                 raise ValueError(f"tau[{j}] = {float(t[j - 1])!r} at t = {self._t:.6f} s "
                                  "is not finite")
+        self._u[:] = t
         if self._cmd_slices:
             nb = self._n_base
             self._cmd[nb:nb + 5] = t[4::-1]  # DART order: joints 5..1, then 6..10
@@ -276,11 +307,11 @@ class ExoPlant:
                 r = h - k * dt
         t_end = self._t + h
         for _ in range(k):
-            self._dart_step()
+            self._dart_step(dt)
         if r >= MIN_DART_STEP:
             self._world.setTimeStep(r)
             try:
-                self._dart_step()
+                self._dart_step(r)
             finally:
                 self._world.setTimeStep(dt)
         elif r > 0.0:
@@ -289,9 +320,17 @@ class ExoPlant:
         self._world.setTime(t_end)
         self._update_outputs(contacts="step" if k > 0 or r >= MIN_DART_STEP else "keep")
 
-    def _dart_step(self) -> None:
+    def _dart_step(self, dt: float) -> None:
         s = self._skel
-        s.setCommands(self._cmd)
+        drive = self._drive
+        if drive is None:
+            s.setCommands(self._cmd)
+        else:  # the joint torque the drive delivers from the held command
+            v = self._vl if self._vl is not None else s.getVelocities().tolist()
+            tau = drive.step(self._u, np.array(self._joint_order(v)), dt)
+            cmd = np.zeros_like(self._cmd)
+            cmd[self._idx] = tau
+            s.setCommands(cmd)
         if self._has_f_ext:
             self._pelvis.setExtForce(self._f_ext, self._zero3, False, True)
         self._world.step()
@@ -300,6 +339,12 @@ class ExoPlant:
                 and min(vl) > -VELOCITY_LIMIT):
             self._diverged(s.getVelocities())
         self._vl = vl
+        sensors = self._sensors
+        if sensors is not None and sensors.encoders:
+            order = self._joint_order
+            sensors.sample(np.array(order(s.getPositions().tolist())),
+                           np.array(order(vl)),
+                           np.array(order(s.getAccelerations().tolist())), dt)
         res = self._res = self._world.getLastCollisionResult()
         self._limb_contact = False
         for b in self._limbs:
@@ -347,17 +392,60 @@ class ExoPlant:
         order = self._joint_order
         # FreeJoint velocities 3:6 are the pelvis origin's world velocity (dartpy 6.20; a
         # test checks this against BodyNode.getLinearVelocity)
-        y[:] = [*order(s.getPositions().tolist()), *order(vel),
-                *order(s.getAccelerations().tolist()), *pp,
-                *(vel[3:6] if self._n_base else (0.0, 0.0, 0.0)), *com, fz_r, fz_l,
-                *(pr[:2] if cop_r is None else cop_r), *(pl[:2] if cop_l is None else cop_l),
-                *(com[:2] if zmp is None else zmp), *pr[:3], *pl[:3], *pr[3:], *pl[3:]]
+        q, dq, ddq = (order(s.getPositions().tolist()), order(vel),
+                      order(s.getAccelerations().tolist()))
+        cop_r = pr[:2] if cop_r is None else cop_r
+        cop_l = pl[:2] if cop_l is None else cop_l
+        zmp = com[:2] if zmp is None else zmp
+        omega = self._pelvis.getAngularVelocity().tolist() if self._n_base else [0.0] * 3
+        tau = (np.clip(self._u, -self._tau_max, self._tau_max) if self._drive is None
+               else self._drive.tau).tolist()
+        true = [*q, *dq, *ddq, *pp[3:], *omega, *omega, fz_r, fz_l, *cop_r, *cop_l, *zmp,
+                *tau]
+        y[:] = [*q, *dq, *ddq, *pp, *(vel[3:6] if self._n_base else (0.0, 0.0, 0.0)),
+                *com, fz_r, fz_l, *cop_r, *cop_l, *zmp, *pr[:3], *pl[:3], *pr[3:], *pl[3:],
+                *true]
+        if self._sensors is not None:
+            self._measure(self._sensors, contacts != "keep", Tr, Tl, pr, pl, com)
         f = self._flags
         f[0] = fz_r > CONTACT_FORCE_MIN
         f[1] = fz_l > CONTACT_FORCE_MIN
         if not f[2]:
             z_ground = 0.0 if self._flat else self.model.terrain.height_at(pp[0])
             f[2] = self._limb_contact or pp[2] - z_ground < FALL_HEIGHT
+
+    def _measure(self, sensors: Sensors, fresh: bool, Tr: list[list[float]],
+                 Tl: list[list[float]], pr: list[float], pl: list[float],
+                 com: list[float]) -> None:
+        """Overwrite the measured outputs with the sensors' readings (``fresh``: new
+        noise; after a step with no DART step the previous readings are kept)."""
+        y = self._y
+        if not fresh and self._y_meas is not None:
+            y[_MEASURED] = self._y_meas
+            return
+        if sensors.encoders:
+            y[_S["q"]], y[_S["dq"]], y[_S["ddq"]] = sensors.q, sensors.dq, sensors.ddq
+        if sensors.noisy:
+            att, rate, cells = sensors.noise()
+            y[_S["pelvis_rpy"]] += att
+            y[_S["pelvis_omega"]] += rate
+            loads = []
+            for k, (T, pose) in enumerate(((Tr, pr), (Tl, pl))):
+                sc = self._sole_c
+                c = [T[i][3] + T[i][0] * sc[0] + T[i][2] * sc[2] for i in (0, 1)]
+                side = ("right", "left")[k]
+                F, cop = sensors.foot(float(y[_S[f"F_z_{side}"]][0]),
+                                      y[_S[f"cop_{side}"]].tolist(), pose[:2], pose[5], c,
+                                      (self._sole_h[0], self._sole_h[1]),
+                                      cells[4 * k:4 * k + 4])
+                y[_S[f"F_z_{side}"]] = F
+                y[_S[f"cop_{side}"]] = cop
+                loads.append((F, cop))
+            on = [(F, cop) for F, cop in loads if F > CONTACT_FORCE_MIN]
+            total = sum(F for F, _ in on)
+            y[_S["zmp"]] = ([sum(F * cop[i] for F, cop in on) / total for i in (0, 1)]
+                            if on else com[:2])
+        self._y_meas = y[_MEASURED]
 
     def _sign(self, contact: dart.collision.Contact) -> float:
         """+1 if ``contact.force`` acts on the exoskeleton, -1 if on the terrain (cached)."""
@@ -394,7 +482,34 @@ class ExoPlant:
                           accelerations=s.getAccelerations().copy(),
                           commands=self._cmd.copy(), f_ext=self._f_ext.copy(),
                           outputs=self._y.copy(), flags=self._flags.copy(),
-                          contact_sign=self._contact_sign)
+                          contact_sign=self._contact_sign, actuators=self._actuator_state())
+
+    def _actuator_state(self) -> dict[str, object] | None:
+        """The drive's and the sensors' state (JSON-safe), or None for the ideal plant."""
+        if self._drive is None and self._sensors is None:
+            return None
+        d: dict[str, object] = {"u": self._u.tolist()}
+        if self._drive is not None:
+            d["drive"] = self._drive.state()
+        if self._sensors is not None:
+            d["sensors"] = self._sensors.state()
+            d["y_meas"] = None if self._y_meas is None else self._y_meas.tolist()
+        return d
+
+    def _restore_actuators(self, d: dict[str, object] | None) -> None:
+        if (d is None) != (self._drive is None and self._sensors is None):
+            raise ValueError("the state's actuator model does not fit this plant's "
+                             f"({'ideal' if d is None else 'with drive or sensors'})")
+        if d is None:
+            self._u[:] = self._cmd[self._idx]
+            return
+        self._u[:] = d["u"]  # type: ignore[index]
+        if self._drive is not None:
+            self._drive.restore(d["drive"])  # type: ignore[arg-type]
+        if self._sensors is not None:
+            self._sensors.restore(d["sensors"])  # type: ignore[arg-type]
+            y = d.get("y_meas")
+            self._y_meas = None if y is None else np.array(y, dtype=float)
 
     def restore_state(self, state: PlantState) -> None:
         """Continue from ``state`` (bit-identical to never having stopped).
@@ -415,6 +530,7 @@ class ExoPlant:
         self._y[:] = state.outputs
         self._flags[:] = state.flags
         self._contact_sign = state.contact_sign
+        self._restore_actuators(state.actuators)
         self._res = self._vl = None
         self._t = state.time
         self._world.setTime(state.time)

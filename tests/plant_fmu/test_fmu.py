@@ -17,6 +17,7 @@ import pytest
 from orchestrator.cosim.errors import FMIStatusError
 from orchestrator.cosim.fmu_component import FMUComponent
 from plant_fmu.fmu_variables import VARIABLES
+from plant_fmu.outputs import N_REAL_OUTPUTS
 from plant_fmu.params import ExoParams
 from plant_fmu.plant import ExoPlant
 from plant_fmu.state import PlantState
@@ -25,7 +26,7 @@ from .helpers import KD, KP
 
 Q0 = np.array(ExoParams().q0)
 INPUTS = [f"tau[{j}]" for j in range(1, 11)] + [f"F_ext[{i}]" for i in range(1, 4)]
-OUTPUTS = [v.name for v in VARIABLES[:62]] + ["contact_right", "contact_left", "fallen"]
+OUTPUTS = [v.name for v in VARIABLES[:N_REAL_OUTPUTS]] + ["contact_right", "contact_left", "fallen"]
 
 
 def _pd(y: np.ndarray) -> np.ndarray:
@@ -36,7 +37,7 @@ def _pd(y: np.ndarray) -> np.ndarray:
 def _plant(path, parameters: Mapping[str, object] | None = None,
            name: str = "plant") -> Iterator[FMUComponent]:
     """The plant FMU through the engine's FMI client: ``u`` = tau[1..10], F_ext[1..3];
-    ``y`` = the 62 real outputs, then the 3 flags; initialised with ``parameters``."""
+    ``y`` = the real outputs, then the 3 flags; initialised with ``parameters``."""
     with FMUComponent(name, path) as c:
         c.bind(INPUTS, OUTPUTS)
         c.setup(0.0, None)
@@ -48,7 +49,7 @@ def _plant(path, parameters: Mapping[str, object] | None = None,
 
 def _run_fmpy(c: FMUComponent, n: int, t0: float = 0.0) -> tuple[np.ndarray, float]:
     """``n`` closed-loop PD steps of 1 ms from ``t0`` [s]: the outputs, the time reached."""
-    out = np.empty((n, 62))
+    out = np.empty((n, N_REAL_OUTPUTS))
     c.read_outputs()
     t = t0
     for k in range(n):
@@ -57,7 +58,7 @@ def _run_fmpy(c: FMUComponent, n: int, t0: float = 0.0) -> tuple[np.ndarray, flo
         c.do_step(t0 + k * 1e-3, 1e-3)
         t = t0 + k * 1e-3 + 1e-3
         c.read_outputs()
-        out[k] = c.y[:62]
+        out[k] = c.y[:N_REAL_OUTPUTS]
     return out, t
 
 
@@ -95,21 +96,24 @@ def test_model_description_contract(plant_fmu_path):
         if real is not None:
             assert real.get("unit") in units, s.get("name")
     outputs = root.find("ModelStructure/Outputs").findall("Unknown")
-    assert len(outputs) == 65
+    assert len(outputs) == 122  # 119 reals (62 measured or exact, 57 exact twins) + 3 flags
     assert all(u.get("dependencies") == "" for u in outputs)
-    assert len(root.find("ModelStructure/InitialUnknowns")) == 65
+    assert len(root.find("ModelStructure/InitialUnknowns")) == 122
     assert root.find("DefaultExperiment").get("stepSize") == "0.001"
     assert root.find("LogCategories") is not None
     for name in ("tau[10]", "F_ext[3]", "q[10]", "ddq[1]", "zmp[2]", "foot_rpy_left[3]",
                  "fallen", "body_mass", "base", "terrain", "stair_count", "dart_step",
-                 "armature[10]", "q0[10]"):
+                 "armature[10]", "q0[10]", "q_true[10]", "tau_applied[10]",
+                 "joint_damping[10]", "coulomb_friction[1]", "torque_time_constant",
+                 "actuation_delay", "no_load_speed[10]", "encoder_bits[10]", "imu_noise[1]",
+                 "imu_noise[2]", "force_sensor_noise", "noise_seed"):
         assert any(s.get("name") == name for s in svs), name
 
 
 def test_fmu_matches_the_plain_class(plant_fmu_path):
     """200 closed-loop PD steps through fmpy give bit-identical outputs to ExoPlant."""
     plant = ExoPlant()
-    ref = np.empty((200, 62))
+    ref = np.empty((200, N_REAL_OUTPUTS))
     for k in range(200):
         plant.set_torques(_pd(plant.output_vector()))
         plant.advance(1e-3)
@@ -129,19 +133,19 @@ def test_fmpy_and_libcosim_agree(plant_fmu_path):
 
     n = 150
     with _plant(plant_fmu_path) as client:
-        y0 = client.y[:62].copy()
+        y0 = client.y[:N_REAL_OUTPUTS].copy()
         ref, _ = _run_fmpy(client, n)
     execution = CosimExecution.from_step_size(step_size=1_000_000)  # [ns]
     slave = execution.add_local_slave(CosimLocalSlave(fmu_path=str(plant_fmu_path),
                                                       instance_name="plant"))
     vr = {v.name: i for i, v in enumerate(VARIABLES)}
-    vr_out = list(range(62))
+    vr_out = list(range(N_REAL_OUTPUTS))
     vr_in = [vr[f"tau[{j}]"] for j in range(1, 11)]
     manipulator = CosimManipulator.create_override()
     observer = CosimObserver.create_last_value()
     execution.add_manipulator(manipulator=manipulator)
     execution.add_observer(observer=observer)
-    got = np.empty((n, 62))
+    got = np.empty((n, N_REAL_OUTPUTS))
     y = y0
     for k in range(n):
         manipulator.slave_real_values(slave, vr_in, _pd(y).tolist())
@@ -209,7 +213,7 @@ def test_sliver_step(plant_fmu_path):
         c.do_step(1e-3, 1e-14)
         c.do_step(1e-3 + 1e-14, 1e-3)
         c.read_outputs()
-        flags = c.y[62:]
+        flags = c.y[N_REAL_OUTPUTS:]
         assert not flags[2]
 
 
@@ -313,7 +317,7 @@ def test_outputs_in_initialization_mode_and_stairs_parameters(plant_fmu_path):
         fmu.setReal([vr["stair_rise"], vr["stair_run"], vr["stair_start"], vr["start_x"]],
                     [0.12, 0.35, 0.5, 0.975])
         fmu.enterInitializationMode()
-        y = np.array(fmu.getReal([vr[v.name] for v in VARIABLES[:62]]))
+        y = np.array(fmu.getReal([vr[v.name] for v in VARIABLES[:N_REAL_OUTPUTS]]))
         fmu.exitInitializationMode()
         fmu.terminate()
     finally:

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from plant_fmu.errors import DivergenceError, ParameterError
+from plant_fmu.outputs import N_REAL_OUTPUTS
 from plant_fmu.params import ExoParams
 from plant_fmu.plant import ExoPlant
 from plant_fmu.state import PlantState
@@ -22,9 +23,9 @@ def _settled(**kw) -> ExoPlant:
 
 
 def _run(plant: ExoPlant, n: int, h: float = 1e-3) -> np.ndarray:
-    """n steps of PD + a sinusoidal knee torque; the stacked outputs (n, 62)."""
+    """n steps of PD + a sinusoidal knee torque; the stacked outputs (n, N_REAL_OUTPUTS)."""
     q0 = np.array(plant.params.q0)
-    out = np.empty((n, 62))
+    out = np.empty((n, N_REAL_OUTPUTS))
     for k in range(n):
         y = plant.output_vector()
         tau = KP * (q0 - y[0:10]) - KD * y[10:20]

@@ -12,6 +12,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from controller.factory import make_controller
+from plant_fmu.outputs import N_REAL_OUTPUTS
 from plant_fmu.params import ExoParams
 
 H = 1e-3  # [s]
@@ -106,4 +107,4 @@ def test_rollback_through_fmpy_is_bit_identical(plant_fmu_path, tmp_path):
     # the window really is dynamic: the push moves the pelvis and a foot loses contact
     assert np.ptp(first[:, :-3], axis=0).max() > 1e-3
     assert np.ptp(first[:, -3:-1], axis=0).max() == 1.0  # contact_right / contact_left
-    assert first.shape == (K2 - K1, 62 + 3)
+    assert first.shape == (K2 - K1, N_REAL_OUTPUTS + 3)

@@ -27,6 +27,10 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
                    help="floating (walks) or fixed pelvis (overrides [plant] base)")
     p.add_argument("--steps", type=int, default=None, metavar="N",
                    help="number of walking steps (overrides [gait] steps)")
+    p.add_argument("--actuators", choices=("ideal", "harmonic-drive"), default=None,
+                   help="actuator and sensor preset of the exoskeleton's joints (overrides "
+                        "[plant] actuators; default ideal: exact torque sources and "
+                        "sensing; docs/plant.md)")
     p.add_argument("--step", type=float, default=None, metavar="H",
                    help="communication step [s] (overrides [master] step)")
     p.add_argument("--stop", type=float, default=None, metavar="T",
@@ -88,6 +92,7 @@ def scenario_overrides(args: argparse.Namespace) -> dict[str, dict[str, Any]]:
         ("controller", "tuning", tuning),
         ("plant", "terrain", args.terrain),
         ("plant", "base", args.base),
+        ("plant", "actuators", getattr(args, "actuators", None)),
         ("gait", "steps", args.steps),
         ("master", "step", args.step),
         ("master", "stop_time", args.stop),

@@ -51,6 +51,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="continue the studies stored in DIR (no trial is walked again)")
     _common.add_retry_failed_option(p)
     p.add_argument("--seed", type=int, default=0, help="sampler seed (default 0)")
+    p.add_argument("--actuators", choices=("ideal", "harmonic-drive"), default=None,
+                   help="actuator preset of the plant tuned on (overrides the base "
+                        "scenario's [plant] actuators; written into tuned.toml)")
     p.add_argument("--no-plots", action="store_true", help="write no convergence plots")
     p.set_defaults(func=tune_command)
 
@@ -71,6 +74,9 @@ def tune_command(args: argparse.Namespace) -> int:
     _common.check_counts(args, "workers")
     _common.check_retries(args)
     base, base_dir = base_of(args.config)
+    if args.actuators is not None:
+        base.setdefault("plant", {})["actuators"] = args.actuators
+    actuators = str(base.get("plant", {}).get("actuators", "ideal"))
     tuning = center_tuning(args.tuning, base)
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
     setups = law_setups(laws, base=base, base_dir=base_dir, cases=cases, tuning=tuning,
@@ -99,7 +105,7 @@ def tune_command(args: argparse.Namespace) -> int:
         everything = stored_studies()
         write_trials_csv(everything, out / "tune.csv")
         write_tuned_toml(everything, center, out / "tuned.toml", budget=args.budget,
-                         cases=list(setups[0].cases))
+                         cases=list(setups[0].cases), actuators=actuators)
         if not args.no_plots:
             for kind, s in everything.items():
                 write_convergence_plot(s, kind, out / f"convergence_{kind}.png")

@@ -42,6 +42,7 @@ from orchestrator.exo.scenario.extensions import BuildContext, extensions
 from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder
+from plant_fmu.actuators import preset_parameters
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["EXO_MODEL_IDENTIFIER", "EXO_PARAM_KEYS", "ISOLATION_KEYS", "Built", "build_system",
@@ -160,6 +161,8 @@ def build_system(scenario: Scenario) -> Built:
         law = make_controller(scenario.controller.type, dt=h, n_joints=n,
                               model=pl.model, overrides=scenario.controller.overrides,
                               params=params, tuning=scenario.controller.tuning)
+        if exo:
+            _warn_preset_mismatch(scenario)
         system.add(ReferenceSource("reference", t0=t0, h=h, q=ref_grid[1], dq=ref_grid[2],
                                    ddq=ref_grid[3]))
         _wire_measurements(system, scenario, n)
@@ -192,6 +195,25 @@ def build_system(scenario: Scenario) -> Built:
         raise
     return Built(system=system, config=config, params=params, plan=plan,
                  reference=ref_grid, plant_path=Path(path))
+
+
+def _warn_preset_mismatch(scenario: Scenario) -> None:
+    """One line on stderr when the law's tuned gains were tuned on another actuator preset
+    than this run's plant (:func:`controller.law_tables.tuned_on`)."""
+    from controller.law_tables import LAW_KEYS, tuned_on
+    from controller.tuning import load_tuning
+
+    kind, tuning = scenario.controller.type, scenario.controller.tuning
+    section = load_tuning(tuning)[scenario.plant.model]
+    on = tuned_on(section, kind)
+    table = section.get(kind)
+    used = isinstance(table, dict) and any(  # a gain the scenario does not override
+        k in LAW_KEYS and k not in scenario.controller.overrides for k in table)
+    if used and on != scenario.plant.actuators:
+        sys.stderr.write(f"exocosim: warning: the {kind} gains of "
+                         f"{tuning or 'the packaged tuning'} were tuned on the {on!r} plant; "
+                         f"this run's plant is {scenario.plant.actuators!r} "
+                         "([plant] actuators)\n")
 
 
 def open_plant(scenario: Scenario, path: str | Path) -> Any:
@@ -243,7 +265,8 @@ def _wire_measurements(system: SystemBuilder, scenario: Scenario, n: int) -> Non
 
 def _plant_start(scenario: Scenario, plant: FMUComponent, ref: Reference,
                  exo: bool) -> dict[str, object]:
-    """Plant parameters: the file's, then (exoskeleton) base, terrain, stairs, q0 = q_ref(t0)."""
+    """Plant parameters: (exoskeleton) base, terrain, stairs, q0 = q_ref(t0) and the actuator
+    preset's values, then the file's."""
     given = dict(scenario.plant.parameters)
     values: dict[str, object] = {}
     has = plant.variables
@@ -258,6 +281,7 @@ def _plant_start(scenario: Scenario, plant: FMUComponent, ref: Reference,
         for i, v in enumerate(q_start, start=1):
             if f"q0[{i}]" in has:
                 values[f"q0[{i}]"] = float(v)
+        values.update(preset_parameters(scenario.plant.actuators))
         values = {k: v for k, v in values.items() if k in has}
     values.update(given)
     return values

@@ -18,6 +18,7 @@ from orchestrator.exo.scenario.walk_metrics import walk_metrics
 __all__ = [
     "STATUS_OF",
     "cop_metrics",
+    "exact_view",
     "stairs_climbed",
     "summarize",
     "tracking_metrics",
@@ -37,6 +38,48 @@ def _cols(rec: np.ndarray, names: list[str]) -> NDArray[np.float64] | None:
 
 def _list(x: NDArray[np.float64] | None) -> list[float] | None:
     return None if x is None else [float(v) for v in x]
+
+
+def exact_view(rec: np.ndarray) -> np.ndarray:
+    """``rec`` with every ``plant.<name>`` column replaced by its exact twin
+    ``plant.<name>_true`` where one was recorded (``q[3]`` by ``q_true[3]``, ``F_z_left`` by
+    ``F_z_left_true``): metrics and figures judge what the body did, not what the sensors
+    reported. A copy when anything is replaced, else ``rec`` itself."""
+    names = rec.dtype.names or ()
+    have = set(names)
+    pairs = []
+    for n in names:
+        if not n.startswith("plant.") or "_true" in n:
+            continue
+        base, bracket, index = n.partition("[")
+        twin = f"{base}_true{bracket}{index}"
+        if twin in have:
+            pairs.append((n, twin))
+    if not pairs:
+        return rec
+    out = rec.copy()
+    for n, twin in pairs:
+        out[n] = rec[twin]
+    return out
+
+
+def energy_metrics(rec: np.ndarray, n: int) -> dict[str, Any]:
+    """Actuator work ``∫|τ·q̇| dt`` per joint and in all [J] (trapezoidal rule), with the
+    torque the actuator delivered (``plant.tau_applied``, else the command ``controller.u``)
+    and the joint velocity (``plant.dq``; exact where :func:`exact_view` applied)."""
+    out: dict[str, Any] = {"energy_J": None, "energy_total_J": None}
+    tau = _cols(rec, [f"plant.tau_applied[{i}]" for i in range(1, n + 1)])
+    if tau is None:
+        tau = _cols(rec, [f"controller.u[{i}]" for i in range(1, n + 1)])
+    dq = _cols(rec, [f"plant.dq[{i}]" for i in range(1, n + 1)])
+    if tau is None or dq is None or len(rec) < 2:
+        return out
+    p = np.abs(tau * dq)
+    dt = np.diff(np.asarray(rec["time"], dtype=float))[:, None]
+    e = np.sum(0.5 * (p[1:] + p[:-1]) * dt, axis=0)
+    out["energy_J"] = _list(e)
+    out["energy_total_J"] = float(e.sum())
+    return out
 
 
 def tracking_metrics(rec: np.ndarray, n: int, position: str) -> dict[str, Any]:
@@ -118,7 +161,7 @@ def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
 def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
               wall_time: float) -> dict[str, Any]:
     """All ``summary.json`` keys of a run (see the table in docs/cosim.md)."""
-    rec = result.records
+    rec = exact_view(result.records)
     status = STATUS_OF.get(result.status, "error")
     fallen = status == "fallen"
     exo = scenario.is_exoskeleton
@@ -145,6 +188,8 @@ def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
     }
     out.update({k: v for k, v in walk.items() if k != "steps_completed"})
     out.update(tracking_metrics(rec, scenario.plant.n_joints, scenario.plant.position))
+    out.update(energy_metrics(rec, scenario.plant.n_joints))
+    out["actuators"] = scenario.plant.actuators if exo else None
     floating = exo and scenario.plant.base == "floating"
     out.update(cop_metrics(rec, params) if floating else
                {"cop_in_support_fraction": None, "min_cop_margin_m": None})

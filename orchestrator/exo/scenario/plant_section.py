@@ -22,6 +22,7 @@ from fmpy import read_model_description
 from confcheck import ConfigError, checks
 from controller.gait.config import TERRAINS
 from controller.tuning import MODELS
+from plant_fmu.actuators import ACTUATOR_PRESETS
 from plant_fmu.params import N_JOINTS
 
 __all__ = ["BASES", "EXO_MODEL_IDENTIFIER", "MAX_JOINTS", "PlantSection", "model_of_fmu"]
@@ -90,6 +91,10 @@ class PlantSection:
         Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
     terrain : {"flat", "stairs", "stairs_down"}
         Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
+    actuators : {"ideal", "harmonic-drive"}
+        Actuator and sensor preset of the exoskeleton's joints
+        (:data:`plant_fmu.actuators.PRESETS`: FMU parameter values beneath ``parameters``,
+        which override single values). ``ideal``: exact torque sources and sensing.
     isolate : bool or None
         Run the FMU in a child process (:mod:`orchestrator.cosim.isolated`); ``None`` =
         isolated unless its modelIdentifier is this project's ``ExoPlant``.
@@ -111,6 +116,7 @@ class PlantSection:
     torque: str = "tau[{i}]"
     base: str = "floating"
     terrain: str = "flat"
+    actuators: str = "ideal"
     isolate: bool | None = None
     memory_limit_mb: float = 4096.0
     cpu_limit_s: float = 0.0
@@ -144,6 +150,10 @@ class PlantSection:
                                                   "appear in braces") from None
         checks.choice("plant.base", self.base, BASES)
         checks.choice("plant.terrain", self.terrain, TERRAINS)
+        checks.choice("plant.actuators", self.actuators, ACTUATOR_PRESETS)
+        if self.actuators != "ideal" and self.model != "exoskeleton":
+            raise ConfigError("plant.actuators", f"{self.actuators!r}: actuator presets are "
+                                                 "the exoskeleton's (this plant is generic)")
         params = checks.table("plant.parameters", self.parameters)
         for k, v in params.items():
             if isinstance(v, (Mapping, list)) or v is None:
@@ -156,7 +166,7 @@ class PlantSection:
         """Build from the ``[plant]`` table; a relative ``fmu`` is relative to ``base_dir``."""
         table = dict(checks.table("plant", value))
         checks.reject_unknown("plant", table, ("fmu", "model", "parameters", "n_joints",
-                                               *_PATTERNS, "base", "terrain", "isolate",
+                                               *_PATTERNS, "base", "terrain", "actuators", "isolate",
                                                "memory_limit_mb", "cpu_limit_s",
                                                "q0_perturbation"))
         if "fmu" in table:

@@ -15,7 +15,7 @@ from orchestrator.cosim.recording import write_results
 from orchestrator.exo.scenario.build import build_system
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import PostContext, extensions
-from orchestrator.exo.scenario.metrics import summarize
+from orchestrator.exo.scenario.metrics import exact_view, summarize
 
 __all__ = ["ScenarioResult", "run_scenario", "write_outputs"]
 
@@ -72,8 +72,8 @@ def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | N
     wall = time.perf_counter() - wall0
     summary = summarize(scenario=scenario, result=result, plan=built.plan,
                         params=built.params, wall_time=wall)
-    ctx = PostContext(scenario=scenario, records=result.records, summary=summary,
-                      out_dir=None, plan=built.plan, params=built.params)
+    ctx = PostContext(scenario=scenario, records=exact_view(result.records),
+                      summary=summary, out_dir=None, plan=built.plan, params=built.params)
     for ext in extensions().values():
         if ext.summarize is not None:
             summary.update(ext.summarize(ctx))
@@ -97,7 +97,7 @@ def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
     write_results(out, sr.result.records, sr.scenario.output.format)
     _write_summary(out, sr.summary)
     if sr.scenario.output.figures and len(sr.result.records) > 1:
-        ctx = PostContext(scenario=sr.scenario, records=sr.result.records,
+        ctx = PostContext(scenario=sr.scenario, records=exact_view(sr.result.records),
                           summary=sr.summary, out_dir=out, plan=sr.plan, params=sr.params)
         for ext in extensions().values():
             if ext.postprocess is None:

@@ -79,9 +79,11 @@ def write_trials_csv(studies: Mapping[str, Any], path: Path) -> None:
 
 
 def write_tuned_toml(studies: Mapping[str, Any], center: Mapping[str, Mapping[str, Any]],
-                     path: Path, *, budget: int, cases: Sequence[str]) -> None:
+                     path: Path, *, budget: int, cases: Sequence[str],
+                     actuators: str = "ideal") -> None:
     """``tuned.toml``: the tuning file ``center`` plus ``[exoskeleton.<law>]`` = each law's
-    best trial's gains (laws without a complete trial keep ``center``'s table, if any)."""
+    best trial's gains and the actuator preset they were tuned on, ``actuators`` (laws
+    without a complete trial keep ``center``'s table, if any)."""
     doc = {s: copy.deepcopy(dict(v)) for s, v in center.items()}
     lines = [("# exocosim tune: per-law gains of the best trial (the rest of the procedure "
               "is the file tuned from)."),
@@ -98,5 +100,6 @@ def write_tuned_toml(studies: Mapping[str, Any], center: Mapping[str, Mapping[st
                      f"{float(best.value):.6g} rad (default gains {float(first.value):.6g} "
                      f"rad), {ok}/{len(best.user_attrs.get('cases') or {})} training walks "
                      f"succeeded; seed {study.user_attrs.get('seed')}.")
-        doc["exoskeleton"][kind] = dict(best.user_attrs["gains"])
+        doc["exoskeleton"][kind] = {**dict(best.user_attrs["gains"]),
+                                    "actuators": actuators}
     write_toml(path, doc, header="\n".join(lines) + "\n\n")

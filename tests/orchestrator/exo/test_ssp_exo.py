@@ -14,6 +14,7 @@ from confcheck import ConfigError
 from orchestrator.cosim.ssp.load import run_ssp
 from orchestrator.exo.scenario import run_scenario, scenario_from_mapping
 from orchestrator.exo.ssp_export import export_ssp
+from plant_fmu.outputs import N_REAL_OUTPUTS
 
 STOP = 2.0  # [s] a short walk: start gait and the first swing
 Q = [f"plant.q[{i}]" for i in range(1, 11)]
@@ -123,7 +124,7 @@ def test_libcosim_runs_the_export_like_our_jacobi_master(tmp_path, walk_ssp):
         got[k] = observer.last_real_values(plant, vrs)
     del execution
     want = np.column_stack([ours.records[n] for n in names])[1:]
-    assert len(names) == 62
+    assert len(names) == N_REAL_OUTPUTS
     err = np.max(np.abs(got - want))
     print(f"max |libcosim - ours (jacobi)| over {len(names)} plant outputs: {err:.3g}")
     assert err <= 1e-9
