@@ -30,6 +30,7 @@ from confcheck import ConfigError
 from confcheck.checks import number
 
 __all__ = ["COMMON", "MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains",
+           "preset_tuning",
            "load_tuning", "section_value"]
 
 TUNING_FILE = "tuning.toml"
@@ -42,6 +43,16 @@ per-law gain tables (``[exoskeleton.pid]`` …), the same rule for all three law
 MODELS: tuple[str, ...] = ("exoskeleton", "generic")
 """The plant models, each with its section of the tuning file: ``exoskeleton`` (10 joints,
 nominal model :class:`~plant_fmu.params.ExoParams`) and ``generic`` (any plant)."""
+
+
+def preset_tuning(actuators: str) -> str | None:
+    """The packaged tuning file of actuator preset ``actuators``,
+    ``controller/tuning_<preset>.toml`` (its per-law tables tuned on that plant), or
+    ``None`` when there is none (the ``ideal`` plant's is ``controller/tuning.toml``)."""
+    if actuators == "ideal":
+        return None
+    f = resources.files("controller").joinpath(f"tuning_{actuators}.toml")
+    return str(f) if f.is_file() else None
 
 
 def load_tuning(path: str | Path | None = None) -> dict[str, dict[str, object]]:

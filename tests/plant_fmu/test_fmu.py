@@ -342,3 +342,25 @@ def test_external_force_input_reaches_the_pelvis(plant_fmu_path):
                 c.read_outputs()
             totals.append(c.y[42] + c.y[43])
     assert totals[0] - totals[1] == pytest.approx(-150.0, rel=0.01)
+
+
+def test_serialized_state_with_actuators_in_flight_restores_bit_identically(plant_fmu_path):
+    """The harmonic-drive preset through fmpy (3 ms delay, lag, encoders, noise): a state
+    serialised mid-walk and restored into a fresh instance continues bit for bit."""
+    from plant_fmu.actuators import preset_parameters
+
+    params = {**preset_parameters("harmonic-drive"), "actuation_delay": 3e-3}
+    with _plant(plant_fmu_path, params) as a:
+        _, t = _run_fmpy(a, 50)
+        state = a.fmi.get_fmu_state()
+        data = a.fmi.serialize_fmu_state(state)
+        a.fmi.free_fmu_state(state)
+        first, _ = _run_fmpy(a, 100, t0=t)
+    with _plant(plant_fmu_path, params, name="other") as b:
+        state = b.fmi.deserialize_fmu_state(data)
+        b.fmi.set_fmu_state(state)
+        b.fmi.free_fmu_state(state)
+        second, _ = _run_fmpy(b, 100, t0=t)
+    np.testing.assert_array_equal(first, second)
+    q, q_true = first[:, 0:10], first[:, 62:72]
+    assert np.abs(q - q_true).max() > 0.0  # the encoders really quantise

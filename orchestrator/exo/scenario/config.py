@@ -23,6 +23,7 @@ from typing import Any
 from confcheck import ConfigError, checks
 from controller.factory import make_config
 from controller.gait.config import GaitConfig
+from controller.tuning import preset_tuning
 from orchestrator.exo.scenario.extensions import extensions
 from orchestrator.exo.scenario.plant_section import PlantSection
 from orchestrator.exo.scenario.sections import (
@@ -107,6 +108,10 @@ def _build(data: Mapping[str, Any], base: Path, source: Path | None) -> Scenario
         if gait.terrain != plant.terrain:
             plant = dataclasses.replace(plant, terrain=gait.terrain)
     controller = ControllerSection.from_table(data.get("controller", {}), base)
+    if controller.tuning is None and plant.is_exoskeleton:  # the preset's packaged gains
+        packaged = preset_tuning(plant.actuators)
+        if packaged is not None:
+            controller = dataclasses.replace(controller, tuning=Path(packaged))
     master = MasterSection.from_table(data.get("master", {}))
     try:  # validates the overrides (and the tuning file) now
         make_config(controller.type, dt=master.step, n_joints=plant.n_joints,
