@@ -56,7 +56,8 @@ def heldout_compare(args: argparse.Namespace) -> int:
     _common.check_retries(args)
     base, base_dir = base_of(args.config)
     _common.put_overrides(base, (("master", "step", args.step),
-                                 ("master", "stop_time", args.stop)))
+                                 ("master", "stop_time", args.stop),
+                                 ("plant", "actuators", getattr(args, "actuators", None))))
     tuning = center_tuning(args.tuning, base)
     seeds = list(HELDOUT_SEEDS[:args.seeds]) + [HELDOUT_SEEDS[-1] + k for k in
                                                 range(1, args.seeds - len(HELDOUT_SEEDS) + 1)]
