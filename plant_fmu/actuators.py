@@ -79,9 +79,10 @@ class ActuatorParams:
         Encoder resolution per joint [bit] over 2π; the measured angle is quantised to
         ``2π/2**bits`` and the measured velocity and acceleration are its differences over
         each DART step. 0: exact angle, velocity and acceleration.
-    imu_noise : 2 floats
-        Standard deviation of white noise on the measured pelvis attitude [rad] and rate
-        [rad/s].
+    imu_noise : float
+        Standard deviation of white noise on the measured pelvis attitude [rad].
+    imu_rate_noise : float
+        Standard deviation of white noise on the measured pelvis angular rate [rad/s].
     force_sensor_noise : float
         Standard deviation of the measured vertical load of each foot [N]. Each sole
         carries four load cells at its corners, each with noise ``force_sensor_noise/2``;
@@ -96,15 +97,16 @@ class ActuatorParams:
     actuation_delay: float = 0.0  # [s]
     no_load_speed: tuple[float, ...] = field(default=_ZERO10)  # [rad/s]
     encoder_bits: tuple[int, ...] = field(default=(0,) * N_JOINTS)  # [bit]
-    imu_noise: tuple[float, ...] = field(default=(0.0, 0.0))  # [rad, rad/s]
+    imu_noise: float = 0.0  # [rad]
+    imu_rate_noise: float = 0.0  # [rad/s]
     force_sensor_noise: float = 0.0  # [N]
     noise_seed: int = 0
 
     def __post_init__(self) -> None:
         for name in ("joint_damping", "coulomb_friction", "no_load_speed"):
             object.__setattr__(self, name, _reals(name, getattr(self, name)))
-        object.__setattr__(self, "imu_noise", _reals("imu_noise", self.imu_noise, n=2))
-        for name in ("torque_time_constant", "actuation_delay", "force_sensor_noise"):
+        for name in ("torque_time_constant", "actuation_delay", "force_sensor_noise",
+                     "imu_noise", "imu_rate_noise"):
             object.__setattr__(self, name, _nonneg(name, getattr(self, name)))
         bits = tuple(self.encoder_bits) if not isinstance(self.encoder_bits, str) else ()
         if len(bits) != N_JOINTS:
@@ -126,7 +128,8 @@ class ActuatorParams:
         return (not any(self.joint_damping) and not any(self.coulomb_friction)
                 and self.torque_time_constant == 0.0 and self.actuation_delay == 0.0
                 and not any(self.no_load_speed) and not any(self.encoder_bits)
-                and not any(self.imu_noise) and self.force_sensor_noise == 0.0)
+                and self.imu_noise == 0.0 and self.imu_rate_noise == 0.0
+                and self.force_sensor_noise == 0.0)
 
     @property
     def drive_ideal(self) -> bool:
@@ -181,7 +184,8 @@ PRESETS: dict[str, dict[str, Any]] = {
         # flexion and knees (project-march/ProjectMarch, march8.yaml)
         "encoder_bits": tuple(int(b) for b in _per_joint(14, 20)),  # [bit]
         # MEMS IMU: 0.5° attitude, 0.0027 rad/s rate noise (docs/plant.md)
-        "imu_noise": (math.radians(0.5), 0.0027),  # [rad, rad/s]
+        "imu_noise": math.radians(0.5),  # [rad]
+        "imu_rate_noise": 0.0027,  # [rad/s]
         # insole load cells: an estimate (docs/plant.md)
         "force_sensor_noise": 5.0,  # [N]
         "noise_seed": 0,

@@ -149,7 +149,7 @@ class Sensors:
         self._coded = bits > 0
         self.encoders = bool(self._coded.any())
         self._lsb = np.where(self._coded, _TWO_PI / 2.0 ** bits, 1.0)  # [rad]
-        self._imu = np.array(act.imu_noise, dtype=float)
+        self._imu = np.array([act.imu_noise, act.imu_rate_noise])
         self._force = act.force_sensor_noise / 2.0  # per cell [N]
         self.noisy = bool(self._imu.any() or self._force > 0.0)
         self._seed = act.noise_seed

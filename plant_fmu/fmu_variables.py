@@ -72,11 +72,11 @@ def _declarations() -> list[Declaration]:
                     start=a.no_load_speed,
                     description=lambda j: f"speed of joint {j} where its available torque "
                                           "falls to 0, 0 = no limit [rad/s]"),
-        # one FMI name per element, each with its unit (an attitude and a rate)
-        Declaration("imu_noise[1]", "Real", "parameter", "rad",
-                    "standard deviation of the pelvis attitude noise [rad]", a.imu_noise[0]),
-        Declaration("imu_noise[2]", "Real", "parameter", "rad/s",
-                    "standard deviation of the pelvis rate noise [rad/s]", a.imu_noise[1]),
+        Declaration("imu_noise", "Real", "parameter", "rad",
+                    "standard deviation of the pelvis attitude noise [rad]", a.imu_noise),
+        Declaration("imu_rate_noise", "Real", "parameter", "rad/s",
+                    "standard deviation of the pelvis angular rate noise [rad/s]",
+                    a.imu_rate_noise),
         Declaration("force_sensor_noise", "Real", "parameter", "N",
                     "standard deviation of each foot's measured load [N]",
                     a.force_sensor_noise),

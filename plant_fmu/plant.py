@@ -235,7 +235,8 @@ class ExoPlant:
         if self._drive is not None:
             self._drive.reset()
         act = self.actuators
-        if any(act.encoder_bits) or any(act.imu_noise) or act.force_sensor_noise:
+        if (any(act.encoder_bits) or act.imu_noise or act.imu_rate_noise
+                or act.force_sensor_noise):
             self._sensors = Sensors(act, q)
         self._update_outputs(contacts="none")
 

@@ -147,7 +147,7 @@ def test_imu_noise_has_the_given_standard_deviation_and_is_seeded() -> None:
     sigma = math.radians(0.5)
 
     def run(seed: int) -> np.ndarray:
-        p = _fixed(ActuatorParams(imu_noise=(sigma, 0.0), noise_seed=seed))
+        p = _fixed(ActuatorParams(imu_noise=sigma, noise_seed=seed))
         out = []
         for _ in range(4000):
             p.advance(DT)
@@ -216,7 +216,7 @@ def test_presets_name_only_fmu_parameters() -> None:
 
 def test_sensors_state_round_trips() -> None:
     """The sensors' JSON state restores the readings and the generator exactly."""
-    s = Sensors(ActuatorParams(imu_noise=(0.01, 0.01), force_sensor_noise=2.0), ZERO)
+    s = Sensors(ActuatorParams(imu_noise=0.01, imu_rate_noise=0.01, force_sensor_noise=2.0), ZERO)
     s.noise()
     st = s.state()
     a = s.noise()

@@ -105,8 +105,8 @@ def test_model_description_contract(plant_fmu_path):
                  "fallen", "body_mass", "base", "terrain", "stair_count", "dart_step",
                  "armature[10]", "q0[10]", "q_true[10]", "tau_applied[10]",
                  "joint_damping[10]", "coulomb_friction[1]", "torque_time_constant",
-                 "actuation_delay", "no_load_speed[10]", "encoder_bits[10]", "imu_noise[1]",
-                 "imu_noise[2]", "force_sensor_noise", "noise_seed"):
+                 "actuation_delay", "no_load_speed[10]", "encoder_bits[10]", "imu_noise",
+                 "imu_rate_noise", "force_sensor_noise", "noise_seed"):
         assert any(s.get("name") == name for s in svs), name
 
 
