@@ -22,8 +22,7 @@ from pythonfmu.default_experiment import DefaultExperiment
 
 from fmukit.fmi2 import Fmi2KitSlave, log_categories
 from fmukit.pythonfmu_workarounds import guarded
-from plant_fmu.fmu_variables import TABLE
-from plant_fmu.params import N_JOINTS, ExoParams
+from plant_fmu.fmu_variables import TABLE, exo_params
 from plant_fmu.plant import ExoPlant
 from plant_fmu.state import PlantState
 
@@ -53,12 +52,7 @@ class ExoPlantSlave(Fmi2KitSlave):
     # ------------------------------------------------------------------ model hooks
     def _build_model(self, parameters: dict[str, Any]) -> ExoPlant:
         r = parameters
-        params = ExoParams(
-            body_mass=r["body_mass"], body_height=r["body_height"],
-            payload_mass=r["payload_mass"], foot_width=r["foot_width"],
-            friction=r["friction"],
-            armature=tuple(r[f"armature[{j}]"] for j in range(1, N_JOINTS + 1)),
-            q0=tuple(r[f"q0[{j}]"] for j in range(1, N_JOINTS + 1)))
+        params = exo_params(r)
         plant = ExoPlant(params, base=r["base"], terrain=r["terrain"],
                          stair_count=r["stair_count"], stair_rise=r["stair_rise"],
                          stair_run=r["stair_run"], stair_start=r["stair_start"],

@@ -7,11 +7,14 @@ modelDescription post-processing. Value references (the table's numbering): all 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 from fmukit.variables import Declaration, Variable, VariableTable
 from plant_fmu.outputs import BOOL_OUTPUTS, REAL_OUTPUTS
 from plant_fmu.params import N_JOINTS, STAIR_START, ExoParams
 
-__all__ = ["REAL_PARAMETERS", "TABLE", "VARIABLES", "by_name"]
+__all__ = ["REAL_PARAMETERS", "TABLE", "VARIABLES", "by_name", "exo_params", "parameter_values"]
 
 
 def _declarations() -> list[Declaration]:
@@ -79,3 +82,21 @@ REAL_PARAMETERS: tuple[str, ...] = TABLE.names(type="Real", causality="parameter
 def by_name() -> dict[str, int]:
     """Value reference of every variable by name."""
     return TABLE.by_name()
+
+
+def parameter_values(given: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Every parameter of the FMU by name: its start value, replaced by ``given``'s."""
+    values = {v.name: v.value for v in TABLE if v.causality == "parameter"}
+    values.update({k: v for k, v in (given or {}).items() if k in values})
+    return values
+
+
+def exo_params(r: Mapping[str, Any]) -> ExoParams:
+    """The physical parameters the FMU builds from its parameter values ``r`` (by name,
+    e.g. :func:`parameter_values`)."""
+    return ExoParams(
+        body_mass=r["body_mass"], body_height=r["body_height"],
+        payload_mass=r["payload_mass"], foot_width=r["foot_width"],
+        friction=r["friction"],
+        armature=tuple(r[f"armature[{j}]"] for j in range(1, N_JOINTS + 1)),
+        q0=tuple(r[f"q0[{j}]"] for j in range(1, N_JOINTS + 1)))

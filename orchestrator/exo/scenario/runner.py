@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +16,7 @@ from orchestrator.exo.scenario.build import build_system
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import PostContext, extensions
 from orchestrator.exo.scenario.metrics import summarize
+from orchestrator.exo.scenario.record import SCENARIO_FILE, scenario_record
 
 __all__ = ["ScenarioResult", "run_scenario", "write_outputs"]
 
@@ -33,6 +34,8 @@ class ScenarioResult:
         The ``summary.json`` content.
     plan, params
         The gait plan and nominal model (``None`` where not used).
+    plant_start : dict
+        Start values / parameters given to the plant FMU, by variable name.
     """
 
     scenario: Scenario
@@ -40,6 +43,7 @@ class ScenarioResult:
     summary: dict[str, Any]
     plan: Any
     params: Any
+    plant_start: dict[str, Any] = field(default_factory=dict)
 
 
 def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | None = None,
@@ -78,11 +82,13 @@ def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | N
         if ext.summarize is not None:
             summary.update(ext.summarize(ctx))
     return ScenarioResult(scenario=scenario, result=result, summary=summary,
-                          plan=built.plan, params=built.params)
+                          plan=built.plan, params=built.params,
+                          plant_start=dict(built.system.start_values.get("plant", {})))
 
 
 def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
-    """Write ``results.csv`` and ``summary.json``, then run the post-processing hooks.
+    """Write ``results.csv``, ``summary.json`` and ``scenario.json``
+    (:mod:`.record`), then run the post-processing hooks.
 
     Figures are written only when ``[output] figures`` is true; a failing figure hook does
     not lose the results (its error is recorded in ``summary.json`` as ``figure_error``).
@@ -96,6 +102,7 @@ def write_outputs(sr: ScenarioResult, out_dir: Path | None = None) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     write_results(out, sr.result.records, sr.scenario.output.format)
     _write_summary(out, sr.summary)
+    write_json(out / SCENARIO_FILE, scenario_record(sr.scenario, sr.plant_start, sr.plan))
     if sr.scenario.output.figures and len(sr.result.records) > 1:
         ctx = PostContext(scenario=sr.scenario, records=sr.result.records,
                           summary=sr.summary, out_dir=out, plan=sr.plan, params=sr.params)
