@@ -30,6 +30,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "plan",
     "tune",
     "export_ssp",
+    "view",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,

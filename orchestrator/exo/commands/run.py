@@ -68,6 +68,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_scenario_options(p)
     p.add_argument("--animate", action="store_true",
                    help="also write the walking animation (GIF), where available")
+    p.add_argument("--report", action="store_true",
+                   help="also write DIR/report.html (as 'exocosim view DIR --no-open')")
     p.add_argument("--ssp", type=Path, default=None, metavar="FILE.ssp",
                    help="run this SSP 1.0 archive (e.g. from export-ssp) instead of a "
                         "scenario; --step, --stop, --record and --out apply")
@@ -122,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
 
     if getattr(args, "ssp", None) is not None:
         given = [f"--{k}" for k in ("config", "controller", "terrain", "base", "steps")
-                 if getattr(args, k) is not None] + (["--animate"] if args.animate else [])
+                 if getattr(args, k) is not None] + (["--animate"] if args.animate else []) \
+            + (["--report"] if getattr(args, "report", False) else [])
         if given:
             raise ValueError(f"--ssp runs the archive as it is; {', '.join(given)} do not "
                              "apply (export a new archive instead)")
@@ -141,6 +144,9 @@ def run(args: argparse.Namespace) -> int:
     s = sr.summary
     print(f"{s['status']}: {s['sim_time_s']:.3f} s simulated in {s['wall_time_s']:.2f} s "
           f"({s['n_comm_steps']} steps) -> {out}")
+    if getattr(args, "report", False) and len(sr.result.records) > 1:
+        from orchestrator.exo.report import write_report
+        print(f"report -> {write_report(out)}")
     if s["status"] == "fallen":
         raise RuntimeError(sr.result.reason)
     raise_for_result(sr.result)

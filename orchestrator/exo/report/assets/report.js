@@ -159,7 +159,7 @@
         put(b + 5, [q[0]], [q[1]], [q[2]], ["fell at " + w.fall_time.toFixed(3) + " s"]);
       } else put(b + 5, [], [], [], []);
     });
-    return Plotly.restyle("scene", upd, idx);
+    return Plotly.restyle("scene3d", upd, idx);
   }
 
   // ---------------------------------------------------------------- the linked plots
@@ -265,7 +265,7 @@
   window.exoReport = { ready: false, seek: seek, time: () => times[k], frame: () => k, frames: times.length,
     play: start, pause: pause, vertices: (wi, f) => vertices(W[wi], f), runs: W.length };
   const first = Object.assign(jointTraces(Number(joint.value)), otherTraces());
-  Promise.all([Plotly.newPlot("scene", traces, sceneLayout, CONFIG)].concat(
+  Promise.all([Plotly.newPlot("scene3d", traces, sceneLayout, CONFIG)].concat(
     PLOTS.map((id) => Plotly.newPlot(id, first[id], plotLayout(id, times[0]), CONFIG)))).then(() => {
     PLOTS.forEach((id) => $(id).on("plotly_click", (ev) => { if (ev.points && ev.points.length) seek(Number(ev.points[0].x)); }));
     return show(0, true);
