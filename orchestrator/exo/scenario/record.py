@@ -56,7 +56,7 @@ def scenario_record(scenario: Any, plant_start: Mapping[str, Any], plan: Any) ->
     plan_rec = None
     if plan is not None:
         t = np.asarray(plan.t, dtype=float)
-        every = max(1, int(round(PLAN_SAMPLE_S / float(t[1] - t[0])))) if len(t) > 1 else 1
+        every = max(1, round(PLAN_SAMPLE_S / float(t[1] - t[0]))) if len(t) > 1 else 1
         plan_rec = {"footsteps": [plain(f) for f in plan.footsteps],
                     "t": t[::every].tolist(), "zmp_x": plan.zmp[::every, 0].tolist(),
                     "zmp_y": plan.zmp[::every, 1].tolist()}

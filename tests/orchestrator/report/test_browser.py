@@ -92,3 +92,30 @@ def test_comparison_report_shows_three_bodies(compare_dir, open_report, artifact
     assert [b["name"] for b in bodies] == ["pid", "tde-ipid", "tde-ipidesmc"]
     assert all(b["n"] == 56 and b["ok"] and b["opacity"] < 1 for b in bodies)
     assert r.errors == []
+
+
+def test_sweep_report_sorts_filters_and_links_runs(sweep_dir, open_report, browser,
+                                                   artifacts):
+    """The sweep's table has a row per run linking to that run's own report (which
+    loads), sorts by a clicked column and hides the rows a filter does not match."""
+    page = browser.new_page(viewport={"width": 1200, "height": 900})
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto((sweep_dir / "report.html").resolve().as_uri())
+    assert page.evaluate("window.exoSweep.rows()") == 2
+    ids = page.locator("#runs tbody tr td:first-child").all_inner_texts()
+    page.locator("#runs thead th").first.click()
+    page.locator("#runs thead th").first.click()  # second click: descending
+    assert page.locator("#runs tbody tr td:first-child").all_inner_texts() == sorted(
+        ids, reverse=True)
+    page.fill("#filter", "pid")
+    assert page.evaluate("window.exoSweep.rows()") == 2
+    page.fill("#filter", "ipidesmc")
+    assert page.evaluate("window.exoSweep.rows()") == 1
+    page.screenshot(path=str(artifacts / "sweep_report.png"))
+    href = page.locator("#runs tbody a").first.get_attribute("href")
+    page.close()
+    assert errors == []
+    run = open_report(sweep_dir / href)
+    assert run.errors == []
+

@@ -19,7 +19,7 @@ pytestmark = pytest.mark.slow
 
 def _data(html: str) -> dict:
     m = re.search(r'<script type="application/json" id="report-data">(.*?)</script>', html,
-                  re.S)
+                  re.DOTALL)
     assert m is not None
     return json.loads(m.group(1))
 
@@ -27,10 +27,10 @@ def _data(html: str) -> dict:
 def test_report_holds_no_network_script_or_style(walk_dir):
     """No <script src>, <link> or CSS url()/@import points at http:// or https://."""
     html = (walk_dir / "report.html").read_text()
-    assert not re.search(r"""<script[^>]*\bsrc\s*=\s*["']?\s*(https?:)?//""", html, re.I)
-    assert not re.search(r"""<link[^>]*\bhref\s*=\s*["']?\s*(https?:)?//""", html, re.I)
-    styles = " ".join(re.findall(r"<style[^>]*>(.*?)</style>", html, re.S | re.I))
-    assert not re.search(r"(url\(|@import)\s*['\"]?\s*(https?:)?//", styles, re.I)
+    assert not re.search(r"""<script[^>]*\bsrc\s*=\s*["']?\s*(https?:)?//""", html, re.IGNORECASE)
+    assert not re.search(r"""<link[^>]*\bhref\s*=\s*["']?\s*(https?:)?//""", html, re.IGNORECASE)
+    styles = " ".join(re.findall(r"<style[^>]*>(.*?)</style>", html, re.DOTALL | re.IGNORECASE))
+    assert not re.search(r"(url\(|@import)\s*['\"]?\s*(https?:)?//", styles, re.IGNORECASE)
     assert "<link" not in html
 
 
