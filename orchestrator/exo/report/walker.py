@@ -30,7 +30,7 @@ __all__ = ["MAX_FPS", "MAX_PLOT_POINTS", "Walker", "load_walker"]
 
 MAX_FPS = 60.0
 """Most frames per second of simulated time [1/s]."""
-MAX_PLOT_POINTS = 4000
+MAX_PLOT_POINTS = 2500
 """Most points of one plotted series [-]."""
 
 

@@ -139,7 +139,7 @@
     },
   };
 
-  function sceneUpdate(k) {
+  function sceneData(k) {  // the dynamic traces' x, y, z, text at frame k, and their indices
     const t = times[k], upd = { x: [], y: [], z: [], text: [] }, idx = [];
     const put = (i, x, y, z, text) => { idx.push(i); upd.x.push(x); upd.y.push(y); upd.z.push(z); upd.text.push(text || []); };
     W.forEach((w, wi) => {
@@ -159,8 +159,16 @@
         put(b + 5, [q[0]], [q[1]], [q[2]], ["fell at " + w.fall_time.toFixed(3) + " s"]);
       } else put(b + 5, [], [], [], []);
     });
-    return Plotly.restyle("scene3d", upd, idx);
+    return { upd: upd, idx: idx };
   }
+  function sceneUpdate(k) {
+    const d = sceneData(k);
+    return Plotly.restyle("scene3d", d.upd, d.idx);
+  }
+  (function () {  // the first frame drawn by newPlot itself
+    const d = sceneData(0);
+    d.idx.forEach((i, n) => ["x", "y", "z", "text"].forEach((a) => { traces[i][a] = d.upd[a][n]; }));
+  })();
 
   // ---------------------------------------------------------------- the linked plots
   const PLOTS = ["plot-angle", "plot-error", "plot-torque", "plot-forces", "plot-zmp"];
@@ -268,6 +276,7 @@
   Promise.all([Plotly.newPlot("scene3d", traces, sceneLayout, CONFIG)].concat(
     PLOTS.map((id) => Plotly.newPlot(id, first[id], plotLayout(id, times[0]), CONFIG)))).then(() => {
     PLOTS.forEach((id) => $(id).on("plotly_click", (ev) => { if (ev.points && ev.points.length) seek(Number(ev.points[0].x)); }));
-    return show(0, true);
-  }).then(() => { window.exoReport.ready = true; });
+    clock.textContent = times[0].toFixed(3) + " s";
+    window.exoReport.ready = true;
+  });
 })();
