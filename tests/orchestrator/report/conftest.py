@@ -131,3 +131,15 @@ def sweep_dir(plant_fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) ->
     r = exocosim("view", d / "out", "--no-open")
     assert r.returncode == 0, r.stderr
     return d / "out"
+
+
+@pytest.fixture(scope="session")
+def fall_dir(plant_fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A walk pushed over (500 N for 0.2 s at 1 s; falls near 2.1 s) by ``run --report``,
+    which exits 1 for the fall and still writes the report."""
+    d = tmp_path_factory.mktemp("fall")
+    cfg = _config(d, plant_fmu_path, "[disturbance]\npush_force = 500.0\npush_time = 1.0\n"
+                                     "push_duration = 0.2\n[master]\nstop_time = 3.0\n")
+    r = exocosim("run", "--config", cfg, *SHORT_WALK, "--out", d / "out", "--report")
+    assert r.returncode == 1 and "fallen" in r.stderr, r.stderr
+    return d / "out"

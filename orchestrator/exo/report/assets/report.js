@@ -65,12 +65,24 @@
   }
 
   // ---------------------------------------------------------------- the scene's extent
-  let x0 = Infinity, x1 = -Infinity;
-  W.forEach((w) => w.frames.poses.forEach((_, f) => {
-    const p = pelvis(w, f); x0 = Math.min(x0, p[0]); x1 = Math.max(x1, p[0]);
+  // x: a window of VIEW_X metres that follows the first run's pelvis (the whole walk when
+  // shorter); y: every body at every frame; z: the terrain up to 1.5 m above it.
+  const VIEW_X = 2.4;
+  let X0 = Infinity, X1 = -Infinity, Y0 = -0.5, Y1 = 0.5;
+  W.forEach((w) => w.frames.poses.forEach((P) => {
+    for (let o = 0; o < P.length; o += 12) {
+      X0 = Math.min(X0, P[o + 9]); X1 = Math.max(X1, P[o + 9]);
+      Y0 = Math.min(Y0, P[o + 10] - 0.3); Y1 = Math.max(Y1, P[o + 10] + 0.3);
+    }
   }));
-  x0 -= 0.6; x1 += 0.6;
-  const Y0 = -0.7, Y1 = 0.7;
+  X0 -= 0.5; X1 += 0.5;
+  const x0 = X0, x1 = X1;
+  const viewX = Math.min(VIEW_X, X1 - X0);
+  function windowAt(k) {  // the x range shown at frame k
+    const w = W[0], p = pelvis(w, frameAt(times[k], w.frames.t));
+    const c = Math.min(Math.max(p[0], X0 + viewX / 2), X1 - viewX / 2);
+    return [c - viewX / 2, c + viewX / 2];
+  }
   const terrain = W[0].frames.terrain.map((b) => {  // axis-aligned boxes clipped to the view
     const c = [b.offset[3], b.offset[7], b.offset[11]];
     return { lo: [Math.max(c[0] - b.size[0] / 2, x0), Math.max(c[1] - b.size[1] / 2, Y0), c[2] - b.size[2] / 2],
@@ -127,15 +139,15 @@
     traces.push({ type: "scatter3d", mode: "markers+text", name: w.name + " fall", x: [], y: [], z: [],
       text: [], marker: { size: 9, color: "#e41a1c", symbol: "x" }, textfont: { color: "#e41a1c" } });
   });
-  const dx = x1 - x0, dy = Y1 - Y0, dz = zHigh - zLow, dm = Math.max(dx, dy, dz);
+  const dx = viewX, dy = Y1 - Y0, dz = zHigh - zLow, dm = Math.max(dx, dy, dz);
   const sceneLayout = {
     margin: { l: 0, r: 0, t: 0, b: 0 }, showlegend: true, uirevision: "keep",
     legend: { x: 0, y: 1, bgcolor: "rgba(255,255,255,0.7)" },
     scene: {
-      xaxis: { range: [x0, x1], title: { text: "x [m]" } }, yaxis: { range: [Y0, Y1], title: { text: "y [m]" } },
+      xaxis: { range: windowAt(0), title: { text: "x [m]" } }, yaxis: { range: [Y0, Y1], title: { text: "y [m]" } },
       zaxis: { range: [zLow, zHigh], title: { text: "z [m]" } }, aspectmode: "manual",
-      aspectratio: { x: dx / dm * 1.6, y: dy / dm * 1.6, z: dz / dm * 1.6 },
-      camera: { eye: { x: 0.35, y: -1.5, z: 0.55 }, center: { x: 0, y: 0, z: -0.15 } },
+      aspectratio: { x: dx / dm, y: dy / dm, z: dz / dm },
+      camera: { eye: { x: 0.45, y: -1.35, z: 0.55 }, center: { x: 0, y: 0, z: -0.1 } },
     },
   };
 
@@ -161,9 +173,11 @@
     });
     return { upd: upd, idx: idx };
   }
+  let shownX = null;
   function sceneUpdate(k) {
-    const d = sceneData(k);
-    return Plotly.restyle("scene3d", d.upd, d.idx);
+    const d = sceneData(k), xr = windowAt(k), lay = {};
+    if (shownX === null || Math.abs(xr[0] - shownX[0]) > 0.02) { lay["scene.xaxis.range"] = xr; shownX = xr; }
+    return Plotly.update("scene3d", d.upd, lay, d.idx);
   }
   (function () {  // the first frame drawn by newPlot itself
     const d = sceneData(0);
@@ -270,7 +284,7 @@
   });
   $("legend").innerHTML = W.map((w, wi) => '<span class="swatch" style="background:' + COL[wi] + '"></span>' + w.name).join(" ");
 
-  window.exoReport = { ready: false, seek: seek, time: () => times[k], frame: () => k, frames: times.length,
+  window.exoReport = { ready: false, seek: seek, time: () => times[k], frame: () => k, frames: times.length, frameTimes: times,
     play: start, pause: pause, vertices: (wi, f) => vertices(W[wi], f), runs: W.length };
   const first = Object.assign(jointTraces(Number(joint.value)), otherTraces());
   Promise.all([Plotly.newPlot("scene3d", traces, sceneLayout, CONFIG)].concat(
