@@ -168,7 +168,7 @@ def load_walker(directory: str | Path, name: str | None = None) -> Walker:
         version, ``scenario.json`` (the plant's start values and the plan); without it the
         plant's default parameters and the summary's ``base`` and ``terrain`` are used.
     name : str, optional
-        Label; the directory's name by default.
+        Label; by default the summary's controller (else the directory's name).
 
     Raises
     ------
@@ -190,7 +190,8 @@ def load_walker(directory: str | Path, name: str | None = None) -> Walker:
         raise ReportError(str(d), "the results hold fewer than two samples")
     plan = record.get("plan") or {}
     p = exo_params(parameter_values(start))
-    data = {"name": name or d.name, "frames": _frames(rec, start, d),
+    label = name or str(summary.get("controller") or d.resolve().name)
+    data = {"name": label, "frames": _frames(rec, start, d),
             "sole": {"front": p.l_ff, "back": p.l_fb, "width": p.foot_width, "height": p.l_fh},
             "plots": _plots(rec, start, record, d),
             "footsteps": plan.get("footsteps") or [],

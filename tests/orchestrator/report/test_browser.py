@@ -22,7 +22,8 @@ def test_run_report_draws_without_console_errors(walk_dir, open_report, artifact
     r.seek(2.0)
     png = r.scene_png()
     (artifacts / "run_scene.png").write_bytes(png)
-    r.page.screenshot(path=str(artifacts / "run_report.png"))
+    r.page.screenshot(path=str(artifacts / "run_report.png"))  # README: docs/figures/report.png
+    r.page.screenshot(path=str(artifacts / "run_report_full.png"), full_page=True)
     assert r.errors == []
     assert _pixels(png).std() > 10.0
     assert r.page.locator("#scene3d canvas").count() >= 1
@@ -84,7 +85,7 @@ def test_comparison_report_shows_three_bodies(compare_dir, open_report, artifact
     r = open_report(compare_dir / "report.html")
     r.seek(3.0)
     (artifacts / "compare_scene.png").write_bytes(r.scene_png())
-    r.page.screenshot(path=str(artifacts / "compare_report.png"))
+    r.page.screenshot(path=str(artifacts / "compare_report.png"), full_page=True)
     bodies = r.page.evaluate("""Array.from(document.getElementById('scene3d').data)
         .filter(t => t.type === 'mesh3d' && t.name !== 'terrain')
         .map(t => ({name: t.name, n: t.x.length, ok: t.x.every(Number.isFinite),

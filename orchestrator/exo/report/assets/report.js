@@ -227,9 +227,10 @@
     "plot-zmp": "ZMP: planned vs measured" };
   const cursor = (t) => [{ type: "line", xref: "x", yref: "paper", x0: t, x1: t, y0: 0, y1: 1, line: { color: "#e377c2", width: 2 } }];
   const plotLayout = (id, t) => ({ margin: { l: 60, r: 10, t: 28, b: 40 }, hovermode: "x", uirevision: "keep",
+    height: 300 + 16 * Math.max(0, Math.ceil((W.length * (id === "plot-forces" ? 4 : 2)) / 3) - 1),
     title: { text: TITLE[id], font: { size: 13 }, x: 0.05 },
     xaxis: { title: { text: "t [s]" }, range: [times[0], times[times.length - 1]] }, yaxis: { title: { text: YT[id] } },
-    legend: { orientation: "h", y: -0.25, font: { size: 10 } }, shapes: cursor(t) });
+    legend: { orientation: "h", x: 0, y: -0.3, yanchor: "top", font: { size: 10 } }, shapes: cursor(t) });
   const CONFIG = { displaylogo: false, responsive: true };
 
   // ---------------------------------------------------------------- state and controls
