@@ -6,6 +6,7 @@ import pytest
 
 from confcheck import ConfigError
 from controller.errors import ControllerError, PlanningError
+from orchestrator.exo.report.errors import ReportError
 from plant_fmu.errors import DivergenceError, ParameterError
 
 
@@ -16,6 +17,7 @@ from plant_fmu.errors import DivergenceError, ParameterError
     PlanningError("no steps"),
     ParameterError("body_mass", -1.0, "must be > 0"),
     DivergenceError(0.006, 2, 1e9, "velocity"),
+    ReportError("results/x", "no such directory"),
 ])
 def test_error_round_trips_through_pickle(exc):
     """pickle.loads(pickle.dumps(e)) has the same type, message and carried data."""

@@ -26,7 +26,7 @@ from plant_fmu.fmu_variables import exo_params, parameter_values
 from plant_fmu.params import N_JOINTS
 from plant_fmu.replay import replay
 
-__all__ = ["MAX_FPS", "MAX_PLOT_POINTS", "Walker", "load_walker"]
+__all__ = ["MAX_FPS", "MAX_PLOT_POINTS", "Walker", "frame_indices", "load_walker"]
 
 MAX_FPS = 60.0
 """Most frames per second of simulated time [1/s]."""
