@@ -119,13 +119,14 @@ def open_report(browser: Any) -> Any:
 
 @pytest.fixture(scope="session")
 def sweep_dir(plant_fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real sweep of two 1.5 s walks (PID, TDE-iPIDESMC) keeping every run's results,
-    then ``exocosim view`` of it."""
+    """A real sweep of two 1.5 s walks (PID, TDE-iPIDESMC; payload 0 kg, the plot's x)
+    keeping every run's results and writing its figure, then ``exocosim view`` of it."""
     d = tmp_path_factory.mktemp("sweep")
     _config(d, plant_fmu_path, "[gait]\nsteps = 2\n[master]\nstop_time = 1.5\n"
                                "[output]\nfigures = false\n")
     (d / "spec.toml").write_text('base = "walk.toml"\nresults = "all"\n[grid]\n'
-                                 '"controller.type" = ["pid", "tde-ipidesmc"]\n')
+                                 '"controller.type" = ["pid", "tde-ipidesmc"]\n'
+                                 '"plant.parameters.payload_mass" = [0.0]\n')
     r = exocosim("sweep", d / "spec.toml", "--out", d / "out", "--workers", "1")
     assert r.returncode == 0, r.stderr
     r = exocosim("view", d / "out", "--no-open")

@@ -98,7 +98,8 @@ def test_comparison_report_shows_three_bodies(compare_dir, open_report, artifact
 def test_sweep_report_sorts_filters_and_links_runs(sweep_dir, open_report, browser,
                                                    artifacts):
     """The sweep's table has a row per run linking to that run's own report (which
-    loads), sorts by a clicked column and hides the rows a filter does not match."""
+    loads), sorts by a clicked column and hides the rows a filter does not match; the
+    sweep's figure is inlined."""
     page = browser.new_page(viewport={"width": 1200, "height": 900})
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))
@@ -113,7 +114,8 @@ def test_sweep_report_sorts_filters_and_links_runs(sweep_dir, open_report, brows
     assert page.evaluate("window.exoSweep.rows()") == 2
     page.fill("#filter", "ipidesmc")
     assert page.evaluate("window.exoSweep.rows()") == 1
-    page.screenshot(path=str(artifacts / "sweep_report.png"))
+    page.screenshot(path=str(artifacts / "sweep_report.png"), full_page=True)
+    assert page.locator('img[alt="sweep_plot.png"]').evaluate("i => i.naturalWidth") > 0
     href = page.locator("#runs tbody a").first.get_attribute("href")
     page.close()
     assert errors == []
