@@ -11,7 +11,9 @@ best of ``--repeat``:
   replay the frames in DART, the page), i.e. what ``run --report`` adds after the run;
 - size of the file;
 - open time: from ``page.goto`` to the page script's ``exoReport.ready`` (plotly.js parsed,
-  the 3D scene and the five plots drawn) in headless Debian Chromium under Playwright.
+  the 3D scene and the five plots drawn) in headless Debian Chromium under Playwright, and
+  beside it the same for a page holding plotly.js alone (the floor any such report pays;
+  both grow with the machine's load, which the table shows).
 
 Limits: ≤ 15 MB, written ≤ 2 s after the run, open ≤ 3 s. Prints the figures and writes
 ``docs/results/bench_report.md``.
@@ -34,20 +36,23 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
                  "--disable-component-update", "--disable-sync"]
 
 
-def _open_times(report: Path, repeat: int) -> list[float]:
+def _open_times(pages: list[Path], repeat: int) -> list[list[float]]:
+    """Seconds from ``goto`` to ``window.exoReport.ready`` of each page, ``repeat`` times,
+    the pages taken in turn (so that both see the same load)."""
     from playwright.sync_api import sync_playwright
 
-    out = []
+    out: list[list[float]] = [[] for _ in pages]
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
         for _ in range(repeat):
-            page = browser.new_page(viewport={"width": 1400, "height": 1500})
-            t0 = time.perf_counter()
-            page.goto(report.resolve().as_uri())
-            page.wait_for_function("window.exoReport && window.exoReport.ready",
-                                   timeout=60000, polling=10)
-            out.append(time.perf_counter() - t0)
-            page.close()
+            for times, path in zip(out, pages):
+                page = browser.new_page(viewport={"width": 1400, "height": 1500})
+                t0 = time.perf_counter()
+                page.goto(path.resolve().as_uri())
+                page.wait_for_function("window.exoReport && window.exoReport.ready",
+                                       timeout=60000, polling=10)
+                times.append(time.perf_counter() - t0)
+                page.close()
         browser.close()
     return out
 
@@ -60,6 +65,7 @@ def main() -> None:
     args = ap.parse_args()
     sys.path.insert(0, str(REPO))
     from orchestrator.exo.report import write_report
+    from orchestrator.exo.report.page import plotly_js
 
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "walk"
@@ -73,11 +79,17 @@ def main() -> None:
             report = write_report(out)
             writes.append(time.perf_counter() - t0)
         size = report.stat().st_size
-        opens = _open_times(report, args.repeat)
+        floor = Path(tmp) / "plotly_only.html"
+        floor.write_text(f"<!DOCTYPE html><html><head><script>{plotly_js()}</script></head>"
+                         "<body><script>window.exoReport = {ready: true}</script></body>"
+                         "</html>")
+        opens, floors = _open_times([report, floor], args.repeat)
     rows = [("report.html size [MB]", f"{size / 1e6:.2f}", "≤ 15 (MiB)"),
             ("write after the run [s], best", f"{min(writes):.2f}", "≤ 2"),
             ("open in Chromium to ready [s], best", f"{min(opens):.2f}", "≤ 3"),
-            ("open in Chromium to ready [s], worst", f"{max(opens):.2f}", "")]
+            ("open in Chromium to ready [s], worst", f"{max(opens):.2f}", ""),
+            ("a page of plotly.js alone [s], best", f"{min(floors):.2f}", ""),
+            ("load average (1 min) after", f"{os.getloadavg()[0]:.1f}", "(2 cores)")]
     for name, value, limit in rows:
         print(f"{name:40s} {value:>8s}  {limit}")
     if not args.no_write:

@@ -31,7 +31,9 @@ def test_drawn_vertices_are_the_plants_boxes_posed_by_dart(walk_dir, open_report
     times = r.page.evaluate("window.exoReport.frameTimes")
     rec = read_results(walk_dir)
     k = int(np.searchsorted(rec["time"], times[f]))
-    col = lambda n, m: np.array([[rec[f"plant.{n}[{i}]"][k] for i in range(1, m + 1)]])  # noqa: E731
+
+    def col(name: str, n: int) -> np.ndarray:
+        return np.array([[rec[f"plant.{name}[{i}]"][k] for i in range(1, n + 1)]])
     start = json.loads((walk_dir / "scenario.json").read_text())["plant_start"]
     rp = replay(start, col("pelvis_pos", 3), col("pelvis_rpy", 3), col("q", 10))
     expected = np.concatenate([

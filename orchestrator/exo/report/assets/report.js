@@ -232,6 +232,9 @@
     xaxis: { title: { text: "t [s]" }, range: [times[0], times[times.length - 1]] }, yaxis: { title: { text: YT[id] } },
     legend: { orientation: "h", x: 0, y: -0.3, yanchor: "top", font: { size: 10 } }, shapes: cursor(t) });
   const CONFIG = { displaylogo: false, responsive: true };
+  // the scene's WebGL canvas at the screen's resolution, not plotly's default 2x: a quarter
+  // of the pixels to draw per frame (software WebGL draws them all on the CPU)
+  const SCENE_CONFIG = Object.assign({ plotGlPixelRatio: Math.max(1, window.devicePixelRatio || 1) }, CONFIG);
 
   // ---------------------------------------------------------------- state and controls
   let k = 0, playing = false, simT = times[0], lastTs = null, busy = false, pending = null, lastCursor = 0;
@@ -288,7 +291,7 @@
   window.exoReport = { ready: false, seek: seek, time: () => times[k], frame: () => k, frames: times.length, frameTimes: times,
     play: start, pause: pause, vertices: (wi, f) => vertices(W[wi], f), runs: W.length };
   const first = Object.assign(jointTraces(Number(joint.value)), otherTraces());
-  Promise.all([Plotly.newPlot("scene3d", traces, sceneLayout, CONFIG)].concat(
+  Promise.all([Plotly.newPlot("scene3d", traces, sceneLayout, SCENE_CONFIG)].concat(
     PLOTS.map((id) => Plotly.newPlot(id, first[id], plotLayout(id, times[0]), CONFIG)))).then(() => {
     PLOTS.forEach((id) => $(id).on("plotly_click", (ev) => { if (ev.points && ev.points.length) seek(Number(ev.points[0].x)); }));
     clock.textContent = times[0].toFixed(3) + " s";
