@@ -3,9 +3,10 @@
 A run records the pelvis pose (``pelvis_pos``, ``pelvis_rpy``) and the joint angles ``q``;
 together they are the skeleton's generalised positions. :func:`replay` builds the same DART
 model the FMU built from the same parameter values (:func:`plant_fmu.fmu_variables.
-parameter_values`), sets those positions frame by frame and reads every body's world
-transform back from DART, so a report draws the plant's collision shapes (boxes) with the
-plant's kinematics instead of a second drawing model.
+parameter_values`), sets the joint angles frame by frame, reads every body's pose relative
+to the pelvis back from DART and places it at the recorded pelvis pose, so a report draws
+the plant's collision shapes (boxes) with the plant's kinematics instead of a second
+drawing model.
 """
 
 from __future__ import annotations
@@ -139,20 +140,19 @@ def replay(parameters: Mapping[str, Any] | None, pelvis_pos: ArrayLike, pelvis_r
     bodies = tuple(name for name, b in model.bodies.items() if b.getNumShapeNodes())
     nodes = [model.bodies[name] for name in bodies]
     boxes = tuple(b for node in nodes for b in _boxes(node))
-    base = skel.getJoint(0)
-    positions = skel.getPositions()
+    # the pelvis at the world origin, so that DART's transforms are relative to the pelvis;
+    # the recorded pelvis pose is applied here (a FreeJoint's exponential coordinates would
+    # round-trip the rotation through a log map, about 1e-11 off for small angles)
+    if not model.n_base:
+        skel.getJoint(0).setTransformFromParentBodyNode(dart.math.Isometry3.Identity())
+    positions = np.zeros(skel.getNumDofs())
     poses = np.empty((n, len(bodies), 4, 4))
-    iso = dart.math.Isometry3()
+    pelvis = np.eye(4)
     for k in range(n):
-        iso.set_matrix(np.block([[rpy_matrix(rpy[k]), pos[k, :, None]],
-                                 [np.zeros((1, 3)), np.ones((1, 1))]]))
-        if model.n_base:
-            positions[:model.n_base] = dart.dynamics.FreeJoint.convertToPositions(
-                iso.matrix())
-        else:
-            base.setTransformFromParentBodyNode(iso)
         positions[model.dof_index] = qq[k]
         skel.setPositions(positions)
+        pelvis[:3, :3] = rpy_matrix(rpy[k])
+        pelvis[:3, 3] = pos[k]
         for j, node in enumerate(nodes):
-            poses[k, j] = node.getWorldTransform().matrix()
+            poses[k, j] = pelvis @ node.getWorldTransform().matrix()
     return Replay(bodies=bodies, boxes=boxes, terrain=_terrain(model), poses=poses)
