@@ -243,16 +243,19 @@
   function cursorUpdate(t) {
     return Promise.all(PLOTS.map((id) => Plotly.relayout(id, { "shapes[0].x0": t, "shapes[0].x1": t })));
   }
+  let waiters = [];  // resolved once no frame is being drawn nor waiting to be
   function show(kNew, force) {
     k = kNew; slider.value = String(k); clock.textContent = times[k].toFixed(3) + " s";
-    if (busy) { pending = k; return Promise.resolve(); }
+    if (busy) { pending = k; return new Promise((r) => waiters.push(r)); }
     busy = true;
-    const now = performance.now(), jobs = [sceneUpdate(k)];
+    const drawing = k, now = performance.now(), jobs = [sceneUpdate(k)];
     if (force || now - lastCursor > 120) { lastCursor = now; jobs.push(cursorUpdate(times[k])); }
     return Promise.all(jobs).then(() => {
       busy = false;
-      if (pending !== null && pending !== k) { const p = pending; pending = null; return show(p, true); }
+      const next = pending;
       pending = null;
+      if (next !== null && next !== drawing) return show(next, true);
+      const w = waiters; waiters = []; w.forEach((r) => r());
       return null;
     });
   }
