@@ -12,8 +12,9 @@ best of ``--repeat``:
 - size of the file;
 - open time: from ``page.goto`` to the page script's ``exoReport.ready`` (plotly.js parsed,
   the 3D scene and the five plots drawn) in headless Debian Chromium under Playwright, and
-  beside it the same for a page holding plotly.js alone (the floor any such report pays;
-  both grow with the machine's load, which the table shows).
+  beside it the same for a page holding plotly.js alone (the floor any such report pays);
+  wall time and the page's main-thread CPU time (the wall time grows with the machine's
+  load, which the table shows; the CPU time far less).
 
 Limits: ≤ 15 MB, written ≤ 2 s after the run, open ≤ 3 s. Prints the figures and writes
 ``docs/results/bench_report.md``.
@@ -36,22 +37,29 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
                  "--disable-component-update", "--disable-sync"]
 
 
-def _open_times(pages: list[Path], repeat: int) -> list[list[float]]:
-    """Seconds from ``goto`` to ``window.exoReport.ready`` of each page, ``repeat`` times,
-    the pages taken in turn (so that both see the same load)."""
+def _open_times(pages: list[Path], repeat: int) -> list[list[tuple[float, float]]]:
+    """``(wall, cpu)`` [s] from ``goto`` to ``window.exoReport.ready`` of each page,
+    ``repeat`` times, the pages taken in turn (so that both see the same load); ``cpu`` is
+    the page's main-thread time (Chrome's ``TaskDuration`` in thread ticks), which the
+    machine's load changes far less than the wall time."""
     from playwright.sync_api import sync_playwright
 
-    out: list[list[float]] = [[] for _ in pages]
+    out: list[list[tuple[float, float]]] = [[] for _ in pages]
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path="/usr/bin/chromium", args=CHROMIUM_ARGS)
         for _ in range(repeat):
             for times, path in zip(out, pages):
                 page = browser.new_page(viewport={"width": 1400, "height": 1500})
+                cdp = page.context.new_cdp_session(page)
+                cdp.send("Performance.enable", {"timeDomain": "threadTicks"})
                 t0 = time.perf_counter()
                 page.goto(path.resolve().as_uri())
                 page.wait_for_function("window.exoReport && window.exoReport.ready",
                                        timeout=60000, polling=10)
-                times.append(time.perf_counter() - t0)
+                wall = time.perf_counter() - t0
+                metrics = {m["name"]: m["value"]
+                           for m in cdp.send("Performance.getMetrics")["metrics"]}
+                times.append((wall, float(metrics["TaskDuration"])))
                 page.close()
         browser.close()
     return out
@@ -84,11 +92,14 @@ def main() -> None:
                          "<body><script>window.exoReport = {ready: true}</script></body>"
                          "</html>")
         opens, floors = _open_times([report, floor], args.repeat)
+    wall = [w for w, _ in opens]
     rows = [("report.html size [MB]", f"{size / 1e6:.2f}", "≤ 15 (MiB)"),
             ("write after the run [s], best", f"{min(writes):.2f}", "≤ 2"),
-            ("open in Chromium to ready [s], best", f"{min(opens):.2f}", "≤ 3"),
-            ("open in Chromium to ready [s], worst", f"{max(opens):.2f}", ""),
-            ("a page of plotly.js alone [s], best", f"{min(floors):.2f}", ""),
+            ("open in Chromium to ready [s], best", f"{min(wall):.2f}", "≤ 3"),
+            ("open in Chromium to ready [s], worst", f"{max(wall):.2f}", ""),
+            ("... its main-thread CPU [s], best", f"{min(c for _, c in opens):.2f}", ""),
+            ("a page of plotly.js alone [s], best", f"{min(w for w, _ in floors):.2f}", ""),
+            ("... its main-thread CPU [s], best", f"{min(c for _, c in floors):.2f}", ""),
             ("load average (1 min) after", f"{os.getloadavg()[0]:.1f}", "(2 cores)")]
     for name, value, limit in rows:
         print(f"{name:40s} {value:>8s}  {limit}")
