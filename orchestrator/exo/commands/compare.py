@@ -30,6 +30,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                     "DIR/comparison.md and overlaid tracking/torque figures.")
     add_scenario_options(p)
     add_heldout_options(p)
+    p.add_argument("--report", action="store_true",
+                   help="also write DIR/report.html, the runs overlaid (as 'exocosim view "
+                        "DIR --no-open')")
     p.set_defaults(func=compare)
 
 
@@ -78,6 +81,9 @@ def comparison_table(summaries: dict[str, dict[str, Any]], joints: int = 5) -> s
 def compare(args: argparse.Namespace) -> int:
     """Run the three controllers and write the comparison (see the module docstring)."""
     if getattr(args, "heldout", False):
+        if getattr(args, "report", False):
+            raise ValueError("--report applies to a comparison on one scenario, not to "
+                             "--heldout")
         return heldout_compare(args)
     from orchestrator.cosim.files import write_json, write_text
     from orchestrator.exo.plots import plot_torque_overlay, plot_tracking_overlay
@@ -107,4 +113,7 @@ def compare(args: argparse.Namespace) -> int:
         plot_tracking_overlay(records, out / "compare_tracking.png")
         plot_torque_overlay(records, out / "compare_torque.png")
     print(f"comparison -> {out}")
+    if getattr(args, "report", False):
+        from orchestrator.exo.report import write_report
+        print(f"report -> {write_report(out)}")
     return 0

@@ -34,9 +34,19 @@ def _figure(path: Path) -> str:
             f"<figcaption>{html.escape(path.name)}</figcaption></figure>")
 
 
+def _stale(run_dir: Path) -> bool:
+    """Whether ``run_dir/report.html`` is missing or older than the run's files."""
+    report = run_dir / REPORT_FILE
+    if not report.is_file():
+        return True
+    newest = max(p.stat().st_mtime for p in run_dir.iterdir() if p.name != REPORT_FILE)
+    return report.stat().st_mtime < newest
+
+
 def sweep_page(directory: Path) -> str:
     """The page of a sweep's directory; writes the report of every run whose results were
-    kept (``runs/<id>/report.html``) and links to it.
+    kept (``runs/<id>/report.html``, unless one newer than the run's files is there) and
+    links to it.
 
     Raises
     ------
@@ -58,7 +68,8 @@ def sweep_page(directory: Path) -> str:
         run_dir = run_dir_of(directory, row["run_id"])
         link = html.escape(row["run_id"])
         if has_results(run_dir):
-            write_text(run_dir / REPORT_FILE, run_page(run_dir))
+            if _stale(run_dir):
+                write_text(run_dir / REPORT_FILE, run_page(run_dir))
             link = (f'<a href="runs/{html.escape(row["run_id"])}/{REPORT_FILE}">'
                     f"{link}</a>")
         cells = [f"<td>{link}</td>"] + [f"<td>{html.escape(row.get(c, ''))}</td>"

@@ -52,12 +52,10 @@ def walk_dir(plant_fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> 
 
 @pytest.fixture(scope="session")
 def compare_dir(plant_fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The three laws on the short walk (``exocosim compare``), then ``exocosim view``."""
+    """The three laws on the short walk by ``exocosim compare --report``."""
     d = tmp_path_factory.mktemp("compare")
     cfg = _config(d, plant_fmu_path)
-    r = exocosim("compare", "--config", cfg, *SHORT_WALK, "--out", d / "out")
-    assert r.returncode == 0, r.stderr
-    r = exocosim("view", d / "out", "--no-open")
+    r = exocosim("compare", "--config", cfg, *SHORT_WALK, "--out", d / "out", "--report")
     assert r.returncode == 0, r.stderr
     return d / "out"
 

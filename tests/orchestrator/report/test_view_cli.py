@@ -26,11 +26,23 @@ def test_view_of_a_directory_without_results_is_one_line(tmp_path):
 
 
 @pytest.mark.slow
-def test_view_rewrites_the_report_and_prints_its_path(walk_dir):
-    """``view DIR --no-open`` writes DIR/report.html again and prints its path alone."""
-    report = walk_dir / "report.html"
+@pytest.mark.parametrize("results", ["walk_dir", "compare_dir"])
+def test_view_rewrites_the_report_and_prints_its_path(results, request):
+    """``view DIR --no-open`` on a run's or a comparison's directory writes DIR/report.html
+    again and prints its path alone."""
+    directory = request.getfixturevalue(results)
+    report = directory / "report.html"
     report.unlink()
-    r = exocosim("view", walk_dir, "--no-open")
+    r = exocosim("view", directory, "--no-open")
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == str(report)
     assert report.stat().st_size > 0
+
+
+def test_compare_report_does_not_apply_to_heldout(tmp_path):
+    """``compare --heldout --report``: exit 1 and one line saying --report does not apply."""
+    r = exocosim("compare", "--heldout", "--report", "--out", tmp_path)
+    assert r.returncode == 1
+    expected = ("exocosim compare: error: --report applies to a comparison on one scenario, "
+                "not to --heldout")
+    assert r.stderr.strip().splitlines() == [expected]
