@@ -59,6 +59,16 @@
     });
     return { x: x, y: y, z: z };
   }
+  const EDGES = [];  // the 12 edges of a box: corner pairs one coordinate apart
+  for (let a = 0; a < 8; a++) [4, 2, 1].forEach((bit) => { if (!(a & bit)) EDGES.push([a, a | bit]); });
+  function edges(v) {  // box edges of vertices(...) as one line trace (null between edges)
+    const x = [], y = [], z = [];
+    for (let o = 0; o < v.x.length; o += 8) EDGES.forEach((e) => {
+      x.push(v.x[o + e[0]], v.x[o + e[1]], null); y.push(v.y[o + e[0]], v.y[o + e[1]], null);
+      z.push(v.z[o + e[0]], v.z[o + e[1]], null);
+    });
+    return { x: x, y: y, z: z };
+  }
   function pelvis(w, f) {
     const o = 12 * w.frames.bodies.indexOf("pelvis"), P = w.frames.poses[f];
     return [P[o + 9], P[o + 10], P[o + 11]];
@@ -122,7 +132,7 @@
     line: { color: "#555", width: 3, dash: "dash" }, hoverinfo: "skip" }, fp));
   const dyn = [];  // per run: index of its first dynamic trace
   W.forEach((w, wi) => {
-    const colour = COL[wi], op = R.ghost ? 0.45 : 1.0;
+    const colour = COL[wi], op = R.ghost ? 0.3 : 1.0;
     w.zmpZ = w.frames.zmp.map((p) => groundZ(p[0], p[1]) + 0.004);
     dyn.push(traces.length);
     const tri = triangles(w.local.length), v = vertices(w, 0);
@@ -138,6 +148,8 @@
       line: { color: "#e41a1c", width: 8 }, marker: { size: [0, 7], symbol: "diamond", color: "#e41a1c" } });
     traces.push({ type: "scatter3d", mode: "markers+text", name: w.name + " fall", x: [], y: [], z: [],
       text: [], marker: { size: 9, color: "#e41a1c", symbol: "x" }, textfont: { color: "#e41a1c" } });
+    if (R.ghost) traces.push({ type: "scatter3d", mode: "lines", name: w.name + " edges", x: [], y: [], z: [],
+      line: { color: colour, width: 3 }, hoverinfo: "skip", showlegend: false });  // tells ghosts apart
   });
   const dx = viewX, dy = Y1 - Y0, dz = zHigh - zLow, dm = Math.max(dx, dy, dz);
   const sceneLayout = {
@@ -157,6 +169,7 @@
     W.forEach((w, wi) => {
       const fr = w.frames, f = frameAt(t, fr.t), b = dyn[wi], v = vertices(w, f), c = fr.com[f];
       put(b, v.x, v.y, v.z);
+      if (R.ghost) { const e = edges(v); put(b + 6, e.x, e.y, e.z); }
       put(b + 1, [c[0]], [c[1]], [c[2]]);
       put(b + 2, fr.zmp.slice(0, f + 1).map((p) => p[0]), fr.zmp.slice(0, f + 1).map((p) => p[1]), w.zmpZ.slice(0, f + 1));
       const cops = ["right", "left"].map((s) => fr.cop[s][f]).filter((p) => p !== null);
