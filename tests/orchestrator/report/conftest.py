@@ -45,9 +45,9 @@ def walk_dir(plant_fmu_path: Path, tmp_path_factory: pytest.TempPathFactory) -> 
     """A short real walk written by ``exocosim run --report`` (with a push at 1.5 s)."""
     d = tmp_path_factory.mktemp("walk")
     cfg = _config(d, plant_fmu_path, "[disturbance]\npush_force = 40.0\npush_time = 1.5\n")
-    r = exocosim("run", "--config", cfg, *SHORT_WALK, "--out", d / "out", "--report")
+    r = exocosim("run", "--config", cfg, *SHORT_WALK, "--out", d / "short_walk", "--report")
     assert r.returncode == 0, r.stderr
-    return d / "out"
+    return d / "short_walk"
 
 
 @pytest.fixture(scope="session")
