@@ -31,6 +31,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "tune",
     "export_ssp",
     "fmu_env",
+    "view",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,
