@@ -24,24 +24,24 @@ __all__ = [
 ]
 
 REAL_OUTPUTS: tuple[tuple[str, int, str, str], ...] = (
-    ("q", 10, "rad", "measured joint angle theta_i (Table 1 numbering, D-H sign "
-                     "convention; the encoder's reading, exact on the ideal plant)"),
+    ("q", 10, "rad", ("measured joint angle theta_i (Table 1 numbering, D-H sign "
+                     "convention; the encoder's reading, exact on the ideal plant)")),
     ("dq", 10, "rad/s", "measured joint velocity"),
-    ("ddq", 10, "rad/s2", "measured joint acceleration (exact: over the last DART step, "
-                          "(v1 - v0)/dt)"),
+    ("ddq", 10, "rad/s2", ("measured joint acceleration (exact: over the last DART step, "
+                          "(v1 - v0)/dt)")),
     ("pelvis_pos", 3, "m", "pelvis origin (hip midpoint) in the world"),
-    ("pelvis_rpy", 3, "rad", "measured pelvis roll, pitch, yaw (R = Rz(yaw) Ry(pitch) "
-                             "Rx(roll))"),
+    ("pelvis_rpy", 3, "rad", ("measured pelvis roll, pitch, yaw (R = Rz(yaw) Ry(pitch) "
+                             "Rx(roll))")),
     ("pelvis_vel", 3, "m/s", "linear velocity of the pelvis origin, world frame"),
     ("com", 3, "m", "whole-body centre of mass in the world"),
     ("F_z_right", 1, "N", "measured vertical ground reaction force on the right foot"),
     ("F_z_left", 1, "N", "measured vertical ground reaction force on the left foot"),
-    ("cop_right", 2, "m", "measured right foot centre of pressure x, y (ankle x, y when "
-                          "unloaded)"),
-    ("cop_left", 2, "m", "measured left foot centre of pressure x, y (ankle x, y when "
-                         "unloaded)"),
-    ("zmp", 2, "m", "overall measured CoP/ZMP x, y of all ground contacts "
-                    "(CoM projection when airborne)"),
+    ("cop_right", 2, "m", ("measured right foot centre of pressure x, y (ankle x, y when "
+                          "unloaded)")),
+    ("cop_left", 2, "m", ("measured left foot centre of pressure x, y (ankle x, y when "
+                         "unloaded)")),
+    ("zmp", 2, "m", ("overall measured CoP/ZMP x, y of all ground contacts "
+                    "(CoM projection when airborne)")),
     ("ankle_right", 3, "m", "right ankle joint centre in the world"),
     ("ankle_left", 3, "m", "left ankle joint centre in the world"),
     ("foot_rpy_right", 3, "rad", "right foot roll, pitch, yaw"),
@@ -51,24 +51,24 @@ REAL_OUTPUTS: tuple[tuple[str, int, str, str], ...] = (
     ("dq_true", 10, "rad/s", "exact joint velocity (dq is the encoder's difference)"),
     ("ddq_true", 10, "rad/s2", "exact joint acceleration over the last DART step"),
     ("pelvis_rpy_true", 3, "rad", "exact pelvis roll, pitch, yaw (pelvis_rpy is the IMU's)"),
-    ("pelvis_omega", 3, "rad/s", "pelvis angular velocity, world frame, as the IMU measures "
-                                 "it"),
+    ("pelvis_omega", 3, "rad/s", ("pelvis angular velocity, world frame, as the IMU measures "
+                                 "it")),
     ("pelvis_omega_true", 3, "rad/s", "exact pelvis angular velocity, world frame"),
     ("F_z_right_true", 1, "N", "exact vertical ground reaction force on the right foot"),
     ("F_z_left_true", 1, "N", "exact vertical ground reaction force on the left foot"),
     ("cop_right_true", 2, "m", "exact right foot centre of pressure x, y"),
     ("cop_left_true", 2, "m", "exact left foot centre of pressure x, y"),
     ("zmp_true", 2, "m", "exact overall CoP/ZMP x, y of all ground contacts"),
-    ("tau_applied", 10, "N.m", "actuator torque on the joint after delay, lag, torque-speed "
-                               "line and saturation (before joint friction)"),
+    ("tau_applied", 10, "N.m", ("actuator torque on the joint after delay, lag, torque-speed "
+                               "line and saturation (before joint friction)")),
 )
 """Real outputs in vector order: (name, size, unit, description); units in FMI spelling."""
 
 BOOL_OUTPUTS: tuple[tuple[str, str], ...] = (
     ("contact_right", "right foot carries more than CONTACT_FORCE_MIN vertically"),
     ("contact_left", "left foot carries more than CONTACT_FORCE_MIN vertically"),
-    ("fallen", "pelvis below FALL_HEIGHT above the terrain or a non-foot body touched the "
-               "terrain (latched until reset)"),
+    ("fallen", ("pelvis below FALL_HEIGHT above the terrain or a non-foot body touched the "
+               "terrain (latched until reset)")),
 )
 """Boolean outputs in order: (name, description)."""
 
