@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from orchestrator.cosim.recording import read_results
+from orchestrator.exo.scenario.metrics import exact_view
 from orchestrator.exo.report.errors import ReportError
 from orchestrator.exo.scenario.record import SCENARIO_FILE
 from orchestrator.exo.scenario.walk_metrics import SIDES, body_weight, touchdowns
@@ -183,7 +184,7 @@ def load_walker(directory: str | Path, name: str | None = None) -> Walker:
         if key not in start and isinstance(summary.get(key), str):
             start[key] = summary[key]
     try:
-        rec = read_results(d)
+        rec = exact_view(read_results(d))  # the body as it moved, not as sensed
     except (OSError, ValueError) as exc:
         raise ReportError(str(d), f"unreadable results ({exc})") from None
     if len(rec) < 2:
