@@ -111,7 +111,17 @@ def ensure_built(path: Path, module: str) -> Path:
 
 
 def _nominal_params(scenario: Scenario) -> Any:
-    given = {k: v for k, v in scenario.plant.parameters.items() if k in EXO_PARAM_KEYS}
+    """The nominal model of the planner and the laws: the wearer's keys of ``[plant]
+    parameters`` (:data:`EXO_PARAM_KEYS`) and the actuators' reflected inertia
+    ``armature[i]`` of the preset and the parameters (a datasheet figure a designer has;
+    it sizes the TDE laws' Mbar by the common procedure)."""
+    given: dict[str, Any] = {k: v for k, v in scenario.plant.parameters.items()
+                             if k in EXO_PARAM_KEYS}
+    values = {**preset_parameters(scenario.plant.actuators), **scenario.plant.parameters}
+    names = [f"armature[{i}]" for i in range(1, N_JOINTS + 1)]
+    if scenario.is_exoskeleton and any(n in values for n in names):
+        default = ExoParams().armature
+        given["armature"] = tuple(values.get(n, default[i]) for i, n in enumerate(names))
     try:
         return ExoParams(**given)
     except (TypeError, ValueError) as exc:
