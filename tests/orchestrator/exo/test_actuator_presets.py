@@ -86,3 +86,24 @@ def test_tables_name_their_preset() -> None:
     assert law_overrides(section, "pid", 10, "f") == {"Kp": [1.0] * 10}
     with pytest.raises(ConfigError, match="actuators"):
         law_overrides({"pid": {"actuators": 3}}, "pid", 10, "f")
+
+
+def test_the_nominal_model_carries_the_presets_reflected_inertia() -> None:
+    """On harmonic-drive the laws' nominal model has the preset's armature (a parameter
+    overrides one joint), so the common procedure's TDE Mbar grows by the ratio of the
+    coupled kappa of the two models; ideal keeps ExoParams() (the paper's setting)."""
+    import numpy as np
+
+    from controller.factory import make_config
+    from orchestrator.exo.scenario.build import _nominal_params
+    from plant_fmu.params import ExoParams
+
+    hd = scenario_from_mapping({"plant": {"actuators": "harmonic-drive",
+                                          "parameters": {"armature[2]": 0.5}}})
+    p = _nominal_params(hd)
+    assert p.armature == (1.0, 0.5) + (1.0,) * 8
+    assert _nominal_params(scenario_from_mapping({})) == ExoParams()
+    ideal = make_config("tde-ipid", dt=1e-3, tuning="common")
+    heavy = make_config("tde-ipid", dt=1e-3, tuning="common", params=p)
+    ratio = np.array(ideal.alpha) / np.array(heavy.alpha)  # Mbar_heavy / Mbar_ideal
+    assert np.allclose(ratio, ratio[0]) and ratio[0] > 1.5
