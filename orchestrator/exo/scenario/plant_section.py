@@ -25,7 +25,7 @@ from controller.tuning import MODELS
 from plant_fmu.actuators import ACTUATOR_PRESETS
 from plant_fmu.params import N_JOINTS
 
-__all__ = ["BASES", "EXO_MODEL_IDENTIFIER", "EXO_MODEL_IDENTIFIERS", "MAX_JOINTS", "PlantSection",
+__all__ = ["BASES", "DEFAULT_ACTUATORS", "EXO_MODEL_IDENTIFIER", "EXO_MODEL_IDENTIFIERS", "MAX_JOINTS", "PlantSection",
            "model_of_fmu"]
 
 BASES = ("floating", "fixed")
@@ -39,6 +39,8 @@ EXO_MODEL_IDENTIFIERS: tuple[str, ...] = (EXO_MODEL_IDENTIFIER, f"{EXO_MODEL_IDE
 r"""``modelIdentifier``\ s of the exoskeleton FMUs: FMI 2.0 ``ExoPlant`` and FMI 3.0
 ``ExoPlant3`` (``plant_fmu.fmu3.MODEL_NAME``); both are the exoskeleton model and trusted."""
 
+DEFAULT_ACTUATORS = "ideal"
+"""The exoskeleton's actuator preset when ``[plant] actuators`` is not given."""
 MAX_JOINTS = 1000
 """Largest ``plant.n_joints`` accepted (a guard against absurd values)."""
 
@@ -97,10 +99,12 @@ class PlantSection:
         Exoskeleton base (FMU parameter ``base``); ignored for other FMUs.
     terrain : {"flat", "stairs", "stairs_down"}
         Exoskeleton terrain (FMU parameter ``terrain`` and ``gait.terrain``).
-    actuators : {"ideal", "harmonic-drive"}
+    actuators : {"ideal", "harmonic-drive"} or None
         Actuator and sensor preset of the exoskeleton's joints
         (:data:`plant_fmu.actuators.PRESETS`: FMU parameter values beneath ``parameters``,
         which override single values). ``ideal``: exact torque sources and sensing.
+        ``None``: :data:`DEFAULT_ACTUATORS` for the exoskeleton, ``ideal`` for a generic
+        plant (which has no presets).
     isolate : bool or None
         Run the FMU in a child process (:mod:`orchestrator.cosim.isolated`); ``None`` =
         isolated unless its modelIdentifier is this project's ``ExoPlant``.
@@ -122,7 +126,7 @@ class PlantSection:
     torque: str = "tau[{i}]"
     base: str = "floating"
     terrain: str = "flat"
-    actuators: str = "ideal"
+    actuators: str | None = None
     isolate: bool | None = None
     memory_limit_mb: float = 4096.0
     cpu_limit_s: float = 0.0
@@ -156,6 +160,9 @@ class PlantSection:
                                                   "appear in braces") from None
         checks.choice("plant.base", self.base, BASES)
         checks.choice("plant.terrain", self.terrain, TERRAINS)
+        if self.actuators is None:
+            object.__setattr__(self, "actuators", DEFAULT_ACTUATORS
+                               if self.model == "exoskeleton" else "ideal")
         checks.choice("plant.actuators", self.actuators, ACTUATOR_PRESETS)
         if self.actuators != "ideal" and self.model != "exoskeleton":
             raise ConfigError("plant.actuators", f"{self.actuators!r}: actuator presets are "
