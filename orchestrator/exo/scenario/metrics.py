@@ -2,7 +2,9 @@
 
 Every metric is computed from the recorded results (what the plant FMU reported); the plan
 is only what they are compared with. The walking keys (measured touchdowns, distance,
-landing and ZMP errors, ``walk_success``) are :mod:`orchestrator.exo.scenario.walk_metrics`'s.
+landing and ZMP errors, ``walk_success``) are :mod:`orchestrator.exo.scenario.walk_metrics`'s,
+the stumble rules (unplanned lifts, joint stops, ``clean_walk``)
+:mod:`orchestrator.exo.scenario.stumbles`'.
 Keys that do not apply (no gait, foreign plant) are ``None``.
 """
 
@@ -13,12 +15,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from orchestrator.exo.scenario.stumbles import clean_walk, joint_limit_time
 from orchestrator.exo.scenario.walk_metrics import walk_metrics
 
 __all__ = [
     "STATUS_OF",
     "cop_metrics",
     "exact_view",
+    "joint_stop_metrics",
     "stairs_climbed",
     "summarize",
     "tracking_metrics",
@@ -158,6 +162,18 @@ def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
     return best
 
 
+def joint_stop_metrics(rec: np.ndarray, n: int, position: str, params: Any
+                       ) -> dict[str, Any]:
+    """``joint_limit_time_s``: time with a joint on its stop [s]
+    (:func:`~orchestrator.exo.scenario.stumbles.joint_limit_time`, exact ``q`` where
+    :func:`exact_view` applied), ``None`` without the exoskeleton's parameters or angles."""
+    q = _cols(rec, [f"plant.{position.format(i=i)}" for i in range(1, n + 1)])
+    if q is None or params is None or len(params.q_min) != n:
+        return {"joint_limit_time_s": None}
+    t = np.asarray(rec["time"], dtype=float)
+    return {"joint_limit_time_s": joint_limit_time(t, q, params.q_min, params.q_max)}
+
+
 def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
               wall_time: float) -> dict[str, Any]:
     """All ``summary.json`` keys of a run (see the table in docs/cosim.md)."""
@@ -187,6 +203,9 @@ def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
         "fall_time_s": end if fallen else None,
     }
     out.update({k: v for k, v in walk.items() if k != "steps_completed"})
+    out.update(joint_stop_metrics(rec, scenario.plant.n_joints, scenario.plant.position,
+                                  params if exo else None))
+    out["clean_walk"] = clean_walk(walk, out["joint_limit_time_s"])
     out.update(tracking_metrics(rec, scenario.plant.n_joints, scenario.plant.position))
     out.update(energy_metrics(rec, scenario.plant.n_joints))
     out["actuators"] = scenario.plant.actuators if exo else None

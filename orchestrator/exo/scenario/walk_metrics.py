@@ -1,4 +1,5 @@
-"""Walking measured from the physics: touchdowns, distance, landing and ZMP errors, success.
+"""Walking measured from the physics: touchdowns, distance, landing and ZMP errors, success,
+and the stumble keys of :mod:`orchestrator.exo.scenario.stumbles`.
 
 Every number here comes from the plant's recorded outputs (foot forces, ankle and pelvis
 positions, measured ZMP); the plan only supplies what the walk is compared with (planned
@@ -11,10 +12,22 @@ body weight and *loaded* at or above :data:`LOADED_FRACTION` of it. The body wei
 ``W`` [N] is measured too: the median total vertical ground force of the samples where it is
 positive (a standing or walking body carries its weight on its feet on average). A swing is
 an unloaded stretch of at least :data:`MIN_UNLOADED_S` [s] without a break during which the
-ankle rose at least :data:`MIN_LIFT_M` [m] above its height just before the stretch (a foot
-that is only unweighted, as in the sideways counter-movement that starts a gait, has not
-swung). Its touchdown is the first loaded sample after it; each swing counts once, and the
-two initial footprints (loaded from the start) count as none.
+ankle rose at least :data:`MIN_LIFT_M` [m] above its height just before the stretch and the
+foot was off the ground (below :data:`~orchestrator.exo.scenario.stumbles.CLEAR_FRACTION`
+of the weight) for at least :data:`MIN_CLEAR_S` [s] in all: a foot that is only unweighted,
+as in the sideways counter-movement that starts a gait, or a toe that drags under 5 % of
+the weight while the heel lifts the ankle, has not swung. Its touchdown is the first loaded
+sample after it; each swing counts once, and the two initial footprints (loaded from the
+start) count as none.
+
+Landing error
+-------------
+The k-th touchdown of a foot is compared with the k-th footprint after the two initial
+ones that the plan gives that foot. ``landing_error_max_m`` is meant to judge the footprint
+the controller aimed at and ``landing_error_plan_max_m`` the plan's. No controller adjusts
+its footsteps yet, so the aimed footprint is the plan's and the two are equal. (The
+stabiliser's re-anchoring carries a stance foot's misplacement over to the next footprint,
+up to ``max_reanchor``; that shift is not recorded and is not subtracted.)
 """
 
 from __future__ import annotations
@@ -25,8 +38,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from orchestrator.exo.scenario.stumbles import (
+    CLEAR_FRACTION,
+    pelvis_height_fraction,
+    planned_swings,
+    swing_windows,
+    unplanned_lifts,
+)
+
 __all__ = [
     "LOADED_FRACTION",
+    "MIN_CLEAR_S",
     "MIN_LIFT_M",
     "MIN_UNLOADED_S",
     "UNLOADED_FRACTION",
@@ -48,11 +70,17 @@ MIN_UNLOADED_S = 0.1
 MIN_LIFT_M = 0.01
 """Least rise of the ankle during an unloaded stretch for it to be a swing [m]."""
 
+MIN_CLEAR_S = 0.05
+"""Least time off the ground during an unloaded stretch for it to be a swing [s]."""
+
 SIDES = ("right", "left")
 
 NONE_KEYS = {"steps_planned": None, "distance_walked_m": None, "planned_distance_m": None,
              "landing_error_rms_m": None, "landing_error_max_m": None,
-             "zmp_error_rms_m": None, "min_pelvis_height_m": None, "walk_success": None}
+             "landing_error_plan_max_m": None, "zmp_error_rms_m": None,
+             "min_pelvis_height_m": None, "min_pelvis_height_fraction": None,
+             "lateral_drift_m": None, "extra_touchdowns": None, "unplanned_lifts": None,
+             "unplanned_lift_max_s": None, "walk_success": None}
 """The keys :func:`walk_metrics` returns, all ``None`` (no plan, or signals missing)."""
 
 
@@ -98,17 +126,22 @@ def touchdowns(t: NDArray[np.float64], F_z: NDArray[np.float64], z: NDArray[np.f
     if weight <= 0.0 or len(t) == 0:
         return out
     unloaded = F_z < UNLOADED_FRACTION * weight
+    clear = F_z < CLEAR_FRACTION * weight
     loaded = F_z >= LOADED_FRACTION * weight
+    hold = np.append(np.diff(t), 0.0)  # [s] each sample holds until the next
     since: float | None = None  # start time of the current unloaded stretch
     z0 = float(z[0])            # ankle height at the last sample before it
     lifted = False              # the ankle rose MIN_LIFT_M in it
+    off = 0.0                   # [s] time off the ground in it
     armed = False               # a swing ended since the last touchdown
     for k in range(len(t)):
         if unloaded[k]:
             if since is None:
-                since, lifted = float(t[k]), False
+                since, lifted, off = float(t[k]), False, 0.0
             lifted = lifted or float(z[k]) - z0 >= MIN_LIFT_M
-            if lifted and float(t[k]) - since >= MIN_UNLOADED_S - 1e-12:
+            off += float(hold[k]) if clear[k] else 0.0
+            if (lifted and off >= MIN_CLEAR_S - 1e-12
+                    and float(t[k]) - since >= MIN_UNLOADED_S - 1e-12):
                 armed = True
             continue
         since, z0 = None, float(z[k])
@@ -151,7 +184,12 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
         ``landing_error_max_m`` (ankle xy at each touchdown vs the planned footprint, k-th
         touchdown of a foot vs its k-th planned footprint) [m], ``zmp_error_rms_m``
         (measured ZMP vs planned, samples with a foot in contact) [m],
-        ``min_pelvis_height_m`` (world z) [m] and ``walk_success``.
+        ``min_pelvis_height_m`` (world z) [m], ``walk_success``, and the stumble keys
+        (:mod:`~orchestrator.exo.scenario.stumbles`): ``landing_error_plan_max_m`` [m],
+        ``extra_touchdowns`` (per foot, touchdowns beyond its planned swings, summed),
+        ``unplanned_lifts`` and ``unplanned_lift_max_s`` [s] (the longest one's clear
+        time outside the swing windows, 0 without any), ``min_pelvis_height_fraction`` [-]
+        and ``lateral_drift_m`` [m].
     """
     if plan is None or len(rec) == 0:
         return {"steps_completed": None, **NONE_KEYS}
@@ -176,6 +214,13 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
     planned_distance = float(plan.hip[-1, 0] - plan.hip[0, 0])
     every_swing = all(len(tds[s]) >= len(planned[s]) for s in SIDES)
     e = np.asarray(errors)
+    lifts = []
+    for j, s in enumerate(SIDES):
+        windows = swing_windows(planned_swings(plan.t, plan.stance_flags[:, j]),
+                                [td.t for td in tds[s]])
+        lifts += unplanned_lifts(t, F[s], weight, windows)
+    plan_y = np.interp([t[0], t[-1]], plan.t, plan.hip[:, 1])
+    ankle_z = np.column_stack([ankle[s][:, 2] for s in SIDES])
     return {
         "steps_completed": int(sum(len(v) for v in tds.values())),
         "steps_planned": int(len(plan.footsteps) - 2),
@@ -183,9 +228,15 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
         "planned_distance_m": planned_distance,
         "landing_error_rms_m": float(np.sqrt(np.mean(e ** 2))) if e.size else None,
         "landing_error_max_m": float(e.max()) if e.size else None,
+        "landing_error_plan_max_m": float(e.max()) if e.size else None,
         "zmp_error_rms_m": (float(np.sqrt(np.mean(np.sum(dz ** 2, axis=1)))) if dz.size
                             else None),
         "min_pelvis_height_m": float(pelvis[:, 2].min()),
+        "min_pelvis_height_fraction": pelvis_height_fraction(t, pelvis[:, 2], ankle_z, plan),
+        "lateral_drift_m": float((pelvis[-1, 1] - pelvis[0, 1]) - (plan_y[1] - plan_y[0])),
+        "extra_touchdowns": int(sum(max(0, len(tds[s]) - len(planned[s])) for s in SIDES)),
+        "unplanned_lifts": len(lifts),
+        "unplanned_lift_max_s": max(lifts, default=0.0),
         "walk_success": bool(completed and not fallen and every_swing
                              and distance >= 0.9 * planned_distance),
     }
