@@ -15,8 +15,7 @@ from orchestrator.exo.scenario.walk_metrics import (
     walk_metrics,
 )
 from plant_fmu.params import ExoParams
-
-W = 800.0  # [N]
+from tests.walking.synthetic import W, recording_from_plan
 
 
 def _signal(t, stretches, z_lift=0.05):
@@ -60,27 +59,6 @@ def test_body_weight_is_the_median_positive_total_force():
     assert body_weight(np.zeros(5)) == 0.0
 
 
-def _recording_from_plan(plan, *, offset=(0.0, 0.0)):
-    """A recording whose feet are loaded exactly when the plan says they stand, ankles at
-    the planned positions (+ offset in xy) and pelvis on the planned hip path."""
-    t = plan.t
-    cols = {"time": t}
-    for j, side in enumerate(("right", "left")):
-        ank = plan.ankle_right if side == "right" else plan.ankle_left
-        stance = plan.stance_flags[:, j]
-        cols[f"plant.F_z_{side}"] = np.where(stance, W, 0.0)
-        for i in range(3):
-            cols[f"plant.ankle_{side}[{i + 1}]"] = ank[:, i] + (offset[i] if i < 2 else 0.0)
-    for i in range(3):
-        cols[f"plant.pelvis_pos[{i + 1}]"] = plan.hip[:, i]
-    for i in range(2):
-        cols[f"plant.zmp[{i + 1}]"] = plan.zmp[:, i]
-    rec = np.zeros(len(t), dtype=[(k, float) for k in cols])
-    for k, v in cols.items():
-        rec[k] = v
-    return rec
-
-
 @pytest.fixture(scope="module")
 def plan():
     return plan_gait(default_config(steps=4), ExoParams())
@@ -89,7 +67,7 @@ def plan():
 def test_a_recording_that_follows_the_plan_scores_every_swing(plan):
     """Feet loaded as planned: touchdowns = planned swings, zero landing and ZMP error,
     distance = planned distance, walk_success."""
-    m = walk_metrics(_recording_from_plan(plan), plan, fallen=False, completed=True)
+    m = walk_metrics(recording_from_plan(plan), plan, fallen=False, completed=True)
     n = len(plan.footsteps) - 2
     assert m["steps_completed"] == m["steps_planned"] == n == 6
     assert m["landing_error_max_m"] < 1e-9 and m["zmp_error_rms_m"] < 1e-12
@@ -100,7 +78,7 @@ def test_a_recording_that_follows_the_plan_scores_every_swing(plan):
 
 def test_landing_error_is_the_ankle_offset_from_the_plan(plan):
     """Every ankle 3 cm right and 4 cm ahead of the plan: landing errors are 5 cm."""
-    m = walk_metrics(_recording_from_plan(plan, offset=(0.04, -0.03)), plan, fallen=False,
+    m = walk_metrics(recording_from_plan(plan, offset=(0.04, -0.03)), plan, fallen=False,
                      completed=True)
     assert m["landing_error_rms_m"] == pytest.approx(0.05)
     assert m["landing_error_max_m"] == pytest.approx(0.05)
@@ -108,7 +86,7 @@ def test_landing_error_is_the_ankle_offset_from_the_plan(plan):
 
 def test_a_walk_that_falls_or_misses_steps_is_no_success(plan):
     """Fallen, or a foot that never lifts (no swing measured), or too little distance."""
-    rec = _recording_from_plan(plan)
+    rec = recording_from_plan(plan)
     assert walk_metrics(rec, plan, fallen=True, completed=False)["walk_success"] is False
     stuck = rec.copy()
     stuck["plant.F_z_left"] = W
