@@ -84,3 +84,24 @@ def test_a_spec_with_cases_gets_a_per_case_table_and_figure(tmp_path):
     text = (tmp_path / "sweep_table.md").read_text()
     assert "| pid | payload | 2 | 2 | 1 | 0.50 | 0.50 |" in text
     assert "| tde-ipid | step | 1 | 1 | 0 | 0.00 | 1.00 |" in text
+
+
+def test_clean_rate_counts_only_runs_that_report_clean_walk(tmp_path):
+    """clean rate = clean_walk true / runs reporting it, beside the success rate in the
+    table; the per-case figure is drawn with it."""
+    from orchestrator.exo.sweep import sweep_spec_from_mapping
+    from orchestrator.exo.sweep.report import write_sweep_report
+    rows = [_row("pid", 0.0, [0.01], False, 1.0) for _ in range(4)]
+    for r, ok, clean in zip(rows, (True, True, True, False), (True, False, None, False)):
+        r["summary"]["walk_success"] = ok
+        if clean is not None:
+            r["summary"]["clean_walk"] = clean
+        r["values"]["case"] = "payload"
+    (s,) = aggregate(rows, "plant.parameters.payload_mass", "controller.type")
+    assert (s.n_clean, s.clean_rate) == (1, pytest.approx(1 / 3))
+    text = markdown_table([s], "plant.parameters.payload_mass", "controller.type")
+    assert "| success rate | clean rate |" in text and "| 0.75 | 0.33 |" in text
+    spec = sweep_spec_from_mapping({
+        "grid": {"controller.type": ["pid"]},
+        "cases": [{"name": "payload", "plant.parameters.payload_mass": [0.0]}]})
+    assert tmp_path / "sweep_cases.png" in write_sweep_report(spec, rows, tmp_path)

@@ -1,11 +1,12 @@
-"""Aggregate a sweep's rows per (group, x) and plot them: RMS error, success and fall rate,
-and steps walked vs x.
+"""Aggregate a sweep's rows per (group, x) and plot them: RMS error, success, clean-walk and
+fall rate, and steps walked vs x.
 
 Defaults: ``x`` = the first numeric grid quantity (e.g. payload), ``group`` = the first
 non-numeric grid quantity (e.g. ``controller.type``); ``[plot] x/group`` in the spec
 override them. Writes ``DIR/sweep_table.md`` (Markdown: per (group, x), then per group over
 all x, then — for a spec with ``[[cases]]`` — per (group, case)) and ``DIR/sweep_plot.png``;
-with cases also ``DIR/sweep_cases.png`` (success rate and mean RMS error per case).
+with cases also ``DIR/sweep_cases.png`` (success and clean-walk rate, mean RMS error per
+case).
 """
 
 from __future__ import annotations
@@ -42,6 +43,10 @@ class GroupStats:
         Runs whose summary says ``walk_success`` [-].
     success_rate : float
         ``n_success`` / runs reporting ``walk_success`` [-] (nan where none reports it).
+    n_clean : int
+        Runs whose summary says ``clean_walk`` [-].
+    clean_rate : float
+        ``n_clean`` / runs reporting ``clean_walk`` [-] (nan where none reports it).
     rms_error_mean, rms_error_std : float
         Mean and standard deviation over the runs of the per-run mean RMS joint error [rad].
     max_error : float
@@ -69,6 +74,8 @@ class GroupStats:
     fall_time_mean: float
     n_success: int = 0
     success_rate: float = math.nan
+    n_clean: int = 0
+    clean_rate: float = math.nan
 
 
 def plot_axes(spec: SweepSpec) -> tuple[str | None, str | None]:
@@ -118,6 +125,7 @@ def aggregate(rows: Sequence[Mapping[str, Any]], x: str | None,
         steps = _finite([s.get("steps_completed") for s in sums])
         t_fall = _finite([s.get("fall_time_s") for s in sums if s.get("fallen") is True])
         judged = [s["walk_success"] for s in sums if isinstance(s.get("walk_success"), bool)]
+        clean = [s["clean_walk"] for s in sums if isinstance(s.get("clean_walk"), bool)]
         stats.append(GroupStats(
             group=keys[k][0], x=keys[k][1], n=len(rs), n_summary=len(sums), n_fallen=fallen,
             fall_rate=fallen / len(sums) if sums else math.nan,
@@ -126,7 +134,8 @@ def aggregate(rows: Sequence[Mapping[str, Any]], x: str | None,
             max_error=max(mx) if mx else math.nan, peak_torque=max(pk) if pk else math.nan,
             steps_mean=float(np.mean(steps)) if steps else math.nan,
             fall_time_mean=float(np.mean(t_fall)) if t_fall else math.nan,
-            n_success=sum(judged), success_rate=sum(judged) / len(judged) if judged else math.nan))
+            n_success=sum(judged), success_rate=sum(judged) / len(judged) if judged else math.nan,
+            n_clean=sum(clean), clean_rate=sum(clean) / len(clean) if clean else math.nan))
     return stats
 
 
@@ -137,14 +146,14 @@ def _fmt(v: float, f: str) -> str:
 def markdown_table(stats: Sequence[GroupStats], x: str | None, group: str | None) -> str:
     """A Markdown table of ``stats`` (errors in degrees at this edge)."""
     head = [group or "group", x or "x", "runs", "with summary", "fell", "fall rate",
-            "success rate",
+            "success rate", "clean rate",
             "mean RMS error [deg]", "± std [deg]", "max error [deg]", "peak torque [N·m]",
             "mean steps", "mean fall time [s]"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for s in stats:
         lines.append("| " + " | ".join([
             str(s.group), "all" if x is None else str(s.x), str(s.n), str(s.n_summary), str(s.n_fallen),
-            _fmt(s.fall_rate, ".2f"), _fmt(s.success_rate, ".2f"),
+            _fmt(s.fall_rate, ".2f"), _fmt(s.success_rate, ".2f"), _fmt(s.clean_rate, ".2f"),
             _fmt(math.degrees(s.rms_error_mean), ".3f"),
             _fmt(math.degrees(s.rms_error_std), ".3f"), _fmt(math.degrees(s.max_error), ".2f"),
             _fmt(s.peak_torque, ".1f"), _fmt(s.steps_mean, ".1f"),
@@ -186,6 +195,8 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
                      capsize=3, label=label)
         line, = ax2.plot(xs, [s.success_rate for s in ss], marker="o",
                          label=f"{label}: success" if label else "success")
+        ax2.plot(xs, [s.clean_rate for s in ss], marker="s", linestyle=":",
+                 color=line.get_color(), label=f"{label}: clean" if label else "clean")
         ax2.plot(xs, [s.fall_rate for s in ss], marker="x", linestyle="--",
                  color=line.get_color(), label=f"{label}: fall" if label else "fall")
         ax3.plot(xs, [s.steps_mean for s in ss], marker="o", label=label)
@@ -196,7 +207,7 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
     if means and max(means) / min(means) > 20.0:
         ax1.set_yscale("log")
     ax2.set_xlabel(x)
-    ax2.set_ylabel("success rate (—) and fall rate (- -) [-]")
+    ax2.set_ylabel("success (—), clean (···) and fall rate (- -) [-]")
     ax2.set_ylim(-0.05, 1.05)
     ax3.set_xlabel(x)
     ax3.set_ylabel("mean steps completed [-]")
@@ -212,7 +223,8 @@ def write_sweep_report(spec: SweepSpec, rows: Sequence[Mapping[str, Any]],
 
 
 def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Path:
-    """Grouped bars per case: success rate (left) and mean RMS joint error (right)."""
+    """Grouped bars per case: success rate with the clean-walk rate hatched inside it and the
+    fall rate as a marker (left), mean RMS joint error (right)."""
     plt = pyplot()
     cases = list(dict.fromkeys(str(s.x) for s in stats))
     groups = list(dict.fromkeys(repr(s.group) for s in stats))
@@ -222,11 +234,18 @@ def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Pa
         ss = {str(s.x): s for s in stats if repr(s.group) == g}
         xs = np.arange(len(cases)) + (i - (len(groups) - 1) / 2) * width
         label = str(next(iter(ss.values())).group) if group else None
-        ax1.bar(xs, [ss[c].success_rate if c in ss else np.nan for c in cases], width,
-                label=label)
+        bars = ax1.bar(xs, [ss[c].success_rate if c in ss else np.nan for c in cases], width,
+                       label=label)
+        colour = bars.patches[0].get_facecolor() if bars.patches else None
+        ax1.bar(xs, [ss[c].clean_rate if c in ss else np.nan for c in cases], width,
+                fill=False, hatch="///", edgecolor="black", linewidth=0.0,
+                label="clean" if i == 0 else None)
+        ax1.plot(xs, [ss[c].fall_rate if c in ss else np.nan for c in cases], "v",
+                 color=colour, markeredgecolor="black", label="fall" if i == 0 else None)
         ax2.bar(xs, [math.degrees(ss[c].rms_error_mean) if c in ss else np.nan
                      for c in cases], width, label=label)
-    for ax, ylabel in ((ax1, "walk success rate [-]"), (ax2, "mean RMS joint error [deg]")):
+    for ax, ylabel in ((ax1, "success (bar), clean (hatched), fall (▼) rate [-]"),
+                       (ax2, "mean RMS joint error [deg]")):
         ax.set_xticks(np.arange(len(cases)), cases, rotation=30, ha="right")
         ax.set_ylabel(ylabel)
         ax.grid(True, axis="y", alpha=0.3)
