@@ -43,6 +43,16 @@ def _walked(r: dict[str, str]) -> float:
     return float(t) / 12.04 if t else 0.0
 
 
+def _label(r: dict[str, str], unit: str) -> str:
+    """✓ for a walk_success, "ends ✗" for a walk that ran to its end without success (a
+    swing not landed, or short of the distance), else the fall time."""
+    if r["walk_success"] == "true":
+        return "✓"
+    if r["status"] == "completed":
+        return "ends ✗"
+    return f"{_walked(r) * 12.04:.1f}{unit}"
+
+
 def write_figure(cells: dict, path: Path) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -61,8 +71,8 @@ def write_figure(cells: dict, path: Path) -> None:
                        aspect="auto")
         for (b, d), r in cells[law].items():
             ok = r["walk_success"] == "true"
-            ax.text(delays.index(d), bits.index(b), "✓" if ok else f"{_walked(r) * 12.04:.1f}s",
-                    ha="center", va="center", fontsize=8)
+            ax.text(delays.index(d), bits.index(b), _label(r, "s"), ha="center",
+                    va="center", fontsize=8)
         ax.set_xticks(range(len(delays)), [f"{d * 1e3:g}" for d in delays])
         ax.set_yticks(range(len(bits)), [str(b) for b in bits])
         ax.set_xlabel("command delay [ms]")
@@ -89,8 +99,7 @@ def write_table(cells: dict, path: Path) -> None:
             row = []
             for d in delays:
                 r = cells[law].get((b, d))
-                row.append("–" if r is None else "✓" if r["walk_success"] == "true"
-                           else f"{_walked(r) * 12.04:.2f} s")
+                row.append("–" if r is None else _label(r, " s"))
             lines.append(f"| {b} bit | " + " | ".join(row) + " |")
         lines.append("")
     path.write_text("\n".join(lines))

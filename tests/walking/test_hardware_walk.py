@@ -1,6 +1,7 @@
 """The default walk on the hardware-like plant (``[plant] actuators = "harmonic-drive"``)
 through the real plant FMU, with each law's packaged harmonic-drive gains
-(controller/tuning_harmonic-drive.toml): the measured outcome of docs/plant.md."""
+(controller/tuning_harmonic-drive.toml): the measured outcome of docs/plant.md, with
+thresholds outside what a 1e-12 rad start perturbation moves."""
 
 from __future__ import annotations
 
@@ -11,50 +12,48 @@ from orchestrator.exo.scenario import run_scenario, scenario_from_mapping
 
 pytestmark = pytest.mark.slow
 
+KINDS = ("pid", "tde-ipid", "tde-ipidesmc")
 
-def _walk(kind: str, **plant: object) -> dict:
-    doc = {"plant": {"actuators": "harmonic-drive", **plant},
+
+def _walk(kind: str, actuators: str = "harmonic-drive", **plant: object) -> dict:
+    doc = {"plant": {"actuators": actuators, **plant},
            "controller": {"type": kind}, "output": {"figures": False}}
     return run_scenario(scenario_from_mapping(doc)).summary
 
 
 @pytest.fixture(scope="module")
 def hd() -> dict[str, dict]:
-    return {k: _walk(k) for k in ("pid", "tde-ipid", "tde-ipidesmc")}
+    return {k: _walk(k) for k in KINDS}
 
 
-def test_pid_walks_the_default_walk_on_harmonic_drives(hd: dict[str, dict]) -> None:
-    """PID completes the 12 s walk; its tracking error against the stabilised reference
-    stays near the measured 3.5 mrad RMS (mean over joints; < 6 mrad)."""
-    s = hd["pid"]
-    assert s["status"] == "completed" and s["walk_success"] and s["actuators"] == \
-        "harmonic-drive"
-    assert np.mean(s["tracking_rms_error_rad"]) < 6e-3
-
-
-@pytest.mark.parametrize("kind", ["tde-ipid", "tde-ipidesmc"])
-def test_tde_laws_fall_on_harmonic_drives(hd: dict[str, dict], kind: str) -> None:
-    """Both TDE laws fall before the end (measured 6.6 s and 8.7 s here), with a larger
-    error against the plan than PID's over the time they walked."""
+@pytest.mark.parametrize("kind", KINDS)
+def test_every_law_walks_the_default_walk_on_harmonic_drives(hd: dict[str, dict],
+                                                             kind: str) -> None:
+    """With the nominal model's reflected inertia and its harmonic-drive gains every law
+    completes the 12 s walk, every planned swing landed."""
     s = hd[kind]
-    assert s["status"] == "fallen" and not s["walk_success"]
-    assert 3.0 < s["fall_time_s"] < 11.5
-    assert np.mean(s["rms_error_rad"]) > 1.5 * np.mean(hd["pid"]["rms_error_rad"])
-
-
-def test_energy_is_reported_for_the_delivered_torque(hd: dict[str, dict]) -> None:
-    """energy_total_J is the sum of the per-joint ∫|τ·q̇|dt, positive (measured 4.2 kJ for
-    PID's 12 s walk)."""
-    s = hd["pid"]
-    assert s["energy_total_J"] == pytest.approx(sum(s["energy_J"]))
-    assert 1.5e3 < s["energy_total_J"] < 1.0e4
-
-
-def test_without_the_torque_lag_tde_ipidesmc_walks() -> None:
-    """The torque lag is what ends TDE-iPIDESMC's walk: with torque_time_constant = 0 and
-    everything else harmonic-drive it completes the walk (the ablation of docs/plant.md)."""
-    s = _walk("tde-ipidesmc", parameters={"torque_time_constant": 0.0})
     assert s["status"] == "completed" and s["walk_success"]
+    assert s["actuators"] == "harmonic-drive"
+
+
+def test_tde_laws_follow_the_plan_better_than_pid_on_harmonic_drives(
+        hd: dict[str, dict]) -> None:
+    """Against the plan, both TDE laws' mean RMS error is under 0.85 of PID's (ratios
+    measured 0.44–0.74 over the start as planned and moved by ±1e-12 rad; TDE-iPIDESMC
+    0.60–0.88°, TDE-iPID 0.62–0.68°, PID 1.19–1.37°)."""
+    e = {k: np.mean(hd[k]["rms_error_rad"]) for k in KINDS}
+    assert e["tde-ipidesmc"] < 0.85 * e["pid"] and e["tde-ipid"] < 0.85 * e["pid"]
+
+
+def test_tde_laws_spend_less_energy_than_pid_on_harmonic_drives(
+        hd: dict[str, dict]) -> None:
+    """energy_total_J is the sum of the per-joint ∫|τ·q̇|dt; both TDE laws' is under 0.8 of
+    PID's (measured 2.56–2.86 kJ against 4.07–4.20 kJ over the start as planned and
+    ±1e-12 rad)."""
+    for k in KINDS:
+        assert hd[k]["energy_total_J"] == pytest.approx(sum(hd[k]["energy_J"]))
+    assert max(hd[k]["energy_total_J"] for k in ("tde-ipid", "tde-ipidesmc")) < \
+        0.8 * hd["pid"]["energy_total_J"]
 
 
 def test_dart_joint_damping_keeps_contact_stable() -> None:
@@ -62,7 +61,29 @@ def test_dart_joint_damping_keeps_contact_stable() -> None:
     with 10 N·m·s/rad on every joint walks, mean RMS error near the undamped 3.4 mrad
     (measured 3.47 mrad; < 4 mrad)."""
     damping = {f"joint_damping[{i}]": 10.0 for i in range(1, 11)}
-    doc = {"plant": {"parameters": damping}, "output": {"figures": False}}
-    s = run_scenario(scenario_from_mapping(doc)).summary
+    s = _walk("tde-ipidesmc", "ideal", parameters=damping)
     assert s["status"] == "completed" and s["walk_success"]
     assert np.mean(s["rms_error_rad"]) < 4e-3
+
+
+def _limited(kind: str, bits: int, delay: float) -> dict:
+    params = {f"encoder_bits[{i}]": bits for i in range(1, 11)}
+    return _walk(kind, parameters={**params, "actuation_delay": delay})
+
+
+def test_a_12_bit_encoder_ends_the_tde_laws_not_pid() -> None:
+    """The TDE laws' acceleration estimate from a 12-bit encoder (2π/4096 rad over 1 ms²:
+    1.5e3 rad/s² per count) ends their walk within 2 s (measured 1.2–1.5 s at every delay
+    of examples/hardware_limits.toml); PID, which uses no acceleration, walks."""
+    for kind in ("tde-ipid", "tde-ipidesmc"):
+        s = _limited(kind, 12, 0.0)
+        assert s["status"] == "fallen" and s["fall_time_s"] < 2.0, kind
+    assert _limited("pid", 12, 0.0)["walk_success"]
+
+
+def test_a_2_ms_delay_ends_pid_not_tde_ipid() -> None:
+    """With a 2 ms command delay PID falls (measured 5.1–7.4 s over 12–19 bit) while
+    TDE-iPID walks with 14–19 bit encoders."""
+    s = _limited("pid", 16, 0.002)
+    assert s["status"] == "fallen" and s["fall_time_s"] < 9.0
+    assert _limited("tde-ipid", 16, 0.002)["walk_success"]
