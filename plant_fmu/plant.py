@@ -128,6 +128,7 @@ class ExoPlant:
         self._sensors: Sensors | None = None
         self._y_meas: NDArray[np.float64] | None = None  # last measured outputs
         self._u = np.zeros(N_JOINTS)  # torque command held, joint order [N·m]
+        self._cmd_drive = np.zeros(self._skel.getNumDofs())  # the drive's torques, DART order
         self._tau_max = np.array(self.params.tau_max)
         self._cmd = np.zeros(self._skel.getNumDofs())
         self._f_ext = np.zeros(3)
@@ -328,10 +329,8 @@ class ExoPlant:
             s.setCommands(self._cmd)
         else:  # the joint torque the drive delivers from the held command
             v = self._vl if self._vl is not None else s.getVelocities().tolist()
-            tau = drive.step(self._u, np.array(self._joint_order(v)), dt)
-            cmd = np.zeros_like(self._cmd)
-            cmd[self._idx] = tau
-            s.setCommands(cmd)
+            self._cmd_drive[self._idx] = drive.step(self._u, np.array(self._joint_order(v)), dt)
+            s.setCommands(self._cmd_drive)
         if self._has_f_ext:
             self._pelvis.setExtForce(self._f_ext, self._zero3, False, True)
         self._world.step()

@@ -174,10 +174,11 @@ def joint_stop_metrics(rec: np.ndarray, n: int, position: str, params: Any
     return {"joint_limit_time_s": joint_limit_time(t, q, params.q_min, params.q_max)}
 
 
-def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
-              wall_time: float) -> dict[str, Any]:
-    """All ``summary.json`` keys of a run (see the table in docs/cosim.md)."""
-    rec = exact_view(result.records)
+def summarize(*, scenario: Any, result: Any, plan: Any, params: Any, wall_time: float,
+              records: np.ndarray | None = None) -> dict[str, Any]:
+    """All ``summary.json`` keys of a run (see the table in docs/cosim.md), from
+    ``records`` = :func:`exact_view` of the run's records (computed here when not given)."""
+    rec = exact_view(result.records) if records is None else records
     status = STATUS_OF.get(result.status, "error")
     fallen = status == "fallen"
     exo = scenario.is_exoskeleton

@@ -74,10 +74,11 @@ def run_scenario(scenario: Scenario, *, progress: Callable[[int, int], None] | N
     wall0 = time.perf_counter()
     result = master.run(progress=cb, progress_every=100, stop_request=stop_request)
     wall = time.perf_counter() - wall0
+    exact = exact_view(result.records)  # one copy for the summary and the extensions
     summary = summarize(scenario=scenario, result=result, plan=built.plan,
-                        params=built.params, wall_time=wall)
-    ctx = PostContext(scenario=scenario, records=exact_view(result.records),
-                      summary=summary, out_dir=None, plan=built.plan, params=built.params)
+                        params=built.params, wall_time=wall, records=exact)
+    ctx = PostContext(scenario=scenario, records=exact, summary=summary, out_dir=None,
+                      plan=built.plan, params=built.params)
     for ext in extensions().values():
         if ext.summarize is not None:
             summary.update(ext.summarize(ctx))
