@@ -4,7 +4,8 @@ A walk is chaotic. Another BLAS kernel, numba compiling for another CPU, or the 
 joint angles moved by 1e-12 rad change the last bits of the first steps, and by the end of
 the walk the RMS errors differ in their second digit and an envelope cell may flip between
 walk_success and not. This benchmark reruns the README's measured claims in variants of
-exactly that kind and writes, per figure, its value in each variant and the range:
+exactly that kind and writes, per figure, its value in each variant and the range (on the
+paper's ideal joints, ``[plant] actuators = "ideal"``, where the README's claims are):
 
 - variants (nine): the environment as it is (``nominal``); ``OPENBLAS_CORETYPE`` set to a
   second kernel this CPU runs (:func:`tests.machine.other_kernel`), alone and with
@@ -77,7 +78,9 @@ def measure(out: Path, name: str, env: Mapping[str, str], dq0: float, workers: i
     d = out / name
     d.mkdir(parents=True, exist_ok=True)
     base = d / "base.toml"
-    base.write_text(f"[plant]\nq0_perturbation = {dq0!r}\n", encoding="utf-8")
+    # the README's spread is of the paper's ideal joints (examples/envelope.toml sets it too)
+    base.write_text(f'[plant]\nactuators = "ideal"\nq0_perturbation = {dq0!r}\n',
+                    encoding="utf-8")
     if "compare" in only:
         _run(["compare", "--config", str(base), "--no-figures", "--out", str(d / "compare")],
              env, d / "compare" / "comparison.json", d / "compare.log")

@@ -30,8 +30,7 @@ from confcheck import ConfigError
 from confcheck.checks import number
 
 __all__ = ["COMMON", "MODELS", "TUNING_FILE", "error_gains", "esmc_surface", "ipid_gains",
-           "preset_tuning",
-           "load_tuning", "section_value"]
+           "load_tuning", "packaged_presets", "preset_tuning", "section_value"]
 
 TUNING_FILE = "tuning.toml"
 """Name of the packaged default-tuning file (in the :mod:`controller` package)."""
@@ -43,6 +42,15 @@ per-law gain tables (``[exoskeleton.pid]`` …), the same rule for all three law
 MODELS: tuple[str, ...] = ("exoskeleton", "generic")
 """The plant models, each with its section of the tuning file: ``exoskeleton`` (10 joints,
 nominal model :class:`~plant_fmu.params.ExoParams`) and ``generic`` (any plant)."""
+
+
+def packaged_presets() -> tuple[str, ...]:
+    """Actuator presets with packaged gains: ``ideal`` (``controller/tuning.toml``) and each
+    ``controller/tuning_<preset>.toml``, sorted after ``ideal``."""
+    names = sorted(f.name[len("tuning_"):-len(".toml")]
+                   for f in resources.files("controller").iterdir()
+                   if f.name.startswith("tuning_") and f.name.endswith(".toml"))
+    return ("ideal", *names)
 
 
 def preset_tuning(actuators: str) -> str | None:

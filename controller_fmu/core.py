@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controller.factory import make_controller
+from controller.tuning import preset_tuning
 from controller.gait.planner import plan_gait
 from controller.stabilizer.reference import walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
@@ -89,7 +90,7 @@ class ExoController:
         self.stabilizer = Stabilizer(self.reference, p, settings.stabilizer, settings.dt)
         self.law = make_controller(settings.controller_type, dt=settings.dt,
                                    model="exoskeleton", overrides=dict(settings.overrides),
-                                   params=p)
+                                   params=p, tuning=preset_tuning(settings.actuators))
         s = self.stabilizer
         shared = {"reference": self.reference, "plan": self.plan, "params": p,
                   "stabilizer_config": settings.stabilizer, "law_config": self.law.config,

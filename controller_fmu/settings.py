@@ -22,7 +22,8 @@ from controller_fmu.variables import (
     STABILIZER_OPTIONAL_ZERO,
     VARIABLES,
 )
-from plant_fmu.params import ExoParams
+from controller.tuning import packaged_presets
+from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["OVERRIDE_PARAMETERS", "ControllerSettings"]
 
@@ -47,6 +48,9 @@ class ControllerSettings:
     stabilizer : StabilizerConfig
     overrides : mapping
         Scalar law overrides (:data:`OVERRIDE_PARAMETERS`) that differ from the defaults.
+    actuators : str
+        Actuator preset of the plant the law's packaged gains were tuned on
+        (:func:`controller.tuning.packaged_presets`, :func:`~controller.tuning.preset_tuning`).
     """
 
     controller_type: str = "tde-ipidesmc"
@@ -55,6 +59,7 @@ class ControllerSettings:
     gait: GaitConfig = field(default_factory=GaitConfig)
     stabilizer: StabilizerConfig = field(default_factory=StabilizerConfig)
     overrides: Mapping[str, float] = field(default_factory=dict)
+    actuators: str = "ideal"
 
     def __post_init__(self) -> None:
         if self.controller_type not in KINDS:
@@ -62,6 +67,10 @@ class ControllerSettings:
                                                  f" choose one of {', '.join(KINDS)}")
         if not (isinstance(self.dt, float) and 0.0 < self.dt < 1.0):
             raise ConfigError("dt", f"must be a sample period in (0, 1) s, got {self.dt!r}")
+        if self.actuators not in packaged_presets():
+            raise ConfigError("actuators", f"no packaged gains for actuator preset "
+                                           f"{self.actuators!r}; choose one of "
+                                           f"{', '.join(packaged_presets())}")
         unknown = sorted(set(self.overrides) - set(OVERRIDE_PARAMETERS))
         if unknown:
             raise ConfigError(f"controller.{unknown[0]}", "not a scalar override the FMU "
@@ -81,7 +90,9 @@ class ControllerSettings:
         if unknown:
             raise ConfigError(unknown[0], "not a parameter of the controller FMU")
         p = {**start, **values}
-        nominal = ExoParams(**{k: float(p[k]) for k, _, _ in NOMINAL_KEYS})
+        nominal = ExoParams(**{k: float(p[k]) for k, _, _ in NOMINAL_KEYS},
+                            armature=tuple(float(p[f"armature[{j}]"])
+                                           for j in range(1, N_JOINTS + 1)))
         gait: dict[str, Any] = {}
         for f in dataclasses.fields(GaitConfig):
             v = p[f"gait.{f.name}"]
@@ -97,13 +108,17 @@ class ControllerSettings:
                      if float(p[f"controller.{k}"]) != 0.0}
         return cls(controller_type=str(p["controller_type"]), dt=float(p["dt"]),
                    params=nominal, gait=GaitConfig(**gait),
-                   stabilizer=StabilizerConfig(**stab), overrides=overrides)
+                   stabilizer=StabilizerConfig(**stab), overrides=overrides,
+                   actuators=str(p["actuators"]))
 
     def to_parameters(self) -> dict[str, Any]:
         """FMU parameter values by name (all of them), the inverse of :meth:`from_parameters`."""
-        out: dict[str, Any] = {"controller_type": self.controller_type, "dt": self.dt}
+        out: dict[str, Any] = {"controller_type": self.controller_type, "dt": self.dt,
+                               "actuators": self.actuators}
         for k, _, _ in NOMINAL_KEYS:
             out[k] = float(getattr(self.params, k))
+        for j, a in enumerate(self.params.armature, start=1):
+            out[f"armature[{j}]"] = float(a)
         for f in dataclasses.fields(GaitConfig):
             v = getattr(self.gait, f.name)
             out[f"gait.{f.name}"] = 0.0 if v is None else v

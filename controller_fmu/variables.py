@@ -4,7 +4,8 @@ Inputs carry the names and units of the plant outputs the in-process controller 
 that every connection plant → controller is name-to-name; outputs are the joint torques
 ``tau[1..10]`` (the plant's input names) and the stabilised reference ``q_ref[1..10]``.
 Parameters: ``controller_type``, the sample period ``dt``, the nominal model
-(:data:`NOMINAL_KEYS`), every :class:`~controller.gait.config.GaitConfig` field as
+(:data:`NOMINAL_KEYS` and ``armature[i]``), the actuator preset whose packaged gains the law
+uses (``actuators``), every :class:`~controller.gait.config.GaitConfig` field as
 ``gait.<name>`` and every :class:`~controller.stabilizer.config.StabilizerConfig` field as
 ``stabilizer.<name>``. Value references: Reals first (inputs, outputs, parameters), then
 Booleans, Integers, Strings, in table order.
@@ -89,8 +90,16 @@ def _declarations() -> list[Declaration]:
     p = ExoParams()
     out += [Declaration(key, "Real", "parameter", unit, f"{desc} [{unit}]",
                         float(getattr(p, key))) for key, unit, desc in NOMINAL_KEYS]
+    out.append(Declaration("armature", "Real", "parameter", "kg.m2", size=N_JOINTS,
+                           start=tuple(float(a) for a in p.armature),
+                           description=lambda j: "reflected rotor inertia of joint "
+                                                 f"{j} in the nominal model [kg.m2]"))
     out.append(Declaration("controller_type", "String", "parameter", None,
                            "joint law: pid, tde-ipid or tde-ipidesmc", "tde-ipidesmc"))
+    out.append(Declaration("actuators", "String", "parameter", None,
+                           "actuator preset of the plant the law's packaged gains were "
+                           "tuned on: ideal (controller/tuning.toml) or harmonic-drive "
+                           "(controller/tuning_harmonic-drive.toml)", "ideal"))
     g, s = GaitConfig(), StabilizerConfig()
     for f in dataclasses.fields(GaitConfig):
         v = getattr(g, f.name)

@@ -11,7 +11,10 @@ The plant's parameters are the ones ``exocosim run`` would set (the built standa
 start values, including the initial posture from the walking reference). What SSP cannot
 express is refused with a :class:`ConfigError` naming the key: a push disturbance,
 measurement noise, a CSV reference, a foreign plant FMU, a fixed base or a disabled
-stabiliser, and ``[controller]`` overrides other than the scalar ones the FMU takes.
+stabiliser, ``[controller]`` overrides other than the scalar ones the FMU takes, and a
+tuning file other than the plant preset's packaged one (the controller FMU's ``actuators``
+parameter picks that; its ``armature[i]`` carry the preset's reflected inertia into the
+laws' nominal model, as ``exocosim run`` does).
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import os
 from pathlib import Path
 
 from confcheck import ConfigError
+from controller.tuning import preset_tuning
 from controller_fmu.settings import OVERRIDE_PARAMETERS, ControllerSettings
 from controller_fmu.variables import INPUTS
 from orchestrator.cosim.open_fmu import model_identifier
@@ -92,6 +96,13 @@ def _refuse(scenario: Scenario) -> None:
         raise ConfigError("stabilizer.enabled", "the controller FMU always stabilises; a "
                                                 "walk without the stabiliser cannot be "
                                                 "exported")
+    tuning = scenario.controller.tuning
+    packaged = preset_tuning(scenario.plant.actuators)
+    if tuning is not None and (packaged is None
+                               or Path(tuning).resolve() != Path(packaged).resolve()):
+        raise ConfigError("controller.tuning", "the controller FMU carries only the packaged "
+                                               "gains of each actuator preset; a tuning file "
+                                               "cannot be exported")
     for key, value in scenario.controller.overrides.items():
         if key == "type":
             continue
@@ -103,15 +114,13 @@ def _refuse(scenario: Scenario) -> None:
 
 def settings_of(scenario: Scenario) -> ControllerSettings:
     """The controller FMU's settings for ``scenario`` (after :func:`_refuse`)."""
-    from orchestrator.exo.scenario.build import EXO_PARAM_KEYS
-    from plant_fmu.params import ExoParams
-    nominal = ExoParams(**{k: v for k, v in scenario.plant.parameters.items()
-                           if k in EXO_PARAM_KEYS})
+    from orchestrator.exo.scenario.build import _nominal_params
     overrides = {k: float(v) for k, v in scenario.controller.overrides.items() if k != "type"}
     return ControllerSettings(controller_type=scenario.controller.type,
-                              dt=float(scenario.master.step), params=nominal,
-                              gait=scenario.gait, stabilizer=scenario.extras["stabilizer"],
-                              overrides=overrides)
+                              dt=float(scenario.master.step),
+                              params=_nominal_params(scenario), gait=scenario.gait,
+                              stabilizer=scenario.extras["stabilizer"], overrides=overrides,
+                              actuators=scenario.plant.actuators)
 
 
 def export_ssp(scenario: Scenario, out: str | os.PathLike[str], *,

@@ -127,11 +127,50 @@ def test_state_get_set_serialize_bit_identical(controller_fmu_path: Path,
 
 
 def test_settings_round_trip() -> None:
-    """to_parameters and from_parameters are inverse (stairs gait, PID, overrides)."""
+    """to_parameters and from_parameters are inverse (stairs gait, PID, overrides, the
+    harmonic-drive preset with one joint's armature changed)."""
     from controller.gait.config import GaitConfig
+    from plant_fmu.params import ExoParams
     s = ControllerSettings(controller_type="pid", gait=GaitConfig(steps=4, T_o=0.5),
                            overrides={"bandwidth": 15.0})
     assert ControllerSettings.from_parameters(s.to_parameters()) == s
+    hd = ControllerSettings(actuators="harmonic-drive",
+                            params=ExoParams(armature=(1.0, 0.5) + (1.0,) * 8))
+    assert ControllerSettings.from_parameters(hd.to_parameters()) == hd
+
+
+def test_harmonic_drive_parameters_give_that_presets_law(controller_fmu_path: Path) -> None:
+    """actuators = "harmonic-drive" and armature[i] = 1 kg.m2 through fmpy: the torques of
+    the plain class built from those settings, bit for bit, whose law has the packaged
+    harmonic-drive gains (controller/tuning_harmonic-drive.toml) on the nominal model with
+    that armature; they differ from the default (ideal) FMU's."""
+    from controller.factory import make_config
+    from controller.tuning import preset_tuning
+    from plant_fmu.params import ExoParams
+    params = ExoParams(armature=(1.0,) * 10)
+    hd = ExoController(ControllerSettings(actuators="harmonic-drive", params=params))
+    assert hd.law.config == make_config("tde-ipidesmc", dt=H, params=params,
+                                        tuning=preset_tuning("harmonic-drive"))
+    assert hd.law.config != ExoController(ControllerSettings()).law.config
+    start = {"actuators": "harmonic-drive", **{f"armature[{i}]": 1.0 for i in range(1, 11)}}
+    q0 = hd.reference.q[0]
+    f, ideal = _Fmu(controller_fmu_path, start), _Fmu(controller_fmu_path)
+    try:
+        for k in range(50):
+            x = _inputs(k, q0)
+            got, other = f.step(k, x), ideal.step(k, x)
+            assert got == hd.step(k * H, x).tolist() + hd.q_ref.tolist()
+        assert got[:10] != other[:10]
+    finally:
+        f.close()
+        ideal.close()
+
+
+def test_unknown_actuator_preset_is_a_config_error() -> None:
+    """An unknown preset names the parameter and the known presets."""
+    from confcheck import ConfigError
+    with pytest.raises(ConfigError, match=r"actuators.*harmonic-drive"):
+        ControllerSettings(actuators="direct-drive")
 
 
 def test_bad_parameter_is_an_fmi_error(controller_fmu_path: Path) -> None:

@@ -1,4 +1,6 @@
-"""`exocosim compare` on the exoskeleton FMU: files, table, and the measured ordering."""
+"""`exocosim compare` on the exoskeleton FMU: files, table, and the measured ordering, on the
+paper's ideal joints (``actuators = "ideal"``, where these figures were measured; the
+harmonic-drive ordering is tests/walking/test_hardware_walk.py)."""
 
 from __future__ import annotations
 
@@ -24,7 +26,7 @@ def test_comparison_table_lists_every_controller_in_degrees():
 
 def _compare(tmp_path, fmu, *extra: str, dq0: float = 0.0) -> dict:
     cfg = tmp_path / "c.toml"
-    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nq0_perturbation = {dq0!r}\n')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nactuators = "ideal"\nq0_perturbation = {dq0!r}\n')
     out = tmp_path / "cmp"
     assert main(["compare", "--config", str(cfg), "--out", str(out), *extra]) == 0
     data = json.loads((out / "comparison.json").read_text())

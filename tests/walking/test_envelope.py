@@ -1,4 +1,5 @@
-"""The walk beside its nominal operating point: payload, sample period, wearer (issue 12)."""
+"""The walk beside its nominal operating point: payload, sample period, wearer (issue 12), on
+the paper's ideal joints (``actuators = "ideal"``, where these figures were measured)."""
 
 from __future__ import annotations
 
@@ -36,7 +37,7 @@ def _walk(tmp_path, fmu, body: str, args: list[str], dq0: float = 0.0
     """Run ``body`` (the rest of the ``[plant]`` table, then other tables) with the start
     perturbed by ``dq0`` [rad]; the summary and the recorded results."""
     cfg = tmp_path / "walk.toml"
-    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nq0_perturbation = {dq0!r}\n{body}')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nactuators = "ideal"\nq0_perturbation = {dq0!r}\n{body}')
     out = tmp_path / "out"
     code = main(["run", "--config", str(cfg), "--out", str(out), "--no-figures", *args])
     summary = json.loads((out / "summary.json").read_text())

@@ -1,4 +1,5 @@
-"""The reduced walking envelope, end to end through the real plant FMU (issue-12 cells).
+"""The reduced walking envelope, end to end through the real plant FMU (issue-12 cells), on
+the paper's ideal joints (``actuators = "ideal"``, as examples/envelope.toml).
 
 Each walk is the default plan (start gait + 10 steps + stop on flat ground, 4 stairs on
 stairs) with TDE-iPIDESMC and one axis moved from the nominal point; each must be a
@@ -69,7 +70,8 @@ def test_envelope_cell_is_a_measured_walk_success(plant_fmu_path, tmp_path, name
     the start perturbed by ~1e-12 rad."""
     cfg = tmp_path / "cell.toml"
     body = CELLS[name]
-    fmu_line = f'fmu = "{plant_fmu_path}"\nq0_perturbation = {q0_perturbation!r}\n'
+    fmu_line = (f'fmu = "{plant_fmu_path}"\nactuators = "ideal"\n'
+                f'q0_perturbation = {q0_perturbation!r}\n')
     body = body.replace("[plant]\n", "[plant]\n" + fmu_line, 1) if "[plant]" in body \
         else "[plant]\n" + fmu_line + body
     cfg.write_text(body + "[controller]\ntype = \"tde-ipidesmc\"\n[output]\nfigures = false\n")

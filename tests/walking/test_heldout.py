@@ -1,6 +1,8 @@
 """The equal-effort tuning (examples/tuned.toml) against the common procedure on the held-out
 scenarios (docs/tuning.md, "Measured at the landed commit"), rerun in full (3 laws × 4 cases
-× 5 noise seeds, per tuning), and the whole default walk of the three laws."""
+× 5 noise seeds, per tuning), and the whole default walk of the three laws: all on the
+paper's ideal joints (``actuators = "ideal"``, where they were measured; examples/envelope.toml
+sets it too)."""
 
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ TUNED = Path(__file__).resolve().parents[2] / "examples" / "tuned.toml"
 
 def _heldout(tmp_path, fmu, name: str, *extra: str) -> tuple[dict, dict]:
     cfg = tmp_path / f"{name}.toml"
-    cfg.write_text(f'[plant]\nfmu = "{fmu}"\n')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nactuators = "ideal"\n')
     out = tmp_path / name
     assert main(["compare", "--config", str(cfg), "--heldout", "--workers", "2",
                  "--no-figures", "--out", str(out), *extra]) == 0
@@ -98,7 +100,8 @@ def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path,
     within the spread of nine variants (benchmarks/bench_spread.py), so not ordered.
     Landing error RMS: TDE-iPIDESMC ≤ 10 mm (measured 7.4-9.1), PID ≤ 20 mm (16.5-17.4)."""
     cfg = tmp_path / "c.toml"
-    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nq0_perturbation = {q0_perturbation!r}\n')
+    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nactuators = "ideal"\n'
+                   f'q0_perturbation = {q0_perturbation!r}\n')
     out = tmp_path / "cmp"
     assert main(["compare", "--config", str(cfg), "--no-figures", "--out", str(out)]) == 0
     data = json.loads((out / "comparison.json").read_text())

@@ -1,4 +1,5 @@
-"""Stumble metrics on real walks: the default walk and a pushed walk through the plant FMU.
+"""Stumble metrics on real walks: the default walk and a pushed walk through the plant FMU,
+on the paper's ideal joints (``actuators = "ideal"``).
 
 Measured on the nominal walk and the three ~1e-12 rad perturbations (OpenBLAS Haswell): the
 default walk has 12 touchdowns for 12 swings, no extra touchdown, landings within 14 mm,
@@ -27,7 +28,8 @@ PUSH = ("[plant.parameters]\npayload_mass = 20.0\n"
 
 def _walk(tmp_path: Path, fmu: Path, q0_perturbation: float, body: str = "") -> dict:
     cfg = tmp_path / "walk.toml"
-    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nq0_perturbation = {q0_perturbation!r}\n{body}')
+    cfg.write_text(f'[plant]\nfmu = "{fmu}"\nactuators = "ideal"\n'
+                   f'q0_perturbation = {q0_perturbation!r}\n{body}')
     out = tmp_path / "out"
     main(["run", "--config", str(cfg), "--out", str(out), "--no-figures"])
     return json.loads((out / "summary.json").read_text())

@@ -109,7 +109,8 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
     (tuning = "common": the bound is that of its one designed polynomial): no torque
     ever at its limit, and RMS error per joint < ‖H‖∞·D with H the designed error dynamics
     from a TDE residual and D = 2 rad/s², the reference's own peak acceleration (TDE must
-    cancel F to better than the motion it asks for). The per-joint α with a triple pole at
+    cancel F to better than the motion it asks for), on ideal joints (the bound assumes the
+    exact sensing and torque of the paper's setting). The per-joint α with a triple pole at
     100 rad/s saturates here in 18 % of the samples with 14 mrad RMS on the hip roll."""
     from orchestrator.cli import main
     from orchestrator.cosim.recording import read_csv
@@ -124,6 +125,7 @@ def test_fixed_base_csv_reference_tracks_without_chatter(plant_fmu_path, tmp_pat
     (tmp_path / "ref.csv").write_text("\n".join(rows) + "\n")
     cfg_path = tmp_path / "s.toml"
     cfg_path.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nbase = "fixed"\n'
+                        'actuators = "ideal"\n'
                         '[reference]\ncsv = "ref.csv"\n[controller]\ntype = "tde-ipid"\n'
                         'tuning = "common"\n'
                         '[master]\nstop_time = 2.0\n[output]\nfigures = false\n')

@@ -76,7 +76,69 @@ def _zmp_margin_to_grounded_soles(rec: np.ndarray, params: ExoParams) -> np.ndar
 
 @pytest.mark.slow
 def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_perturbation):
-    """`exocosim run` without options (flat, floating base, TDE-iPIDESMC, h = 1 ms): start
+    """`exocosim run` without options: flat, floating base, TDE-iPIDESMC, h = 1 ms, on the
+    default harmonic-drive joints (friction, 1 ms delay, torque lag, encoders, IMU and load
+    cell noise) with that preset's packaged gains. Start gait + 10 steps + stop, 12 swings
+    measured as touchdowns from the (exact) foot forces, the pelvis travelling the planned
+    distance within 10 %, landings within 7 cm of the planned footprints, no fall, the
+    exact ZMP inside the support polygon for >= 98.5 % of the samples and inside the soles
+    on the ground (from the recorded foot poses) for >= 94 % with no sample 2 mm outside,
+    the CoM estimate (measured q + noisy IMU, nominal model) within 6 cm of DART's CoM, and
+    the recorded torque the law's Eq. (38) command (recomputed from the recorded measured
+    signals with the preset's gains and nominal armature) clipped to the limits. Measured
+    over the start as planned and moved by +-1e-12, 3e-12 rad: 3.25-3.27 of 3.30 m,
+    landings 26-54 mm, CoP inside 98.9-99.2 %, soles 94.9-96.0 % (worst -1.2 mm), CoM
+    estimate 38-50 mm; no extra touchdown, but 2-6 unplanned stance-foot lifts of up to
+    0.16-0.20 s, so not a clean_walk. The measured signals are noisy, so unlike on ideal joints the law
+    leans on its clip: at some joint in 55 % of the samples, the hip pitches (joints 4,
+    7) 36-39 %, before the clip up to 2.3-2.7x the limit (docs/plant.md). Figures and GIF
+    for the nominal walk only."""
+    from controller.tuning import preset_tuning
+    from plant_fmu.actuators import PRESETS
+    out = tmp_path / "out"
+    nominal = q0_perturbation == 0.0
+    cfg = _cfg(tmp_path, plant_fmu_path, f"q0_perturbation = {q0_perturbation!r}\n")
+    assert main(["run", "--config", cfg, "--out", str(out),
+                 "--animate" if nominal else "--no-figures"]) == 0
+    s = _summary(out)
+    assert s["actuators"] == "harmonic-drive"
+    assert s["controller"] == "tde-ipidesmc" and s["comm_step_s"] == 1e-3
+    assert s["status"] == "completed" and s["fallen"] is False
+    assert s["steps_completed"] == s["steps_planned"] == 12  # measured touchdowns
+    assert s["walk_success"] is True
+    assert abs(s["distance_walked_m"] - s["planned_distance_m"]) <= 0.1 * s["planned_distance_m"]
+    assert s["landing_error_max_m"] < 0.07
+    assert s["cop_in_support_fraction"] >= 0.985
+    assert s["com_estimate_max_error_m"] < 0.06
+    # not yet a clean walk (issue 23): 2-6 unplanned lifts of at most 0.16-0.20 s measured
+    assert s["extra_touchdowns"] == 0 and s["clean_walk"] is False
+    assert 1 <= s["unplanned_lifts"] <= 8 and s["unplanned_lift_max_s"] < 0.25
+    rec = read_csv(out / "results.csv")
+    params = ExoParams()
+    exact = rec.copy()  # the geometry check on what the body did: the exact ZMP and loads
+    for name, twin in (("zmp[1]", "zmp_true[1]"), ("zmp[2]", "zmp_true[2]"),
+                       ("F_z_right", "F_z_right_true"), ("F_z_left", "F_z_left_true")):
+        exact[f"plant.{name}"] = rec[f"plant.{twin}"]
+    margin = _zmp_margin_to_grounded_soles(exact, params)
+    assert np.mean(margin >= 0.0) >= 0.94 and margin.min() > -0.002
+    tau_max = np.asarray(params.tau_max)
+    nominal_model = ExoParams(armature=PRESETS["harmonic-drive"]["armature"])
+    law = make_config("tde-ipidesmc", dt=1e-3, params=nominal_model,
+                      tuning=preset_tuning("harmonic-drive"))
+    u_unclipped, u = esmc_unclipped(rec, law, "stabilizer")
+    assert np.allclose(u, np.clip(u_unclipped, -tau_max, tau_max), rtol=0.0, atol=1e-9)
+    if not nominal:
+        return
+    for name in ("walk.gif", "walk_tracking.png", "walk_torque.png", "walk_zmp.png",
+                 "walk_com.png"):
+        assert (out / name).stat().st_size > 1000
+    assert (out / "walk.gif").stat().st_size < 2_000_000
+
+
+@pytest.mark.slow
+def test_ideal_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_perturbation):
+    """`exocosim run --actuators ideal` (the paper's exact joints; flat, floating base,
+    TDE-iPIDESMC, h = 1 ms): start
     gait + 10 steps + stop, 12 swings measured as touchdowns from the foot forces, the
     pelvis travelling the planned distance within 10 %, landings within 8 cm of the
     planned footprints, without falling, measured ZMP inside the measured
@@ -89,7 +151,7 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
     GIF for the nominal walk only)."""
     out = tmp_path / "out"
     nominal = q0_perturbation == 0.0
-    cfg = _cfg(tmp_path, plant_fmu_path, f"q0_perturbation = {q0_perturbation!r}\n")
+    cfg = _cfg(tmp_path, plant_fmu_path, f'actuators = "ideal"\nq0_perturbation = {q0_perturbation!r}\n')
     assert main(["run", "--config", cfg, "--out", str(out),
                  "--animate" if nominal else "--no-figures"]) == 0
     s = _summary(out)

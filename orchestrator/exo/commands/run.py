@@ -29,8 +29,9 @@ def add_scenario_options(p: argparse.ArgumentParser) -> None:
                    help="number of walking steps (overrides [gait] steps)")
     p.add_argument("--actuators", choices=("ideal", "harmonic-drive"), default=None,
                    help="actuator and sensor preset of the exoskeleton's joints (overrides "
-                        "[plant] actuators; default ideal: exact torque sources and "
-                        "sensing; docs/plant.md)")
+                        "[plant] actuators; default harmonic-drive: geared motors with "
+                        "friction, delay, lag and encoders; ideal: exact torque sources "
+                        "and sensing, the paper's setting; docs/plant.md)")
     p.add_argument("--step", type=float, default=None, metavar="H",
                    help="communication step [s] (overrides [master] step)")
     p.add_argument("--stop", type=float, default=None, metavar="T",

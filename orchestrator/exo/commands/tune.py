@@ -76,7 +76,8 @@ def tune_command(args: argparse.Namespace) -> int:
     base, base_dir = base_of(args.config)
     if args.actuators is not None:
         base.setdefault("plant", {})["actuators"] = args.actuators
-    actuators = str(base.get("plant", {}).get("actuators", "ideal"))
+    from orchestrator.exo.scenario.plant_section import DEFAULT_ACTUATORS
+    actuators = str(base.get("plant", {}).get("actuators", DEFAULT_ACTUATORS))
     tuning = center_tuning(args.tuning, base)
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
     setups = law_setups(laws, base=base, base_dir=base_dir, cases=cases, tuning=tuning,

@@ -39,7 +39,7 @@ EXO_MODEL_IDENTIFIERS: tuple[str, ...] = (EXO_MODEL_IDENTIFIER, f"{EXO_MODEL_IDE
 r"""``modelIdentifier``\ s of the exoskeleton FMUs: FMI 2.0 ``ExoPlant`` and FMI 3.0
 ``ExoPlant3`` (``plant_fmu.fmu3.MODEL_NAME``); both are the exoskeleton model and trusted."""
 
-DEFAULT_ACTUATORS = "ideal"
+DEFAULT_ACTUATORS = "harmonic-drive"
 """The exoskeleton's actuator preset when ``[plant] actuators`` is not given."""
 MAX_JOINTS = 1000
 """Largest ``plant.n_joints`` accepted (a guard against absurd values)."""

@@ -31,9 +31,18 @@ def test_preset_values_reach_the_plant_and_parameters_override_them() -> None:
         assert starts[k] == (16 if k == "encoder_bits[3]" else v), k
 
 
+def test_the_exoskeletons_default_preset_is_harmonic_drive() -> None:
+    """No [plant] actuators: the exoskeleton runs on harmonic-drive (the bench's default is
+    a plant like hardware), a generic plant on ideal joints."""
+    assert scenario_from_mapping({}).plant.actuators == "harmonic-drive"
+    generic = scenario_from_mapping({"plant": {"model": "generic", "n_joints": 2},
+                                     "reference": {"csv": str(Path(__file__))}})
+    assert generic.plant.actuators == "ideal"
+
+
 def test_ideal_sets_no_actuator_parameter() -> None:
     """ideal adds no actuator value: the plant keeps its FMU defaults (the ideal joint)."""
-    starts = _starts({})
+    starts = _starts({"plant": {"actuators": "ideal"}})
     assert not {k for k in starts if k.startswith(("encoder_bits", "actuation_delay",
                                                   "coulomb_friction", "armature"))}
 
@@ -102,8 +111,16 @@ def test_the_nominal_model_carries_the_presets_reflected_inertia() -> None:
                                           "parameters": {"armature[2]": 0.5}}})
     p = _nominal_params(hd)
     assert p.armature == (1.0, 0.5) + (1.0,) * 8
-    assert _nominal_params(scenario_from_mapping({})) == ExoParams()
+    assert _nominal_params(scenario_from_mapping({"plant": {"actuators": "ideal"}})) == ExoParams()
     ideal = make_config("tde-ipid", dt=1e-3, tuning="common")
     heavy = make_config("tde-ipid", dt=1e-3, tuning="common", params=p)
     ratio = np.array(ideal.alpha) / np.array(heavy.alpha)  # Mbar_heavy / Mbar_ideal
     assert np.allclose(ratio, ratio[0]) and ratio[0] > 1.5
+
+
+def test_every_plant_preset_has_packaged_gains() -> None:
+    """The presets the controller has gains for (the controller FMU's ``actuators`` values)
+    are exactly the plant's presets: a new plant preset needs its tuned tables."""
+    from controller.tuning import packaged_presets
+    from plant_fmu.actuators import PRESETS
+    assert packaged_presets()[0] == "ideal" and set(packaged_presets()) == set(PRESETS)

@@ -27,9 +27,11 @@ def test_fixed_base_two_seconds_with_default_controller_completes(exo_fmu, tmp_p
     """A 2 s fixed-base run with the default controller (tde-ipidesmc) completes and reports
     every summary key; balance metrics do not apply to a held pelvis. The recorded torque is
     the law's Eq. (38) command (recomputed from the recorded signals) clipped to the limits,
-    and that command stays below a quarter of every limit."""
+    and that command stays below a quarter of every limit. On ideal joints (the paper's
+    setting), where the recorded angles are exact."""
     out = tmp_path / "out"
-    cfg = _toml(tmp_path, exo_fmu, 'base = "fixed"\n[master]\nstop_time = 2.0\n')
+    cfg = _toml(tmp_path, exo_fmu, 'base = "fixed"\nactuators = "ideal"\n'
+                                   '[master]\nstop_time = 2.0\n')
     assert main(["run", "--config", cfg, "--out", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["status"] == "completed" and s["controller"] == "tde-ipidesmc"
@@ -154,7 +156,8 @@ def test_q0_perturbation_moves_the_plants_start_by_that_much(exo_fmu, tmp_path):
                                        "[output]\nfigures = false\n")
         assert main(["run", "--config", cfg, "--out", str(out)]) == 0
         rec = read_csv(out / "results.csv")
-        starts[d] = np.array([rec[f"plant.q[{i}]"][0] - rec[f"reference.q_ref[{i}]"][0]
+        # the exact angle: the default plant's encoders quantise the measured q
+        starts[d] = np.array([rec[f"plant.q_true[{i}]"][0] - rec[f"reference.q_ref[{i}]"][0]
                               for i in range(1, 11)])
     assert np.all(starts[0.0] == 0.0)
     np.testing.assert_allclose(starts[1e-9], 1e-9, rtol=1e-6)

@@ -63,10 +63,12 @@ def test_export_is_valid_ssp_1_0(walk_ssp):
 
 @pytest.mark.parametrize(("section", "key", "value"), [
     ("disturbance", "push_force", 50.0), ("disturbance", "noise_q", 1e-4),
-    ("disturbance", "noise_ddq", 0.1)])
+    ("disturbance", "noise_ddq", 0.1),
+    ("controller", "tuning", str(Path(__file__).resolve().parents[3] / "examples" / "tuned.toml"))])
 def test_what_ssp_cannot_express_is_refused(tmp_path, exo_fmu, controller_fmu_path,
                                             section, key, value):
-    """A push or measurement noise is refused with a ConfigError naming it; nothing written."""
+    """A push, measurement noise or a tuning file the controller FMU does not carry is
+    refused with a ConfigError naming it; nothing written."""
     out = tmp_path / "x.ssp"
     with pytest.raises(ConfigError, match=f"{section}.{key}"):
         export_ssp(_scenario(exo_fmu, **{section: {key: value}}), out,
@@ -74,10 +76,28 @@ def test_what_ssp_cannot_express_is_refused(tmp_path, exo_fmu, controller_fmu_pa
     assert not out.exists()
 
 
+def test_controller_parameters_carry_the_plants_actuator_preset(walk_ssp):
+    """The default walk's plant is harmonic-drive: controller.ssv names that preset (its
+    packaged gains) and the preset's 1 kg.m2 reflected inertia per joint for the nominal
+    model, as the in-process law has them."""
+    from plant_fmu.actuators import PRESETS
+    ns = {"ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues"}
+    with zipfile.ZipFile(walk_ssp) as zf:
+        doc = etree.fromstring(zf.read("resources/controller.ssv"))
+    values = {}
+    for par in doc.iterfind(".//ssv:Parameter", ns):
+        v = next(iter(par))
+        values[par.get("name")] = v.get("value")
+    assert values["actuators"] == "harmonic-drive"
+    armature = PRESETS["harmonic-drive"]["armature"]
+    assert [float(values[f"armature[{i}]"]) for i in range(1, 11)] == list(armature)
+
+
 @pytest.mark.slow
 def test_in_process_and_controller_fmu_walk_identically(exo_fmu, walk_ssp):
     """`exocosim run` (in-process controller) and the exported SSP (controller FMU) give the
-    same joint angles and rates over a 2 s walk (to 1e-9 rad; measured: bit-identical)."""
+    same joint angles and rates over a 2 s walk on the default harmonic-drive plant (to
+    1e-9 rad; measured: bit-identical)."""
     sr = run_scenario(_scenario(exo_fmu))
     ssp = run_ssp(walk_ssp, record=Q + [f"plant.dq[{i}]" for i in range(1, 11)])
     assert sr.result.status == "completed" and ssp.status == "completed"

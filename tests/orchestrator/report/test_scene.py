@@ -21,7 +21,9 @@ def _corners(size: np.ndarray) -> np.ndarray:
 
 def test_drawn_vertices_are_the_plants_boxes_posed_by_dart(walk_dir, open_report):
     """The browser's vertices at a mid-walk frame equal the plant's boxes posed by a fresh
-    DART replay of the recorded outputs at that time, within 1e-9 m."""
+    DART replay of the recorded outputs at that time, within 1e-9 m (the exact outputs
+    ``q_true``, ``pelvis_rpy_true``: the default plant's encoders and IMU add noise to the
+    measured ones, and the scene shows what the body did)."""
     r = open_report(walk_dir / "report.html")
     f = r.page.evaluate("Math.floor(window.exoReport.frames / 2)")
     r.seek(r.page.evaluate("f => window.exoReport.frameTimes[f]", f))
@@ -33,7 +35,8 @@ def test_drawn_vertices_are_the_plants_boxes_posed_by_dart(walk_dir, open_report
     k = int(np.searchsorted(rec["time"], times[f]))
 
     def col(name: str, n: int) -> np.ndarray:
-        return np.array([[rec[f"plant.{name}[{i}]"][k] for i in range(1, n + 1)]])
+        exact = f"{name}_true" if f"plant.{name}_true[1]" in rec.dtype.names else name
+        return np.array([[rec[f"plant.{exact}[{i}]"][k] for i in range(1, n + 1)]])
     start = json.loads((walk_dir / "scenario.json").read_text())["plant_start"]
     rp = replay(start, col("pelvis_pos", 3), col("pelvis_rpy", 3), col("q", 10))
     expected = np.concatenate([
@@ -57,15 +60,18 @@ def test_push_arrow_is_drawn_while_the_push_acts(walk_dir, open_report):
 
 
 def test_fall_is_marked_from_its_time_on(fall_dir, open_report, artifacts):
-    """A fallen run's scene marks the fall ("fell at 2.127 s") once the timeline is past
-    the fall time, and not before."""
+    """A fallen run's scene marks the fall ("fell at <summary.json's fall_time_s> s") once
+    the timeline is past the fall time, and not before."""
+    t_fall = json.loads((fall_dir / "summary.json").read_text())["fall_time_s"]
+    assert 1.0 < t_fall < 2.9
     r = open_report(fall_dir / "report.html")
     marks = {}
-    for t in (1.5, 2.2):
+    before, after = t_fall - 0.5, min(t_fall + 0.07, 2.99)
+    for t in (before, after):
         r.seek(t)
         marks[t] = r.page.evaluate("""Array.from(document.getElementById('scene3d').data)
             .filter(d => d.name.endsWith(' fall')).map(d => Array.from(d.text))""")
     (artifacts / "fall_scene.png").write_bytes(r.scene_png())
-    assert marks[1.5] == [[]]
-    assert marks[2.2] == [["fell at 2.127 s"]]
+    assert marks[before] == [[]]
+    assert marks[after] == [[f"fell at {t_fall:.3f} s"]]
     assert r.errors == []
