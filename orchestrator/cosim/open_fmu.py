@@ -9,12 +9,10 @@ from the file name) is one the caller trusts; trusted FMUs load in this process
 from __future__ import annotations
 
 import os
-import shutil
-import tempfile
 from collections.abc import Collection
 from pathlib import Path
 
-from orchestrator.cosim.fmu_archive import extract_fmu
+from orchestrator.cosim.fmu_archive import check_fmu
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.isolated import ChildLimits, IsolatedFMUComponent
 
@@ -22,18 +20,16 @@ __all__ = ["model_identifier", "open_fmu"]
 
 
 def model_identifier(path: str | os.PathLike[str]) -> str:
-    """The Co-Simulation ``modelIdentifier`` of an FMU, after the full archive checks.
+    """The Co-Simulation ``modelIdentifier`` of an FMU, after the archive checks that come
+    before extraction (:func:`~orchestrator.cosim.fmu_archive.check_fmu`; nothing is
+    written: loading the FMU extracts it with the full checks).
 
     Raises
     ------
     orchestrator.cosim.fmu_archive.FMUArchiveError
         The archive is unsafe or not an FMI 2.0 or 3.0 Co-Simulation FMU for this platform.
     """
-    d = tempfile.mkdtemp(prefix="exocosim-fmu-")
-    try:
-        return str(extract_fmu(path, Path(d)).coSimulation.modelIdentifier)
-    finally:
-        shutil.rmtree(d, ignore_errors=True)
+    return check_fmu(path)
 
 
 def open_fmu(name: str, path: str | os.PathLike[str], *, isolate: bool | None = None,

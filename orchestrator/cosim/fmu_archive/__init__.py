@@ -26,7 +26,7 @@ from orchestrator.cosim.fmu_archive.entries import (
     ArchiveLimits,
 )
 from orchestrator.cosim.fmu_archive.errors import FMUArchiveError
-from orchestrator.cosim.fmu_archive.extract import extract_archive, extract_fmu
+from orchestrator.cosim.fmu_archive.extract import check_fmu, extract_archive, extract_fmu
 from orchestrator.cosim.fmu_archive.model_description import (
     MAX_MODEL_DESCRIPTION_SIZE,
     binary_entry_name,
@@ -42,6 +42,7 @@ __all__ = [
     "ArchiveLimits",
     "FMUArchiveError",
     "binary_entry_name",
+    "check_fmu",
     "extract_archive",
     "extract_fmu",
 ]

@@ -31,7 +31,7 @@ from orchestrator.cosim.fmu_archive.model_description import (
     check_model_description,
 )
 
-__all__ = ["extract_archive", "extract_fmu"]
+__all__ = ["check_fmu", "extract_archive", "extract_fmu"]
 
 _CHUNK = 1024**2  # [byte] copy buffer
 _READ_ERRORS = (  # what zipfile and its decompressors raise on a corrupt archive
@@ -142,12 +142,7 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
     dest = Path(dest)
 
     def check_inside(zf: zipfile.ZipFile, infos: list[zipfile.ZipInfo]) -> None:
-        try:
-            check_model_description(path, zf, {info.filename for info in infos})
-        except _READ_ERRORS as exc:
-            if isinstance(exc, FMUArchiveError):
-                raise
-            raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"unreadable: {exc}")]) from None
+        _checked_description(path, zf, infos)
 
     _unpack(path, dest, limits, "an FMU is one", check_inside)
     try:
@@ -156,6 +151,39 @@ def extract_fmu(fmu_path: str | os.PathLike[str], dest: Path, *,
         _empty(dest)
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"rejected by fmpy: {first}")]) from None
+
+
+def check_fmu(fmu_path: str | os.PathLike[str], *,
+              limits: ArchiveLimits = DEFAULT_LIMITS) -> str:
+    """The checks :func:`extract_fmu` makes before writing anything (every entry, and
+    ``modelDescription.xml`` inside the archive), without extracting; returns the
+    Co-Simulation ``modelIdentifier``.
+
+    Raises
+    ------
+    FMUArchiveError
+        As :func:`extract_fmu`, except for what only unpacking finds (data errors) and
+        fmpy's own reading of the description (:func:`extract_fmu` still makes both).
+    """
+    path = os.fspath(fmu_path)
+    identifier = ""
+
+    def check_inside(zf: zipfile.ZipFile, infos: list[zipfile.ZipInfo]) -> None:
+        nonlocal identifier
+        identifier = _checked_description(path, zf, infos)
+
+    _open_checked(path, limits, "an FMU is one", check_inside)
+    return identifier
+
+
+def _checked_description(path: str, zf: zipfile.ZipFile, infos: list[zipfile.ZipInfo]) -> str:
+    """:func:`check_model_description`, a read error as an :class:`FMUArchiveError`."""
+    try:
+        return check_model_description(path, zf, {info.filename for info in infos})
+    except _READ_ERRORS as exc:
+        if isinstance(exc, FMUArchiveError):
+            raise
+        raise FMUArchiveError(path, [(MODEL_DESCRIPTION, f"unreadable: {exc}")]) from None
 
 
 def extract_archive(archive_path: str | os.PathLike[str], dest: Path, *,
@@ -172,10 +200,10 @@ def extract_archive(archive_path: str | os.PathLike[str], dest: Path, *,
     _unpack(os.fspath(archive_path), Path(dest), limits, "", None)
 
 
-def _unpack(path: str, dest: Path, limits: ArchiveLimits, hint: str, check_inside) -> None:
-    """Open ``path``, check every entry (and, with ``check_inside(zf, infos)``, what the
-    archive holds) before anything is written, extract into ``dest`` without following
-    links, and verify the written tree; ``dest`` is left empty on any failure."""
+def _open_checked(path: str, limits: ArchiveLimits, hint: str, check_inside
+                  ) -> tuple[zipfile.ZipFile, list[zipfile.ZipInfo]]:
+    """Open the zip archive ``path`` and check every entry (and, with
+    ``check_inside(zf, infos)``, what it holds); the caller closes the archive."""
     try:
         size = os.stat(path).st_size
     except OSError as exc:
@@ -187,11 +215,23 @@ def _unpack(path: str, dest: Path, limits: ArchiveLimits, hint: str, check_insid
     except _READ_ERRORS as exc:
         why = f" ({hint})" if hint else ""
         raise FMUArchiveError(path, [(None, f"not a zip archive{why}: {exc}")]) from None
-    with zf:
+    try:
         infos = zf.infolist()
         check_entries(path, infos, size, limits)
         if check_inside is not None:
             check_inside(zf, infos)
+    except BaseException:
+        zf.close()
+        raise
+    return zf, infos
+
+
+def _unpack(path: str, dest: Path, limits: ArchiveLimits, hint: str, check_inside) -> None:
+    """Open ``path``, check every entry (and, with ``check_inside(zf, infos)``, what the
+    archive holds) before anything is written, extract into ``dest`` without following
+    links, and verify the written tree; ``dest`` is left empty on any failure."""
+    zf, infos = _open_checked(path, limits, hint, check_inside)
+    with zf:
         _check_dest(dest)
         root_fd = os.open(dest, os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW | os.O_CLOEXEC)
         current: zipfile.ZipInfo | None = None

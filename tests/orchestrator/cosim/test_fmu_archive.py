@@ -31,6 +31,7 @@ from orchestrator.cosim.fmu_archive import (
     ArchiveLimits,
     FMUArchiveError,
     binary_entry_name,
+    check_fmu,
     extract_fmu,
 )
 
@@ -306,6 +307,21 @@ def test_bad_model_description(real_fmu: Path, box: Path, tmp_path: Path,
     fmu = variant(real_fmu, tmp_path / "md.fmu", replace={XML: edit(text).encode()})
     err = rejected(fmu, box, tmp_path)
     assert words in err.problem and err.entry == XML
+
+
+def test_check_fmu_writes_nothing(real_fmu: Path, box: Path, tmp_path: Path) -> None:
+    """check_fmu returns the modelIdentifier of a genuine FMU without writing a file, and
+    refuses a bad entry name and a missing binary with extract_fmu's error."""
+    before = snapshot(tmp_path, box)
+    assert check_fmu(real_fmu) == "Doubler"
+    assert snapshot(tmp_path, box) == before and os.listdir(box) == []
+    bad = variant(real_fmu, tmp_path / "bad.fmu", extra=[("../evil.txt", b"pwned")])
+    nobin = variant(real_fmu, tmp_path / "nobin.fmu", drop=lambda n: n == BINARY)
+    for fmu in (bad, nobin):
+        with pytest.raises(FMUArchiveError) as info:
+            check_fmu(fmu)
+        assert (info.value.entry, info.value.problem) == (rejected(fmu, box, tmp_path).entry,
+                                                           rejected(fmu, box, tmp_path).problem)
 
 
 def test_missing_platform_binary(real_fmu: Path, box: Path, tmp_path: Path) -> None:
