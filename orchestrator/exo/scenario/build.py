@@ -25,7 +25,6 @@ import numpy as np
 import plant_fmu
 from confcheck import ConfigError
 from controller.factory import make_controller
-from controller.gait.planner import plan_gait
 from fmukit.build import is_stale
 from orchestrator.cosim.fmu_component import FMUComponent
 from orchestrator.cosim.isolated import ChildLimits
@@ -39,6 +38,7 @@ from orchestrator.exo.scenario.blocks import (
 )
 from orchestrator.exo.scenario.config import Scenario
 from orchestrator.exo.scenario.extensions import BuildContext, extensions
+from orchestrator.exo.scenario.memo import plan_gait
 from orchestrator.exo.scenario.plant_section import EXO_MODEL_IDENTIFIER, EXO_MODEL_IDENTIFIERS
 from orchestrator.exo.scenario.reference import Reference, grid, on_grid, reference_from_csv
 from orchestrator.exo.scenario.system import SystemBuilder

@@ -22,7 +22,6 @@ from typing import Any
 import numpy as np
 
 from controller.stabilizer.config import StabilizerConfig
-from controller.stabilizer.reference import walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
 from orchestrator.exo.animate import write_gif
 from orchestrator.exo.plots import walking_figures
@@ -33,6 +32,7 @@ from orchestrator.exo.scenario.extensions import (
     PostContext,
     register_extension,
 )
+from orchestrator.exo.scenario.memo import walking_reference
 from orchestrator.exo.scenario.reference import on_grid
 from orchestrator.exo.walking.component import MEASURED, StabilizerBlock
 
