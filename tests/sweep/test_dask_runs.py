@@ -223,3 +223,14 @@ def test_cli_sweep_on_an_existing_scheduler(sweep_fmu, tmp_path, client, capsys)
     # 2 payload rows + 1 total row per controller
     assert table.count("| pid |") == 3 and table.count("| tde-ipid |") == 3
     assert table.count("| all |") == 2
+
+
+def test_workers_keep_glibc_heap_trimming(client):
+    """The embedded cluster's workers get Dask's one-thread BLAS settings but not its
+    MALLOC_TRIM_THRESHOLD_ (which makes glibc map and page-fault every array above 128 KiB
+    afresh)."""
+    env = client.run(lambda: {k: os.environ.get(k) for k in
+                              ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS")})
+    assert len(env) == 2
+    assert all(e == {"MALLOC_TRIM_THRESHOLD_": None, "OPENBLAS_NUM_THREADS": "1"}
+               for e in env.values())

@@ -32,10 +32,14 @@ DASK_CONFIG: dict[str, Any] = {
     "distributed.scheduler.worker-saturation": 1.0,
     "distributed.worker.profile.enabled": False,
     "distributed.admin.system-monitor.gil.enabled": False,
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
 }
 """Dask settings of the embedded cluster: no retry of a task whose worker died; no
 statistical profiler (it samples the run's Python stack every 10 ms and took ~20 % of a
-run's CPU time here) and no GIL-contention monitor in the workers."""
+run's CPU time here) and no GIL-contention monitor in the workers; glibc's own heap
+trimming in the workers (Dask's ``MALLOC_TRIM_THRESHOLD_=65536`` fixes glibc's mmap
+threshold, so every array above 128 KiB is mapped and page-faulted afresh: a walk's summary
+took 2–3× its CPU time in a worker)."""
 
 
 def worker_died(exc: BaseException) -> bool:
