@@ -1,5 +1,6 @@
 """Session fixtures shared by all test packages."""
 
+import os
 from pathlib import Path
 
 import pytest
@@ -12,6 +13,15 @@ def plant_fmu_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
     from plant_fmu.build import build_fmu
 
     return build_fmu(tmp_path_factory.mktemp("fmu"))
+
+
+@pytest.fixture(scope="session", autouse=True)
+def plan_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The session's own disk cache of plans (``EXOCOSIM_CACHE_DIR``, inherited by the
+    commands the tests start), not the user's ``~/.cache/exocosim``."""
+    d = tmp_path_factory.mktemp("exocosim_cache")
+    os.environ["EXOCOSIM_CACHE_DIR"] = str(d)
+    return d
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -13,10 +13,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.interpolate import BSpline, CubicSpline, make_interp_spline
+
+if TYPE_CHECKING:  # scipy is imported where a spline is built (a reused plan needs none)
+    from scipy.interpolate import BSpline, CubicSpline
 
 __all__ = [
     "ankle_via_points_rigid",
@@ -41,6 +44,8 @@ def clamped_cubic(t: ArrayLike, y: ArrayLike, v0: float = 0.0, v1: float = 0.0) 
     v0, v1 : float [u/s]
         First-derivative boundary conditions.
     """
+    from scipy.interpolate import CubicSpline
+
     return CubicSpline(np.asarray(t, dtype=float), np.asarray(y, dtype=float),
                        bc_type=((1, v0), (1, v1)))
 
@@ -60,6 +65,8 @@ def rest_to_rest(t: ArrayLike, y: ArrayLike) -> BSpline:
     scipy.interpolate.BSpline
         C⁴ between the first and last knot; call ``s(t, nu)`` for the ``nu``-th derivative.
     """
+    from scipy.interpolate import make_interp_spline
+
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     zero = [(1, 0.0), (2, 0.0)]

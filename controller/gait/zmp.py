@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.spatial import ConvexHull
 
 __all__ = [
     "GRAVITY",
@@ -95,6 +94,8 @@ def support_polygon(rectangles: list[NDArray[np.float64]]) -> NDArray[np.float64
     pts = np.concatenate(rectangles, axis=0)
     if len(rectangles) == 1:
         return pts
+    from scipy.spatial import ConvexHull
+
     hull = ConvexHull(pts)
     return pts[hull.vertices]  # counter-clockwise in 2-D
 

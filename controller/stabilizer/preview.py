@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.linalg import solve_discrete_are
 
 __all__ = ["preview_com", "preview_gains"]
 
@@ -59,6 +58,8 @@ def preview_gains(dt: float, z_c: float, horizon: float, *, q_e: float = 1.0,
     Ba = np.concatenate(([C @ B], B))[:, None]
     Qa = np.zeros((4, 4))
     Qa[0, 0] = q_e
+    from scipy.linalg import solve_discrete_are  # here: a reused reference needs no scipy
+
     P = solve_discrete_are(Aa, Ba, Qa, np.array([[r]]))
     S = float((r + Ba.T @ P @ Ba)[0, 0])
     K = (Ba.T @ P @ Aa / S).ravel()

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.interpolate import CubicSpline
 
 from confcheck import ConfigError
 from orchestrator.cosim.recording import read_csv
@@ -80,6 +79,8 @@ def reference_from_csv(path: Path, n_joints: int,
     if not all(np.isfinite(data[c]).all() for c in names):
         raise ConfigError("reference.csv", f"{path}: non-finite values")
     q = np.column_stack([data[f"q[{i}]"] for i in range(1, n_joints + 1)])
+    from scipy.interpolate import CubicSpline
+
     spline = CubicSpline(t, q, axis=0)
     tg = t if t_grid is None else np.asarray(t_grid, dtype=float)
     te = np.clip(tg, t[0], t[-1])
