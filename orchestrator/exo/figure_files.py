@@ -20,8 +20,15 @@ def pyplot() -> Any:
 
 def save_figure(fig: Any, path: Path | str, dpi: int) -> Path:
     """Lay ``fig`` out tightly, write it to ``path`` at ``dpi`` [1/in], close it; returns
-    ``path``."""
+    ``path``.
+
+    ``tight_layout`` leaves a placeholder layout engine on the figure, for which
+    ``savefig`` draws the whole figure once more before the real drawing (a dry run for
+    layout engines that move axes; this one moves nothing): the engine is removed first,
+    the same PNG bytes with one drawing less.
+    """
     fig.tight_layout()
+    fig.set_layout_engine(None)
     fig.savefig(path, dpi=dpi)
     pyplot().close(fig)
     return Path(path)
