@@ -6,8 +6,9 @@ loop) are pure functions of frozen configurations, and computing them needs scip
 import alone is ≈ 0.3 s). A sweep worker plans the same gait in every run, and a command
 run again plans the gait of the last one; both now take the stored result.
 
-**Keys are exact.** The key is the SHA-256 of the arguments' pickle (``-0.0`` and ``0.0``
-are different keys, unlike ``==``) together with a fingerprint of what computes the result
+**Keys are exact.** The key is the SHA-256 of a canonical encoding of the arguments
+(dataclass fields by name, floats by their bits: ``-0.0`` and ``0.0`` are different keys,
+unlike ``==``; arrays by dtype, shape and bytes) together with a fingerprint of what computes the result
 on this machine: the text of every ``.py`` file of the ``controller`` and ``plant_fmu``
 packages, the numpy and scipy versions, the CPU features numpy sees and
 ``OPENBLAS_CORETYPE`` (BLAS kernels round differently on other CPUs). A hit returns the
@@ -25,13 +26,14 @@ used: loading a pickle runs code).
 from __future__ import annotations
 
 import copy
+import dataclasses
 import hashlib
 import os
 import pickle
 import stat
 import tempfile
 from collections import OrderedDict
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -144,13 +146,59 @@ def _save(d: Path, path: Path, obj: Any) -> None:
         pass
 
 
+def _encode(obj: Any, h: Any) -> None:
+    """Feed a canonical encoding of ``obj`` to the hash ``h`` (equal encodings for equal
+    values, whatever objects they share: a pickle is not canonical).
+
+    Raises
+    ------
+    TypeError
+        A type without a canonical encoding here (the result is then not reused).
+    """
+    import numpy as np
+
+    if obj is None or isinstance(obj, (bool, int, str, bytes)):
+        h.update(f"{type(obj).__name__}:{obj!r};".encode())
+    elif isinstance(obj, float):
+        h.update(f"float:{obj.hex()};".encode())
+    elif isinstance(obj, np.ndarray):
+        h.update(f"array:{obj.dtype.str}:{obj.shape}:".encode())
+        h.update(np.ascontiguousarray(obj).tobytes())
+    elif isinstance(obj, np.generic):
+        _encode(obj.item(), h)
+    elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        h.update(f"{type(obj).__module__}.{type(obj).__qualname__}(".encode())
+        for f in dataclasses.fields(obj):
+            h.update(f"{f.name}=".encode())
+            _encode(getattr(obj, f.name), h)
+        h.update(b")")
+    elif isinstance(obj, (tuple, list)):
+        h.update(f"{type(obj).__name__}[{len(obj)}](".encode())
+        for item in obj:
+            _encode(item, h)
+        h.update(b")")
+    elif isinstance(obj, Mapping):
+        h.update(f"map[{len(obj)}](".encode())
+        for k in sorted(obj, key=repr):
+            _encode(k, h)
+            _encode(obj[k], h)
+        h.update(b")")
+    else:
+        raise TypeError(f"no canonical encoding for {type(obj).__qualname__}")
+
+
 def _memoized(fn: Callable[..., T], *args: Any) -> T:
     """``deepcopy(fn(*args))``: from this process's store, else from the disk cache, else
-    computed (and stored in both)."""
+    computed (and stored in both); computed every time for arguments without a canonical
+    encoding."""
     name = f"{fn.__module__}.{fn.__qualname__}"
     store = _STORE.setdefault(name, OrderedDict())
-    key = hashlib.sha256(pickle.dumps((name, args), protocol=pickle.HIGHEST_PROTOCOL)
-                         + _fingerprint()).digest()
+    h = hashlib.sha256(name.encode() + b"\0" + _fingerprint())
+    try:
+        _encode(args, h)
+    except TypeError:
+        return fn(*args)
+    key = h.digest()
     if key in store:
         store.move_to_end(key)
         return copy.deepcopy(store[key])

@@ -123,3 +123,17 @@ def test_a_run_with_a_cached_plan_imports_no_interpolation(cache: Path) -> None:
                            text=True, check=True).stdout.strip().splitlines()[-1]
             for _ in range(2)]
     assert outs == ["['scipy.interpolate', 'scipy.spatial']", "[]"]
+
+
+def test_equal_arguments_built_differently_share_a_key(cache: Path) -> None:
+    """A gait config equal to another but made of other float objects (a pickle differs
+    when objects are shared differently) finds the other's stored plan: one file."""
+    params, g = ExoParams(), gait(2)
+    fresh = {f.name: float.fromhex(getattr(g, f.name).hex()) for f in dataclasses.fields(g)
+             if type(getattr(g, f.name)) is float}
+    assert fresh
+    twin = dataclasses.replace(g, **fresh)
+    assert arrays(memo.plan_gait(g, params)) == arrays(memo.plan_gait(twin, params))
+    memo.clear()
+    memo.plan_gait(twin, params)
+    assert len(list(cache.glob("*.pkl"))) == 1
