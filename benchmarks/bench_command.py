@@ -4,11 +4,17 @@ Usage::
 
     python benchmarks/bench_command.py [--repeat 3] [--no-write]
 
-Measured, best of ``--repeat`` (numba's cache warm: one ``exocosim run`` first):
+Measured, best of ``--repeat``, with numba's cache and the plan cache warm (one
+``exocosim run`` first; the plan cache is a fresh ``EXOCOSIM_CACHE_DIR`` of this benchmark).
+The commands run the ``exocosim`` console script installed next to this interpreter (a
+version manager's shim in front of it, like pyenv's, is not part of the command):
 
 - ``exocosim --help``: wall and CPU time of the process;
 - startup: ``exocosim run --stop 0.001 --no-figures`` (one communication step: process
   start, imports, planning, FMU loading, kernel cache loads, one step, tiny results);
+- the floor under the startup: a bare process that imports the libraries a run needs
+  (numpy, numba, dartpy, fmpy, pythonfmu, pyarrow) and loads one cached kernel (numba's
+  CPU target, which imports scipy.linalg);
 - ``exocosim run --no-figures`` and ``exocosim run`` (the default walk): the whole
   command's wall time against the master loop's own (``summary.json`` ``wall_time_s``);
 - in this process, on the default walk's recorded results: writing ``results.csv``, the
@@ -31,6 +37,7 @@ import resource
 import shutil
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import time
 from pathlib import Path
@@ -39,9 +46,17 @@ from typing import Any
 from _results import write_results
 
 
+def _exocosim() -> str:
+    """The ``exocosim`` console script of this interpreter's installation."""
+    script = Path(sysconfig.get_path("scripts")) / "exocosim"
+    if script.is_file():
+        return str(script)
+    return shutil.which("exocosim") or sys.exit("exocosim is not installed (pip install -e .)")
+
+
 def _command(args: list[str]) -> tuple[float, float]:
     """Wall and CPU time [s] of ``exocosim args`` in a fresh process."""
-    exe = shutil.which("exocosim") or sys.exit("exocosim is not installed (pip install -e .)")
+    exe = _exocosim()
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     subprocess.run([exe, *args], check=True, stdout=subprocess.DEVNULL,
@@ -50,6 +65,22 @@ def _command(args: list[str]) -> tuple[float, float]:
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return wall, cpu
+
+
+_FLOOR = ("import numpy, numba, dartpy, fmpy, pythonfmu, pyarrow\n"
+          "from controller._law_kernels import memory_rows\n"
+          "memory_rows(1)\n")
+"""The startup's floor: the run's libraries and one kernel from numba's cache."""
+
+
+def _floor() -> tuple[float, float]:
+    """Wall and CPU time [s] of a bare process running :data:`_FLOOR`."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", _FLOOR], check=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def _best(fn: Any, repeat: int) -> Any:
@@ -117,8 +148,10 @@ def main() -> None:
     a = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="bench_command_") as tmp:
         tmp_p = Path(tmp)
+        os.environ["EXOCOSIM_CACHE_DIR"] = str(tmp_p / "cache")  # inherited by all runs
         _command(["run", "--no-figures", "--out", str(tmp_p / "warm")])  # numba cache warm
         help_wall, help_cpu = _best(lambda: _command(["--help"]), a.repeat)
+        floor_wall, floor_cpu = _best(_floor, a.repeat)
         start_wall, _ = _best(lambda: _command(["run", "--stop", "0.001", "--no-figures",
                                                 "--out", str(tmp_p / "start")]), a.repeat)
 
@@ -139,6 +172,8 @@ def main() -> None:
          "≤ 0.3 s CPU", "met" if help_cpu <= 0.3 else "not met"),
         ("startup (`run --stop 0.001 --no-figures`, whole process)", f"{start_wall:.2f} s",
          "≤ 0.5 s", "met" if start_wall <= 0.5 else "not met"),
+        ("floor: the run's libraries imported and one cached kernel loaded (bare process)",
+         f"{floor_wall:.2f} s wall, {floor_cpu:.2f} s CPU", "", ""),
         ("`run --no-figures` / its loop",
          f"{nofig_wall:.2f} / {nofig_loop:.2f} s = {nofig_wall / nofig_loop:.2f}×", "≤ 1.2×",
          "met" if nofig_wall <= 1.2 * nofig_loop else "not met"),
@@ -161,8 +196,9 @@ def main() -> None:
     if not a.no_write:
         load = os.getloadavg()[0]
         path = write_results("bench_command", ("step", "measured", "target", ""), rows,
-                             note=f"Best of {a.repeat}; load average {load:.1f} at the "
-                                  "end; wall times depend on the machine.")
+                             note=f"Best of {a.repeat}; numba's and the plan cache warm; "
+                                  f"load average {load:.1f} at the end; wall times depend "
+                                  "on the machine.")
         print(f"-> {path}")
 
 
