@@ -4,8 +4,10 @@ Usage::
 
     python benchmarks/bench_command.py [--repeat 3] [--no-write]
 
-Measured, best of ``--repeat``, with numba's cache and the plan cache warm (one
-``exocosim run`` first; the plan cache is a fresh ``EXOCOSIM_CACHE_DIR`` of this benchmark).
+Measured, best of ``--repeat``, with Python's bytecode cache, numba's cache and the plan
+cache warm (one ``exocosim run`` first; the plan cache is a fresh ``EXOCOSIM_CACHE_DIR`` of
+this benchmark; ``PYTHONDONTWRITEBYTECODE`` is removed from the commands' environment, or
+every import of the project's modules would compile their source).
 The commands run the ``exocosim`` console script installed next to this interpreter (a
 version manager's shim in front of it, like pyenv's, is not part of the command):
 
@@ -149,6 +151,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory(prefix="bench_command_") as tmp:
         tmp_p = Path(tmp)
         os.environ["EXOCOSIM_CACHE_DIR"] = str(tmp_p / "cache")  # inherited by all runs
+        os.environ.pop("PYTHONDONTWRITEBYTECODE", None)  # as an installation has them
         _command(["run", "--no-figures", "--out", str(tmp_p / "warm")])  # numba cache warm
         help_wall, help_cpu = _best(lambda: _command(["--help"]), a.repeat)
         floor_wall, floor_cpu = _best(_floor, a.repeat)
@@ -196,7 +199,7 @@ def main() -> None:
     if not a.no_write:
         load = os.getloadavg()[0]
         path = write_results("bench_command", ("step", "measured", "target", ""), rows,
-                             note=f"Best of {a.repeat}; numba's and the plan cache warm; "
+                             note=f"Best of {a.repeat}; bytecode, numba's and the plan cache warm; "
                                   f"load average {load:.1f} at the end; wall times depend "
                                   "on the machine.")
         print(f"-> {path}")
