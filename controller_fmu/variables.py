@@ -60,7 +60,9 @@ STABILIZER_UNITS: dict[str, str] = {
     "T_ankle": _S, "max_ankle_offset": _RAD, "cop_margin": _M, "T_level": _S,
     "T_pelvis": _S, "landing_depth": _M, "T_landing": _S, "T_reanchor": _S,
     "max_reanchor": _M, "f_min": "N", "T_vel": _S, "dcm_gain": "1/s", "T_settle": _S,
-    "T_swing": _S, "max_swing_correction": _M}
+    "T_swing": _S, "max_swing_correction": _M, "step_gain": _ONE, "step_deadband": _M,
+    "max_step_adjust": _M, "step_max_length": _M, "step_min_width": _M,
+    "step_max_width": _M, "step_speed": "m/s", "step_freeze": _S, "step_reach": _S}
 """Unit of every Real :class:`StabilizerConfig` field."""
 
 UNITS: dict[str, dict[str, int]] = {

@@ -32,6 +32,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "export_ssp",
     "fmu_env",
     "view",
+    "push_capacity",
 )
 
 USER_ERRORS: tuple[type[BaseException], ...] = (ValueError, OSError, LookupError,

@@ -11,8 +11,9 @@ bit where numpy runs OpenBLAS's Haswell kernels, to 1e-12 per step elsewhere:
 - :func:`reanchor_ik`: :func:`controller.gait.kinematics.leg_ik` (Eq. 2-3) for one sample,
   minus the unshifted reference IK, bounded;
 - :func:`stabilizer_step`: both of the above, the swing-foot correction, re-anchoring with
-  the double-support settling (:func:`_reanchor`), the ZMP target (DCM gains), the ankle
-  admittance, sole and pelvis levelling and the limits (:func:`_offsets`), on the packed
+  the double-support settling (:func:`_reanchor`), the ZMP target (DCM gains), the
+  capture-point step adjustment (:func:`_step_adjust`), the ankle admittance, sole and
+  pelvis levelling and the limits (:func:`_offsets`), on the packed
   arrays laid out by :data:`TAB`, :data:`CONST`, :data:`ICONST`, :data:`STATE`, :data:`OUT`.
 
 Units: SI (m, rad); shapes in each docstring.
@@ -28,6 +29,7 @@ from numpy.typing import NDArray
 from controller._jit import njit
 from controller._layout import Layout
 from controller.stabilizer._linalg import clip, gemm, gemv3, rotation_rpy
+from controller.stabilizer.stepping import capture_offset, clamp_footstep
 
 __all__ = ["CONST", "ICONST", "OUT", "STATE", "TAB", "estimate_com", "reanchor_ik",
            "stabilizer_step"]
@@ -224,7 +226,7 @@ def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
 # Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch),
 # declared once; the offsets below are generated from these tables.
 TAB = Layout(("q", 10), ("dq", 10), ("ddq", 10), ("plan_r", 3), ("plan_l", 3), ("hip", 3),
-             ("zmp", 2), ("com", 2), ("dcom", 2), ("stance", 2), ("q_ik", 10))
+             ("zmp", 2), ("com", 2), ("dcom", 2), ("stance", 2), ("q_ik", 10), ("t_rem", ()))
 """``tab`` (N, TAB.width): the reference, one row per sample [rad, rad/s, rad/s², m]."""
 CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle", ()),
                ("T_ankle", ()), ("T_level", ()), ("T_pelvis", ()), ("max_offset", ()),
@@ -233,27 +235,34 @@ CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle",
                ("stairs", ()), ("T_swing", ()), ("max_swing", ()), ("T_settle", ()),
                ("signs", (3, 2, 2)), ("half", 3), ("q_lo", 10), ("q_hi", 10),
                ("dh", (10, 3)), ("C", (11, 3, 3)), ("R0", (3, 3)), ("local", (7, 3)),
-               ("m", 7), ("m_total", ()))
+               ("m", 7), ("m_total", ()), ("step_adjust", ()), ("omega", ()),
+               ("step_gain", ()), ("step_deadband", ()), ("max_step", ()), ("step_length", ()),
+               ("step_wmin", ()), ("step_wmax", ()), ("step_speed", ()), ("step_freeze", ()),
+               ("step_reach", ()))
 """``cf``: float constants (configuration, signs, geometry, the estimator's model)."""
 ICONST = Layout(("idx", (2, 2, 2)), ("frames", 7))
 """``ci`` (int64): ankle and hip joint indices, the estimator's D-H frames."""
 STATE = Layout(("offset", (2, 2)), ("hip_offset", (2, 2)), ("foot_shift", (2, 2)),
                ("hip_shift", 2), ("loaded", 2), ("ik_delta", 10), ("dcom", 3), ("c_last", 3),
                ("has_c_last", ()), ("feet_vector", 3), ("R_feet", (2, 3, 3)),
-               ("swing_corr", (2, 3)), ("newest", ()), ("pelvis_model", 3))
+               ("swing_corr", (2, 3)), ("newest", ()), ("pelvis_model", 3),
+               ("adjust", (2, 2)), ("aim", (2, 2)), ("step_delta", 10))
 """``st``: the stabiliser's state (:class:`~controller.stabilizer.Stabilizer` reads views)."""
 OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_target", 2))
 """``out``: the step's results."""
 
 (T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM, T_STANCE,
- T_Q_IK) = TAB.starts()
+ T_Q_IK, T_T_REM) = TAB.starts()
 (P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS, P_MAX_OFFSET,
  P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT, P_L2, P_L3, P_MAX_IK, P_REANCHOR,
  P_STAIRS, P_T_SWING, P_MAX_SWING, P_T_SETTLE, C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C,
- C_R0, C_LOCAL, C_M, C_M_TOTAL) = CONST.starts()
+ C_R0, C_LOCAL, C_M, C_M_TOTAL, P_STEP_ADJUST, P_OMEGA, P_STEP_GAIN, P_STEP_DEADBAND,
+ P_MAX_STEP, P_STEP_LENGTH, P_STEP_WMIN, P_STEP_WMAX, P_STEP_SPEED, P_STEP_FREEZE,
+ P_STEP_REACH) = CONST.starts()
 I_IDX, I_FRAMES = ICONST.starts()
 (S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA, S_DCOM, S_C_LAST,
- S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL) = STATE.starts()
+ S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL, S_ADJUST,
+ S_AIM, S_STEP_DELTA) = STATE.starts()
 O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET = OUT.starts()
 
 
@@ -376,6 +385,65 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
 
 
 @njit
+def _step_adjust(ld: tuple[bool, bool], ank: NDArray[np.float64], c: NDArray[np.float64],
+                 zmp_ref: NDArray[np.float64], row: NDArray[np.float64],
+                 cf: NDArray[np.float64], st: NDArray[np.float64]) -> None:
+    """Capture-point step adjustment (:mod:`controller.stabilizer.stepping`): update the
+    swing foot's footprint adjustment ``adjust`` (2, 2) [m] in place.
+
+    Only in a planned single support whose stance foot is loaded and whose swing foot is
+    not, and more than ``step_freeze`` before the planned touchdown; elsewhere the
+    adjustment is held (a touchdown hands it to the footprint shift, see
+    :func:`stabilizer_step`). Per axis the DCM error ``e = (c - c_ref - hip_shift) + (ċ -
+    ċ_ref)/ω`` beyond the stance sole's CoP room around ``zmp_ref`` gives the displacement
+    (:func:`~controller.stabilizer.stepping.capture_offset`, bounded by ``max_step``); a
+    displaced footprint is kept reachable from the stance ankle
+    (:func:`~controller.stabilizer.stepping.clamp_footstep`), and the adjustment moves
+    towards it so as to arrive within ``step_reach`` (or ``step_freeze`` before the planned
+    touchdown, if that is sooner), at most at ``step_speed``.
+
+    ``ld``: the loaded feet; ``ank`` (2, 3) [m]: the re-anchored ankles (with the
+    adjustment); ``c`` (3,) [m]: the CoM estimate; ``zmp_ref`` (2,) [m]: the shifted ZMP
+    reference; ``row``: this sample's row of ``tab``.
+    """
+    t_rem = row[T_T_REM]
+    if t_rem <= cf[P_STEP_FREEZE]:
+        return
+    adj = st[S_ADJUST:S_ADJUST + 4].reshape((2, 2))
+    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
+    hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
+    dcom = st[S_DCOM:S_DCOM + 3]
+    omega, mx, dt = cf[P_OMEGA], cf[P_MAX_STEP], cf[P_DT]
+    for f in range(2):
+        s = 1 - f
+        if not (row[T_STANCE + f] == 0.0 and row[T_STANCE + s] != 0.0 and ld[s]
+                and not ld[f]):
+            continue
+        plan_f = row[T_PLAN_L:T_PLAN_L + 3] if f == 1 else row[T_PLAN_R:T_PLAN_R + 3]
+        want = np.zeros(2)
+        moved = False
+        for i in range(2):
+            e = (c[i] - row[T_COM + i] - hip_shift[i]) + (dcom[i] - row[T_DCOM + i]) / omega
+            edge_lo = ank[s, i] + cf[P_BOX + 2 * i] - zmp_ref[i]
+            edge_hi = ank[s, i] + cf[P_BOX + 2 * i + 1] - zmp_ref[i]
+            d = capture_offset(e, edge_lo, edge_hi, cf[P_STEP_DEADBAND], omega, t_rem,
+                               cf[P_STEP_GAIN])
+            want[i] = clip(d, -mx, mx)
+            moved = moved or want[i] != 0.0
+        if moved:
+            b0 = plan_f[0] + sh[f, 0]
+            b1 = plan_f[1] + sh[f, 1]
+            dx, dy = clamp_footstep(b0 + want[0] - ank[s, 0], b1 + want[1] - ank[s, 1], f,
+                                    cf[P_STEP_LENGTH], cf[P_STEP_WMIN], cf[P_STEP_WMAX])
+            want[0] = (ank[s, 0] + dx) - b0
+            want[1] = (ank[s, 1] + dy) - b1
+        left = clip(t_rem - cf[P_STEP_FREEZE], dt, cf[P_STEP_REACH])
+        v = cf[P_STEP_SPEED] * dt
+        for i in range(2):
+            adj[f, i] += clip((want[i] - adj[f, i]) * dt / left, -v, v)
+
+
+@njit
 def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                     F_r: float, F_l: float, cop_r: NDArray[np.float64],
                     cop_l: NDArray[np.float64], tab: NDArray[np.float64],
@@ -412,6 +480,12 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
         ank[1, i] = plan_l[i] + sh[1, i]
     ank[0, 2] = plan_r[2] + 0.0
     ank[1, 2] = plan_l[2] + 0.0
+    stepping = cf[P_STEP_ADJUST] != 0.0
+    adj = st[S_ADJUST:S_ADJUST + 4].reshape((2, 2))
+    if stepping:
+        for f in range(2):
+            for i in range(2):
+                ank[f, i] += adj[f, i]
     c = estimate_com(q, rpy, ank[0], ank[1], F_r, F_l, cf[C_DH:C_DH + 30].reshape((10, 3)),
                      cf[C_C:C_C + 99].reshape((11, 3, 3)), cf[C_R0:C_R0 + 9].reshape((3, 3)),
                      ci[I_FRAMES:I_FRAMES + 7], cf[C_LOCAL:C_LOCAL + 21].reshape((7, 3)),
@@ -430,24 +504,56 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                           work[10][:3, 3], work[5][:3, :3], cf[P_T_SWING],
                           cf[P_MAX_SWING], cf[P_T_REANCHOR], dt, work[11], sc)
     reanchor = cf[P_REANCHOR] != 0.0
+    landed = False
+    if stepping:  # a touchdown: the adjusted footprint becomes the foot's shift
+        for f in range(2):
+            if ld[f] and st[S_LOADED + f] == 0.0:
+                landed = True
+                for i in range(2):
+                    sh[f, i] += adj[f, i]
+                    adj[f, i] = 0.0
     if reanchor or swing:
         if reanchor:
             _reanchor(ld, ank, row, cf, st)
         shifted = False  # any footprint shift or swing correction
         for f in range(2):
             for i in range(3):
-                if (i < 2 and sh[f, i] != 0.0) or sc[f, i] != 0.0:
+                if (i < 2 and (sh[f, i] != 0.0 or adj[f, i] != 0.0)) or sc[f, i] != 0.0:
                     shifted = True
         if shifted:
             ik_delta = st[S_IK_DELTA:S_IK_DELTA + 10]
-            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, sc,
+            if stepping:
+                # the IK with and without the adjustment: the difference is the step's
+                # joint motion, whose rate goes into dq_ref (the laws track rates)
+                aimed = np.empty((2, 2))
+                for f in range(2):
+                    for i in range(2):
+                        aimed[f, i] = sh[f, i] + adj[f, i]
+                plain = np.zeros(10)
+                reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, sc,
+                            cf[P_L2], cf[P_L3], row[T_Q_IK:T_Q_IK + 10], cf[P_MAX_IK],
+                            plain)
+            else:
+                aimed = sh
+            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, aimed, sc,
                         cf[P_L2], cf[P_L3], row[T_Q_IK:T_Q_IK + 10], cf[P_MAX_IK],
                         ik_delta)
             for j in range(10):
                 q_ref[j] = q_ref[j] + ik_delta[j]
+            if stepping:
+                sd = st[S_STEP_DELTA:S_STEP_DELTA + 10]
+                dq_out = out[O_DQ_REF:O_DQ_REF + 10]
+                for j in range(10):
+                    d = ik_delta[j] - plain[j]
+                    if not landed:  # (a landing moves the step into the shift: no motion)
+                        dq_out[j] += (d - sd[j]) / dt
+                    sd[j] = d
         for i in range(2):
             ank[0, i] = plan_r[i] + sh[0, i]
             ank[1, i] = plan_l[i] + sh[1, i]
+            if stepping:
+                ank[0, i] += adj[0, i]
+                ank[1, i] += adj[1, i]
     if st[S_HAS_C_LAST] != 0.0:
         a = dt / (cf[P_T_VEL] + dt)
         for i in range(3):
@@ -461,4 +567,12 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
         zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
         p[i] = (zmp_ref[i] + cf[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
                 + cf[P_K2] * (dcom[i] - row[T_DCOM + i]))
+    if stepping:
+        _step_adjust(ld, ank, c, zmp_ref, row, cf, st)
+    aim = st[S_AIM:S_AIM + 4].reshape((2, 2))
+    for f in range(2):  # an unloaded foot's aim: its footprint with the adjustment
+        if not ld[f]:
+            pf = plan_l if f == 1 else plan_r
+            for i in range(2):
+                aim[f, i] = (pf[i] + sh[f, i]) + adj[f, i]
     _offsets((F_r, F_l), ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st, out)

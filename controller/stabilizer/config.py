@@ -7,15 +7,18 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from confcheck import ConfigError
 from confcheck.checks import boolean, from_table, integer, number
 
 __all__ = ["StabilizerConfig"]
 
-_SWITCHES = ("enabled", "replan_com", "reanchor")
+_SWITCHES = ("enabled", "replan_com", "reanchor", "step_adjust")
 _POSITIVE = ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset", "T_reanchor",
-             "max_reanchor", "max_swing_correction")
+             "max_reanchor", "max_swing_correction", "max_step_adjust", "step_max_length",
+             "step_max_width", "step_speed", "step_reach")
 _NON_NEGATIVE = ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
-                 "T_pelvis", "T_swing", "T_settle", "landing_depth", "T_landing")
+                 "T_pelvis", "T_swing", "T_settle", "landing_depth", "T_landing",
+                 "step_gain", "step_deadband", "step_min_width", "step_freeze")
 _OPTIONAL = ("K1", "K2")
 
 
@@ -89,6 +92,32 @@ class StabilizerConfig:
         Vertical foot force below which a foot is not regulated [N].
     T_vel : float
         Time constant of the low-pass filter on the estimated CoM velocity [s].
+    step_adjust : bool
+        Capture-point step adjustment (:mod:`controller.stabilizer.stepping`): in single
+        support the swing foot's footprint moves by the DCM error the stance sole cannot
+        absorb, grown to the planned touchdown, ``step_gain · dz(e) · exp(ω T_rem)``; at
+        touchdown the footprint is where the foot landed (re-anchoring), so the rest of the
+        walk goes on from there. Needs ``reanchor``.
+    step_gain : float
+        ``k_step``, the fraction of the predicted excess DCM error stepped over [-].
+    step_deadband : float
+        DCM error beyond the sole's CoP room that is left to the ankles [m].
+    max_step_adjust : float
+        Bound on each axis of one footstep's adjustment [m]; the re-anchored footprint
+        shifts are then bounded by ``max_reanchor + max_step_adjust``.
+    step_max_length : float
+        Largest distance along x between the aimed swing ankle and the stance ankle [m].
+    step_min_width, step_max_width : float
+        Smallest and largest lateral distance between the aimed swing ankle and the stance
+        ankle, on the swing foot's side (no crossing) [m].
+    step_speed : float
+        Fastest change of the adjustment [m/s]; its joint-space rate is added to
+        ``dq_ref`` (the laws track rates).
+    step_reach : float
+        The adjustment moves so as to reach its target within this time, or ``step_freeze``
+        before the planned touchdown if that is sooner [s].
+    step_freeze : float
+        The aim is held over the last ``step_freeze`` of a planned swing [s].
     """
 
     enabled: bool = True
@@ -115,6 +144,16 @@ class StabilizerConfig:
     max_swing_correction: float = 0.08  # [m]
     f_min: float = 50.0  # [N]
     T_vel: float = 0.02  # [s]
+    step_adjust: bool = False
+    step_gain: float = 1.0  # [-]
+    step_deadband: float = 0.01  # [m]
+    max_step_adjust: float = 0.25  # [m]
+    step_max_length: float = 0.5  # [m]
+    step_min_width: float = 0.15  # [m]
+    step_max_width: float = 0.45  # [m]
+    step_speed: float = 1.5  # [m/s]
+    step_reach: float = 0.2  # [s]
+    step_freeze: float = 0.05  # [s]
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -128,6 +167,12 @@ class StabilizerConfig:
                 object.__setattr__(self, f.name, number(key, v, lower=0.0 if bounded else None,
                                                         strict=f.name in _POSITIVE,
                                                         allow_none=f.name in _OPTIONAL))
+        if self.step_adjust and not self.reanchor:
+            raise ConfigError("stabilizer.step_adjust", "needs stabilizer.reanchor = true "
+                              "(the adjusted footprint is kept by re-anchoring)")
+        if self.step_min_width >= self.step_max_width:
+            raise ConfigError("stabilizer.step_min_width", f"must be below step_max_width "
+                              f"({self.step_min_width} >= {self.step_max_width})")
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> StabilizerConfig:

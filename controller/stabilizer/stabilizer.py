@@ -30,7 +30,13 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    unloaded foot follows its planned position relative to the loaded one, measured through
    the pelvis IMU and the nominal FK (:func:`~controller.stabilizer._kernels._swing_correction`), so a tilted
    body does not land it high or late.
-8. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
+8. Optional (``step_adjust``): capture-point step adjustment. In single support the
+   swing foot's footprint moves by the DCM error that the stance sole's CoP room cannot
+   absorb, grown to the planned touchdown (:mod:`~controller.stabilizer.stepping`, inside
+   the kinematic limits); at touchdown the adjusted footprint becomes the foot's shift, so
+   the walk continues from where the foot landed. :attr:`Stabilizer.aim` is the footprint
+   each foot was last aimed at.
+9. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
 
@@ -48,7 +54,7 @@ from controller.stabilizer.reference import WalkingReference
 from plant_fmu.kinematics import R_WORLD_FRAME0
 from plant_fmu.params import ExoParams
 
-__all__ = ["ANKLE_JOINTS", "ANKLE_SIGN", "HIP_JOINTS", "Stabilizer"]
+__all__ = ["ANKLE_JOINTS", "ANKLE_SIGN", "HIP_JOINTS", "Stabilizer", "time_to_touchdown"]
 
 ANKLE_SIGN = np.array([[1.0, -1.0], [-1.0, 1.0]])
 """Per foot (right, left) and axis (pitch, roll): +1 if increasing that ankle angle moves
@@ -63,6 +69,10 @@ ANKLE_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((2, 1), (9, 10))
 
 MAX_IK_DELTA = 0.2
 """Bound on the re-anchoring correction of each joint reference [rad]."""
+
+MAX_IK_DELTA_STEP = 0.6
+"""The same bound with step adjustment on (a sideways step of 0.25 m turns the hip roll by
+about 0.3 rad) [rad]."""
 
 HIP_JOINTS: tuple[tuple[int, int], tuple[int, int]] = ((4, 5), (7, 6))
 """(pitch, roll) joint numbers of the right and the left hip (Table 1)."""
@@ -131,6 +141,7 @@ class Stabilizer:
         self.K1 = float(K1)  # [-]
         self.K2 = float(config.K2 if config.K2 is not None else K1 / self.omega)  # [s]
         self._tab = np.zeros((reference.t.size, K.TAB.width))
+        stepping = config.step_adjust
         # the leg IK of the unshifted reference, once for all samples (re-anchoring adds
         # the difference to the shifted IK, so planned foot pitch etc. are kept)
         q_ik = leg_ik(params, reference.hip - half, reference.hip + half, plan.ankle_right,
@@ -138,24 +149,32 @@ class Stabilizer:
         K.TAB.pack(self._tab, q=reference.q, dq=reference.dq, ddq=reference.ddq,
                    plan_r=plan.ankle_right, plan_l=plan.ankle_left, hip=reference.hip,
                    zmp=reference.zmp, com=reference.com[:, :2], dcom=reference.dcom[:, :2],
-                   stance=plan.stance_flags, q_ik=q_ik)
+                   stance=plan.stance_flags, q_ik=q_ik,
+                   t_rem=time_to_touchdown(reference.t, plan.phase))
         self._cf = np.zeros(K.CONST.width)
         K.CONST.pack(
             self._cf, f_min=config.f_min, T_vel=config.T_vel, K1=self.K1, K2=self.K2,
             k_ankle=config.k_ankle, T_ankle=config.T_ankle, T_level=config.T_level,
             T_pelvis=config.T_pelvis, max_offset=config.max_ankle_offset,
-            T_reanchor=config.T_reanchor, max_reanchor=config.max_reanchor,
+            T_reanchor=config.T_reanchor,
+            max_reanchor=config.max_reanchor + (config.max_step_adjust if stepping else 0.0),
             c_off=0.5 * (params.l_ff - params.l_fb),
             box=(-params.l_fb + m, params.l_ff - m, -0.5 * params.foot_width + m,
                  0.5 * params.foot_width - m),
-            dt=self.dt, l2=params.l_2, l3=params.l_3, max_ik=MAX_IK_DELTA,
+            dt=self.dt, l2=params.l_2, l3=params.l_3,
+            max_ik=MAX_IK_DELTA_STEP if stepping else MAX_IK_DELTA,
             reanchor=float(config.reanchor), stairs=float(plan.config.terrain != "flat"),
             T_swing=config.T_swing, max_swing=config.max_swing_correction,
             T_settle=config.T_settle,
             signs=np.stack([ANKLE_SIGN, np.repeat(LEVEL_SIGN[:, None], 2, axis=1),
                             np.repeat(HIP_SIGN[:, None], 2, axis=1)]),
             half=half, q_lo=params.q_min, q_hi=params.q_max, dh=est.dh, C=est.C,
-            R0=R_WORLD_FRAME0, local=est.local, m=est.masses, m_total=est.m_total)
+            R0=R_WORLD_FRAME0, local=est.local, m=est.masses, m_total=est.m_total,
+            step_adjust=float(stepping), omega=self.omega, step_gain=config.step_gain,
+            step_deadband=config.step_deadband, max_step=config.max_step_adjust,
+            step_length=config.step_max_length, step_wmin=config.step_min_width,
+            step_wmax=config.step_max_width, step_speed=config.step_speed,
+            step_freeze=config.step_freeze, step_reach=config.step_reach)
         self._ci = np.zeros(K.ICONST.width, dtype=np.int64)
         K.ICONST.pack(self._ci, frames=est.frames_used,
                       idx=[[[j - 1 for j in pair] for pair in ANKLE_JOINTS],
@@ -168,7 +187,9 @@ class Stabilizer:
     def reset(self) -> None:
         """Zero the offsets, shifts and corrections and the CoM-rate filter."""
         self._st[:] = 0.0
-        K.STATE.pack(self._st, loaded=1.0, newest=-1.0, R_feet=np.eye(3))
+        plan = self.ref.plan
+        K.STATE.pack(self._st, loaded=1.0, newest=-1.0, R_feet=np.eye(3),
+                     aim=[plan.ankle_right[0, :2], plan.ankle_left[0, :2]])
         self._work[:] = 0.0
         K.OUT.pack(self._out, com=self.ref.com[0], zmp_target=self.ref.zmp[0])
 
@@ -194,6 +215,10 @@ class Stabilizer:
     dcom = _StateView("Low-passed CoM rate estimate (3,) [m/s].")
     feet_vector = _StateView("Left minus right ankle from the last CoM estimate, world axes "
                              "(3,) [m].")
+    adjust = _StateView("Step adjustment of the swing foot's footprint [foot, (x, y)] (2, 2) "
+                        "[m].")
+    aim = _StateView("Footprint each foot was last aimed at while unloaded (planned footprint "
+                     "plus shift plus adjustment) [foot, (x, y)] (2, 2) [m].")
     R_feet = _StateView("World rotations of the right and left foot from the last estimate "
                         "(2, 3, 3).")
 
@@ -252,6 +277,24 @@ class Stabilizer:
                           self._st, self._work, out)
         return (K.OUT.view(out, "q_ref").copy(), K.OUT.view(out, "dq_ref").copy(),
                 K.OUT.view(out, "ddq_ref").copy())
+
+
+def time_to_touchdown(t: NDArray[np.float64], phase: NDArray[np.int64]
+                      ) -> NDArray[np.float64]:
+    """Per sample the time left in its single support [s]: from ``t[k]`` to the first
+    sample of the next phase (the planned touchdown; the last sample when the plan ends in
+    single support); 0 in double support.
+
+    ``t`` (N,) [s], ``phase`` (N,) as :attr:`controller.gait.planner.GaitPlan.phase`.
+    """
+    out = np.zeros(t.size)
+    edges = np.flatnonzero(np.diff(phase)) + 1
+    starts = np.concatenate(([0], edges))
+    ends = np.concatenate((edges, [t.size - 1]))
+    for a, b in zip(starts, ends):
+        if phase[a] != 0:
+            out[a:b] = t[b] - t[a:b]
+    return out
 
 
 def _f64(a: object) -> NDArray[np.float64]:

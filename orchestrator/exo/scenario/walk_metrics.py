@@ -23,11 +23,13 @@ start) count as none.
 Landing error
 -------------
 The k-th touchdown of a foot is compared with the k-th footprint after the two initial
-ones that the plan gives that foot. ``landing_error_max_m`` is meant to judge the footprint
-the controller aimed at and ``landing_error_plan_max_m`` the plan's. No controller adjusts
-its footsteps yet, so the aimed footprint is the plan's and the two are equal. (The
-stabiliser's re-anchoring carries a stance foot's misplacement over to the next footprint,
-up to ``max_reanchor``; that shift is not recorded and is not subtracted.)
+ones that the plan gives that foot (``landing_error_plan_max_m``) and with the footprint
+the controller aimed that foot at (``landing_error_max_m``, ``landing_error_rms_m``): the
+recorded ``stabilizer.aim_right[1..2]`` / ``stabilizer.aim_left[1..2]`` at the touchdown
+sample, the footprint the stabiliser held while the foot was unloaded (the plan's plus the
+re-anchoring shift plus the capture-point step adjustment,
+:attr:`controller.stabilizer.Stabilizer.aim`). Without those columns (no stabiliser) the
+aimed footprint is the plan's and the two keys are equal.
 """
 
 from __future__ import annotations
@@ -181,8 +183,8 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
     dict
         ``steps_completed`` (measured touchdowns), ``steps_planned``, ``distance_walked_m``
         (pelvis x travelled) [m], ``planned_distance_m`` [m], ``landing_error_rms_m`` and
-        ``landing_error_max_m`` (ankle xy at each touchdown vs the planned footprint, k-th
-        touchdown of a foot vs its k-th planned footprint) [m], ``zmp_error_rms_m``
+        ``landing_error_max_m`` (ankle xy at each touchdown vs the aimed footprint, k-th
+        touchdown of a foot vs its k-th footprint; module docstring) [m], ``zmp_error_rms_m``
         (measured ZMP vs planned, samples with a foot in contact) [m],
         ``min_pelvis_height_m`` (world z) [m], ``walk_success``, and the stumble keys
         (:mod:`~orchestrator.exo.scenario.stumbles`): ``landing_error_plan_max_m`` [m],
@@ -203,10 +205,14 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
     weight = body_weight(F["right"] + F["left"])
     tds = {s: touchdowns(t, F[s], ankle[s][:, 2], weight, s) for s in SIDES}
     planned = {s: [f for f in plan.footsteps[2:] if f.side == s] for s in SIDES}
-    errors = []
+    errors, plan_errors = [], []
     for s in SIDES:
+        aim = _cols(rec, [f"stabilizer.aim_{s}[1]", f"stabilizer.aim_{s}[2]"])
         for td, fp in zip(tds[s], planned[s]):
-            errors.append(float(np.hypot(ankle[s][td.k, 0] - fp.x, ankle[s][td.k, 1] - fp.y)))
+            x, y = ankle[s][td.k, 0], ankle[s][td.k, 1]
+            plan_errors.append(float(np.hypot(x - fp.x, y - fp.y)))
+            ax, ay = (fp.x, fp.y) if aim is None else aim[td.k]
+            errors.append(float(np.hypot(x - ax, y - ay)))
     in_contact = (F["right"] + F["left"]) > 0.0
     zmp_plan = np.column_stack([np.interp(t, plan.t, plan.zmp[:, i]) for i in (0, 1)])
     dz = zmp[in_contact] - zmp_plan[in_contact]
@@ -214,6 +220,7 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
     planned_distance = float(plan.hip[-1, 0] - plan.hip[0, 0])
     every_swing = all(len(tds[s]) >= len(planned[s]) for s in SIDES)
     e = np.asarray(errors)
+    e_plan = np.asarray(plan_errors)
     lifts = []
     for j, s in enumerate(SIDES):
         windows = swing_windows(planned_swings(plan.t, plan.stance_flags[:, j]),
@@ -228,7 +235,7 @@ def walk_metrics(rec: np.ndarray, plan: Any, *, fallen: bool, completed: bool
         "planned_distance_m": planned_distance,
         "landing_error_rms_m": float(np.sqrt(np.mean(e ** 2))) if e.size else None,
         "landing_error_max_m": float(e.max()) if e.size else None,
-        "landing_error_plan_max_m": float(e.max()) if e.size else None,
+        "landing_error_plan_max_m": float(e_plan.max()) if e_plan.size else None,
         "zmp_error_rms_m": (float(np.sqrt(np.mean(np.sum(dz ** 2, axis=1)))) if dz.size
                             else None),
         "min_pelvis_height_m": float(pelvis[:, 2].min()),

@@ -21,7 +21,10 @@ class StabilizerBlock(PythonComponent):
     ``dq_ref[i]`` [rad/s], ``ddq_ref[i]`` [rad/s²] for the controller, and for recording
     ``com_est[1..3]`` [m] (estimated CoM), ``zmp_target[1..2]`` [m] and
     ``ankle_offset[1..4]``, ``hip_offset[1..4]`` [rad] (right pitch, right roll, left
-    pitch, left roll).
+    pitch, left roll), ``aim_right[1..2]``, ``aim_left[1..2]`` [m] (the footprint x, y each
+    foot was last aimed at: :attr:`~controller.stabilizer.Stabilizer.aim`) and
+    ``step_adjust[1..4]`` [m] (the capture-point adjustment: right x, right y, left x,
+    left y).
     The reference sample is ``round(t / dt_ref)`` of the walking reference's grid.
     """
 
@@ -30,7 +33,8 @@ class StabilizerBlock(PythonComponent):
                          outputs=joint_names("q_ref", 10) + joint_names("dq_ref", 10)
                          + joint_names("ddq_ref", 10) + joint_names("com_est", 3)
                          + joint_names("zmp_target", 2) + joint_names("ankle_offset", 4)
-                         + joint_names("hip_offset", 4))
+                         + joint_names("hip_offset", 4) + joint_names("aim_right", 2)
+                         + joint_names("aim_left", 2) + joint_names("step_adjust", 4))
         self.stabilizer = stabilizer
         t = stabilizer.ref.t
         self._t0 = float(t[0])
@@ -51,3 +55,5 @@ class StabilizerBlock(PythonComponent):
         o[33:35] = s.zmp_target
         o[35:39] = s.offset.ravel()
         o[39:43] = s.hip_offset.ravel()
+        o[43:47] = s.aim.ravel()
+        o[47:51] = s.adjust.ravel()

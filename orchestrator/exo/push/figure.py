@@ -1,0 +1,61 @@
+"""The push-capacity polar plot: one panel per preset and load, one line per law and step
+adjustment, the capacity [N·s] along each push direction."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from orchestrator.exo.push.capacity import DIRECTIONS, CellResult, PushSetup
+
+__all__ = ["write_polar_figure"]
+
+
+def write_polar_figure(results: Sequence[CellResult], setup: PushSetup, path: Path,
+                       target_Ns: float | None = 40.0) -> Path:
+    """Write the polar plot to ``path`` (PNG) and return it; a dashed circle marks
+    ``target_Ns`` [N·s] (``None``: none). Directions are drawn where they push (forward
+    up, left to the left); a lower bound (the largest impulse tried survived) is drawn
+    at that impulse with an open marker."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    angle = {d: np.arctan2(v[0], -v[1]) for d, v in DIRECTIONS.items()}  # forward up
+    panels = list(dict.fromkeys((r.cell.actuators, r.cell.load) for r in results))
+    fig, axes = plt.subplots(1, len(panels), subplot_kw={"projection": "polar"},
+                             figsize=(4.2 * len(panels), 4.6), squeeze=False)
+    r_max = setup.max_impulse
+    for ax, (act, load) in zip(axes[0], panels):
+        lines = list(dict.fromkeys((r.cell.law, r.cell.step_adjust) for r in results
+                                   if (r.cell.actuators, r.cell.load) == (act, load)))
+        for law, adj in lines:
+            cells = [r for r in results if (r.cell.actuators, r.cell.load, r.cell.law,
+                                            r.cell.step_adjust) == (act, load, law, adj)]
+            cells.sort(key=lambda r: angle[r.cell.direction])
+            th = [angle[r.cell.direction] for r in cells]
+            v = [r.capacity_Ns(setup) for r in cells]
+            (ln,) = ax.plot(th + th[:1], v + v[:1], "-" if adj else "--", marker="o",
+                            label=f"{law}, steps {'on' if adj else 'off'}")
+            for r, t_, v_ in zip(cells, th, v):
+                if r.search.at_least:
+                    ax.plot([t_], [v_], "o", mfc="white", mec=ln.get_color())
+        if target_Ns is not None:
+            t = np.linspace(0.0, 2.0 * np.pi, 181)
+            ax.plot(t, np.full_like(t, target_Ns), ":", color="0.4", lw=1.0,
+                    label=f"target {target_Ns:g} N·s")
+        ax.set_xticks([angle[d] for d in DIRECTIONS], list(DIRECTIONS))
+        ax.set_ylim(0.0, r_max)
+        ax.set_title(f"{act}, {load:g} kg load", fontsize=10)
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=8)
+    fig.suptitle(f"Push capacity [N·s] ({setup.duration:g} s push at t = {setup.push_time:g} s, "
+                 "survived = walk_success)", fontsize=10)
+    fig.tight_layout(rect=(0.0, 0.12, 1.0, 0.95))
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
