@@ -147,6 +147,23 @@ def test_landing_errors_against_aim_and_plan_agree_without_step_adjustment(plan)
     assert m["landing_error_max_m"] > CLEAN_LANDING_M and clean_walk(m, 0.0) is False
 
 
+def test_landing_error_is_measured_against_the_recorded_aim(plan):
+    """Ankles 6 cm to the left of the plan and the stabiliser's recorded aim 5 cm to the
+    left of it (an adjusted step): 1 cm from the aim, 6 cm from the plan."""
+    rec = recording_from_plan(plan, offset=(0.0, 0.06))
+    extra = [(f"stabilizer.aim_{s}[{i}]", float) for s in ("right", "left") for i in (1, 2)]
+    aimed = np.zeros(len(rec), dtype=rec.dtype.descr + extra)
+    for name in rec.dtype.names:
+        aimed[name] = rec[name]
+    for s in ("right", "left"):
+        ank = plan.ankle_right if s == "right" else plan.ankle_left
+        aimed[f"stabilizer.aim_{s}[1]"] = ank[:, 0]
+        aimed[f"stabilizer.aim_{s}[2]"] = ank[:, 1] + 0.05
+    m = _metrics(aimed, plan)
+    assert m["landing_error_max_m"] == pytest.approx(0.01)
+    assert m["landing_error_plan_max_m"] == pytest.approx(0.06)
+
+
 def test_joint_limit_time_counts_the_union_of_stops_within_the_tolerance():
     """On a 1 ms grid joint 2 at q_max for 0.25 s and joint 5 beyond q_min for 0.1 s,
     overlapping by 0.05 s, give 0.30 s; joint 7 held 2 mrad inside its limit counts nothing,

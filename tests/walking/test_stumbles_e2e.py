@@ -1,7 +1,8 @@
 """Stumble metrics on real walks: the default walk and a pushed walk through the plant FMU.
 
 Measured on the nominal walk and the three ~1e-12 rad perturbations (OpenBLAS Haswell): the
-default walk has 12 touchdowns for 12 swings, no extra touchdown, landings within 14 mm,
+default walk has 12 touchdowns for 12 swings, no extra touchdown, landings within 14 mm of
+the plan's footprints and 3.3 mm of the aimed ones (re-anchored),
 pelvis height fraction 0.998, drift under 1 mm, no joint-stop time, and one unplanned lift
 of 0.051 s (the rear foot after the closing step lands, 0.8 mm up). The push of
 :data:`PUSH` gives 2 unplanned lifts of up to 0.136-0.140 s (both feet, right after it).
@@ -42,7 +43,9 @@ def test_default_walk_lands_every_swing_once_with_one_short_lift(plant_fmu_path,
     s = _walk(tmp_path, plant_fmu_path, q0_perturbation)
     assert s["steps_completed"] == s["steps_planned"] == 12 and s["extra_touchdowns"] == 0
     assert s["walk_success"] is True
-    assert s["landing_error_max_m"] == s["landing_error_plan_max_m"] < 0.03
+    # aimed footprints (the plan's plus the re-anchoring shift) vs the plan's
+    assert s["landing_error_max_m"] < 0.01 and \
+        s["landing_error_max_m"] < s["landing_error_plan_max_m"] < 0.03
     assert s["min_pelvis_height_fraction"] > 0.99 and abs(s["lateral_drift_m"]) < 0.01
     assert s["joint_limit_time_s"] == 0.0
     assert s["unplanned_lifts"] == 1 and 0.035 < s["unplanned_lift_max_s"] < 0.07

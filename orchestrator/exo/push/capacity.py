@@ -179,17 +179,31 @@ def push_capacity(client: Any, cells: Sequence[Cell], setup: PushSetup, out_dir:
             on_round(n, len(todo))
         tasks = [_task(r.cell, f, setup, base or {}, base_dir, i)
                  for i, (r, f) in enumerate(todo)]
-        outcome = run_sweep(client, tasks, walks_dir, varied, resume=resume)
+        report = None if on_walk is None else _reporter(
+            {t.run_id: rf for t, rf in zip(tasks, todo)}, on_walk, setup)
+        outcome = run_sweep(client, tasks, walks_dir, varied, resume=resume, on_row=report)
         for (r, f), row in zip(todo, outcome.rows):
-            s = row.get("summary") or {}
-            survived = bool(s.get("walk_success"))
-            r.search.record(f, survived)
-            walk = {"run_id": row["run_id"], "force_N": f, "impulse_Ns": f * setup.duration,
-                    "status": row["status"], "walk_success": s.get("walk_success"),
-                    "clean_walk": s.get("clean_walk"), "fall_time_s": s.get("fall_time_s")}
+            walk = _walk(row, f, setup)
+            r.search.record(f, bool(walk["walk_success"]))
             r.walks.append(walk)
-            if on_walk is not None:
-                on_walk(r.cell, f, walk)
+
+
+def _reporter(by_id: dict[str, tuple[CellResult, float]],
+              on_walk: Callable[[Cell, float, dict[str, Any]], None], setup: PushSetup
+              ) -> Callable[[dict[str, Any], bool], None]:
+    """``run_sweep``'s ``on_row``: ``on_walk(cell, force, walk)`` as each walk ends."""
+    def done(row: dict[str, Any], _skipped: bool) -> None:
+        r, f = by_id[row["run_id"]]
+        on_walk(r.cell, f, _walk(row, f, setup))
+    return done
+
+
+def _walk(row: dict[str, Any], force: float, setup: PushSetup) -> dict[str, Any]:
+    """A walk's entry in a cell's result from its sweep row."""
+    s = row.get("summary") or {}
+    return {"run_id": row["run_id"], "force_N": force, "impulse_Ns": force * setup.duration,
+            "status": row["status"], "walk_success": s.get("walk_success"),
+            "clean_walk": s.get("clean_walk"), "fall_time_s": s.get("fall_time_s")}
 
 
 def _fmt(r: CellResult, setup: PushSetup) -> str:

@@ -53,7 +53,7 @@ def write_polar_figure(results: Sequence[CellResult], setup: PushSetup, path: Pa
     fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=8)
     fig.suptitle(f"Push capacity [N·s] ({setup.duration:g} s push at t = {setup.push_time:g} s, "
                  "survived = walk_success)", fontsize=10)
-    fig.tight_layout(rect=(0.0, 0.12, 1.0, 0.95))
+    fig.subplots_adjust(left=0.06, right=0.94, bottom=0.22, top=0.82, wspace=0.45)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
