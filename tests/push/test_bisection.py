@@ -53,3 +53,30 @@ def test_bad_bounds_raise(f_max, tol):
     """f_max and tol must be positive."""
     with pytest.raises(ValueError, match="must be > 0"):
         Bisection(f_max=f_max, tol=tol)
+
+
+def test_results_round_trip_through_the_json(tmp_path):
+    """write_results then read_results gives back each cell's bracket and capacity."""
+    from orchestrator.exo.push.capacity import (
+        CellResult,
+        PushSetup,
+        cells_of,
+        read_results,
+        write_results,
+    )
+
+    setup = PushSetup(max_impulse=80.0, tolerance=5.0)
+    results = []
+    for cell, limit in zip(cells_of(["pid"], ["ideal"], [0.0], [False, True], ["left"]),
+                           (373.2, 900.0)):
+        r = CellResult(cell=cell, search=Bisection(f_max=800.0, tol=50.0))
+        while (f := r.search.next_force()) is not None:
+            r.search.record(f, f <= limit)
+            r.walks.append({"force_N": f, "walk_success": f <= limit})
+        results.append(r)
+    write_results(results, setup, tmp_path)
+    back, setup2 = read_results(tmp_path / "push_capacity.json")
+    assert setup2 == setup
+    assert [(b.search.lo, b.search.hi, b.search.at_least) for b in back] == \
+        [(350.0, 400.0, False), (800.0, None, True)]
+    assert "| pid | ideal | 0 | on | ≥ 80 |" in (tmp_path / "push_capacity.md").read_text()

@@ -243,6 +243,21 @@ def write_results(results: Sequence[CellResult], setup: PushSetup, out_dir: Path
     return [js, md]
 
 
-def read_results(path: Path) -> dict[str, Any]:
-    """The document :func:`write_results` wrote to ``push_capacity.json``."""
-    return json.loads(Path(path).read_text(encoding="utf-8"))
+def read_results(path: Path) -> tuple[list[CellResult], PushSetup]:
+    """The cells and setup of a ``push_capacity.json`` that :func:`write_results` wrote
+    (each cell's search rebuilt from its walks)."""
+    doc = json.loads(Path(path).read_text(encoding="utf-8"))
+    st = doc["setup"]
+    setup = PushSetup(max_impulse=st["max_impulse_Ns"], tolerance=st["tolerance_Ns"],
+                      push_time=st["push_time_s"], duration=st["push_duration_s"])
+    out = []
+    for c in doc["cells"]:
+        r = CellResult(cell=Cell(law=c["law"], actuators=c["actuators"], load=c["load_kg"],
+                                 step_adjust=c["step_adjust"], direction=c["direction"]),
+                       search=Bisection(f_max=setup.max_impulse / setup.duration,
+                                        tol=setup.tolerance / setup.duration),
+                       walks=list(c["walks"]))
+        for w in r.walks:
+            r.search.record(w["force_N"], bool(w["walk_success"]))
+        out.append(r)
+    return out, setup
