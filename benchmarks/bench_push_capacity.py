@@ -16,21 +16,28 @@ import subprocess
 import sys
 from pathlib import Path
 
+from _results import write_results  # benchmarks/_results.py
+
+from orchestrator.exo.push.capacity import DIRECTIONS, CellResult, PushSetup, read_results
+from orchestrator.exo.push.figure import write_polar_figure
+
 ROOT = Path(__file__).resolve().parents[1]
 PRESETS = (("ideal", 5.0), ("harmonic-drive", 10.0))
 """Each preset and its bisection tolerance [N·s]."""
 
 
+def _fmt(r: CellResult, setup: PushSetup) -> str:
+    v = r.capacity_Ns(setup)
+    return f"≥ {v:.0f}" if r.search.at_least else f"{v:.0f}"
+
+
 def main() -> int:
     """Run (or resume) both presets' bisections, then write the table and the figure."""
-    from orchestrator.exo.push.capacity import read_results
-    from orchestrator.exo.push.figure import write_polar_figure
-
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "push_capacity")
     args = ap.parse_args()
-    tables, cells = [], []
+    cells, rows, tols = [], {}, []
     for preset, tol in PRESETS:
         out = args.out / preset
         cmd = [sys.executable, "-m", "orchestrator.cli", "push-capacity", "--actuators", preset,
@@ -39,14 +46,20 @@ def main() -> int:
         subprocess.run(cmd, check=True, cwd=ROOT)
         res, setup = read_results(out / "push_capacity.json")
         cells += res
-        tables.append((out / "push_capacity.md").read_text(encoding="utf-8"))
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], check=True, capture_output=True,
-                            text=True, cwd=ROOT).stdout.strip()
-    md = ROOT / "docs" / "results" / "push_capacity.md"
-    md.write_text(f"# Push capacity (benchmarks/bench_push_capacity.py, commit {commit})\n\n"
-                  "Survived = `walk_success`; \"≥\" = the largest impulse tried (80 N·s) "
-                  "survived; each cell one bisection (its walks in push_capacity.json).\n\n"
-                  + "\n".join(tables), encoding="utf-8")
+        tols.append(f"{preset} {tol:g} N·s")
+        for r in res:
+            c = r.cell
+            key = (c.law, c.actuators, f"{c.load:g}", "on" if c.step_adjust else "off")
+            rows.setdefault(key, {})[c.direction] = _fmt(r, setup)
+    md = write_results(
+        "push_capacity", ["law", "actuators", "load [kg]", "step adjustment",
+                          *(f"{d} [N·s]" for d in DIRECTIONS)],
+        [[*k, *(v.get(d, "") for d in DIRECTIONS)] for k, v in rows.items()],
+        note=(f"Largest impulse of a {setup.duration:g} s pelvis push at t = "
+              f"{setup.push_time:g} s that the walk survives (walk_success), by bisection "
+              f"over the force to {', '.join(tols)}; \"≥\": the largest impulse tried "
+              f"({setup.max_impulse:g} N·s) survived. Chaotic walks: about one bracket "
+              "moves between CPUs."))
     fig = write_polar_figure(cells, setup, ROOT / "docs" / "figures" / "push_capacity.png")
     print(f"wrote {md} and {fig}")
     return 0

@@ -23,12 +23,19 @@ def write_polar_figure(results: Sequence[CellResult], setup: PushSetup, path: Pa
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    angle = {d: np.arctan2(v[0], -v[1]) for d, v in DIRECTIONS.items()}  # forward up
+    # forward up (north), left to the left: counter-clockwise from north
+    angle = {d: float(np.arctan2(v[1], v[0]) % (2.0 * np.pi)) for d, v in DIRECTIONS.items()}
     panels = list(dict.fromkeys((r.cell.actuators, r.cell.load) for r in results))
-    fig, axes = plt.subplots(1, len(panels), subplot_kw={"projection": "polar"},
-                             figsize=(4.2 * len(panels), 4.6), squeeze=False)
+    ncols = min(2, len(panels))
+    nrows = -(-len(panels) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, subplot_kw={"projection": "polar"},
+                             figsize=(4.6 * ncols, 4.2 * nrows + 0.9), squeeze=False)
     r_max = setup.max_impulse
-    for ax, (act, load) in zip(axes[0], panels):
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (act, load) in zip(axes.flat, panels):
+        ax.set_theta_zero_location("N")
+        ax.set_theta_direction(1)
         lines = list(dict.fromkeys((r.cell.law, r.cell.step_adjust) for r in results
                                    if (r.cell.actuators, r.cell.load) == (act, load)))
         for law, adj in lines:
@@ -47,13 +54,17 @@ def write_polar_figure(results: Sequence[CellResult], setup: PushSetup, path: Pa
             ax.plot(t, np.full_like(t, target_Ns), ":", color="0.4", lw=1.0,
                     label=f"target {target_Ns:g} N·s")
         ax.set_xticks([angle[d] for d in DIRECTIONS], list(DIRECTIONS))
+        ax.set_thetalim(0.0, 2.0 * np.pi)
         ax.set_ylim(0.0, r_max)
+        ax.set_rlabel_position(112.5)
+        ax.tick_params(axis="y", labelsize=7)
         ax.set_title(f"{act}, {load:g} kg load", fontsize=10)
-    handles, labels = axes[0][0].get_legend_handles_labels()
+    handles, labels = axes.flat[0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=8)
     fig.suptitle(f"Push capacity [N·s] ({setup.duration:g} s push at t = {setup.push_time:g} s, "
                  "survived = walk_success)", fontsize=10)
-    fig.subplots_adjust(left=0.06, right=0.94, bottom=0.22, top=0.82, wspace=0.45)
+    fig.subplots_adjust(left=0.06, right=0.94, bottom=0.9 / fig.get_figheight() + 0.04,
+                        top=0.9, wspace=0.35, hspace=0.35)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
