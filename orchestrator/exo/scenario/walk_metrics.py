@@ -29,7 +29,8 @@ recorded ``stabilizer.aim_right[1..2]`` / ``stabilizer.aim_left[1..2]`` at the t
 sample, the footprint the stabiliser held while the foot was unloaded (the plan's plus the
 re-anchoring shift plus the capture-point step adjustment,
 :attr:`controller.stabilizer.Stabilizer.aim`). Without those columns (no stabiliser) the
-aimed footprint is the plan's and the two keys are equal.
+aimed footprint is the plan's and the two keys are equal (also for an SSP run, whose
+controller FMU does not output the aim).
 """
 
 from __future__ import annotations
