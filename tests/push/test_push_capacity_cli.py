@@ -21,7 +21,7 @@ def test_command_bisects_real_walks_and_writes_table_json_and_plot(plant_fmu_pat
     base.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\n')
     out = tmp_path / "pc"
     args = ["push-capacity", "--config", str(base), "--laws", "pid", "--directions", "left",
-            "--loads", "0", "--step-adjust", "on", "--max-impulse", "40", "--tolerance", "20",
+            "--loads", "0", "--actuators", "ideal", "--step-adjust", "on", "--max-impulse", "40", "--tolerance", "20",
             "--workers", "1", "--out", str(out)]
     assert main(args) == 0
     err = capsys.readouterr().err

@@ -25,6 +25,8 @@ def q0_perturbation(request: pytest.FixtureRequest) -> float:
     return float(request.param)
 
 
-def perturbed_plant(fmu: object, q0_perturbation: float) -> str:
-    """A ``[plant]`` table (TOML text) for ``fmu`` with ``q0_perturbation`` [rad]."""
-    return f'[plant]\nfmu = "{fmu}"\nq0_perturbation = {q0_perturbation!r}\n'
+def perturbed_plant(fmu: object, q0_perturbation: float, actuators: str) -> str:
+    """A ``[plant]`` table (TOML text) for ``fmu`` with ``q0_perturbation`` [rad] on the
+    actuator preset ``actuators``."""
+    return (f'[plant]\nfmu = "{fmu}"\nactuators = "{actuators}"\n'
+            f'q0_perturbation = {q0_perturbation!r}\n')

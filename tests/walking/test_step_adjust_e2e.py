@@ -1,4 +1,6 @@
-"""Capture-point step adjustment on real walks through the plant FMU.
+"""Capture-point step adjustment on real walks through the plant FMU, on the paper's ideal
+joints (``actuators = "ideal"``, where it was measured; on harmonic drives the sensors' noise
+triggers adjustments unpushed, docs/walking.md).
 
 The push: 265 N for 0.1 s (26.5 N·s) to the left at 4.82 s, the middle of the fifth single
 support (right stance, left swing), PID, no load; ``exocosim push-capacity`` puts PID's
@@ -28,7 +30,7 @@ PUSH = ('[controller]\ntype = "pid"\n'
 
 def _walk(tmp_path: Path, fmu: Path, q0_perturbation: float, adjust: bool) -> dict:
     cfg = tmp_path / f"walk_{adjust}.toml"
-    cfg.write_text(perturbed_plant(fmu, q0_perturbation) + PUSH
+    cfg.write_text(perturbed_plant(fmu, q0_perturbation, "ideal") + PUSH
                    + f"[stabilizer]\nstep_adjust = {str(adjust).lower()}\n")
     out = tmp_path / f"out_{adjust}"
     main(["run", "--config", str(cfg), "--out", str(out), "--no-figures"])

@@ -40,9 +40,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    metavar="DIR", help="push directions (default: forward back left right)")
     p.add_argument("--loads", nargs="+", type=float, default=[0.0, 20.0], metavar="KG",
                    help="payload masses [kg] (default: 0 20)")
-    p.add_argument("--actuators", nargs="+", choices=_PRESETS, default=["ideal"],
-                   metavar="PRESET", help="actuator presets (default: ideal; also "
-                                          "harmonic-drive)")
+    p.add_argument("--actuators", nargs="+", choices=_PRESETS, default=None,
+                   metavar="PRESET", help="actuator presets (default: the --config "
+                                          "scenario's [plant] actuators, else harmonic-drive;"
+                                          f" any of {' '.join(_PRESETS)})")
     p.add_argument("--step-adjust", choices=("off", "on", "both"), default="both",
                    help="[stabilizer] step_adjust of the walks (default: both)")
     p.add_argument("--max-impulse", type=float, default=80.0, metavar="NS",
@@ -88,8 +89,11 @@ def push_capacity(args: argparse.Namespace) -> int:
     setup = PushSetup(max_impulse=args.max_impulse, tolerance=args.tolerance,
                       push_time=args.push_time, duration=args.duration)
     adjust = {"off": [False], "on": [True], "both": [False, True]}[args.step_adjust]
-    cells = cells_of(args.laws, args.actuators, args.loads, adjust, args.directions)
     base, base_dir = _base(args.config)
+    if args.actuators is None:  # the base scenario's preset, else the bench's default
+        from orchestrator.exo.scenario.plant_section import DEFAULT_ACTUATORS
+        args.actuators = [str(base.get("plant", {}).get("actuators", DEFAULT_ACTUATORS))]
+    cells = cells_of(args.laws, args.actuators, args.loads, adjust, args.directions)
 
     def on_round(n: int, walks: int) -> None:
         print(f"round {n}: {walks} walks", file=sys.stderr, flush=True)
