@@ -74,6 +74,14 @@ def _zmp_margin_to_grounded_soles(rec: np.ndarray, params: ExoParams) -> np.ndar
     return margin
 
 
+def _assert_walk_figures(out) -> None:
+    """The walk's figures and its GIF (under 2 MB) were written, none of them empty."""
+    for name in ("walk.gif", "walk_tracking.png", "walk_torque.png", "walk_zmp.png",
+                 "walk_com.png"):
+        assert (out / name).stat().st_size > 1000
+    assert (out / "walk.gif").stat().st_size < 2_000_000
+
+
 @pytest.mark.slow
 def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_perturbation):
     """`exocosim run` without options: flat, floating base, TDE-iPIDESMC, h = 1 ms, on the
@@ -127,12 +135,8 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
                       tuning=preset_tuning("harmonic-drive"))
     u_unclipped, u = esmc_unclipped(rec, law, "stabilizer")
     assert np.allclose(u, np.clip(u_unclipped, -tau_max, tau_max), rtol=0.0, atol=1e-9)
-    if not nominal:
-        return
-    for name in ("walk.gif", "walk_tracking.png", "walk_torque.png", "walk_zmp.png",
-                 "walk_com.png"):
-        assert (out / name).stat().st_size > 1000
-    assert (out / "walk.gif").stat().st_size < 2_000_000
+    if nominal:
+        _assert_walk_figures(out)
 
 
 @pytest.mark.slow
@@ -175,12 +179,8 @@ def test_ideal_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pertur
     # measured peak |u| / tau_max before the clip: 0.75 (hip pitch 7, Haswell), 0.73
     # (SkylakeX): the walk never leans on the saturation
     assert np.max(np.abs(u_unclipped) / tau_max) < 0.9
-    if not nominal:
-        return
-    for name in ("walk.gif", "walk_tracking.png", "walk_torque.png", "walk_zmp.png",
-                 "walk_com.png"):
-        assert (out / name).stat().st_size > 1000
-    assert (out / "walk.gif").stat().st_size < 2_000_000
+    if nominal:
+        _assert_walk_figures(out)
 
 
 @pytest.mark.slow
