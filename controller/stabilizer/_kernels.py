@@ -224,7 +224,8 @@ def _swing_correction(rpy: NDArray[np.float64], ld: tuple[bool, bool],
 # Packed arguments of stabilizer_step (few arguments: each costs ~0.1 µs of dispatch),
 # declared once; the offsets below are generated from these tables.
 TAB = Layout(("q", 10), ("dq", 10), ("ddq", 10), ("plan_r", 3), ("plan_l", 3), ("hip", 3),
-             ("zmp", 2), ("com", 2), ("dcom", 2), ("stance", 2), ("q_ik", 10))
+             ("zmp", 2), ("com", 2), ("dcom", 2), ("stance", 2), ("q_ik", 10),
+             ("tilt", (2, 2)))
 """``tab`` (N, TAB.width): the reference, one row per sample [rad, rad/s, rad/s², m]."""
 CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle", ()),
                ("T_ankle", ()), ("T_level", ()), ("T_pelvis", ()), ("max_offset", ()),
@@ -246,7 +247,7 @@ OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_t
 """``out``: the step's results."""
 
 (T_Q, T_DQ, T_DDQ, T_PLAN_R, T_PLAN_L, T_HIP, T_ZMP, T_COM, T_DCOM, T_STANCE,
- T_Q_IK) = TAB.starts()
+ T_Q_IK, T_TILT) = TAB.starts()
 (P_F_MIN, P_T_VEL, P_K1, P_K2, P_K_ANKLE, P_T_ANKLE, P_T_LEVEL, P_T_PELVIS, P_MAX_OFFSET,
  P_T_REANCHOR, P_MAX_REANCHOR, P_C_OFF, P_BOX, P_DT, P_L2, P_L3, P_MAX_IK, P_REANCHOR,
  P_STAIRS, P_T_SWING, P_MAX_SWING, P_T_SETTLE, C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C,
@@ -313,14 +314,17 @@ def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.f
 def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.float64],
              zmp_ref: NDArray[np.float64], cop_r: NDArray[np.float64],
              cop_l: NDArray[np.float64], rpy: NDArray[np.float64], cf: NDArray[np.float64],
-             ci: NDArray[np.int64], st: NDArray[np.float64], out: NDArray[np.float64]) -> None:
+             ci: NDArray[np.int64], st: NDArray[np.float64], tilt_ref: NDArray[np.float64],
+             out: NDArray[np.float64]) -> None:
     """Ankle admittance (a loaded foot's CoP to its target), sole levelling (an unloaded
-    foot), pelvis levelling through the stance hips, and the joint limits: adds the
-    offsets and their rates to ``out``'s ``q_ref``/``dq_ref`` (state ``st`` in place).
+    foot: its sole tilt to the planned one), pelvis levelling through the stance hips, and
+    the joint limits: adds the offsets and their rates to ``out``'s ``q_ref``/``dq_ref``
+    (state ``st`` in place).
 
     ``F`` [N]: the foot loads; ``ank`` (2, 3) [m]: the re-anchored ankles; ``p``,
     ``zmp_ref`` (2,) [m]: the ZMP target and the (shifted) ZMP reference; CoPs (2,) [m];
-    ``rpy`` (3,) [rad].
+    ``rpy`` (3,) [rad]; ``tilt_ref`` (4,) [rad]: this sample's planned sole tilt (``tab``'s
+    ``tilt``, right pitch, right roll, left pitch, left roll).
     """
     dt, f_min = cf[P_DT], cf[P_F_MIN]
     signs = cf[C_SIGNS:C_SIGNS + 12].reshape((3, 2, 2))
@@ -342,10 +346,10 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
             rate[f, 1] = signs[0, f, 1] * cf[P_K_ANKLE] * F[f] * (cop[1] - tg1)
             rate[f, 0] -= offset[f, 0] / cf[P_T_ANKLE]
             rate[f, 1] -= offset[f, 1] / cf[P_T_ANKLE]
-        elif cf[P_T_LEVEL] > 0.0:  # unloaded: keep the sole parallel to the ground
+        elif cf[P_T_LEVEL] > 0.0:  # unloaded: keep the sole at its planned tilt
             R = R_feet[f]
-            tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0))
-            tilt1 = math.atan2(R[2, 1], R[2, 2])
+            tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0)) - tilt_ref[2 * f]
+            tilt1 = math.atan2(R[2, 1], R[2, 2]) - tilt_ref[2 * f + 1]
             rate[f, 0] = signs[1, f, 0] * tilt0 / cf[P_T_LEVEL]
             rate[f, 1] = signs[1, f, 1] * tilt1 / cf[P_T_LEVEL]
         else:
@@ -461,4 +465,5 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
         zmp_ref[i] = row[T_ZMP + i] + hip_shift[i]
         p[i] = (zmp_ref[i] + cf[P_K1] * (c[i] - row[T_COM + i] - hip_shift[i])
                 + cf[P_K2] * (dcom[i] - row[T_DCOM + i]))
-    _offsets((F_r, F_l), ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st, out)
+    _offsets((F_r, F_l), ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st,
+             row[T_TILT:T_TILT + 4], out)

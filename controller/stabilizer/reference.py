@@ -11,7 +11,11 @@ the hip's horizontal path by one whose ZMP stays in the support polygon:
 2. CoM path by cart-table preview control of that ZMP (:mod:`.preview`).
 3. Hip x, y corrected so that the multi-mass CoM of the nominal model
    (:func:`controller.gait.kinematics.segment_coms`) follows that CoM path (fixed-point
-   iterations), joint angles from the planner's leg IK (Eq. 2-3).
+   iterations), joint angles from the planner's leg IK (Eq. 2-3) with the plan's
+   toe-down foot pitch (``plan.foot_pitch``: on stairs it keeps the trailing ankle inside
+   its limits while the lifted foot is still behind the body).
+4. The sole tilt this plans for each foot (:func:`sole_tilt`), which the stabiliser's
+   swing-sole levelling keeps instead of a level sole.
 
 ``dq`` and ``ddq`` are second-order central differences of ``q`` on the 1 ms grid.
 """
@@ -27,10 +31,11 @@ from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
 from controller.gait.planner import GaitPlan
 from controller.gait.zmp import multimass_zmp, signed_margin
 from controller.stabilizer.config import StabilizerConfig
+from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.preview import preview_com
 from plant_fmu.params import ExoParams
 
-__all__ = ["WalkingReference", "walking_reference", "zmp_reference"]
+__all__ = ["WalkingReference", "sole_tilt", "walking_reference", "zmp_reference"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,6 +56,8 @@ class WalkingReference:
         Multi-mass ZMP (Eq. 7-8) of the corrected motion.
     margin : (N,) ndarray [m]
         Signed distance of ``zmp_multimass`` to the support polygon's edge.
+    tilt : (N, 2, 2) ndarray [rad]
+        Planned sole tilt [sample, foot (right, left), (pitch, roll)] (:func:`sole_tilt`).
     plan : GaitPlan
         The plan it was built from (footprints, ankle paths, phases, polygons).
     """
@@ -65,6 +72,7 @@ class WalkingReference:
     zmp: NDArray[np.float64]
     zmp_multimass: NDArray[np.float64]
     margin: NDArray[np.float64]
+    tilt: NDArray[np.float64]
     plan: GaitPlan
 
 
@@ -143,6 +151,27 @@ def landing_offsets(plan: GaitPlan, config: StabilizerConfig) -> NDArray[np.floa
     return out
 
 
+def sole_tilt(params: ExoParams, q: NDArray[np.float64],
+              foot_pitch: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Sole tilt the joint angles ``q`` (N, 10) [rad] give each foot with a level pelvis,
+    (N, 2, 2) [rad] [sample, foot (right, left), (pitch, roll)], in the convention of the
+    stabiliser's measured sole tilt (``asin(-R[2, 0])``, ``atan2(R[2, 1], R[2, 2])`` of the
+    foot's world rotation from :class:`~controller.stabilizer.estimator.ComEstimator`).
+
+    Exactly 0 at samples where ``foot_pitch`` (N, 2) [rad] is 0 for both feet (flat feet:
+    the sole is level by Eq. 2, and a flat walk's levelling is unchanged to the bit).
+    """
+    out = np.zeros((q.shape[0], 2, 2))
+    est = ComEstimator(params)
+    zero = np.zeros(3)
+    for k in np.flatnonzero(np.any(foot_pitch != 0.0, axis=1)):
+        est.estimate(q[k], zero, (zero, zero), (1.0, 1.0))
+        for f in range(2):
+            R = est.R_feet[f]
+            out[k, f] = (np.arcsin(-np.clip(R[2, 0], -1.0, 1.0)), np.arctan2(R[2, 1], R[2, 2]))
+    return out
+
+
 def walking_reference(plan: GaitPlan, params: ExoParams,
                       config: StabilizerConfig) -> WalkingReference:
     """Build the walking reference from ``plan`` (see the module docstring).
@@ -170,7 +199,8 @@ def walking_reference(plan: GaitPlan, params: ExoParams,
 
     def com_of(hip: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64],
                                                    NDArray[np.float64]]:
-        q = leg_ik(params, hip - half, hip + half, a_r, a_l, t=plan.t)
+        q = leg_ik(params, hip - half, hip + half, a_r, a_l, t=plan.t,
+                   pitch_right=plan.foot_pitch[:, 0], pitch_left=plan.foot_pitch[:, 1])
         segs = segment_coms(params, q, hip, a_r, a_l)
         return q, segs, (m[:, None] * segs).sum(axis=1) / m.sum()
 
@@ -199,4 +229,5 @@ def walking_reference(plan: GaitPlan, params: ExoParams,
             margin[sel] = signed_margin(zmp_mm[sel], poly)
     return WalkingReference(t=plan.t, q=q, dq=dq, ddq=ddq, hip=hip, com=com,
                             dcom=np.gradient(com, dt, axis=0, edge_order=2), zmp=zmp,
-                            zmp_multimass=zmp_mm, margin=margin, plan=plan)
+                            zmp_multimass=zmp_mm, margin=margin,
+                            tilt=sole_tilt(params, q, plan.foot_pitch), plan=plan)

@@ -22,8 +22,9 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    for ankle pitch (x) and roll (y), with the sign of each ankle measured on the plant
    (:data:`ANKLE_SIGN`: +q2 moves the right CoP to -x, +q9 the left to +x, +q1 the right
    to +y, +q10 the left to -y).
-5. An unloaded (swing) foot's ankle offsets level its sole instead (its tilt from the
-   measured pelvis attitude and ``q`` through the nominal FK), ``T_level``.
+5. An unloaded (swing) foot's ankle offsets keep its sole at the reference's planned
+   tilt instead (level, except a toe-down pitch on stairs; the measured tilt from the
+   pelvis attitude and ``q`` through the nominal FK), ``T_level``.
 6. Optional (``T_pelvis`` > 0): the loaded legs' hip offsets keep the pelvis level.
 7. Re-anchoring (``reanchor``): footprints and hip follow where the feet actually landed
    (:func:`~controller.stabilizer._kernels._reanchor`); with it the swing-foot correction (``T_swing``): an
@@ -138,7 +139,7 @@ class Stabilizer:
         K.TAB.pack(self._tab, q=reference.q, dq=reference.dq, ddq=reference.ddq,
                    plan_r=plan.ankle_right, plan_l=plan.ankle_left, hip=reference.hip,
                    zmp=reference.zmp, com=reference.com[:, :2], dcom=reference.dcom[:, :2],
-                   stance=plan.stance_flags, q_ik=q_ik)
+                   stance=plan.stance_flags, q_ik=q_ik, tilt=reference.tilt)
         self._cf = np.zeros(K.CONST.width)
         K.CONST.pack(
             self._cf, f_min=config.f_min, T_vel=config.T_vel, K1=self.K1, K2=self.K2,

@@ -221,10 +221,11 @@ class ReferenceStabilizer:
                                    a[1] + np.clip(want[1] - a[1], y0, y1)])
                 rate[f] = ANKLE_SIGN[f] * cfg.k_ankle * F_z[f] * (np.asarray(cop[f]) - target)
                 rate[f] -= self.offset[f] / cfg.T_ankle
-            elif cfg.T_level > 0.0:  # unloaded: keep the sole parallel to the ground
+            elif cfg.T_level > 0.0:  # unloaded: keep the sole at its planned tilt
                 R = self._est.R_feet[f]
                 tilt = np.array([np.arcsin(-np.clip(R[2, 0], -1.0, 1.0)),
                                  np.arctan2(R[2, 1], R[2, 2])])  # (pitch, roll) [rad]
+                tilt -= r.tilt[k, f]
                 rate[f] = LEVEL_SIGN[f] * tilt / cfg.T_level
             else:
                 rate[f] -= self.offset[f] / cfg.T_ankle
