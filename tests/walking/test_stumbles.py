@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from controller.gait import default_config, plan_gait
-from orchestrator.exo.scenario.metrics import joint_stop_metrics
+from orchestrator.exo.scenario.metrics import joint_limit_metrics
 from orchestrator.exo.scenario.stumbles import (
     CLEAN_LANDING_M,
     MIN_LIFT_S,
@@ -162,16 +162,23 @@ def test_joint_limit_time_counts_the_union_of_stops_within_the_tolerance():
     assert joint_limit_time(t, q, p.q_min, p.q_max) == pytest.approx(0.32, abs=1e-9)
 
 
-def test_joint_stop_metrics_reads_the_recorded_joint_angles():
-    """joint_limit_time_s from ``plant.q[i]`` columns; None without the exoskeleton's
-    parameters."""
+def test_joint_limit_metrics_read_the_recorded_angles_and_reference():
+    """joint_limit_time_s from ``plant.q[i]``; reference_margin_rad per joint from
+    ``reference.q_ref[i]`` (joint 2's reference 0.1 rad past q_max: -0.1; joint 1 at 0:
+    its nearer limit); None without the exoskeleton's parameters."""
     p = ExoParams()
-    rec = np.zeros(200, dtype=[("time", float)] + [(f"plant.q[{i}]", float)
-                                                   for i in range(1, 11)])
+    names = [f"plant.q[{i}]" for i in range(1, 11)] + [f"reference.q_ref[{i}]"
+                                                       for i in range(1, 11)]
+    rec = np.zeros(200, dtype=[("time", float)] + [(n, float) for n in names])
     rec["time"] = np.arange(200) * 1e-3
     rec["plant.q[2]"][50:150] = p.q_max[1]
-    assert joint_stop_metrics(rec, 10, "q[{i}]", p)["joint_limit_time_s"] == pytest.approx(0.1)
-    assert joint_stop_metrics(rec, 10, "q[{i}]", None) == {"joint_limit_time_s": None}
+    rec["reference.q_ref[2]"][60] = p.q_max[1] + 0.1
+    m = joint_limit_metrics(rec, 10, "q[{i}]", p)
+    assert m["joint_limit_time_s"] == pytest.approx(0.1)
+    assert m["reference_margin_rad"][1] == pytest.approx(-0.1)
+    assert m["reference_margin_rad"][0] == pytest.approx(min(-p.q_min[0], p.q_max[0]))
+    assert joint_limit_metrics(rec, 10, "q[{i}]", None) == {
+        "joint_limit_time_s": None, "reference_margin_rad": None}
 
 
 def test_clean_walk_is_none_without_a_plan():

@@ -22,7 +22,7 @@ __all__ = [
     "STATUS_OF",
     "cop_metrics",
     "exact_view",
-    "joint_stop_metrics",
+    "joint_limit_metrics",
     "stairs_climbed",
     "summarize",
     "tracking_metrics",
@@ -162,16 +162,32 @@ def stairs_climbed(rec: np.ndarray, scenario: Any, params: Any) -> int | None:
     return best
 
 
-def joint_stop_metrics(rec: np.ndarray, n: int, position: str, params: Any
-                       ) -> dict[str, Any]:
-    """``joint_limit_time_s``: time with a joint on its stop [s]
-    (:func:`~orchestrator.exo.scenario.stumbles.joint_limit_time`, exact ``q`` where
-    :func:`exact_view` applied), ``None`` without the exoskeleton's parameters or angles."""
+def joint_limit_metrics(rec: np.ndarray, n: int, position: str, params: Any
+                        ) -> dict[str, Any]:
+    """The joints against their limits ``q_min``/``q_max`` (``params``, the exoskeleton's).
+
+    Returns
+    -------
+    dict
+        ``joint_limit_time_s``: time with a joint on its stop [s]
+        (:func:`~orchestrator.exo.scenario.stumbles.joint_limit_time`, exact ``q`` where
+        :func:`exact_view` applied); ``reference_margin_rad``: per joint the smallest
+        distance of the walking reference ``reference.q_ref[i]`` to its nearer limit [rad]
+        (< 0: the reference asks for more than the joint can do). ``None`` without the
+        exoskeleton's parameters or the columns.
+    """
+    out: dict[str, Any] = {"joint_limit_time_s": None, "reference_margin_rad": None}
+    if params is None or len(params.q_min) != n:
+        return out
+    lo, hi = np.asarray(params.q_min, dtype=float), np.asarray(params.q_max, dtype=float)
     q = _cols(rec, [f"plant.{position.format(i=i)}" for i in range(1, n + 1)])
-    if q is None or params is None or len(params.q_min) != n:
-        return {"joint_limit_time_s": None}
-    t = np.asarray(rec["time"], dtype=float)
-    return {"joint_limit_time_s": joint_limit_time(t, q, params.q_min, params.q_max)}
+    if q is not None:
+        t = np.asarray(rec["time"], dtype=float)
+        out["joint_limit_time_s"] = joint_limit_time(t, q, lo, hi)
+    q_ref = _cols(rec, [f"reference.q_ref[{i}]" for i in range(1, n + 1)])
+    if q_ref is not None:
+        out["reference_margin_rad"] = _list(np.minimum(q_ref - lo, hi - q_ref).min(axis=0))
+    return out
 
 
 def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
@@ -203,8 +219,8 @@ def summarize(*, scenario: Any, result: Any, plan: Any, params: Any,
         "fall_time_s": end if fallen else None,
     }
     out.update({k: v for k, v in walk.items() if k != "steps_completed"})
-    out.update(joint_stop_metrics(rec, scenario.plant.n_joints, scenario.plant.position,
-                                  params if exo else None))
+    out.update(joint_limit_metrics(rec, scenario.plant.n_joints, scenario.plant.position,
+                                   params if exo else None))
     out["clean_walk"] = clean_walk(walk, out["joint_limit_time_s"])
     out.update(tracking_metrics(rec, scenario.plant.n_joints, scenario.plant.position))
     out.update(energy_metrics(rec, scenario.plant.n_joints))

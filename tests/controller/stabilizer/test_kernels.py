@@ -25,6 +25,7 @@ import pytest
 
 from controller._jit import fma, njit
 from controller.errors import PlanningError
+from controller.gait import default_config
 from controller.gait.kinematics import leg_ik
 from controller.gait.planner import plan_gait
 from controller.stabilizer import _kernels as K
@@ -208,6 +209,20 @@ def _sync(fast: Stabilizer, slow: ReferenceStabilizer) -> None:
                  c_last=0.0 if slow._c_last is None else slow._c_last)
 
 
+def _step_against_oracle(ref, params: ExoParams, cfg: StabilizerConfig
+                         ) -> ReferenceStabilizer:
+    """Step the kernel and the oracle through every sample of ``ref`` with the same random
+    measurements, comparing and re-syncing after each step; returns the oracle."""
+    fast = Stabilizer(ref, params, cfg, 1e-3)
+    slow = ReferenceStabilizer(ref, params, cfg, 1e-3)
+    rng = np.random.default_rng(RNG_SEED)
+    for k in range(ref.t.size):
+        args = (k, *_measurements(ref, k, rng))
+        _compare(fast, slow, fast.step(*args), slow.step(*args), k)
+        _sync(fast, slow)
+    return slow
+
+
 @pytest.mark.parametrize("name", list(STEP_CONFIGS))
 def test_stabilizer_step_kernel_equals_the_numpy_oracle(reference, name):
     """Stabilizer.step (one compiled kernel) and the numpy oracle, from the same state and
@@ -218,15 +233,7 @@ def test_stabilizer_step_kernel_equals_the_numpy_oracle(reference, name):
     every sample, and the same discrete state (loaded feet, newest foot)."""
     params, ref = reference
     cfg = STEP_CONFIGS[name]
-    fast = Stabilizer(ref, params, cfg, 1e-3)
-    slow = ReferenceStabilizer(ref, params, cfg, 1e-3)
-    rng = np.random.default_rng(RNG_SEED)
-    for k in range(ref.t.size):
-        args = (k, *_measurements(ref, k, rng))
-        a = fast.step(*args)
-        b = slow.step(*args)
-        _compare(fast, slow, a, b, k)
-        _sync(fast, slow)
+    slow = _step_against_oracle(ref, params, cfg)
     assert np.any(slow.foot_shift != 0.0) == cfg.reanchor
     if cfg.T_swing > 0.0:
         assert np.any(slow.swing_corr != 0.0)
@@ -269,3 +276,13 @@ def test_stabilizer_state_after_reset_and_deepcopy(reference):
             assert np.array_equal(x, y), k
     fast.reset()
     assert not fast.offset.any() and not fast.foot_shift.any() and fast.newest == -1
+
+
+def test_stabilizer_step_kernel_equals_the_numpy_oracle_on_stairs():
+    """The same comparison on the default stairs reference, whose swing feet are planned
+    toe-down, so unloaded-foot levelling drives the sole to a non-zero planned tilt."""
+    params = ExoParams()
+    plan = plan_gait(default_config("stairs"), params)
+    ref = walking_reference(plan, params, StabilizerConfig())
+    assert np.count_nonzero(ref.tilt) > 0
+    _step_against_oracle(ref, params, StabilizerConfig())
