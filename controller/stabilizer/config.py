@@ -11,7 +11,7 @@ from confcheck.checks import boolean, from_table, integer, number
 
 __all__ = ["StabilizerConfig"]
 
-_SWITCHES = ("enabled", "replan_com", "reanchor")
+_SWITCHES = ("enabled", "replan_com", "replan_com_stairs", "reanchor")
 _POSITIVE = ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset", "T_reanchor",
              "max_reanchor", "max_swing_correction")
 _NON_NEGATIVE = ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
@@ -30,6 +30,11 @@ class StabilizerConfig:
     replan_com : bool
         ``True``: replace the plan's hip path by the preview-control one (see
         :mod:`controller.stabilizer.reference`); ``False``: keep the planner's hip path.
+    replan_com_stairs : bool
+        Replan the hip path as with ``replan_com`` on any terrain but flat ground, whatever
+        ``replan_com`` says. On stairs the planner's hip path leaves its ZMP behind the heels
+        when the walk settles on the top tread (0.18 m rise: margin -0.012 m), and a body
+        that tracks it tips backwards.
     preview_horizon : float
         Preview-control horizon of the CoM path [s].
     zmp_inset_y : float
@@ -93,6 +98,7 @@ class StabilizerConfig:
 
     enabled: bool = True
     replan_com: bool = False
+    replan_com_stairs: bool = True
     preview_horizon: float = 1.6  # [s]
     zmp_inset_y: float = 0.0  # [m]
     com_iterations: int = 3

@@ -9,7 +9,7 @@ the hip's horizontal path by one whose ZMP stays in the support polygon:
 1. ZMP reference from the footprints: at the stance foot's sole centre in single support,
    at the midpoint of both feet when standing, linear in between (double support).
 2. CoM path by cart-table preview control of that ZMP (:mod:`.preview`).
-3. Hip x, y corrected so that the multi-mass CoM of the nominal model
+3. With ``replan_com`` (or ``replan_com_stairs`` off flat ground): hip x, y corrected so that the multi-mass CoM of the nominal model
    (:func:`controller.gait.kinematics.segment_coms`) follows that CoM path (fixed-point
    iterations), joint angles from the planner's leg IK (Eq. 2-3) with the plan's
    toe-down foot pitch (``plan.foot_pitch``: on stairs it keeps the trailing ankle inside
@@ -35,7 +35,8 @@ from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.preview import preview_com
 from plant_fmu.params import ExoParams
 
-__all__ = ["WalkingReference", "sole_tilt", "walking_reference", "zmp_reference"]
+__all__ = ["WalkingReference", "replans_com", "sole_tilt", "walking_reference",
+           "zmp_reference"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,6 +152,12 @@ def landing_offsets(plan: GaitPlan, config: StabilizerConfig) -> NDArray[np.floa
     return out
 
 
+def replans_com(plan: GaitPlan, config: StabilizerConfig) -> bool:
+    """Whether the reference replaces the plan's hip path by the preview-control one:
+    ``config.replan_com``, or ``config.replan_com_stairs`` on a terrain other than flat."""
+    return config.replan_com or (config.replan_com_stairs and plan.config.terrain != "flat")
+
+
 def sole_tilt(params: ExoParams, q: NDArray[np.float64],
               foot_pitch: NDArray[np.float64]) -> NDArray[np.float64]:
     """Sole tilt the joint angles ``q`` (N, 10) [rad] give each foot with a level pelvis,
@@ -208,10 +215,11 @@ def walking_reference(plan: GaitPlan, params: ExoParams,
     z_c = float(np.median(plan.com[:, 2] - ground))
     zmp = zmp_reference(plan, params, config)
     c_des = preview_com(zmp, dt, z_c, config.preview_horizon, c0=plan.com[0, :2])
-    if not config.replan_com:
+    replan = replans_com(plan, config)
+    if not replan:
         zmp = plan.zmp.copy()
     hip = plan.hip.copy()
-    if config.replan_com:
+    if replan:
         q, segs, com = com_of(hip)
         hip[:, :2] += c_des - com[:, :2]
         for _ in range(config.com_iterations):

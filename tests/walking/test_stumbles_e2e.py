@@ -5,9 +5,10 @@ default walk has 12 touchdowns for 12 swings, no extra touchdown, landings withi
 pelvis height fraction 0.998, drift under 1 mm, no joint-stop time, and one unplanned lift
 of 0.051 s (the rear foot after the closing step lands, 0.8 mm up). The push of
 :data:`PUSH` gives 2 unplanned lifts of up to 0.136-0.140 s (both feet, right after it).
-The default stairs walk spends no time on a joint stop (1.5 s before the walking reference
-kept the plan's foot pitch), its reference keeps 0.0148 rad from joint 2's limit and its
-largest ankle-pitch errors are 2.4-2.8 deg (23 deg before).
+The default stairs walk (the hip path replanned on stairs, the plan's foot pitch kept) is a
+clean walk: no unplanned lift (8 before), no time on a joint stop (1.5 s before), its
+reference 0.0217 rad from joint 2's limit, landings within 2 mm, ankle-pitch errors under
+1 deg (23 deg before).
 """
 
 from __future__ import annotations
@@ -78,10 +79,11 @@ def test_every_summary_key_of_a_walk_is_documented(plant_fmu_path, tmp_path):
 @pytest.mark.slow
 def test_stairs_walk_stays_off_the_joint_stops(plant_fmu_path, tmp_path, q0_perturbation):
     """Default stairs walk: every stair climbed, no time on a joint stop, every joint's
-    walking reference at least 0.01 rad inside its limits, and the ankle pitch errors
-    (joints 2 and 9) under 5 deg."""
+    walking reference at least 0.018 rad inside its limits, ankle pitch errors (joints 2
+    and 9) under 3 deg, and a clean walk."""
     s = _walk(tmp_path, plant_fmu_path, q0_perturbation, 'terrain = "stairs"\n')
     assert s["status"] == "completed" and s["stairs_climbed"] == 4
     assert s["joint_limit_time_s"] == 0.0
-    assert min(s["reference_margin_rad"]) >= 0.01
-    assert max(s["max_error_rad"][1], s["max_error_rad"][8]) < math.radians(5.0)
+    assert min(s["reference_margin_rad"]) >= 0.018
+    assert max(s["max_error_rad"][1], s["max_error_rad"][8]) < math.radians(3.0)
+    assert s["unplanned_lifts"] == 0 and s["clean_walk"] is True

@@ -116,12 +116,9 @@ def unplanned_lifts(t: NDArray[np.float64], F_z: NDArray[np.float64], weight: fl
 
     Parameters
     ----------
-    t : (N,) ndarray
-        Sample times [s], increasing.
-    F_z : (N,) ndarray
-        The foot's vertical ground force [N].
-    weight : float
-        Body weight [N].
+    t, F_z, weight : (N,) ndarray, (N,) ndarray, float
+        Sample times [s], the foot's vertical ground force [N] and the body weight [N], as
+        for :func:`~orchestrator.exo.scenario.walk_metrics.touchdowns`.
     windows : sequence of (float, float)
         The foot's swing windows [s] (:func:`swing_windows`).
 

@@ -20,26 +20,27 @@ def stairs():
 
 
 def test_stairs_reference_stays_inside_every_joint_limit_with_a_margin(stairs):
-    """Every joint of the default stairs reference stays at least 0.01 rad inside its
-    limits (measured: 0.0148 rad for joint 2, 0.0215 rad for joint 9; 0.41 rad over the
-    limit for joint 2 when the foot pitch was dropped)."""
+    """Every joint of the default stairs reference stays at least 0.018 rad inside its
+    limits (measured: 0.0217 rad for joint 2, 0.0328 rad for joint 9, the tightest; 0.41 rad
+    over the limit for joint 2 when the foot pitch was dropped)."""
     params, _, ref = stairs
     lo, hi = np.asarray(params.q_min), np.asarray(params.q_max)
     margin = np.minimum(ref.q - lo, hi - ref.q).min(axis=0)
-    assert margin.min() >= 0.01, np.round(margin, 4)
+    assert margin.min() >= 0.018, np.round(margin, 4)
 
 
 def test_planned_sole_tilt_is_the_plans_foot_pitch(stairs):
     """The sole tilt of the reference's joint angles (level pelvis, the estimator's
-    convention) is the plan's toe-down pitch within 0.01 rad (the leg's roll couples
-    cos(roll)), its roll under 0.02 rad, and 0 for a foot the plan holds flat."""
+    convention) is the plan's toe-down pitch within 0.015 rad and its roll under 0.03 rad
+    (the leg's roll turns part of the pitch into roll; measured 0.0097 and 0.022 rad), and
+    0 for a foot the plan holds flat."""
     _, plan, ref = stairs
     fp = plan.foot_pitch
     assert np.count_nonzero(fp) > 1000
     for f in (0, 1):
         on = fp[:, f] != 0.0
-        assert np.abs(ref.tilt[on, f, 0] - fp[on, f]).max() < 0.01
-        assert np.abs(ref.tilt[on, f, 1]).max() < 0.02
+        assert np.abs(ref.tilt[on, f, 0] - fp[on, f]).max() < 0.015
+        assert np.abs(ref.tilt[on, f, 1]).max() < 0.03
         flat = fp[:, f] == 0.0
         assert np.abs(ref.tilt[flat, f]).max() < 1e-12
 
