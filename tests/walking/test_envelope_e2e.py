@@ -34,9 +34,10 @@ CELLS = {
 
 XFAIL: dict[str, str] = {
     "stairs down 0.15 m": (
-        "measured: falls at 6.75 s after 4 of 7 swings; in double support the rear ankle "
-        "pitch saturates and the front foot on the lower tread unloads, then takes a "
-        "~2100 N impact"),
+        "measured: falls at 6.36 s after 5 of 7 swings (at 6.75 s after 4 before the hip "
+        "path was replanned off flat ground; then in double support the rear ankle pitch "
+        "saturated and the front foot on the lower tread unloaded, then took a ~2100 N "
+        "impact)"),
 }
 """Cells that do not hold yet: name -> the measured outcome."""
 
