@@ -158,3 +158,9 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
         err[law] = math.degrees(float(np.mean(vals)))
     assert err["tde-ipidesmc"] <= 0.65 * min(err["tde-ipid"], err["pid"]), err
     assert err["tde-ipidesmc"] <= 0.55, err
+    # clean_walk (README): far rarer than walk_success for the TDE laws, whose walks keep
+    # one short stance-foot lift at the closing step; measured once (nominal variant, after
+    # the stairs reference change): PID 46, TDE-iPIDESMC 8, TDE-iPID 2 of 64 cells
+    clean = {law: sum(r["clean_walk"] == "true" for r in rows if r["controller.type"] == law)
+             for law in LAWS}
+    assert clean["pid"] >= 36 and clean["tde-ipidesmc"] <= 20 and clean["tde-ipid"] <= 10, clean

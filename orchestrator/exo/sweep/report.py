@@ -234,16 +234,17 @@ def _plot_cases(stats: Sequence[GroupStats], group: str | None, png: Path) -> Pa
         ss = {str(s.x): s for s in stats if repr(s.group) == g}
         xs = np.arange(len(cases)) + (i - (len(groups) - 1) / 2) * width
         label = str(next(iter(ss.values())).group) if group else None
-        bars = ax1.bar(xs, [ss[c].success_rate if c in ss else np.nan for c in cases], width,
-                       label=label)
-        colour = bars.patches[0].get_facecolor() if bars.patches else None
+        # one colour per group on both panels (the hatched bars would advance the cycle)
+        colour = f"C{i % 10}"
+        ax1.bar(xs, [ss[c].success_rate if c in ss else np.nan for c in cases], width,
+                label=label, color=colour)
         ax1.bar(xs, [ss[c].clean_rate if c in ss else np.nan for c in cases], width,
                 fill=False, hatch="///", edgecolor="black", linewidth=0.0,
                 label="clean" if i == 0 else None)
         ax1.plot(xs, [ss[c].fall_rate if c in ss else np.nan for c in cases], "v",
                  color=colour, markeredgecolor="black", label="fall" if i == 0 else None)
         ax2.bar(xs, [math.degrees(ss[c].rms_error_mean) if c in ss else np.nan
-                     for c in cases], width, label=label)
+                     for c in cases], width, label=label, color=colour)
     for ax, ylabel in ((ax1, "success (bar), clean (hatched), fall (▼) rate [-]"),
                        (ax2, "mean RMS joint error [deg]")):
         ax.set_xticks(np.arange(len(cases)), cases, rotation=30, ha="right")
