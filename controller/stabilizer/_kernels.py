@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from controller._jit import njit
 from controller._layout import Layout
 from controller.stabilizer._linalg import clip, gemm, gemv3, rotation_rpy
+from controller.stabilizer.contact import in_contact
 from controller.stabilizer.stepping import capture_offset, clamp_footstep
 
 __all__ = ["CONST", "ICONST", "OUT", "STATE", "TAB", "estimate_com", "reanchor_ik",
@@ -239,7 +240,7 @@ CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle",
                ("m", 7), ("m_total", ()), ("step_adjust", ()), ("omega", ()),
                ("step_gain", ()), ("step_deadband", ()), ("max_step", ()), ("step_length", ()),
                ("step_wmin", ()), ("step_wmax", ()), ("step_speed", ()), ("step_freeze", ()),
-               ("step_reach", ()))
+               ("step_reach", ()), ("contact", ()), ("contact_on", ()), ("contact_off", ()))
 """``cf``: float constants (configuration, signs, geometry, the estimator's model)."""
 ICONST = Layout(("idx", (2, 2, 2)), ("frames", 7))
 """``ci`` (int64): ankle and hip joint indices, the estimator's D-H frames."""
@@ -247,7 +248,7 @@ STATE = Layout(("offset", (2, 2)), ("hip_offset", (2, 2)), ("foot_shift", (2, 2)
                ("hip_shift", 2), ("loaded", 2), ("ik_delta", 10), ("dcom", 3), ("c_last", 3),
                ("has_c_last", ()), ("feet_vector", 3), ("R_feet", (2, 3, 3)),
                ("swing_corr", (2, 3)), ("newest", ()), ("pelvis_model", 3),
-               ("adjust", (2, 2)), ("aim", (2, 2)), ("step_delta", 10))
+               ("adjust", (2, 2)), ("aim", (2, 2)), ("step_delta", 10), ("contact", 2))
 """``st``: the stabiliser's state (:class:`~controller.stabilizer.Stabilizer` reads views)."""
 OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_target", 2))
 """``out``: the step's results."""
@@ -259,11 +260,11 @@ OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_t
  P_STAIRS, P_T_SWING, P_MAX_SWING, P_T_SETTLE, C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C,
  C_R0, C_LOCAL, C_M, C_M_TOTAL, P_STEP_ADJUST, P_OMEGA, P_STEP_GAIN, P_STEP_DEADBAND,
  P_MAX_STEP, P_STEP_LENGTH, P_STEP_WMIN, P_STEP_WMAX, P_STEP_SPEED, P_STEP_FREEZE,
- P_STEP_REACH) = CONST.starts()
+ P_STEP_REACH, P_CONTACT, P_CONTACT_ON, P_CONTACT_OFF) = CONST.starts()
 I_IDX, I_FRAMES = ICONST.starts()
 (S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA, S_DCOM, S_C_LAST,
  S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL, S_ADJUST,
- S_AIM, S_STEP_DELTA) = STATE.starts()
+ S_AIM, S_STEP_DELTA, S_CONTACT) = STATE.starts()
 O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET = OUT.starts()
 
 
@@ -294,8 +295,9 @@ def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.f
             err = (feet_vector[i] - (ank[1, i] - ank[0, i])) * g
             sh[nw, i] += err if nw == 1 else -err
     stairs = cf[P_STAIRS] != 0.0
+    measured = cf[P_CONTACT] != 0.0  # contact handover: a swing is a foot out of contact
     for f in range(2):
-        if row[T_STANCE + f] == 0.0 and not ld[f]:
+        if (measured or row[T_STANCE + f] == 0.0) and not ld[f]:
             t0 = 0.0 if stairs else sh[1 - f, 0]
             t1 = 0.0 if stairs else sh[1 - f, 1]
             sh[f, 0] += (t0 - sh[f, 0]) * dt / cf[P_T_REANCHOR]
@@ -320,7 +322,7 @@ def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.f
 
 
 @njit
-def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.float64],
+def _offsets(F: tuple[float, float], ld: tuple[bool, bool], ank: NDArray[np.float64], p: NDArray[np.float64],
              zmp_ref: NDArray[np.float64], cop_r: NDArray[np.float64],
              cop_l: NDArray[np.float64], rpy: NDArray[np.float64], cf: NDArray[np.float64],
              ci: NDArray[np.int64], st: NDArray[np.float64], tilt_ref: NDArray[np.float64],
@@ -330,12 +332,13 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
     the joint limits: adds the offsets and their rates to ``out``'s ``q_ref``/``dq_ref``
     (state ``st`` in place).
 
-    ``F`` [N]: the foot loads; ``ank`` (2, 3) [m]: the re-anchored ankles; ``p``,
+    ``F`` [N]: the foot loads; ``ld``: the loaded feet (``F > f_min``, or the contact
+    state with ``contact_handover``); ``ank`` (2, 3) [m]: the re-anchored ankles; ``p``,
     ``zmp_ref`` (2,) [m]: the ZMP target and the (shifted) ZMP reference; CoPs (2,) [m];
     ``rpy`` (3,) [rad]; ``tilt_ref`` (4,) [rad]: this sample's planned sole tilt (``tab``'s
     ``tilt``, right pitch, right roll, left pitch, left roll).
     """
-    dt, f_min = cf[P_DT], cf[P_F_MIN]
+    dt = cf[P_DT]
     signs = cf[C_SIGNS:C_SIGNS + 12].reshape((3, 2, 2))
     idx = ci[I_IDX:I_IDX + 8].reshape((2, 2, 2))
     offset = st[S_OFFSET:S_OFFSET + 4].reshape((2, 2))
@@ -345,7 +348,7 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
     dq_ref = out[O_DQ_REF:O_DQ_REF + 10]
     rate = np.zeros((2, 2))
     for f in range(2):
-        if F[f] > f_min:
+        if ld[f]:
             cop = cop_r if f == 0 else cop_l
             want0 = (ank[f, 0] + cf[P_C_OFF]) + (p[0] - zmp_ref[0])
             want1 = ank[f, 1] + (p[1] - zmp_ref[1])
@@ -375,7 +378,7 @@ def _offsets(F: tuple[float, float], ank: NDArray[np.float64], p: NDArray[np.flo
     tilt = (rpy[1], rpy[0])  # pelvis (pitch, roll) [rad]
     for f in range(2):
         for i in range(2):
-            if cf[P_T_PELVIS] > 0.0 and F[f] > f_min:
+            if cf[P_T_PELVIS] > 0.0 and ld[f]:
                 hr = signs[2, f, i] * tilt[i] / cf[P_T_PELVIS]
             else:
                 hr = -hip_offset[f, i] / cf[P_T_ANKLE]
@@ -395,7 +398,7 @@ def _step_adjust(ld: tuple[bool, bool], ank: NDArray[np.float64], c: NDArray[np.
     """Capture-point step adjustment (:mod:`controller.stabilizer.stepping`): update the
     swing foot's footprint adjustment ``adjust`` (2, 2) [m] in place.
 
-    Only in a planned single support whose stance foot is loaded and whose swing foot is
+    Only in a planned (with ``contact_handover``: a measured) single support whose stance foot is loaded and whose swing foot is
     not, and more than ``step_freeze`` before the planned touchdown; elsewhere the
     adjustment is held (a touchdown hands it to the footprint shift, see
     :func:`stabilizer_step`). Per axis the DCM error ``e = (c - c_ref - hip_shift) + (ċ -
@@ -418,10 +421,11 @@ def _step_adjust(ld: tuple[bool, bool], ank: NDArray[np.float64], c: NDArray[np.
     hip_shift = st[S_HIP_SHIFT:S_HIP_SHIFT + 2]
     dcom = st[S_DCOM:S_DCOM + 3]
     omega, mx, dt = cf[P_OMEGA], cf[P_MAX_STEP], cf[P_DT]
+    measured = cf[P_CONTACT] != 0.0  # contact handover: single support as measured
     for f in range(2):
         s = 1 - f
-        if not (row[T_STANCE + f] == 0.0 and row[T_STANCE + s] != 0.0 and ld[s]
-                and not ld[f]):
+        if not ((measured or (row[T_STANCE + f] == 0.0 and row[T_STANCE + s] != 0.0))
+                and ld[s] and not ld[f]):
             continue
         plan_f = row[T_PLAN_L:T_PLAN_L + 3] if f == 1 else row[T_PLAN_R:T_PLAN_R + 3]
         want = np.zeros(2)
@@ -445,6 +449,25 @@ def _step_adjust(ld: tuple[bool, bool], ank: NDArray[np.float64], c: NDArray[np.
         v = cf[P_STEP_SPEED] * dt
         for i in range(2):
             adj[f, i] += clip((want[i] - adj[f, i]) * dt / left, -v, v)
+
+
+@njit
+def _hold_early_touchdown(held: tuple[bool, bool], row: NDArray[np.float64],
+                          prev: NDArray[np.float64], st: NDArray[np.float64]) -> None:
+    """Contact handover: a foot in contact during its planned swing (an early touchdown)
+    stays where it landed (``held``: the feet in contact at this and the previous sample). The planned ankle's motion since the previous sample (``row``
+    minus ``prev``, rows of ``tab``) is taken off the foot's footprint shift (x, y) and
+    its swing correction (z, which then fades with ``T_reanchor`` as a loaded foot's does);
+    state ``st`` in place, before the swing correction and re-anchoring of this sample.
+    """
+    sh = st[S_FOOT_SHIFT:S_FOOT_SHIFT + 4].reshape((2, 2))
+    sc = st[S_SWING_CORR:S_SWING_CORR + 6].reshape((2, 3))
+    for f in range(2):
+        if held[f] and row[T_STANCE + f] == 0.0:
+            a = T_PLAN_L if f == 1 else T_PLAN_R
+            sh[f, 0] -= row[a] - prev[a]
+            sh[f, 1] -= row[a + 1] - prev[a + 1]
+            sc[f, 2] -= row[a + 2] - prev[a + 2]
 
 
 @njit
@@ -496,7 +519,17 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                      cf[C_M:C_M + 7], cf[C_M_TOTAL], work,
                      st[S_R_FEET:S_R_FEET + 18].reshape((2, 3, 3)),
                      st[S_FEET_VECTOR:S_FEET_VECTOR + 3])
-    ld = (F_r > cf[P_F_MIN], F_l > cf[P_F_MIN])
+    if cf[P_CONTACT] != 0.0:  # contact handover: the hysteresis contact state
+        con = st[S_CONTACT:S_CONTACT + 2]
+        was = (con[0] != 0.0, con[1] != 0.0)
+        on, off = cf[P_CONTACT_ON], cf[P_CONTACT_OFF]
+        ld = (in_contact(was[0], F_r, on, off), in_contact(was[1], F_l, on, off))
+        con[0] = 1.0 if ld[0] else 0.0
+        con[1] = 1.0 if ld[1] else 0.0
+        if k > 0:
+            _hold_early_touchdown((was[0] and ld[0], was[1] and ld[1]), row, tab[k - 1], st)
+    else:
+        ld = (F_r > cf[P_F_MIN], F_l > cf[P_F_MIN])
     # the estimator's pelvis origin with the right foot flat (ComEstimator.shape)
     half = cf[C_HALF:C_HALF + 3]
     gemv3(work[5][:3, :3], half[0], half[1], half[2], pelvis)
@@ -579,5 +612,5 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
             pf = plan_l if f == 1 else plan_r
             for i in range(2):
                 aim[f, i] = (pf[i] + sh[f, i]) + adj[f, i]
-    _offsets((F_r, F_l), ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st,
+    _offsets((F_r, F_l), ld, ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st,
              row[T_TILT:T_TILT + 4], out)

@@ -12,13 +12,15 @@ from confcheck.checks import boolean, from_table, integer, number
 
 __all__ = ["StabilizerConfig"]
 
-_SWITCHES = ("enabled", "replan_com", "replan_com_stairs", "reanchor", "step_adjust")
+_SWITCHES = ("enabled", "replan_com", "replan_com_stairs", "reanchor", "step_adjust",
+             "contact_handover")
 _POSITIVE = ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset", "T_reanchor",
              "max_reanchor", "max_swing_correction", "max_step_adjust", "step_max_length",
              "step_max_width", "step_speed", "step_reach")
 _NON_NEGATIVE = ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
                  "T_pelvis", "T_swing", "T_settle", "landing_depth", "T_landing",
-                 "step_gain", "step_deadband", "step_min_width", "step_freeze")
+                 "step_gain", "step_deadband", "step_min_width", "step_freeze",
+                 "contact_on", "contact_off")
 _OPTIONAL = ("K1", "K2")
 
 
@@ -123,6 +125,20 @@ class StabilizerConfig:
         before the planned touchdown if that is sooner [s].
     step_freeze : float
         The aim is held over the last ``step_freeze`` of a planned swing [s].
+    contact_handover : bool
+        Hand support over on measured contact instead of the planned stance: a foot is in
+        contact once its measured load ``F_z`` rises above ``contact_on`` and until it falls
+        below ``contact_off`` (hysteresis). Which foot is support, the ankle admittance, the
+        re-anchoring (touchdown, a swinging foot's relaxation), the swing-foot correction and
+        step adjustment's single-support window then follow that contact state; a foot in
+        contact during its planned swing (an early touchdown) is held where it landed (its
+        remaining planned motion is cancelled in its footprint shift and, for height, in its
+        swing correction, which then fades with ``T_reanchor``). Off: the loads are compared
+        with ``f_min`` and the planned stance bounds the swing, as before.
+    contact_on : float
+        Load above which a foot enters contact [N].
+    contact_off : float
+        Load below which a foot in contact leaves it [N]; below ``contact_on``.
     """
 
     enabled: bool = True
@@ -160,6 +176,9 @@ class StabilizerConfig:
     step_speed: float = 1.5  # [m/s]
     step_reach: float = 0.2  # [s]
     step_freeze: float = 0.05  # [s]
+    contact_handover: bool = False
+    contact_on: float = 100.0  # [N]
+    contact_off: float = 50.0  # [N]
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -176,6 +195,9 @@ class StabilizerConfig:
         if self.step_adjust and not self.reanchor:
             raise ConfigError("stabilizer.step_adjust", "needs stabilizer.reanchor = true "
                               "(the adjusted footprint is kept by re-anchoring)")
+        if self.contact_off >= self.contact_on:
+            raise ConfigError("stabilizer.contact_off", f"must be below contact_on "
+                              f"({self.contact_off} >= {self.contact_on})")
         if self.step_min_width >= self.step_max_width:
             raise ConfigError("stabilizer.step_min_width", f"must be below step_max_width "
                               f"({self.step_min_width} >= {self.step_max_width})")

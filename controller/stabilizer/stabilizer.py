@@ -37,7 +37,13 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    the kinematic limits); at touchdown the adjusted footprint becomes the foot's shift, so
    the walk continues from where the foot landed. :attr:`Stabilizer.aim` is the footprint
    each foot was last aimed at.
-9. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
+9. Optional (``contact_handover``): support handover on measured contact. The loaded
+   flags of steps 3-8 are a foot-load threshold with hysteresis
+   (:func:`~controller.stabilizer.contact.in_contact`) instead of ``F_z > f_min``, a swing
+   is a foot out of contact rather than a planned swing, and a foot that touches down
+   before its planned touchdown is held where it landed
+   (:func:`~controller.stabilizer._kernels._hold_early_touchdown`).
+10. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
 
@@ -175,7 +181,9 @@ class Stabilizer:
             step_deadband=config.step_deadband, max_step=config.max_step_adjust,
             step_length=config.step_max_length, step_wmin=config.step_min_width,
             step_wmax=config.step_max_width, step_speed=config.step_speed,
-            step_freeze=config.step_freeze, step_reach=config.step_reach)
+            step_freeze=config.step_freeze, step_reach=config.step_reach,
+            contact=float(config.contact_handover), contact_on=config.contact_on,
+            contact_off=config.contact_off)
         self._ci = np.zeros(K.ICONST.width, dtype=np.int64)
         K.ICONST.pack(self._ci, frames=est.frames_used,
                       idx=[[[j - 1 for j in pair] for pair in ANKLE_JOINTS],
@@ -189,7 +197,7 @@ class Stabilizer:
         """Zero the offsets, shifts and corrections and the CoM-rate filter."""
         self._st[:] = 0.0
         plan = self.ref.plan
-        K.STATE.pack(self._st, loaded=1.0, newest=-1.0, R_feet=np.eye(3),
+        K.STATE.pack(self._st, loaded=1.0, newest=-1.0, R_feet=np.eye(3), contact=1.0,
                      aim=[plan.ankle_right[0, :2], plan.ankle_left[0, :2]])
         self._work[:] = 0.0
         K.OUT.pack(self._out, com=self.ref.com[0], zmp_target=self.ref.zmp[0])
@@ -230,6 +238,12 @@ class Stabilizer:
     def loaded(self) -> NDArray[np.bool_]:
         """Feet (right, left) loaded above ``f_min`` at the last re-anchoring (a copy)."""
         return self._state("loaded") != 0.0
+
+    @property
+    def contact(self) -> NDArray[np.bool_]:
+        """Feet (right, left) in measured contact (``contact_handover``'s hysteresis state;
+        both ``True`` with it off) (a copy)."""
+        return self._state("contact") != 0.0
 
     @property
     def newest(self) -> int:

@@ -174,6 +174,7 @@ class ReferenceStabilizer:
         self._loaded = np.array([True, True])
         self._newest = -1  # foot that touched down last (-1: none yet)
         self._ik_delta = np.zeros(10)
+        self.contact = np.array([True, True])  # contact_handover's hysteresis state
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
@@ -195,10 +196,11 @@ class ReferenceStabilizer:
         sh = self.foot_shift
         ankles = (plan_ankles[0] + np.append(sh[0], 0.0), plan_ankles[1] + np.append(sh[1], 0.0))
         c = self._est.estimate(q, pelvis_rpy, ankles, F_z)
+        loaded = self._loaded_feet(k, F_z)
         if cfg.T_swing > 0.0:
-            self._swing_correction(k, pelvis_rpy, F_z, ankles)
+            self._swing_correction(k, pelvis_rpy, loaded, ankles)
         if cfg.reanchor or cfg.T_swing > 0.0:
-            q_ref = self._reanchor(k, F_z, ankles, q_ref)
+            q_ref = self._reanchor(k, loaded, ankles, q_ref)
             ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
                       plan_ankles[1] + np.append(sh[1], 0.0))
         if self._c_last is not None:
@@ -213,7 +215,7 @@ class ReferenceStabilizer:
         x0, x1, y0, y1 = self._box
         rate = np.zeros((2, 2))
         for f in (0, 1):
-            if F_z[f] > cfg.f_min:
+            if loaded[f]:
                 a = ankles[f]
                 # the foot's own share: its sole centre moved by the ZMP-target correction
                 want = np.array([a[0] + self._c_off, a[1]]) + (p - zmp_ref)
@@ -238,7 +240,7 @@ class ReferenceStabilizer:
         h_rate = np.zeros((2, 2))
         tilt = np.array([pelvis_rpy[1], pelvis_rpy[0]])  # (pitch, roll) [rad]
         for f in (0, 1):
-            if cfg.T_pelvis > 0.0 and F_z[f] > cfg.f_min:
+            if cfg.T_pelvis > 0.0 and loaded[f]:
                 h_rate[f] = HIP_SIGN[f] * tilt / cfg.T_pelvis
             else:
                 h_rate[f] = -self.hip_offset[f] / cfg.T_ankle
@@ -251,8 +253,29 @@ class ReferenceStabilizer:
         np.clip(q_ref, self._q_lo, self._q_hi, out=q_ref)  # never command past a limit
         return q_ref, dq_ref, ddq_ref
 
+    def _loaded_feet(self, k: int, F_z: tuple[float, float]) -> NDArray[np.bool_]:
+        """The loaded feet: ``F_z > f_min``, or with ``contact_handover`` the contact state
+        (in above ``contact_on``, out below ``contact_off``); then a foot in contact at this
+        and the previous sample during its planned swing has the planned ankle's motion
+        since the previous sample taken off its footprint shift (x, y) and swing correction
+        (z)."""
+        cfg = self.config
+        if not cfg.contact_handover:
+            return np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
+        was = self.contact.copy()
+        now = np.array([F_z[f] > cfg.contact_on if not was[f] else F_z[f] >= cfg.contact_off
+                        for f in (0, 1)])
+        self.contact = now
+        if k > 0:
+            for f in (0, 1):
+                if was[f] and now[f] and not self.ref.plan.stance_flags[k, f]:
+                    d = self._ankles[f][k] - self._ankles[f][k - 1]
+                    self.foot_shift[f] -= d[:2]
+                    self.swing_corr[f, 2] -= d[2]
+        return now
+
     def _swing_correction(self, k: int, pelvis_rpy: NDArray[np.float64],
-                          F_z: tuple[float, float],
+                          loaded: NDArray[np.bool_],
                           ankles: tuple[NDArray[np.float64], NDArray[np.float64]]) -> None:
         """Update :attr:`swing_corr`: the unloaded foot's IK-target correction [m].
 
@@ -266,7 +289,6 @@ class ReferenceStabilizer:
         ``T_reanchor``.
         """
         cfg, dt, est = self.config, self.dt, self._est
-        loaded = (F_z[0] > cfg.f_min, F_z[1] > cfg.f_min)
         Rp = rpy_matrix(float(pelvis_rpy[0]), float(pelvis_rpy[1]), 0.0)
         Rh = Rp @ est.R_model.T  # model (right foot flat at the origin) -> level world
         hip = self.ref.hip[k] + np.append(self.hip_shift, 0.0)
@@ -282,12 +304,12 @@ class ReferenceStabilizer:
             else:
                 self.swing_corr[f] -= self.swing_corr[f] * dt / cfg.T_reanchor
 
-    def _reanchor(self, k: int, F_z: tuple[float, float],
+    def _reanchor(self, k: int, loaded: NDArray[np.bool_],
                   ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
                   q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
         """Move the footprints to where the feet landed; shift the joint reference to match.
 
-        At a touchdown (a foot's load rises above ``f_min`` while the other foot is loaded)
+        At a touchdown (a foot becomes loaded while the other foot is loaded)
         the landing foot's shift takes the difference between the measured foot-to-foot
         vector (nominal FK with the pelvis attitude, :attr:`ComEstimator.feet_vector`) and
         the referenced one. A swinging foot's shift relaxes (``T_reanchor``) towards the
@@ -300,7 +322,6 @@ class ReferenceStabilizer:
         sh = self.foot_shift
         if not cfg.reanchor:
             return self._ik(k, q_ref)
-        loaded = np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
         for f in (0, 1):
             if loaded[f] and not self._loaded[f] and loaded[1 - f]:
                 err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2]
@@ -312,7 +333,8 @@ class ReferenceStabilizer:
             f = self._newest
             err = (self._est.feet_vector - (ankles[1] - ankles[0]))[:2] * (dt / cfg.T_settle)
             sh[f] += err if f == 1 else -err
-        swing = ~r.plan.stance_flags[k]
+        # contact handover: a swing is a foot out of contact, not a planned swing
+        swing = np.ones(2, bool) if cfg.contact_handover else ~r.plan.stance_flags[k]
         stairs = r.plan.config.terrain != "flat"
         for f in (0, 1):
             if swing[f] and not loaded[f]:

@@ -158,6 +158,11 @@ STEP_CONFIGS = {
     "fixed-K1-K2": StabilizerConfig(K1=1.0, K2=0.3),
     "dcm-k0": StabilizerConfig(dcm_gain=0.0, max_swing_correction=0.01),
     "nothing": StabilizerConfig(reanchor=False, T_swing=0.0, T_level=0.0),
+    # contact handover: the stance loads (100-900 N) fall inside the 200-500 N band often,
+    # flipped swing loads (860-900 N) are early touchdowns that are held
+    "contact-handover": StabilizerConfig(contact_handover=True, contact_on=500.0,
+                                         contact_off=200.0),
+    "contact-handover-pelvis": StabilizerConfig(contact_handover=True, T_pelvis=0.2),
 }
 
 
@@ -190,6 +195,7 @@ def _compare(fast: Stabilizer, slow: ReferenceStabilizer, a, b, k: int) -> None:
         assert_close(getattr(fast, attr), getattr(slow, attr), (k, attr))
     assert_close(fast.ik_delta, slow._ik_delta, (k, "ik_delta"))
     assert np.array_equal(fast.loaded, slow._loaded) and fast.newest == slow._newest, k
+    assert np.array_equal(fast.contact, slow.contact), k
     est = slow._est
     assert_close(fast.feet_vector, est.feet_vector, (k, "feet_vector"))
     assert_close(fast.R_feet, np.stack(est.R_feet), (k, "R_feet"))
@@ -205,7 +211,7 @@ def _sync(fast: Stabilizer, slow: ReferenceStabilizer) -> None:
     K.STATE.pack(fast._st, **{a: getattr(slow, a) for a in STATE}, ik_delta=slow._ik_delta,
                  loaded=slow._loaded, newest=slow._newest, feet_vector=est.feet_vector,
                  R_feet=np.stack(est.R_feet), pelvis_model=est.pelvis_model,
-                 has_c_last=slow._c_last is not None,
+                 has_c_last=slow._c_last is not None, contact=slow.contact,
                  c_last=0.0 if slow._c_last is None else slow._c_last)
 
 
@@ -229,8 +235,9 @@ def test_stabilizer_step_kernel_equals_the_numpy_oracle(reference, name):
     fed the same random measurements around the walking reference at every sample of the
     default walk (start, 10 steps, stop; loads following the planned stance with random
     flips, so touchdowns, settling, re-anchoring, the swing-foot correction and
-    unloaded-foot levelling all happen), give the same references and state within RTOL at
-    every sample, and the same discrete state (loaded feet, newest foot)."""
+    unloaded-foot levelling all happen; with contact handover the hysteresis contact state
+    and held early touchdowns), give the same references and state within RTOL at every
+    sample, and the same discrete state (loaded feet, newest foot, contact)."""
     params, ref = reference
     cfg = STEP_CONFIGS[name]
     slow = _step_against_oracle(ref, params, cfg)
