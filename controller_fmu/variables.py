@@ -63,7 +63,8 @@ STABILIZER_UNITS: dict[str, str] = {
     "max_reanchor": _M, "f_min": "N", "T_vel": _S, "dcm_gain": "1/s", "T_settle": _S,
     "T_swing": _S, "max_swing_correction": _M, "step_gain": _ONE, "step_deadband": _M,
     "max_step_adjust": _M, "step_max_length": _M, "step_min_width": _M,
-    "step_max_width": _M, "step_speed": "m/s", "step_freeze": _S, "step_reach": _S}
+    "step_max_width": _M, "step_speed": "m/s", "step_freeze": _S, "step_reach": _S,
+    "contact_on": "N", "contact_off": "N"}
 """Unit of every Real :class:`StabilizerConfig` field."""
 
 UNITS: dict[str, dict[str, int]] = {
