@@ -136,7 +136,9 @@ class StabilizerConfig:
         swing correction, which then fades with ``T_reanchor``). Off: the loads are compared
         with ``f_min`` and the planned stance bounds the swing, as before.
     contact_on : float
-        Load above which a foot enters contact [N].
+        Load above which a foot enters contact [N] (40 N: about 5 % of the default
+        wearer's and exoskeleton's weight; the best of the thresholds measured on the
+        pushed capture-step walk, docs/walking.md).
     contact_off : float
         Load below which a foot in contact leaves it [N]; below ``contact_on``.
     """
@@ -177,8 +179,8 @@ class StabilizerConfig:
     step_reach: float = 0.2  # [s]
     step_freeze: float = 0.05  # [s]
     contact_handover: bool = False
-    contact_on: float = 100.0  # [N]
-    contact_off: float = 50.0  # [N]
+    contact_on: float = 40.0  # [N]
+    contact_off: float = 20.0  # [N]
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):

@@ -46,14 +46,14 @@ def test_hysteresis_band_keeps_either_state():
 
 @pytest.mark.parametrize(("values", "key"), [
     ({"contact_on": 50.0, "contact_off": 50.0}, "stabilizer.contact_off"),
-    ({"contact_on": 40.0}, "stabilizer.contact_off"),
+    ({"contact_on": 15.0}, "stabilizer.contact_off"),  # below the default contact_off
     ({"contact_off": -1.0}, "stabilizer.contact_off"),
     ({"contact_on": -5.0, "contact_off": -10.0}, "stabilizer.contact_on"),
     ({"contact_handover": "yes"}, "stabilizer.contact_handover"),
 ])
 def test_bad_contact_keys_name_the_key(values, key):
-    """A contact_off at or above contact_on, negative thresholds and a non-boolean switch
-    raise ConfigError naming the key."""
+    """A contact_off at or above contact_on (the given one, or the default 20 N), negative
+    thresholds and a non-boolean switch raise ConfigError naming the key."""
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         StabilizerConfig(**values)
 
