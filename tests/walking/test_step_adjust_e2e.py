@@ -28,11 +28,13 @@ PUSH = ('[controller]\ntype = "pid"\n'
 """A 26.5 N·s leftward push mid single support (mid swing of the left foot)."""
 
 
-def _walk(tmp_path: Path, fmu: Path, q0_perturbation: float, adjust: bool) -> dict:
-    cfg = tmp_path / f"walk_{adjust}.toml"
+def _walk(tmp_path: Path, fmu: Path, q0_perturbation: float, adjust: bool,
+          contact: bool = False) -> dict:
+    cfg = tmp_path / f"walk_{adjust}_{contact}.toml"
     cfg.write_text(perturbed_plant(fmu, q0_perturbation, "ideal") + PUSH
-                   + f"[stabilizer]\nstep_adjust = {str(adjust).lower()}\n")
-    out = tmp_path / f"out_{adjust}"
+                   + f"[stabilizer]\nstep_adjust = {str(adjust).lower()}\n"
+                   + f"contact_handover = {str(contact).lower()}\n")
+    out = tmp_path / f"out_{adjust}_{contact}"
     main(["run", "--config", str(cfg), "--out", str(out), "--no-figures"])
     return json.loads((out / "summary.json").read_text())
 
@@ -51,3 +53,20 @@ def test_a_push_that_fells_the_walk_is_caught_by_the_adjusted_step(plant_fmu_pat
     assert on["extra_touchdowns"] == 0 and on["steps_completed"] == on["steps_planned"]
     assert on["landing_error_max_m"] < 0.05 and on["landing_error_plan_max_m"] > 0.1
     assert on["min_pelvis_height_fraction"] > 0.95
+
+
+@pytest.mark.slow
+def test_contact_handover_makes_the_caught_push_a_clean_walk(plant_fmu_path, tmp_path,
+                                                             q0_perturbation):
+    """With support handed over on measured contact (``contact_handover``, its default
+    40 N on, 20 N off) the pushed walk with step adjustment is a clean_walk: no unplanned
+    lift, one landing per swing, within 0.05 m of the aimed footprint (measured
+    0.009-0.040 m) and over 0.1 m from the plan's (0.104-0.131 m), pelvis above 98 % of
+    its height (measured >= 0.983), in all four start perturbations (without the handover
+    two of the four keep unplanned lifts)."""
+    on = _walk(tmp_path, plant_fmu_path, q0_perturbation, True, contact=True)
+    assert on["walk_success"] is True and on["clean_walk"] is True
+    assert on["unplanned_lifts"] == 0 and on["extra_touchdowns"] == 0
+    assert on["steps_completed"] == on["steps_planned"]
+    assert on["landing_error_max_m"] < 0.05 and on["landing_error_plan_max_m"] > 0.1
+    assert on["min_pelvis_height_fraction"] > 0.98
