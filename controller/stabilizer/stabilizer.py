@@ -44,7 +44,7 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    before its planned touchdown is held where it landed
    (:func:`~controller.stabilizer._kernels._hold_early_touchdown`).
 10. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
-   ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
+    ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
 
 from __future__ import annotations
