@@ -263,7 +263,7 @@ class ReferenceStabilizer:
         if not cfg.contact_handover:
             return np.array([F_z[0] > cfg.f_min, F_z[1] > cfg.f_min])
         was = self.contact.copy()
-        now = np.array([F_z[f] > cfg.contact_on if not was[f] else F_z[f] >= cfg.contact_off
+        now = np.array([F_z[f] > cfg.contact_on if not was[f] else not F_z[f] < cfg.contact_off
                         for f in (0, 1)])
         self.contact = now
         if k > 0:
