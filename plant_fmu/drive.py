@@ -74,6 +74,7 @@ class Drive:
         self._line = bool(self._limited.any())
         self._buf = np.zeros((max(self.n_delay, 1), N_JOINTS))
         self._head = 0
+        self._elapsed = 0.0  # [s] since the delay line last moved
         self.tau = np.zeros(N_JOINTS)  # joint torque now [N·m]
 
     def _alpha(self, dt: float) -> float:
@@ -83,16 +84,24 @@ class Drive:
         """No command in flight, zero torque."""
         self._buf[:] = 0.0
         self._head = 0
+        self._elapsed = 0.0
         self.tau[:] = 0.0
 
     def step(self, u: NDArray[np.float64], dq: NDArray[np.float64], dt: float) -> NDArray[
             np.float64]:
         """Advance one DART step of length ``dt`` [s] with command ``u`` [N·m] held and joint
-        velocities ``dq`` [rad/s] (joint order); returns the joint torque [N·m] (not copied)."""
+        velocities ``dq`` [rad/s] (joint order); returns the joint torque [N·m] (not copied).
+
+        The delay line moves once per full DART period (the plant's ``dart_step``): a step
+        split into shorter ones (event location) delivers the same delayed command over its
+        parts and moves the line when they add up to the period."""
         if self.n_delay:
             ud = self._buf[self._head].copy()
-            self._buf[self._head] = u
-            self._head = (self._head + 1) % self.n_delay
+            self._elapsed += dt
+            if self._elapsed >= self._dt * (1.0 - 1e-9):
+                self._elapsed = 0.0
+                self._buf[self._head] = u
+                self._head = (self._head + 1) % self.n_delay
         else:
             ud = u
         a = self._alpha_dt if dt == self._dt else self._alpha(dt)
@@ -108,7 +117,8 @@ class Drive:
     def state(self) -> dict[str, Any]:
         """JSON-safe state: the delay line (oldest first) and the torque."""
         order = [(self._head + i) % len(self._buf) for i in range(len(self._buf))]
-        return {"delay_line": self._buf[order].tolist(), "tau": self.tau.tolist()}
+        return {"delay_line": self._buf[order].tolist(), "tau": self.tau.tolist(),
+                "elapsed": self._elapsed}
 
     def restore(self, d: dict[str, Any]) -> None:
         """Continue from :meth:`state`'s dict; raises ``ValueError`` if it does not fit."""
@@ -118,6 +128,7 @@ class Drive:
                              f"{self._buf.shape} (actuation_delay differs)")
         self._buf[:] = buf
         self._head = 0
+        self._elapsed = float(d.get("elapsed", 0.0))
         self.tau[:] = np.array(d["tau"], dtype=float)
 
 
@@ -157,6 +168,7 @@ class Sensors:
         self.q = np.zeros(N_JOINTS)
         self.dq = np.zeros(N_JOINTS)
         self.ddq = np.zeros(N_JOINTS)
+        self._elapsed = 0.0  # [s] since the encoders were last read
         self.reset(q0)
 
     def quantise(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -168,15 +180,26 @@ class Sensors:
         self.q[:] = self.quantise(q0)
         self.dq[:] = 0.0
         self.ddq[:] = 0.0
+        self._elapsed = 0.0
         self._rng = np.random.Generator(np.random.PCG64(self._seed))
 
     def sample(self, q: NDArray[np.float64], dq: NDArray[np.float64],
-               ddq: NDArray[np.float64], dt: float) -> None:
+               ddq: NDArray[np.float64], dt: float, period: float) -> None:
         """One DART step of length ``dt`` [s] with true ``q``, ``dq``, ``ddq`` (joint order):
-        quantise, and difference where a joint has an encoder."""
+        quantise, and difference where a joint has an encoder.
+
+        The encoders are read once per ``period`` [s] (the plant's DART step): a step split
+        into shorter ones (event location) holds the last reading until its parts add up to
+        the period, and the differences are then taken over the time since that reading
+        (not over a part, which could be microseconds long)."""
+        self._elapsed += dt
+        if self._elapsed < period * (1.0 - 1e-9):
+            return
+        h = self._elapsed
+        self._elapsed = 0.0
         qm = self.quantise(q)
-        dqm = (qm - self.q) / dt
-        ddqm = (dqm - self.dq) / dt
+        dqm = (qm - self.q) / h
+        ddqm = (dqm - self.dq) / h
         c = self._coded
         self.ddq[:] = np.where(c, ddqm, ddq)
         self.dq[:] = np.where(c, dqm, dq)
@@ -214,11 +237,12 @@ class Sensors:
     def state(self) -> dict[str, Any]:
         """JSON-safe state: the last readings and the noise generator's state."""
         return {"q": self.q.tolist(), "dq": self.dq.tolist(), "ddq": self.ddq.tolist(),
-                "rng": self._rng.bit_generator.state}
+                "rng": self._rng.bit_generator.state, "elapsed": self._elapsed}
 
     def restore(self, d: dict[str, Any]) -> None:
         """Continue from :meth:`state`'s dict."""
         self.q[:] = d["q"]
         self.dq[:] = d["dq"]
         self.ddq[:] = d["ddq"]
+        self._elapsed = float(d.get("elapsed", 0.0))
         self._rng.bit_generator.state = d["rng"]

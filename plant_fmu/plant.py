@@ -344,7 +344,7 @@ class ExoPlant:
             order = self._joint_order
             sensors.sample(np.array(order(s.getPositions().tolist())),
                            np.array(order(vl)),
-                           np.array(order(s.getAccelerations().tolist())), dt)
+                           np.array(order(s.getAccelerations().tolist())), dt, self._dt)
         res = self._res = self._world.getLastCollisionResult()
         self._limb_contact = False
         for b in self._limbs:

@@ -79,6 +79,42 @@ def test_actuation_delay_shifts_the_torque_by_exactly_its_steps() -> None:
     assert not out[n * DT][:n].any()
 
 
+def _split_walk(act: ActuatorParams, parts: tuple[float, ...]) -> list:
+    """40 periods of 1 ms with a varying command, each period taken as FMU steps of
+    ``parts`` [s] (summing to 1 ms), as event location splits a step; the outputs at
+    the end of each period."""
+    p = _fixed(act)
+    out = []
+    for k in range(40):
+        p.set_torques(np.sin(0.37 * k + np.arange(10)) * 20.0)
+        for h in parts:
+            p.advance(h)
+        out.append(p.outputs())
+    return out
+
+
+def test_a_split_step_keeps_the_delay_and_the_encoder_period() -> None:
+    """A 1 ms step taken as 0.3 + 0.7 ms (or 0.999 + 0.001 ms) parts, as event location
+    does, moves the command delay line once per 1 ms period and differences the encoders
+    over the period, not over a part: the delivered torque equals the unsplit run's (to
+    rounding: the update τ += (u_d - τ) runs once per part), and the measured velocity and
+    acceleration stay what backward differences over 1 ms give (|ddq| of the same order as
+    unsplit: a difference over the 1 µs part would be ~1000 times it)."""
+    act = ActuatorParams(actuation_delay=2 * DT, torque_time_constant=0.0,
+                         encoder_bits=(14,) * 10)
+    whole = _split_walk(act, (DT,))
+    for parts in ((0.3e-3, 0.7e-3), (0.999e-3, 1e-6)):
+        split = _split_walk(act, parts)
+        for a, b in zip(whole, split, strict=True):
+            np.testing.assert_allclose(b.tau_applied, a.tau_applied, rtol=0, atol=1e-12)
+        prev = split[0].q
+        for o in split[1:]:
+            assert np.allclose(o.dq, (o.q - prev) / DT, rtol=0, atol=1e-6)
+            prev = o.q
+        big = max(np.abs(o.ddq).max() for o in whole)
+        assert max(np.abs(o.ddq).max() for o in split) < 3.0 * big
+
+
 def test_actuation_delay_must_be_whole_dart_steps() -> None:
     """A delay that is not a whole number of DART steps is a ParameterError naming it."""
     with pytest.raises(ParameterError, match="actuation_delay"):
