@@ -22,10 +22,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from controller.factory import make_controller
-from controller.tuning import preset_tuning
 from controller.gait.planner import plan_gait
 from controller.stabilizer.reference import walking_reference
 from controller.stabilizer.stabilizer import Stabilizer
+from controller.tuning import preset_tuning
 from controller_fmu.settings import ControllerSettings
 from controller_fmu.variables import INPUTS
 from plant_fmu.params import N_JOINTS
@@ -83,11 +83,12 @@ class ExoController:
         self.settings = settings
         p = settings.params
         self.plan = plan_gait(settings.gait, p)
-        self.reference = walking_reference(self.plan, p, settings.stabilizer)
+        stab = settings.stabilizer.for_actuators(settings.actuators)  # the preset's filter
+        self.reference = walking_reference(self.plan, p, stab)
         t = self.reference.t
         self._t0 = float(t[0])
         self._dt_ref = float(t[1] - t[0])
-        self.stabilizer = Stabilizer(self.reference, p, settings.stabilizer, settings.dt)
+        self.stabilizer = Stabilizer(self.reference, p, stab, settings.dt)
         self.law = make_controller(settings.controller_type, dt=settings.dt,
                                    model="exoskeleton", overrides=dict(settings.overrides),
                                    params=p, tuning=preset_tuning(settings.actuators))
@@ -140,7 +141,7 @@ class ExoController:
         """
         k = round((t - self._t0) / self._dt_ref)
         q_ref, dq_ref, ddq_ref = self.stabilizer.step(
-            k, x[0:10], x[30:33], (x[33], x[34]), (x[35:37], x[37:39]))
+            k, x[0:10], x[30:33], (x[33], x[34]), (x[35:37], x[37:39]), x[39:42])
         self.tau = self.law.step(t, x[0:10], x[10:20], x[20:30], q_ref, dq_ref, ddq_ref)
         self.q_ref = q_ref
         return self.tau

@@ -16,13 +16,14 @@ from confcheck import ConfigError
 from controller.factory import KINDS
 from controller.gait.config import GaitConfig
 from controller.stabilizer.config import StabilizerConfig
+from controller.tuning import packaged_presets
 from controller_fmu.variables import (
     NOMINAL_KEYS,
     OPTIONAL_ZERO,
     STABILIZER_OPTIONAL_ZERO,
+    STABILIZER_PRESET_DEFAULT,
     VARIABLES,
 )
-from controller.tuning import packaged_presets
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["OVERRIDE_PARAMETERS", "ControllerSettings"]
@@ -50,7 +51,9 @@ class ControllerSettings:
         Scalar law overrides (:data:`OVERRIDE_PARAMETERS`) that differ from the defaults.
     actuators : str
         Actuator preset of the plant the law's packaged gains were tuned on
-        (:func:`controller.tuning.packaged_presets`, :func:`~controller.tuning.preset_tuning`).
+        (:func:`controller.tuning.packaged_presets`, :func:`~controller.tuning.preset_tuning`);
+        it also resolves the stabiliser's ``T_attitude = None``
+        (:meth:`~controller.stabilizer.config.StabilizerConfig.for_actuators`).
     """
 
     controller_type: str = "tde-ipidesmc"
@@ -102,7 +105,8 @@ class ControllerSettings:
         stab = {f.name: p[f"stabilizer.{f.name}"] for f in dataclasses.fields(StabilizerConfig)}
         stab = {k: bool(v) if isinstance(StabilizerConfig.__dataclass_fields__[k].default,
                                           bool) else v for k, v in stab.items()}
-        stab = {k: None if k in STABILIZER_OPTIONAL_ZERO and v == 0.0 else v
+        stab = {k: None if ((k in STABILIZER_OPTIONAL_ZERO and v == 0.0)
+                            or (k in STABILIZER_PRESET_DEFAULT and v < 0.0)) else v
                 for k, v in stab.items()}
         overrides = {k: float(p[f"controller.{k}"]) for k in OVERRIDE_PARAMETERS
                      if float(p[f"controller.{k}"]) != 0.0}
@@ -124,7 +128,8 @@ class ControllerSettings:
             out[f"gait.{f.name}"] = 0.0 if v is None else v
         for f in dataclasses.fields(StabilizerConfig):
             v = getattr(self.stabilizer, f.name)
-            out[f"stabilizer.{f.name}"] = 0.0 if v is None else v
+            none = -1.0 if f.name in STABILIZER_PRESET_DEFAULT else 0.0
+            out[f"stabilizer.{f.name}"] = none if v is None else v
         for k in OVERRIDE_PARAMETERS:
             out[f"controller.{k}"] = float(self.overrides.get(k, 0.0))
         return out

@@ -22,7 +22,8 @@ from fmukit.variables import Declaration, Variable, VariableTable, indexed
 from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["GAIT_UNITS", "INPUTS", "NOMINAL_KEYS", "OPTIONAL_ZERO", "STABILIZER_OPTIONAL_ZERO",
-           "STABILIZER_UNITS", "TABLE", "UNITS", "VARIABLES", "by_name", "parameter_names"]
+           "STABILIZER_PRESET_DEFAULT", "STABILIZER_UNITS", "TABLE", "UNITS", "VARIABLES",
+           "by_name", "parameter_names"]
 
 INPUTS: tuple[tuple[str, str], ...] = tuple(
     [(n, "rad") for n in indexed("q", N_JOINTS)]
@@ -30,10 +31,11 @@ INPUTS: tuple[tuple[str, str], ...] = tuple(
     + [(n, "rad/s2") for n in indexed("ddq", N_JOINTS)]
     + [(n, "rad") for n in indexed("pelvis_rpy", 3)]
     + [("F_z_right", "N"), ("F_z_left", "N")]
-    + [(n, "m") for n in indexed("cop_right", 2) + indexed("cop_left", 2)])
+    + [(n, "m") for n in indexed("cop_right", 2) + indexed("cop_left", 2)]
+    + [(n, "rad/s") for n in indexed("pelvis_omega", 3)])
 """(name, unit) of the inputs, in value-reference order: the plant outputs read by the
 joint law (``q``, ``dq``, ``ddq``) and by the stabiliser (``q``, pelvis attitude, foot loads
-and CoPs)."""
+and CoPs, and the IMU rate of its attitude filter, ``stabilizer.T_attitude``)."""
 
 NOMINAL_KEYS: tuple[tuple[str, str, str], ...] = (
     ("body_mass", "kg", "wearer body mass M of the nominal model"),
@@ -64,16 +66,23 @@ STABILIZER_UNITS: dict[str, str] = {
     "T_swing": _S, "max_swing_correction": _M, "step_gain": _ONE, "step_deadband": _M,
     "max_step_adjust": _M, "step_max_length": _M, "step_min_width": _M,
     "step_max_width": _M, "step_speed": "m/s", "step_freeze": _S, "step_reach": _S,
-    "contact_on": "N", "contact_off": "N"}
+    "contact_on": "N", "contact_off": "N", "k_force": "m/(N.s)", "T_force": _S,
+    "max_force_offset": _M, "T_force_filter": _S, "T_attitude": _S}
 """Unit of every Real :class:`StabilizerConfig` field."""
 
 UNITS: dict[str, dict[str, int]] = {
-    **MECHANICS_UNITS, "rad/(s.N.m)": {"kg": -1, "m": -2, "s": 1, "rad": 1}, "1/s": {"s": -1}}
+    **MECHANICS_UNITS, "rad/(s.N.m)": {"kg": -1, "m": -2, "s": 1, "rad": 1}, "1/s": {"s": -1},
+    "m/(N.s)": {"kg": -1, "s": 1}}
 """The FMU's units: the kit's mechanics units plus the stabiliser's admittance gain."""
 
 STABILIZER_OPTIONAL_ZERO: tuple[str, ...] = ("K1", "K2")
 """Stabiliser fields that may be ``None`` (derived from ``dcm_gain``: the DCM law); the FMU
 parameter 0.0 stands for ``None``."""
+
+STABILIZER_PRESET_DEFAULT: tuple[str, ...] = ("T_attitude",)
+"""Stabiliser fields whose ``None`` is the ``actuators`` preset's default
+(:meth:`~controller.stabilizer.config.StabilizerConfig.for_actuators`); the FMU parameter
+-1 stands for ``None`` (0 is a value: the filter off)."""
 
 
 def _declarations() -> list[Declaration]:
@@ -102,7 +111,8 @@ def _declarations() -> list[Declaration]:
     out.append(Declaration("actuators", "String", "parameter", None,
                            "actuator preset of the plant the law's packaged gains were "
                            "tuned on: ideal (controller/tuning.toml) or harmonic-drive "
-                           "(controller/tuning_harmonic-drive.toml)", "ideal"))
+                           "(controller/tuning_harmonic-drive.toml); also the stabiliser's "
+                           "attitude-filter default (stabilizer.T_attitude = -1)", "ideal"))
     g, s = GaitConfig(), StabilizerConfig()
     for f in dataclasses.fields(GaitConfig):
         v = getattr(g, f.name)
@@ -127,10 +137,12 @@ def _declarations() -> list[Declaration]:
         else:
             unit = STABILIZER_UNITS[f.name]
             extra = (" (0 = derived from dcm_gain)" if f.name in STABILIZER_OPTIONAL_ZERO
-                     else "")
+                     else " (-1 = the actuators preset's default, 0 = off)"
+                     if f.name in STABILIZER_PRESET_DEFAULT else "")
+            none = -1.0 if f.name in STABILIZER_PRESET_DEFAULT else 0.0
             out.append(Declaration(f"stabilizer.{f.name}", "Real", "parameter", unit,
                                    f"stabiliser {f.name}{extra} [{unit}]",
-                                   0.0 if v is None else float(v)))
+                                   none if v is None else float(v)))
     return out
 
 

@@ -240,7 +240,9 @@ CONST = Layout(("f_min", ()), ("T_vel", ()), ("K1", ()), ("K2", ()), ("k_ankle",
                ("m", 7), ("m_total", ()), ("step_adjust", ()), ("omega", ()),
                ("step_gain", ()), ("step_deadband", ()), ("max_step", ()), ("step_length", ()),
                ("step_wmin", ()), ("step_wmax", ()), ("step_speed", ()), ("step_freeze", ()),
-               ("step_reach", ()), ("contact", ()), ("contact_on", ()), ("contact_off", ()))
+               ("step_reach", ()), ("contact", ()), ("contact_on", ()), ("contact_off", ()),
+               ("force_diff", ()), ("k_force", ()), ("T_force", ()), ("max_force_z", ()),
+               ("T_force_lp", ()))
 """``cf``: float constants (configuration, signs, geometry, the estimator's model)."""
 ICONST = Layout(("idx", (2, 2, 2)), ("frames", 7))
 """``ci`` (int64): ankle and hip joint indices, the estimator's D-H frames."""
@@ -248,7 +250,8 @@ STATE = Layout(("offset", (2, 2)), ("hip_offset", (2, 2)), ("foot_shift", (2, 2)
                ("hip_shift", 2), ("loaded", 2), ("ik_delta", 10), ("dcom", 3), ("c_last", 3),
                ("has_c_last", ()), ("feet_vector", 3), ("R_feet", (2, 3, 3)),
                ("swing_corr", (2, 3)), ("newest", ()), ("pelvis_model", 3),
-               ("adjust", (2, 2)), ("aim", (2, 2)), ("step_delta", 10), ("contact", 2))
+               ("adjust", (2, 2)), ("aim", (2, 2)), ("step_delta", 10), ("contact", 2),
+               ("dz_force", ()), ("f_lp", 2))
 """``st``: the stabiliser's state (:class:`~controller.stabilizer.Stabilizer` reads views)."""
 OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_target", 2))
 """``out``: the step's results."""
@@ -260,11 +263,12 @@ OUT = Layout(("q_ref", 10), ("dq_ref", 10), ("ddq_ref", 10), ("com", 3), ("zmp_t
  P_STAIRS, P_T_SWING, P_MAX_SWING, P_T_SETTLE, C_SIGNS, C_HALF, C_Q_LO, C_Q_HI, C_DH, C_C,
  C_R0, C_LOCAL, C_M, C_M_TOTAL, P_STEP_ADJUST, P_OMEGA, P_STEP_GAIN, P_STEP_DEADBAND,
  P_MAX_STEP, P_STEP_LENGTH, P_STEP_WMIN, P_STEP_WMAX, P_STEP_SPEED, P_STEP_FREEZE,
- P_STEP_REACH, P_CONTACT, P_CONTACT_ON, P_CONTACT_OFF) = CONST.starts()
+ P_STEP_REACH, P_CONTACT, P_CONTACT_ON, P_CONTACT_OFF, P_FORCE_DIFF, P_K_FORCE, P_T_FORCE,
+ P_MAX_FORCE_Z, P_T_FORCE_LP) = CONST.starts()
 I_IDX, I_FRAMES = ICONST.starts()
 (S_OFFSET, S_HIP_OFFSET, S_FOOT_SHIFT, S_HIP_SHIFT, S_LOADED, S_IK_DELTA, S_DCOM, S_C_LAST,
  S_HAS_C_LAST, S_FEET_VECTOR, S_R_FEET, S_SWING_CORR, S_NEWEST, S_PELVIS_MODEL, S_ADJUST,
- S_AIM, S_STEP_DELTA, S_CONTACT) = STATE.starts()
+ S_AIM, S_STEP_DELTA, S_CONTACT, S_DZ_FORCE, S_F_LP) = STATE.starts()
 O_Q_REF, O_DQ_REF, O_DDQ_REF, O_COM, O_ZMP_TARGET = OUT.starts()
 
 
@@ -471,6 +475,41 @@ def _hold_early_touchdown(held: tuple[bool, bool], row: NDArray[np.float64],
 
 
 @njit
+def _force_difference(F_r: float, F_l: float, ld: tuple[bool, bool], ank: NDArray[np.float64],
+                      p: NDArray[np.float64], cf: NDArray[np.float64],
+                      st: NDArray[np.float64]) -> None:
+    """Foot-force difference control (:attr:`StabilizerConfig.force_difference`): update
+    the feet's IK-target height difference ``dz_force`` [m] (left minus right) in place.
+
+    In double support (``ld`` both) the right foot's desired share of ``F_r + F_l`` [N] is
+    ``1 - w``, ``w`` the position of the ZMP target ``p`` (2,) [m] (the previous sample's)
+    along the segment between the sole centres of the re-anchored ankles ``ank`` (2, 3)
+    [m], clipped to [0, 1]; otherwise the difference relaxes with ``T_force``.
+    """
+    dt = cf[P_DT]
+    f_lp = st[S_F_LP:S_F_LP + 2]
+    a = dt / (cf[P_T_FORCE_LP] + dt)
+    f_lp[0] += a * (F_r - f_lp[0])
+    f_lp[1] += a * (F_l - f_lp[1])
+    F_r = f_lp[0]
+    F_l = f_lp[1]
+    dz = st[S_DZ_FORCE]
+    rate = -dz / cf[P_T_FORCE]
+    if ld[0] and ld[1]:
+        c_off = cf[P_C_OFF]
+        d0 = ank[1, 0] - ank[0, 0]
+        d1 = ank[1, 1] - ank[0, 1]
+        dd = d0 * d0 + d1 * d1
+        num = (p[0] - (ank[0, 0] + c_off)) * d0 + (p[1] - ank[0, 1]) * d1
+        w = clip(num / (1e-12 if 1e-12 > dd else dd), 0.0, 1.0)  # noqa: FURB136 (max)
+        total = F_r + F_l
+        err = ((2.0 * w - 1.0) * total) - (F_l - F_r)  # desired minus measured F_l - F_r
+        rate -= cf[P_K_FORCE] * err
+    m = cf[P_MAX_FORCE_Z]
+    st[S_DZ_FORCE] = clip(dz + dt * rate, -m, m)
+
+
+@njit
 def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                     F_r: float, F_l: float, cop_r: NDArray[np.float64],
                     cop_l: NDArray[np.float64], tab: NDArray[np.float64],
@@ -540,6 +579,15 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
         _swing_correction(rpy, ld, ank, row[T_HIP:T_HIP + 3], hip_shift, pelvis,
                           work[10][:3, 3], work[5][:3, :3], cf[P_T_SWING],
                           cf[P_MAX_SWING], cf[P_T_REANCHOR], dt, work[11], sc)
+    force = cf[P_FORCE_DIFF] != 0.0
+    if force:  # (the previous sample's ZMP target: this one's needs the re-anchoring)
+        _force_difference(F_r, F_l, ld, ank, out[O_ZMP_TARGET:O_ZMP_TARGET + 2], cf, st)
+        # the height difference rides on the swing corrections' z for the IK
+        corr = sc.copy()
+        corr[0, 2] -= 0.5 * st[S_DZ_FORCE]
+        corr[1, 2] += 0.5 * st[S_DZ_FORCE]
+    else:
+        corr = sc
     reanchor = cf[P_REANCHOR] != 0.0
     landed = False
     if stepping:  # a touchdown: the adjusted footprint becomes the foot's shift
@@ -549,13 +597,13 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                 for i in range(2):
                     sh[f, i] += adj[f, i]
                     adj[f, i] = 0.0
-    if reanchor or swing:
+    if reanchor or swing or force:
         if reanchor:
             _reanchor(ld, ank, row, cf, st)
         shifted = False  # any footprint shift or swing correction
         for f in range(2):
             for i in range(3):
-                if (i < 2 and (sh[f, i] != 0.0 or adj[f, i] != 0.0)) or sc[f, i] != 0.0:
+                if (i < 2 and (sh[f, i] != 0.0 or adj[f, i] != 0.0)) or corr[f, i] != 0.0:
                     shifted = True
         if shifted:
             ik_delta = st[S_IK_DELTA:S_IK_DELTA + 10]
@@ -567,12 +615,12 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
                     for i in range(2):
                         aimed[f, i] = sh[f, i] + adj[f, i]
                 plain = np.zeros(10)
-                reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, sc,
+                reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, sh, corr,
                             cf[P_L2], cf[P_L3], row[T_Q_IK:T_Q_IK + 10], cf[P_MAX_IK],
                             plain)
             else:
                 aimed = sh
-            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, aimed, sc,
+            reanchor_ik(row[T_HIP:T_HIP + 3], hip_shift, half, plan_r, plan_l, aimed, corr,
                         cf[P_L2], cf[P_L3], row[T_Q_IK:T_Q_IK + 10], cf[P_MAX_IK],
                         ik_delta)
             for j in range(10):

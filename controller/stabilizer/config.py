@@ -10,18 +10,24 @@ from typing import Any
 from confcheck import ConfigError
 from confcheck.checks import boolean, from_table, integer, number
 
-__all__ = ["StabilizerConfig"]
+__all__ = ["ATTITUDE_DEFAULTS", "StabilizerConfig"]
 
 _SWITCHES = ("enabled", "replan_com", "replan_com_stairs", "reanchor", "step_adjust",
-             "contact_handover")
+             "contact_handover", "force_difference")
 _POSITIVE = ("preview_horizon", "T_ankle", "T_vel", "max_ankle_offset", "T_reanchor",
              "max_reanchor", "max_swing_correction", "max_step_adjust", "step_max_length",
-             "step_max_width", "step_speed", "step_reach")
+             "step_max_width", "step_speed", "step_reach", "T_force", "max_force_offset")
 _NON_NEGATIVE = ("K1", "K2", "dcm_gain", "k_ankle", "cop_margin", "f_min", "T_level",
                  "T_pelvis", "T_swing", "T_settle", "landing_depth", "T_landing",
                  "step_gain", "step_deadband", "step_min_width", "step_freeze",
-                 "contact_on", "contact_off")
-_OPTIONAL = ("K1", "K2")
+                 "contact_on", "contact_off", "k_force", "T_attitude", "T_force_filter")
+_OPTIONAL = ("K1", "K2", "T_attitude")
+
+ATTITUDE_DEFAULTS: dict[str, float] = {"ideal": 0.0, "harmonic-drive": 0.5}
+"""``T_attitude`` [s] per actuator preset of the plant when the scenario does not set it: an
+ideal plant's attitude reading is exact (a filter could only add its integration error,
+measured up to 6e-5 rad on the default walk); a hardware-like IMU's is noisy (the
+harmonic-drive preset's 0.5° white noise, docs/plant.md)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -141,6 +147,34 @@ class StabilizerConfig:
         pushed capture-step walk, docs/walking.md).
     contact_off : float
         Load below which a foot in contact leaves it [N]; below ``contact_on``.
+    force_difference : bool
+        Foot-force difference control (Kajita et al. 2010, IROS, "Biped walking
+        stabilization based on linear inverted pendulum tracking"): while both feet are
+        loaded, the ZMP target splits the total load between them (the right foot's share
+        falls linearly from 1 at its sole centre to 0 at the left's), and the difference
+        of the feet's IK-target heights ``Δz`` (left minus right) moves so that the measured
+        load difference follows that split:
+        ``dΔz/dt = -k_force ((F_l* - F_r*) - (F_l - F_r)) - Δz / T_force``, half of it on
+        each foot. A landing foot then takes the load as the ZMP target hands it over,
+        instead of all at once through the stiff legs, and the foot that leaves it unloads
+        before it lifts. Outside double support ``Δz`` decays with ``T_force``.
+    k_force : float
+        Gain of the height difference per newton of load-difference error [m/(N·s)].
+    T_force : float
+        Time constant with which the height difference returns to zero [s].
+    max_force_offset : float
+        Bound on the height difference ``|Δz|`` [m].
+    T_force_filter : float
+        Time constant of the low-pass filter on the foot loads that the force-difference
+        control reads [s]; 0: unfiltered.
+    T_attitude : float or None
+        Time constant of the pelvis-attitude complementary filter [s]
+        (:mod:`controller.stabilizer.attitude`): the attitude the stabiliser uses follows
+        the integrated IMU rate (``pelvis_omega``) and is pulled towards the measured
+        attitude with this time constant, so attitude noise is averaged over about
+        ``T_attitude`` without the lag of a low-pass filter; 0: the measured attitude as it
+        comes (so also without a rate input). ``None``: the plant preset's default,
+        :data:`ATTITUDE_DEFAULTS` (:meth:`for_actuators`; 0 where nothing resolves it).
     """
 
     enabled: bool = True
@@ -181,6 +215,12 @@ class StabilizerConfig:
     contact_handover: bool = False
     contact_on: float = 40.0  # [N]
     contact_off: float = 20.0  # [N]
+    force_difference: bool = False
+    k_force: float = 1e-4  # [m/(N·s)]
+    T_force: float = 0.1  # [s]
+    max_force_offset: float = 0.02  # [m]
+    T_force_filter: float = 0.0  # [s]
+    T_attitude: float | None = None  # [s] (None: ATTITUDE_DEFAULTS of the plant's preset)
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -203,6 +243,13 @@ class StabilizerConfig:
         if self.step_min_width >= self.step_max_width:
             raise ConfigError("stabilizer.step_min_width", f"must be below step_max_width "
                               f"({self.step_min_width} >= {self.step_max_width})")
+
+    def for_actuators(self, actuators: str) -> StabilizerConfig:
+        """This configuration with ``T_attitude = None`` resolved for a plant on actuator
+        preset ``actuators`` (:data:`ATTITUDE_DEFAULTS`; 0 for a preset not listed)."""
+        if self.T_attitude is not None:
+            return self
+        return dataclasses.replace(self, T_attitude=ATTITUDE_DEFAULTS.get(actuators, 0.0))
 
     @classmethod
     def from_mapping(cls, mapping: Mapping[str, Any]) -> StabilizerConfig:

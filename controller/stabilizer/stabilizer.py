@@ -2,6 +2,8 @@
 
 Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot loads:
 
+0. With ``T_attitude`` > 0 and the IMU rate given, the pelvis attitude used below is the
+   complementary filter of the reading and the rate (:mod:`~.attitude`).
 1. CoM estimate ``c`` (:class:`~.estimator.ComEstimator`) and its low-passed rate ``ċ``.
 2. ZMP target moved by the CoM error (the paper's "real-time stability compensation"):
 
@@ -43,7 +45,11 @@ Per sample ``k`` (period ``dt``), from measured ``q``, pelvis attitude and foot 
    is a foot out of contact rather than a planned swing, and a foot that touches down
    before its planned touchdown is held where it landed
    (:func:`~controller.stabilizer._kernels._hold_early_touchdown`).
-10. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
+10. Optional (``force_difference``): foot-force difference control (Kajita et al. 2010).
+    In double support the ZMP target splits the total load between the feet, and the
+    difference of the feet's IK-target heights moves so that the measured loads follow
+    that split (:func:`~controller.stabilizer._kernels._force_difference`).
+11. Joint references out: the walking reference plus the offsets (``dq_ref`` plus the
     ankle/hip offset rates; ``ddq_ref`` unchanged), clipped to the joint limits.
 """
 
@@ -54,6 +60,7 @@ from numpy.typing import NDArray
 
 from controller.gait.kinematics import leg_ik
 from controller.stabilizer import _kernels as K
+from controller.stabilizer.attitude import AttitudeFilter
 from controller.stabilizer.config import StabilizerConfig
 from controller.stabilizer.estimator import ComEstimator
 from controller.stabilizer.preview import GRAVITY
@@ -183,7 +190,9 @@ class Stabilizer:
             step_wmax=config.step_max_width, step_speed=config.step_speed,
             step_freeze=config.step_freeze, step_reach=config.step_reach,
             contact=float(config.contact_handover), contact_on=config.contact_on,
-            contact_off=config.contact_off)
+            contact_off=config.contact_off, force_diff=float(config.force_difference),
+            k_force=config.k_force, T_force=config.T_force,
+            max_force_z=config.max_force_offset, T_force_lp=config.T_force_filter)
         self._ci = np.zeros(K.ICONST.width, dtype=np.int64)
         K.ICONST.pack(self._ci, frames=est.frames_used,
                       idx=[[[j - 1 for j in pair] for pair in ANKLE_JOINTS],
@@ -191,6 +200,8 @@ class Stabilizer:
         self._st = np.zeros(K.STATE.width)
         self._work = np.zeros((15, 4, 4))
         self._out = np.zeros(K.OUT.width)
+        self._attitude = (AttitudeFilter(config.T_attitude, self.dt)
+                          if (config.T_attitude or 0.0) > 0.0 else None)
         self.reset()
 
     def reset(self) -> None:
@@ -200,6 +211,8 @@ class Stabilizer:
         K.STATE.pack(self._st, loaded=1.0, newest=-1.0, R_feet=np.eye(3), contact=1.0,
                      aim=[plan.ankle_right[0, :2], plan.ankle_left[0, :2]])
         self._work[:] = 0.0
+        if self._attitude is not None:
+            self._attitude.reset()
         K.OUT.pack(self._out, com=self.ref.com[0], zmp_target=self.ref.zmp[0])
 
     @property
@@ -228,6 +241,9 @@ class Stabilizer:
                         "[m].")
     aim = _StateView("Footprint each foot was last aimed at while unloaded (planned footprint "
                      "plus shift plus adjustment) [foot, (x, y)] (2, 2) [m].")
+    dz_force = _StateView("Force-difference control's IK-target height difference, left minus "
+                          "right (() array) [m].")
+    f_lp = _StateView("Low-passed foot loads the force-difference control reads (2,) [N].")
     R_feet = _StateView("World rotations of the right and left foot from the last estimate "
                         "(2, 3, 3).")
 
@@ -262,7 +278,8 @@ class Stabilizer:
 
     # ------------------------------------------------------------------ step
     def step(self, k: int, q: NDArray[np.float64], pelvis_rpy: NDArray[np.float64],
-             F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]]
+             F_z: tuple[float, float], cop: tuple[NDArray[np.float64], NDArray[np.float64]],
+             pelvis_omega: NDArray[np.float64] | None = None
              ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
         """Joint references for sample ``k`` (the state is updated in place).
 
@@ -276,6 +293,9 @@ class Stabilizer:
             Vertical load of the right and left foot.
         cop : pair of (2,) ndarray [m]
             Measured CoP of the right and left foot.
+        pelvis_omega : (3,) ndarray [rad/s], optional
+            Measured pelvis angular velocity, world frame (the IMU rate), for the attitude
+            filter (``T_attitude``); without it the attitude reading is used as it comes.
 
         Returns
         -------
@@ -287,7 +307,10 @@ class Stabilizer:
             return (K.TAB.view(row, "q").copy(), K.TAB.view(row, "dq").copy(),
                     K.TAB.view(row, "ddq").copy())
         out = self._out
-        K.stabilizer_step(k, _f64(q), _f64(pelvis_rpy), float(F_z[0]), float(F_z[1]),
+        rpy = _f64(pelvis_rpy)
+        if self._attitude is not None and pelvis_omega is not None:
+            rpy = self._attitude.step(rpy, _f64(pelvis_omega))
+        K.stabilizer_step(k, _f64(q), rpy, float(F_z[0]), float(F_z[1]),
                           _f64(cop[0]), _f64(cop[1]), self._tab, self._cf, self._ci,
                           self._st, self._work, out)
         return (K.OUT.view(out, "q_ref").copy(), K.OUT.view(out, "dq_ref").copy(),

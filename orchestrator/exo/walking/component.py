@@ -10,7 +10,8 @@ __all__ = ["MEASURED", "StabilizerBlock"]
 
 MEASURED: tuple[str, ...] = tuple(
     [f"q[{i}]" for i in range(1, 11)] + [f"pelvis_rpy[{i}]" for i in (1, 2, 3)]
-    + ["F_z_right", "F_z_left", "cop_right[1]", "cop_right[2]", "cop_left[1]", "cop_left[2]"])
+    + ["F_z_right", "F_z_left", "cop_right[1]", "cop_right[2]", "cop_left[1]", "cop_left[2]"]
+    + [f"pelvis_omega[{i}]" for i in (1, 2, 3)])
 """Plant outputs the stabiliser reads (what a real exoskeleton measures)."""
 
 
@@ -48,7 +49,7 @@ class StabilizerBlock(PythonComponent):
         k = round((t - self._t0) / self._dt_ref)
         s = self.stabilizer
         q_ref, dq_ref, ddq_ref = s.step(k, x[0:10], x[10:13], (x[13], x[14]),
-                                        (x[15:17], x[17:19]))
+                                        (x[15:17], x[17:19]), x[19:22])
         o = self.outputs
         o[0:10], o[10:20], o[20:30] = q_ref, dq_ref, ddq_ref
         o[30:33] = s.com

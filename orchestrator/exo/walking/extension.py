@@ -52,6 +52,7 @@ def build(ctx: BuildContext) -> None:
         return
     if not cfg.enabled or sc.plant.base != "floating":
         return
+    cfg = cfg.for_actuators(sc.plant.actuators)  # the plant preset's attitude filter
     sys_ = ctx.system
     h = float(ctx.reference[0][1] - ctx.reference[0][0])
     ref = walking_reference(ctx.plan, ctx.params, cfg)

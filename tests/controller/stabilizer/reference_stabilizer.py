@@ -175,6 +175,8 @@ class ReferenceStabilizer:
         self._newest = -1  # foot that touched down last (-1: none yet)
         self._ik_delta = np.zeros(10)
         self.contact = np.array([True, True])  # contact_handover's hysteresis state
+        self.dz_force = 0.0  # force_difference's height difference, left minus right [m]
+        self.f_lp = np.zeros(2)  # its low-passed foot loads [N]
         self.com = self.ref.com[0].copy()
         self.dcom = np.zeros(3)
         self.zmp_target = self.ref.zmp[0].copy()
@@ -199,7 +201,9 @@ class ReferenceStabilizer:
         loaded = self._loaded_feet(k, F_z)
         if cfg.T_swing > 0.0:
             self._swing_correction(k, pelvis_rpy, loaded, ankles)
-        if cfg.reanchor or cfg.T_swing > 0.0:
+        if cfg.force_difference:
+            self._force_difference(F_z, loaded, ankles)
+        if cfg.reanchor or cfg.T_swing > 0.0 or cfg.force_difference:
             q_ref = self._reanchor(k, loaded, ankles, q_ref)
             ankles = (plan_ankles[0] + np.append(sh[0], 0.0),
                       plan_ankles[1] + np.append(sh[1], 0.0))
@@ -273,6 +277,26 @@ class ReferenceStabilizer:
                     self.foot_shift[f] -= d[:2]
                     self.swing_corr[f, 2] -= d[2]
         return now
+
+    def _force_difference(self, F_z: tuple[float, float], loaded: NDArray[np.bool_],
+                          ankles: tuple[NDArray[np.float64], NDArray[np.float64]]) -> None:
+        """Update :attr:`dz_force` (Kajita 2010's foot-force difference control): in double
+        support the last ZMP target's place between the sole centres splits the (low-passed)
+        total load, and the height difference integrates the error of the load
+        difference; otherwise it relaxes."""
+        cfg, dt = self.config, self.dt
+        self.f_lp += dt / (cfg.T_force_filter + dt) * (np.asarray(F_z) - self.f_lp)
+        f_r, f_l = self.f_lp
+        rate = -self.dz_force / cfg.T_force
+        if loaded[0] and loaded[1]:
+            c_r = ankles[0][:2] + np.array([self._c_off, 0.0])
+            d = ankles[1][:2] - ankles[0][:2]
+            w = float(np.clip(np.dot(self.zmp_target - c_r, d) / max(float(d @ d), 1e-12),
+                              0.0, 1.0))
+            want = (2.0 * w - 1.0) * (f_r + f_l)  # the desired F_l - F_r [N]
+            rate -= cfg.k_force * (want - (f_l - f_r))
+        self.dz_force = float(np.clip(self.dz_force + dt * rate, -cfg.max_force_offset,
+                                      cfg.max_force_offset))
 
     def _swing_correction(self, k: int, pelvis_rpy: NDArray[np.float64],
                           loaded: NDArray[np.bool_],
@@ -355,7 +379,8 @@ class ReferenceStabilizer:
     def _ik(self, k: int, q_ref: NDArray[np.float64]) -> NDArray[np.float64]:
         """``q_ref`` plus the leg-IK difference of the footprint/hip shifts and the
         swing-foot correction (bounded by :data:`MAX_IK_DELTA` per joint)."""
-        r, sh, sc = self.ref, self.foot_shift, self.swing_corr
+        r, sh, sc = self.ref, self.foot_shift, self.swing_corr.copy()
+        sc[:, 2] += np.array([-0.5, 0.5]) * self.dz_force  # the force-difference heights
         if not np.any(sh) and not np.any(sc):
             return q_ref
         hip = r.hip[k]

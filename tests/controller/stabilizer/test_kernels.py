@@ -163,6 +163,11 @@ STEP_CONFIGS = {
     "contact-handover": StabilizerConfig(contact_handover=True, contact_on=500.0,
                                          contact_off=200.0),
     "contact-handover-pelvis": StabilizerConfig(contact_handover=True, T_pelvis=0.2),
+    # foot-force difference control: the random loads' difference error drives the
+    # height difference to its bound at times (so the clip is exercised too)
+    "force-difference": StabilizerConfig(force_difference=True, T_force_filter=0.01),
+    "force-difference-unfiltered": StabilizerConfig(force_difference=True, k_force=1e-3,
+                                                    max_force_offset=0.005),
 }
 
 
@@ -182,7 +187,8 @@ def _measurements(ref, k, rng):
     return q, rpy, (float(F[0]), float(F[1])), cop
 
 
-STATE = ("offset", "hip_offset", "foot_shift", "hip_shift", "swing_corr", "dcom")
+STATE = ("offset", "hip_offset", "foot_shift", "hip_shift", "swing_corr", "dcom", "dz_force",
+         "f_lp")
 """The stabiliser's continuous state, compared after each step (same names on both)."""
 
 

@@ -57,7 +57,8 @@ def test_export_is_valid_ssp_1_0(walk_ssp):
           "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon"}
     assert [c.get("name") for c in ssd.iterfind(".//ssd:Component", ns)] == ["controller",
                                                                              "plant"]
-    assert len(ssd.findall(".//ssd:Connection", ns)) == 39 + 10
+    # the 42 measured plant outputs the controller reads (INPUTS) and the 10 torques back
+    assert len(ssd.findall(".//ssd:Connection", ns)) == 42 + 10
     assert {u.get("name") for u in ssd.iterfind("ssd:Units/ssc:Unit", ns)} >= {"rad", "N.m"}
 
 

@@ -43,7 +43,7 @@ def test_fmi3_export_is_valid_ssp_1_0(walks):
              for c in ssd.iterfind(".//ssd:Connection", NS)]
     assert conns == [(c.get("startConnector"), c.get("endConnector"))
                      for c in ssd2.iterfind(".//ssd:Connection", NS)]
-    assert len(conns) == 49 and ("q[1]", "q[1]") in conns
+    assert len(conns) == 42 + 10 and ("q[1]", "q[1]") in conns
     q1 = ssd.find(".//ssd:Component[@name='plant']/ssd:Connectors/ssd:Connector[@name='q[1]']",
                   NS)
     assert q1 is not None and q1.find("ssc:Real", NS).get("unit") == "rad"
