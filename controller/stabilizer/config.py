@@ -159,7 +159,9 @@ class StabilizerConfig:
         instead of all at once through the stiff legs, and the foot that leaves it unloads
         before it lifts. Outside double support ``Δz`` decays with ``T_force``.
     k_force : float
-        Gain of the height difference per newton of load-difference error [m/(N·s)].
+        Gain of the height difference per newton of load-difference error [m/(N·s)]
+        (3e-4: of 1e-4, 3e-4 and 1e-3 the smallest that removed the closing step's
+        unplanned lift from the ideal TDE-iPIDESMC default walk, docs/walking.md).
     T_force : float
         Time constant with which the height difference returns to zero [s].
     max_force_offset : float
@@ -216,7 +218,7 @@ class StabilizerConfig:
     contact_on: float = 40.0  # [N]
     contact_off: float = 20.0  # [N]
     force_difference: bool = False
-    k_force: float = 1e-4  # [m/(N·s)]
+    k_force: float = 3e-4  # [m/(N·s)]
     T_force: float = 0.1  # [s]
     max_force_offset: float = 0.02  # [m]
     T_force_filter: float = 0.0  # [s]

@@ -81,9 +81,11 @@ def test_a_12_bit_encoder_ends_the_tde_laws_not_pid() -> None:
     assert _limited("pid", 12, 0.0)["walk_success"]
 
 
-def test_a_2_ms_delay_ends_pid_not_tde_ipid() -> None:
-    """With a 2 ms command delay PID falls (measured 5.1–7.4 s over 12–19 bit) while
-    TDE-iPID walks with 14–19 bit encoders."""
-    s = _limited("pid", 16, 0.002)
+def test_a_3_ms_delay_ends_pid_not_tde_ipid() -> None:
+    """With a 3 ms command delay PID falls (measured 4.5–7.1 s over 12–19 bit; it walks
+    2 ms from 12 to 16 bit since the stabiliser filters the IMU attitude,
+    docs/results/hardware_limits.md) while TDE-iPID walks with 14 and 16 bit encoders
+    (14 bit: the cell that walked both before and after the attitude filter)."""
+    s = _limited("pid", 14, 0.003)
     assert s["status"] == "fallen" and s["fall_time_s"] < 9.0
-    assert _limited("tde-ipid", 16, 0.002)["walk_success"]
+    assert _limited("tde-ipid", 14, 0.003)["walk_success"]
