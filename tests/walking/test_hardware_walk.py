@@ -38,18 +38,19 @@ def test_every_law_walks_the_default_walk_on_harmonic_drives(hd: dict[str, dict]
 
 def test_tde_laws_follow_the_plan_better_than_pid_on_harmonic_drives(
         hd: dict[str, dict]) -> None:
-    """Against the plan, both TDE laws' mean RMS error is under 0.85 of PID's (ratios
-    measured 0.44–0.74 over the start as planned and moved by ±1e-12 rad; TDE-iPIDESMC
-    0.60–0.88°, TDE-iPID 0.62–0.68°, PID 1.19–1.37°)."""
+    """Against the plan, both TDE laws' mean RMS error is under 0.7 of PID's (ratios
+    measured 0.51–0.60 over the start as planned and moved by ±1e-12, 3e-12 rad;
+    TDE-iPIDESMC 0.26°, TDE-iPID 0.27°, PID 0.45–0.51°; before the stabiliser filtered the
+    IMU attitude 0.60–0.88°, 0.62–0.68° and 1.19–1.37°)."""
     e = {k: np.mean(hd[k]["rms_error_rad"]) for k in KINDS}
-    assert e["tde-ipidesmc"] < 0.85 * e["pid"] and e["tde-ipid"] < 0.85 * e["pid"]
+    assert e["tde-ipidesmc"] < 0.7 * e["pid"] and e["tde-ipid"] < 0.7 * e["pid"]
 
 
 def test_tde_laws_spend_less_energy_than_pid_on_harmonic_drives(
         hd: dict[str, dict]) -> None:
     """energy_total_J is the sum of the per-joint ∫|τ·q̇|dt; both TDE laws' is under 0.8 of
-    PID's (measured 2.56–2.86 kJ against 4.07–4.20 kJ over the start as planned and
-    ±1e-12 rad)."""
+    PID's (measured 2.52–2.62 kJ against 3.72–3.83 kJ, ratios 0.66–0.70, over the start as
+    planned and moved by ±1e-12, 3e-12 rad)."""
     for k in KINDS:
         assert hd[k]["energy_total_J"] == pytest.approx(sum(hd[k]["energy_J"]))
     assert max(hd[k]["energy_total_J"] for k in ("tde-ipid", "tde-ipidesmc")) < \

@@ -88,16 +88,18 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
     default harmonic-drive joints (friction, 1 ms delay, torque lag, encoders, IMU and load
     cell noise) with that preset's packaged gains. Start gait + 10 steps + stop, 12 swings
     measured as touchdowns from the (exact) foot forces, the pelvis travelling the planned
-    distance within 10 %, landings within 7 cm of the planned footprints, no fall, the
+    distance within 10 %, landings within 16 mm of the planned footprints, no fall, the
     exact ZMP inside the support polygon for >= 98.5 % of the samples and inside the soles
     on the ground (from the recorded foot poses) for >= 94 % with no sample 2 mm outside,
-    the CoM estimate (measured q + noisy IMU, nominal model) within 6 cm of DART's CoM, and
+    the CoM estimate (measured q + the IMU attitude filtered with its rate, nominal model)
+    within 2 cm of DART's CoM, and
     the recorded torque the law's Eq. (38) command (recomputed from the recorded measured
     signals with the preset's gains and nominal armature) clipped to the limits. Measured
-    over the start as planned and moved by +-1e-12, 3e-12 rad: 3.25-3.27 of 3.30 m,
-    landings 26-54 mm, CoP inside 98.9-99.2 %, soles 94.9-96.0 % (worst -1.2 mm), CoM
-    estimate 38-50 mm; no extra touchdown, but 2-6 unplanned stance-foot lifts of up to
-    0.16-0.20 s, so not a clean_walk. The measured signals are noisy, so unlike on ideal joints the law
+    over the start as planned and moved by +-1e-12, 3e-12 rad: 3.294-3.299 of 3.30 m,
+    landings 5.9-8.2 mm, CoP inside 99.1-99.5 %, soles 95.1-95.8 % (worst -0.0 mm), CoM
+    estimate 7.8-9.9 mm (before the attitude filter: landings 26-54 mm, CoM estimate
+    38-50 mm); no extra touchdown, but 2-3 unplanned stance-foot lifts of up to
+    0.032-0.085 s, so not a clean_walk. The measured signals are noisy, so unlike on ideal joints the law
     leans on its clip: at some joint in 55 % of the samples, the hip pitches (joints 4,
     7) 36-39 %, before the clip up to 2.3-2.7x the limit (docs/plant.md). Figures and GIF
     for the nominal walk only."""
@@ -115,12 +117,12 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
     assert s["steps_completed"] == s["steps_planned"] == 12  # measured touchdowns
     assert s["walk_success"] is True
     assert abs(s["distance_walked_m"] - s["planned_distance_m"]) <= 0.1 * s["planned_distance_m"]
-    assert s["landing_error_max_m"] < 0.07
+    assert s["landing_error_max_m"] < 0.016
     assert s["cop_in_support_fraction"] >= 0.985
-    assert s["com_estimate_max_error_m"] < 0.06
-    # not yet a clean walk (issue 23): 2-6 unplanned lifts of at most 0.16-0.20 s measured
+    assert s["com_estimate_max_error_m"] < 0.02
+    # not yet a clean walk (issue 23): 2-3 unplanned lifts of at most 0.032-0.085 s measured
     assert s["extra_touchdowns"] == 0 and s["clean_walk"] is False
-    assert 1 <= s["unplanned_lifts"] <= 8 and s["unplanned_lift_max_s"] < 0.25
+    assert 1 <= s["unplanned_lifts"] <= 5 and s["unplanned_lift_max_s"] < 0.15
     rec = read_csv(out / "results.csv")
     params = ExoParams()
     exact = rec.copy()  # the geometry check on what the body did: the exact ZMP and loads
