@@ -70,7 +70,6 @@ def write_figure(cells: dict, path: Path) -> None:
         im = ax.imshow(grid, origin="lower", vmin=0.0, vmax=1.0, cmap="RdYlGn",
                        aspect="auto")
         for (b, d), r in cells[law].items():
-            ok = r["walk_success"] == "true"
             ax.text(delays.index(d), bits.index(b), _label(r, "s"), ha="center",
                     va="center", fontsize=8)
         ax.set_xticks(range(len(delays)), [f"{d * 1e3:g}" for d in delays])

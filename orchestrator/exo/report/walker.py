@@ -19,8 +19,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from orchestrator.cosim.recording import read_results
-from orchestrator.exo.scenario.metrics import exact_view
 from orchestrator.exo.report.errors import ReportError
+from orchestrator.exo.scenario.metrics import exact_view
 from orchestrator.exo.scenario.record import SCENARIO_FILE
 from orchestrator.exo.scenario.walk_metrics import SIDES, body_weight, touchdowns
 from plant_fmu.fmu_variables import exo_params, parameter_values

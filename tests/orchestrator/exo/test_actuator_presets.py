@@ -73,8 +73,8 @@ def test_a_preset_without_tuning_takes_its_packaged_gains(capfd) -> None:
 def test_gains_tuned_on_another_preset_warn_in_one_line(capfd) -> None:
     """The ideal plant's packaged tables on a harmonic-drive plant: one warning line naming
     the law, both presets and the key."""
-    from controller.tuning import TUNING_FILE
     import controller
+    from controller.tuning import TUNING_FILE
     packaged = str(Path(controller.__file__).parent / TUNING_FILE)
     sc = scenario_from_mapping({"plant": {"actuators": "harmonic-drive"},
                                 "controller": {"type": "pid", "tuning": packaged}})
