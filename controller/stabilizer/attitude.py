@@ -20,6 +20,7 @@ the motion.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,15 +28,14 @@ from numpy.typing import NDArray
 __all__ = ["AttitudeFilter", "rpy_rates"]
 
 
-def rpy_rates(rpy: NDArray[np.float64], omega: NDArray[np.float64]
-              ) -> tuple[float, float, float]:
+def rpy_rates(rpy: Sequence[float], omega: Sequence[float]) -> tuple[float, float, float]:
     """Roll, pitch and yaw rates [rad/s] at attitude ``rpy`` (3,) [rad] for the world-frame
     angular velocity ``omega`` (3,) [rad/s] (module docstring)."""
     pitch, yaw = float(rpy[1]), float(rpy[2])
+    w0, w1 = float(omega[0]), float(omega[1])
     cy, sy = math.cos(yaw), math.sin(yaw)
-    d_roll = (cy * float(omega[0]) + sy * float(omega[1])) / math.cos(pitch)
-    return (d_roll, -sy * float(omega[0]) + cy * float(omega[1]),
-            float(omega[2]) + math.sin(pitch) * d_roll)
+    d_roll = (cy * w0 + sy * w1) / math.cos(pitch)
+    return (d_roll, -sy * w0 + cy * w1, float(omega[2]) + math.sin(pitch) * d_roll)
 
 
 class AttitudeFilter:
@@ -54,33 +54,40 @@ class AttitudeFilter:
             raise ValueError(f"T and dt must be > 0 (T = {T}, dt = {dt})")
         self.T = float(T)
         self.dt = float(dt)
-        self.estimate = np.zeros(3)
-        """The last estimate (3,) [rad]."""
-        self._omega = np.zeros(3)
+        self._est = [0.0, 0.0, 0.0]
+        self._w = [0.0, 0.0, 0.0]
         self._started = False
 
     def reset(self) -> None:
         """Forget the estimate: the next sample starts from its attitude reading."""
-        self.estimate = np.zeros(3)
+        self._est = [0.0, 0.0, 0.0]
+        self._w = [0.0, 0.0, 0.0]
         self._started = False
 
     def step(self, rpy: NDArray[np.float64], omega: NDArray[np.float64]
              ) -> NDArray[np.float64]:
         """The estimate after one sample of attitude ``rpy`` (3,) [rad] and world-frame rate
-        ``omega`` (3,) [rad/s] (a copy)."""
-        est = self.estimate
+        ``omega`` (3,) [rad/s] (a copy). Runs on Python floats: once per control sample."""
+        w = omega.tolist()
         if not self._started:
-            est[:] = rpy
-            self._omega[:] = omega
+            self._est = rpy.tolist()
+            self._w = w
             self._started = True
-            return est.copy()
-        r0, r1 = rpy_rates(est, self._omega), rpy_rates(est, omega)
-        self._omega[:] = omega
-        g = self.dt / self.T
+            return np.array(self._est)
+        est = self._est
+        r0, r1 = rpy_rates(est, self._w), rpy_rates(est, w)
+        self._w = w
+        dt, g = self.dt, self.dt / self.T
+        reading = rpy.tolist()
         for i in range(3):
-            pred = est[i] + 0.5 * self.dt * (r0[i] + r1[i])  # the rate's prediction
-            est[i] = _wrap(pred + g * _wrap(float(rpy[i]) - pred))
-        return est.copy()
+            pred = est[i] + 0.5 * dt * (r0[i] + r1[i])  # the rate's prediction
+            est[i] = _wrap(pred + g * _wrap(reading[i] - pred))
+        return np.array(est)
+
+    @property
+    def estimate(self) -> NDArray[np.float64]:
+        """The last estimate (3,) [rad] (zeros before the first sample; a copy)."""
+        return np.array(self._est)
 
 
 def _wrap(a: float) -> float:
