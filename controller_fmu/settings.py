@@ -23,6 +23,7 @@ from controller_fmu.variables import (
     STABILIZER_OPTIONAL_ZERO,
     STABILIZER_PRESET_DEFAULT,
     VARIABLES,
+    stabilizer_none,
 )
 from plant_fmu.params import N_JOINTS, ExoParams
 
@@ -128,8 +129,7 @@ class ControllerSettings:
             out[f"gait.{f.name}"] = 0.0 if v is None else v
         for f in dataclasses.fields(StabilizerConfig):
             v = getattr(self.stabilizer, f.name)
-            none = -1.0 if f.name in STABILIZER_PRESET_DEFAULT else 0.0
-            out[f"stabilizer.{f.name}"] = none if v is None else v
+            out[f"stabilizer.{f.name}"] = stabilizer_none(f.name) if v is None else v
         for k in OVERRIDE_PARAMETERS:
             out[f"controller.{k}"] = float(self.overrides.get(k, 0.0))
         return out

@@ -23,7 +23,7 @@ from plant_fmu.params import N_JOINTS, ExoParams
 
 __all__ = ["GAIT_UNITS", "INPUTS", "NOMINAL_KEYS", "OPTIONAL_ZERO", "STABILIZER_OPTIONAL_ZERO",
            "STABILIZER_PRESET_DEFAULT", "STABILIZER_UNITS", "TABLE", "UNITS", "VARIABLES",
-           "by_name", "parameter_names"]
+           "by_name", "parameter_names", "stabilizer_none"]
 
 INPUTS: tuple[tuple[str, str], ...] = tuple(
     [(n, "rad") for n in indexed("q", N_JOINTS)]
@@ -85,6 +85,12 @@ STABILIZER_PRESET_DEFAULT: tuple[str, ...] = ("T_attitude",)
 -1 stands for ``None`` (0 is a value: the filter off)."""
 
 
+def stabilizer_none(name: str) -> float:
+    """The FMU parameter value that stands for ``None`` in stabiliser field ``name``:
+    -1 for :data:`STABILIZER_PRESET_DEFAULT`, else 0."""
+    return -1.0 if name in STABILIZER_PRESET_DEFAULT else 0.0
+
+
 def _declarations() -> list[Declaration]:
     out = [Declaration(name, "Real", "input", unit, f"measured plant output {name} [{unit}]",
                        0.0) for name, unit in INPUTS]
@@ -139,10 +145,9 @@ def _declarations() -> list[Declaration]:
             extra = (" (0 = derived from dcm_gain)" if f.name in STABILIZER_OPTIONAL_ZERO
                      else " (-1 = the actuators preset's default, 0 = off)"
                      if f.name in STABILIZER_PRESET_DEFAULT else "")
-            none = -1.0 if f.name in STABILIZER_PRESET_DEFAULT else 0.0
             out.append(Declaration(f"stabilizer.{f.name}", "Real", "parameter", unit,
                                    f"stabiliser {f.name}{extra} [{unit}]",
-                                   none if v is None else float(v)))
+                                   stabilizer_none(f.name) if v is None else float(v)))
     return out
 
 
