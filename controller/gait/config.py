@@ -55,7 +55,9 @@ _COUNTS = {"steps": 0, "stair_count": 1}
 _OPTIONAL = ("T_o", "L")
 _POSITIVE = ("T_c", "T_d", "H", "z_h", "stair_rise", "stair_run", "stair_H", "T_start",
              "T_stop", "dt", "dt_opt")
-_NON_NEGATIVE = ("D_s", "t_rest", "y_sd", "y_ed", "y_start", "y_stop", "stair_hip_lead")
+_NON_NEGATIVE = ("D_s", "t_rest", "y_sd", "y_ed", "y_start", "y_stop", "stair_hip_lead",
+                 "stair_heel_off")
+_AT_MOST_ONE = ("stair_hip_lead", "stair_heel_off")  # [-], [rad]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -120,6 +122,12 @@ class GaitConfig:
     stair_foot_pitch : float
         Toe-down pitch of the swing foot at the first z via-point of a stair swing [rad]
         (the spline peaks at about 1.5 times it; 0: flat swing foot).
+    stair_heel_off : float
+        Toe-down pitch [rad] reached at lift-off by a foot that swings down a stair: in the
+        double support before the swing it pivots about its toe edge (heel-off, the
+        paper's toe-off ``q_s`` of Eq. 9), so the trailing ankle need not dorsiflex past
+        its limit while the body lowers onto the front leg; it is level again at
+        ``CLIMB_PITCH_END`` of the swing (0: the foot stays flat until it lifts).
     t_rest : float
         Quiet standing before the start and after the stop [s].
     T_start : float
@@ -156,6 +164,7 @@ class GaitConfig:
     stair_H: float = 0.05  # [m]
     stair_hip_lead: float = 0.5  # [-]
     stair_foot_pitch: float = 0.0  # [rad]
+    stair_heel_off: float = 0.0  # [rad]
     t_rest: float = 0.5  # [s]
     T_start: float = 0.8  # [s]
     T_stop: float = 0.8  # [s]
@@ -176,8 +185,9 @@ class GaitConfig:
                     key, value, lower=_COUNTS[f.name], upper=MAX_COUNT))
             else:
                 lower = 0.0 if f.name in _POSITIVE or f.name in _NON_NEGATIVE else None
+                upper = 1.0 if f.name in _AT_MOST_ONE else None
                 object.__setattr__(self, f.name, checks.number(
-                    key, value, lower=lower, upper=1.0 if f.name == "stair_hip_lead" else None,
+                    key, value, lower=lower, upper=upper,
                     strict=f.name in _POSITIVE, allow_none=f.name in _OPTIONAL))
         if self.D_s == 0.0 and self.terrain != "flat":
             raise ConfigError(f"{where}.D_s", "must be > 0 on stairs (0 = stepping in place "

@@ -10,6 +10,14 @@ g_to + l_fh``, with ``L_j = L·(x_to - x_from)/(2 D_s)`` and ``z_apex = max(g_fr
 second part of the swing's path. Ankle y is fixed at ``±l_1/2``.
 The right foot's swings are the left's delayed by ``T_c`` (plus the footprint shift).
 
+Heel-off (``stair_heel_off`` > 0, swings down a stair): in the double support before the
+swing the foot pivots about its toe edge, its toe-down pitch rising on a rest-to-rest
+spline from 0 to ``stair_heel_off`` at lift-off, the ankle on the circle the toe edge
+implies (:func:`pivot_ankle`); the swing starts from there, its pitch back to 0 at
+:data:`CLIMB_PITCH_END`. Its second z via-point is the tread under the sole where the
+x spline has the foot at that time (not the whole path's highest tread), so the ankle does
+not rise above its lift-off height before it drops.
+
 Hip (pelvis midpoint, level): one rest-to-rest spline per axis over the whole plan, C²
 everywhere. Via-points per step ``j`` (times from the :class:`Timeline`):
 
@@ -40,7 +48,8 @@ from controller.gait.footsteps import Swing, Timeline, terrain_height
 from controller.gait.splines import held, rest_to_rest
 from plant_fmu.params import ExoParams
 
-__all__ = ["CLIMB_TAU", "CLIMB_TAU_Z", "CLIMB_X", "HipKnots", "ankle_trajectory", "hip_knots", "hip_trajectory", "swing_knots"]
+__all__ = ["CLIMB_TAU", "CLIMB_TAU_Z", "CLIMB_X", "HipKnots", "ankle_trajectory", "heel_off",
+           "hip_knots", "hip_trajectory", "pivot_ankle", "swing_knots"]
 
 
 CLIMB_TAU: tuple[float, float] = (0.35, 0.65)
@@ -57,10 +66,45 @@ DESCEND_X: tuple[float, float] = (0.4, 0.98)
 the foot moves out over the lower tread before it drops (the heel clears the edge) [-]."""
 
 
+def heel_off(config: GaitConfig, s: Swing) -> float:
+    """Toe-down pitch of swing ``s``'s foot at lift-off [rad]: ``stair_heel_off`` for a
+    swing down a stair, else 0 (the foot is flat until it lifts)."""
+    return config.stair_heel_off if s.g_to < s.g_from else 0.0
+
+
+def pivot_ankle(params: ExoParams, x_toe: float, g: float, phi: NDArray[np.float64],
+                dphi: NDArray[np.float64] | None = None,
+                ddphi: NDArray[np.float64] | None = None, nu: int = 0
+                ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Ankle ``(x, z)`` [m] (or their ``nu``-th time derivative) of a sole pitched toe-down
+    by ``phi`` [rad] about its toe edge, which rests at ``(x_toe, g)`` [m]:
+    ``x = x_toe - l_ff cos φ + l_fh sin φ``, ``z = g + l_ff sin φ + l_fh cos φ`` (the inverse
+    of :func:`~controller.gait.footsteps.sole_clearance`'s sole points); ``dphi``,
+    ``ddphi`` [rad/s, rad/s²] for ``nu`` = 1, 2."""
+    c, sn = np.cos(phi), np.sin(phi)
+    a, b = params.l_ff, params.l_fh
+    dx, dz = a * sn + b * c, a * c - b * sn  # d(x, z)/dφ
+    if nu == 0:
+        return x_toe - a * c + b * sn, g + a * sn + b * c
+    if nu == 1:
+        return dx * dphi, dz * dphi
+    return dz * dphi * dphi + dx * ddphi, -dx * dphi * dphi + dz * ddphi
+
+
+def _lift_pose(config: GaitConfig, params: ExoParams, s: Swing) -> tuple[float, float]:
+    """Ankle ``(x, z)`` [m] at lift-off of swing ``s`` (after its heel-off, if any)."""
+    phi = heel_off(config, s)
+    if phi == 0.0:
+        return s.x_from, s.g_from + params.l_fh
+    x, z = pivot_ankle(params, s.x_from + params.l_ff, s.g_from, np.array(phi))
+    return float(x), float(z)
+
+
 def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
                 ) -> tuple[NDArray[np.float64], ...]:
     """Via-points ``(t_x, x, t_z, z)`` of one swing [s], [m], [s], [m] (module docstring)."""
-    z0, z1 = s.g_from + params.l_fh, s.g_to + params.l_fh
+    x0, z0 = _lift_pose(config, params, s)
+    z1 = s.g_to + params.l_fh
     if s.g_to == s.g_from:
         L_j = (config.L_apex * (s.x_to - s.x_from) / (2.0 * config.D_s) if config.D_s > 0.0
                else 0.0)
@@ -70,15 +114,61 @@ def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
     # a stair swing lifts the foot before it moves forward, then sets it down from above
     sw, dx = s.t_land - s.t_lift, s.x_to - s.x_from
     t_x = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU) * sw, [s.t_land]])
-    prog = DESCEND_X if s.g_to < s.g_from else CLIMB_X
-    x = np.concatenate([[s.x_from], s.x_from + np.asarray(prog) * dx, [s.x_to]])
+    down = s.g_to < s.g_from
+    prog = DESCEND_X if down else CLIMB_X
+    x = np.concatenate([[x0], s.x_from + np.asarray(prog) * dx, [s.x_to]])
     t_z = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU_Z) * sw, [s.t_land]])
-    spans = ((s.x_from - params.l_fb, s.x_from + 0.5 * dx + params.l_ff),
-             (s.x_from + 0.3 * dx - params.l_fb, s.x_to + params.l_ff))
+    spans = [(s.x_from - params.l_fb, s.x_from + 0.5 * dx + params.l_ff),
+             (s.x_from + 0.3 * dx - params.l_fb, s.x_to + params.l_ff)]
+    if down and config.stair_heel_off > 0.0:  # the sole where the foot is at t_z[2]
+        x_b = float(rest_to_rest(t_x, x)(t_z[2]))
+        spans[1] = (x_b - params.l_fb, x_b + params.l_ff)
     ground = [float(terrain_height(config, np.linspace(a, b, 50)).max()) for a, b in spans]
-    z = np.array([z0, ground[0] + params.l_fh + config.stair_H,
+    z = np.array([z0, max(z0, ground[0] + params.l_fh + config.stair_H),
                   ground[1] + params.l_fh + config.stair_H, z1])
+    if down and config.stair_heel_off > 0.0:
+        z = _clear_edges(config, params, s, t_x, x, t_z, z)
     return t_x, x, t_z, z
+
+
+def _clear_edges(config: GaitConfig, params: ExoParams, s: Swing, t_x: NDArray[np.float64],
+                 x: NDArray[np.float64], t_z: NDArray[np.float64], z: NDArray[np.float64]
+                 ) -> NDArray[np.float64]:
+    """The z via-points of a heel-off swing, raised where the sole (pitched as
+    :func:`foot_pitch` has it) would come too close to the terrain: up to the first inner
+    via-point no sole point may go below the terrain (the toe of a pitched foot dips as it
+    starts forward), and a sole reaching past an edge keeps ``stair_H/4`` over the edge's
+    upper tread; after it the sole stays ``stair_H/2`` above every tread higher than the
+    landing tread while it passes over it [m]."""
+    sw = s.t_land - s.t_lift
+    tt = np.linspace(s.t_lift, s.t_land, 241)
+    ax = rest_to_rest(t_x, x)(tt)
+    t_flat = s.t_lift + CLIMB_PITCH_END * sw
+    pitch = held(rest_to_rest(np.array([s.t_lift, t_flat]), np.array([heel_off(config, s), 0.0])),
+                 s.t_lift, t_flat, tt)
+    u = np.linspace(-params.l_fb, params.l_ff, 61)[None, :]  # 4 mm apart
+    c, sn = np.cos(pitch)[:, None], np.sin(pitch)[:, None]
+    xs = ax[:, None] + c * u - sn * params.l_fh
+    ground = terrain_height(config, xs)
+    early = ((tt > s.t_lift) & (tt <= t_z[1]))[:, None] & np.ones(ground.shape, dtype=bool)
+    late = (tt > t_z[1])[:, None] & (ground > s.g_to + 1e-9)
+    top = ground.max(axis=1, keepdims=True)
+    spans = early & (ground == top) & (ground.min(axis=1, keepdims=True) < top - 1e-9)
+    z = z.copy()
+    for _ in range(12):  # the spline is linear in z: a few rounds
+        moved = False
+        for i, mask, need in ((2, late, 0.5 * config.stair_H), (1, early, 0.0),
+                              (1, spans, 0.25 * config.stair_H)):
+            if not np.any(mask):
+                continue
+            zs = rest_to_rest(t_z, z)(tt)[:, None] - sn * u - c * params.l_fh
+            short = float((need - (zs - ground)[mask]).max())
+            if short > 1e-6:
+                z[i] += short
+                moved = True
+        if not moved:
+            break
+    return z
 
 
 def ankle_trajectory(config: GaitConfig, params: ExoParams, timeline: Timeline, side: str,
@@ -105,6 +195,14 @@ def ankle_trajectory(config: GaitConfig, params: ExoParams, timeline: Timeline, 
     for s in timeline.swings:
         if s.side != side:
             continue
+        phi0 = heel_off(config, s)
+        if phi0 > 0.0:  # heel-off: the foot pivots about its toe edge in the double support
+            ds = (t >= s.t_start) & (t < s.t_lift)
+            sp = rest_to_rest([s.t_start, s.t_lift], [0.0, phi0])
+            td = t[ds]
+            px, pz = pivot_ankle(params, s.x_from + params.l_ff, s.g_from, sp(td),
+                                 sp(td, 1), sp(td, 2), nu)
+            out[ds, 0], out[ds, 2] = px, pz
         tx, xk, tz, zk = swing_knots(config, params, s)
         m = t >= s.t_lift
         if not np.any(m):
@@ -130,15 +228,27 @@ def foot_pitch(config: GaitConfig, timeline: Timeline, side: str, t: ArrayLike
     to 0 at :data:`CLIMB_PITCH_END` (a flat-ground swing to at most
     :data:`FLAT_SWING_PITCH`, at its apex, back to 0 at touchdown); rest-to-rest splines.
     This keeps the ankle pitch inside its limits while the lifted foot is still behind
-    the body (used on stairs)."""
+    the body (used on stairs). With ``stair_heel_off`` non-zero a swing down a stair
+    instead pitches the foot from 0 to ``stair_heel_off`` over its double support (heel-off
+    about the toe edge) and back to 0 at :data:`CLIMB_PITCH_END` of the swing."""
     t = np.asarray(t, dtype=float)
     out = np.zeros(t.shape)
-    if config.stair_foot_pitch == 0.0:
+    if config.stair_foot_pitch == 0.0 and config.stair_heel_off == 0.0:
         return out
     for s in timeline.swings:
         if s.side != side:
             continue
         sw = s.t_land - s.t_lift
+        phi0 = heel_off(config, s)
+        if phi0 > 0.0:  # heel-off in the double support, level again late in the swing
+            for tk in ((s.t_start, s.t_lift), (s.t_lift, s.t_lift + CLIMB_PITCH_END * sw)):
+                sp = rest_to_rest(np.array(tk), np.array([0.0, phi0] if tk[0] == s.t_start
+                                                         else [phi0, 0.0]))
+                m = (t >= tk[0]) & (t < tk[1])
+                out[m] = sp(t[m])
+            continue
+        if config.stair_foot_pitch == 0.0:
+            continue
         if s.g_to == s.g_from:  # over flat ground the toe is only H - l_fh up: less, later
             amp = min(config.stair_foot_pitch, FLAT_SWING_PITCH)
             tk = np.array([s.t_lift, s.t_apex, s.t_land])

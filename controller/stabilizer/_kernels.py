@@ -36,6 +36,12 @@ __all__ = ["CONST", "ICONST", "OUT", "STATE", "TAB", "estimate_com", "reanchor_i
            "stabilizer_step"]
 
 
+
+PIVOT_TILT = 1e-3
+"""Planned sole pitch [rad] above which a loaded foot in a planned double support is on its
+toe edge (heel-off, ``gait.stair_heel_off``): its pitch offset then keeps the planned tilt
+(sole levelling) instead of steering its CoP."""
+
 @njit
 def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
                  ankle_r: NDArray[np.float64], ankle_l: NDArray[np.float64],
@@ -330,7 +336,7 @@ def _offsets(F: tuple[float, float], ld: tuple[bool, bool], ank: NDArray[np.floa
              zmp_ref: NDArray[np.float64], cop_r: NDArray[np.float64],
              cop_l: NDArray[np.float64], rpy: NDArray[np.float64], cf: NDArray[np.float64],
              ci: NDArray[np.int64], st: NDArray[np.float64], tilt_ref: NDArray[np.float64],
-             out: NDArray[np.float64]) -> None:
+             planned_ds: bool, out: NDArray[np.float64]) -> None:
     """Ankle admittance (a loaded foot's CoP to its target), sole levelling (an unloaded
     foot: its sole tilt to the planned one), pelvis levelling through the stance hips, and
     the joint limits: adds the offsets and their rates to ``out``'s ``q_ref``/``dq_ref``
@@ -340,7 +346,8 @@ def _offsets(F: tuple[float, float], ld: tuple[bool, bool], ank: NDArray[np.floa
     state with ``contact_handover``); ``ank`` (2, 3) [m]: the re-anchored ankles; ``p``,
     ``zmp_ref`` (2,) [m]: the ZMP target and the (shifted) ZMP reference; CoPs (2,) [m];
     ``rpy`` (3,) [rad]; ``tilt_ref`` (4,) [rad]: this sample's planned sole tilt (``tab``'s
-    ``tilt``, right pitch, right roll, left pitch, left roll).
+    ``tilt``, right pitch, right roll, left pitch, left roll); ``planned_ds``: both feet
+    are planned down (a pitched foot is then on its toe edge, :data:`PIVOT_TILT`).
     """
     dt = cf[P_DT]
     signs = cf[C_SIGNS:C_SIGNS + 12].reshape((3, 2, 2))
@@ -362,6 +369,11 @@ def _offsets(F: tuple[float, float], ld: tuple[bool, bool], ank: NDArray[np.floa
             rate[f, 1] = signs[0, f, 1] * cf[P_K_ANKLE] * F[f] * (cop[1] - tg1)
             rate[f, 0] -= offset[f, 0] / cf[P_T_ANKLE]
             rate[f, 1] -= offset[f, 1] / cf[P_T_ANKLE]
+            if planned_ds and cf[P_T_LEVEL] > 0.0 and abs(tilt_ref[2 * f]) > PIVOT_TILT:
+                # on its toe edge (planned heel-off): the pitch keeps the planned tilt
+                R = R_feet[f]
+                tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0)) - tilt_ref[2 * f]
+                rate[f, 0] = signs[1, f, 0] * tilt0 / cf[P_T_LEVEL]
         elif cf[P_T_LEVEL] > 0.0:  # unloaded: keep the sole at its planned tilt
             R = R_feet[f]
             tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0)) - tilt_ref[2 * f]
@@ -661,4 +673,4 @@ def stabilizer_step(k: int, q: NDArray[np.float64], rpy: NDArray[np.float64],
             for i in range(2):
                 aim[f, i] = (pf[i] + sh[f, i]) + adj[f, i]
     _offsets((F_r, F_l), ld, ank, p, zmp_ref, cop_r, cop_l, rpy, cf, ci, st,
-             row[T_TILT:T_TILT + 4], out)
+             row[T_TILT:T_TILT + 4], row[T_STANCE] != 0.0 and row[T_STANCE + 1] != 0.0, out)

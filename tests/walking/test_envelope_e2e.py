@@ -35,10 +35,10 @@ CELLS = {
 
 XFAIL: dict[str, str] = {
     "stairs down 0.15 m": (
-        "measured: falls at 6.36 s after 5 of 7 swings (at 6.75 s after 4 before the hip "
-        "path was replanned off flat ground; then in double support the rear ankle pitch "
-        "saturated and the front foot on the lower tread unloaded, then took a ~2100 N "
-        "impact)"),
+        "measured: with the rear foot's heel-off (gait.stair_heel_off = 0.3) falls at "
+        "7.8 s (harmonic drives) / 9.2 s (ideal joints) of 11.2 s; with a flat rear foot "
+        "it fell at 6.3-6.4 s, the rear ankle pitch saturated on its stop in double "
+        "support; 0.10 m stairs down now walk"),
 }
 """Cells that do not hold yet: name -> the measured outcome."""
 

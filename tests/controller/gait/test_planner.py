@@ -114,13 +114,19 @@ def test_phases_match_feet(flat):
     assert np.allclose(flat.ankle_right[on_r, 2], P.l_fh)
 
 
-def test_stairs_soles_never_enter_the_stairs_and_clear_the_edges(stairs):
-    """On stairs no sole point is ever below the terrain (to 20 µm), and a sole (pitched
-    toe-down in a stair swing) passing over a stair edge clears it by at least 1.5 cm."""
+@pytest.mark.parametrize("terrain, rise", [("stairs", 0.10), ("stairs_down", 0.10),
+                                           ("stairs_down", 0.15), ("stairs_down", 0.18)])
+def test_stairs_soles_never_enter_the_stairs_and_clear_the_edges(stairs, terrain, rise):
+    """On stairs (up, and down with the rear foot's heel-off) no sole point is ever below
+    the terrain (to 20 µm), and a sole (pitched toe-down in a stair swing) passing over a
+    stair edge clears the edge's upper tread by at least 1.5 cm."""
+    if terrain != "stairs":
+        stairs = plan_gait(default_config(terrain, stair_rise=rise))
     cfg = stairs.config
     u = np.linspace(-P.l_fb, P.l_ff, 60)[None, :]
     edges = cfg.stair_start + cfg.stair_run * np.arange(cfg.stair_count)
-    heights = cfg.stair_rise * np.arange(1, cfg.stair_count + 1)
+    heights = (cfg.stair_rise * np.arange(1, cfg.stair_count + 1) if terrain == "stairs"
+               else -cfg.stair_rise * np.arange(cfg.stair_count))  # the edge's upper tread
     for a, phi in zip((stairs.ankle_right, stairs.ankle_left), foot_pitches(stairs.q)):
         assert sole_clearance(cfg, P, a, pitch=phi).min() > -2e-5  # quintic undershoot ~9 µm
         c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
@@ -171,3 +177,79 @@ def test_foot_pitch_attribute_matches_q(name, request):
     assert np.allclose(plan.foot_pitch, np.stack(foot_pitches(plan.q), axis=-1), atol=1e-12)
     if name == "flat":
         assert np.all(plan.foot_pitch == 0.0)
+
+
+@pytest.fixture(scope="module")
+def stairs_down():
+    return plan_gait(default_config("stairs_down"))
+
+
+def _toe_edge(a: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """(x, z) of the sole's toe edge for ankle positions ``a`` (N, 3) and toe-down pitch
+    ``phi`` (N,) [m] (rigid sole: l_ff ahead of and l_fh below the ankle)."""
+    c, s = np.cos(phi), np.sin(phi)
+    return np.stack([a[:, 0] + c * P.l_ff - s * P.l_fh, a[:, 2] - s * P.l_ff - c * P.l_fh], 1)
+
+
+def test_heel_off_rolls_the_rear_foot_about_its_fixed_toe_edge(stairs_down):
+    """Going down, in every double support before a swing down a stair the rear foot pitches
+    from 0 to stair_heel_off at lift-off while its toe edge stays where it rests (to 1e-9 m);
+    the pitch the IK gives the leg (foot_pitches(q)) is the planned one (1e-9 rad)."""
+    from controller.gait.footsteps import build_timeline
+
+    plan = stairs_down
+    cfg = plan.config
+    assert cfg.stair_heel_off == 0.3
+    phis = foot_pitches(plan.q)
+    down = [s for s in build_timeline(cfg, P).swings if s.g_to < s.g_from]
+    assert len(down) == cfg.stair_count + 1  # three treads, the first step down, the closing
+    for s in down:
+        f = 0 if s.side == "right" else 1
+        a = plan.ankle_right if f == 0 else plan.ankle_left
+        ds = (plan.t >= s.t_start) & (plan.t <= s.t_lift)
+        phi = plan.foot_pitch[ds, f]
+        assert phi[0] == pytest.approx(0.0, abs=1e-6)  # the first sample at or after t_start
+        assert phi[-1] == pytest.approx(cfg.stair_heel_off, abs=1e-6)
+        assert np.all(np.diff(phi) >= -1e-12)
+        toe = _toe_edge(a[ds], phi)
+        assert np.abs(toe - [s.x_from + P.l_ff, s.g_from]).max() < 1e-9
+        assert np.abs(phis[f][ds] - phi).max() < 1e-9
+
+
+def test_heel_off_ankle_rates_are_the_derivatives_of_its_path(stairs_down):
+    """The analytic ankle velocity and acceleration of the heel-off pivot and of the swing
+    that follows equal central differences of the ankle path (h = 1e-5 s)."""
+    from controller.gait.footsteps import build_timeline
+    from controller.gait.trajectories import ankle_trajectory
+
+    cfg = stairs_down.config
+    tl = build_timeline(cfg, P)
+    s = next(s for s in tl.swings if s.g_to < s.g_from and s.index > 2)
+    t = np.linspace(s.t_start + 1e-3, s.t_lift + 0.2, 101)
+    h = 1e-5
+    pos = [ankle_trajectory(cfg, P, tl, s.side, t + d) for d in (-h, 0.0, h)]
+    v = ankle_trajectory(cfg, P, tl, s.side, t, nu=1)
+    acc = ankle_trajectory(cfg, P, tl, s.side, t, nu=2)
+    assert np.abs(v - (pos[2] - pos[0]) / (2 * h)).max() < 1e-6
+    assert np.abs(acc - (pos[2] - 2 * pos[1] + pos[0]) / h**2).max() < 1e-2 * np.abs(acc).max()
+
+
+@pytest.mark.parametrize("rise", [0.10, 0.15, 0.18])
+def test_heel_off_brings_the_descent_plan_toward_the_joint_limits(rise):
+    """Going down, the flat rear foot (stair_heel_off = 0) makes the plan ask the ankle
+    pitches for 0.41 / 0.55 / 0.65 rad beyond their stops (rises 0.10 / 0.15 / 0.18 m) and
+    the knees for up to 0.24 rad; with the default heel-off the worst excess falls to
+    0.13 / 0.26 / 0.36 rad (measured), the knees keep at least 0.08 rad. Not yet inside
+    every limit: the closing step and the rear ankle early in double support still ask
+    too much (what stairs down still misses)."""
+    lo, hi = np.array(P.q_min), np.array(P.q_max)
+
+    def excess(plan):
+        return np.maximum(plan.q - hi, lo - plan.q).max(axis=0)  # per joint, > 0 beyond
+
+    flat = excess(plan_gait(default_config("stairs_down", stair_rise=rise, stair_heel_off=0.0)))
+    heel = excess(plan_gait(default_config("stairs_down", stair_rise=rise)))
+    measured = {0.10: (0.41, 0.13), 0.15: (0.55, 0.26), 0.18: (0.65, 0.36)}[rise]
+    assert flat.max() == pytest.approx(measured[0], abs=0.02)
+    assert heel.max() == pytest.approx(measured[1], abs=0.02)
+    assert max(heel[2], heel[7]) <= -0.075

@@ -227,6 +227,11 @@ class ReferenceStabilizer:
                                    a[1] + np.clip(want[1] - a[1], y0, y1)])
                 rate[f] = ANKLE_SIGN[f] * cfg.k_ankle * F_z[f] * (np.asarray(cop[f]) - target)
                 rate[f] -= self.offset[f] / cfg.T_ankle
+                if (cfg.T_level > 0.0 and r.plan.stance_flags[k].all()
+                        and abs(r.tilt[k, f, 0]) > 1e-3):  # heel-off: on the toe edge
+                    R = self._est.R_feet[f]
+                    pitch = np.arcsin(-np.clip(R[2, 0], -1.0, 1.0)) - r.tilt[k, f, 0]
+                    rate[f, 0] = LEVEL_SIGN[f] * pitch / cfg.T_level
             elif cfg.T_level > 0.0:  # unloaded: keep the sole at its planned tilt
                 R = self._est.R_feet[f]
                 tilt = np.array([np.arcsin(-np.clip(R[2, 0], -1.0, 1.0)),

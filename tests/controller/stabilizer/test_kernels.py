@@ -291,11 +291,16 @@ def test_stabilizer_state_after_reset_and_deepcopy(reference):
     assert not fast.offset.any() and not fast.foot_shift.any() and fast.newest == -1
 
 
-def test_stabilizer_step_kernel_equals_the_numpy_oracle_on_stairs():
-    """The same comparison on the default stairs reference, whose swing feet are planned
-    toe-down, so unloaded-foot levelling drives the sole to a non-zero planned tilt."""
+@pytest.mark.parametrize("terrain", ["stairs", "stairs_down"])
+def test_stabilizer_step_kernel_equals_the_numpy_oracle_on_stairs(terrain):
+    """The same comparison on the default stairs references. Going up the swing feet are
+    planned toe-down, so unloaded-foot levelling drives the sole to a non-zero planned tilt;
+    going down the rear foot also rolls onto its toe in double support (heel-off), where a
+    loaded foot's pitch keeps the planned tilt instead of steering its CoP."""
     params = ExoParams()
-    plan = plan_gait(default_config("stairs"), params)
+    plan = plan_gait(default_config(terrain), params)
     ref = walking_reference(plan, params, StabilizerConfig())
     assert np.count_nonzero(ref.tilt) > 0
+    heel_off = plan.stance_flags.all(axis=1)[:, None] & (np.abs(ref.tilt[:, :, 0]) > 1e-3)
+    assert (np.count_nonzero(heel_off) > 0) == (terrain == "stairs_down")
     _step_against_oracle(ref, params, StabilizerConfig())
