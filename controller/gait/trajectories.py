@@ -72,6 +72,17 @@ def heel_off(config: GaitConfig, s: Swing) -> float:
     return config.stair_heel_off if s.g_to < s.g_from else 0.0
 
 
+def heel_off_swing_pitch(config: GaitConfig, s: Swing
+                         ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Knots ``(t, pitch)`` [s], [rad] of a heel-off swing's toe-down pitch (rest-to-rest):
+    the lift-off pitch at lift-off, 0 at :data:`CLIMB_PITCH_END` of the swing. (Holding the
+    pitch to mid-swing, tried, lowered the toe for longer and the clearance rule then lifted
+    the foot 10 cm higher: worse knee margins.)"""
+    sw = s.t_land - s.t_lift
+    return (np.array([s.t_lift, s.t_lift + CLIMB_PITCH_END * sw]),
+            np.array([heel_off(config, s), 0.0]))
+
+
 def pivot_ankle(params: ExoParams, x_toe: float, g: float, phi: NDArray[np.float64],
                 dphi: NDArray[np.float64] | None = None,
                 ddphi: NDArray[np.float64] | None = None, nu: int = 0
@@ -140,12 +151,10 @@ def _clear_edges(config: GaitConfig, params: ExoParams, s: Swing, t_x: NDArray[n
     starts forward), and a sole reaching past an edge keeps ``stair_H/4`` over the edge's
     upper tread; after it the sole stays ``stair_H/2`` above every tread higher than the
     landing tread while it passes over it [m]."""
-    sw = s.t_land - s.t_lift
     tt = np.linspace(s.t_lift, s.t_land, 241)
     ax = rest_to_rest(t_x, x)(tt)
-    t_flat = s.t_lift + CLIMB_PITCH_END * sw
-    pitch = held(rest_to_rest(np.array([s.t_lift, t_flat]), np.array([heel_off(config, s), 0.0])),
-                 s.t_lift, t_flat, tt)
+    tk, vk = heel_off_swing_pitch(config, s)
+    pitch = held(rest_to_rest(tk, vk), tk[0], tk[-1], tt)
     u = np.linspace(-params.l_fb, params.l_ff, 61)[None, :]  # 4 mm apart
     c, sn = np.cos(pitch)[:, None], np.sin(pitch)[:, None]
     xs = ax[:, None] + c * u - sn * params.l_fh
@@ -241,11 +250,10 @@ def foot_pitch(config: GaitConfig, timeline: Timeline, side: str, t: ArrayLike
         sw = s.t_land - s.t_lift
         phi0 = heel_off(config, s)
         if phi0 > 0.0:  # heel-off in the double support, level again late in the swing
-            for tk in ((s.t_start, s.t_lift), (s.t_lift, s.t_lift + CLIMB_PITCH_END * sw)):
-                sp = rest_to_rest(np.array(tk), np.array([0.0, phi0] if tk[0] == s.t_start
-                                                         else [phi0, 0.0]))
-                m = (t >= tk[0]) & (t < tk[1])
-                out[m] = sp(t[m])
+            for tk, vk in ((np.array([s.t_start, s.t_lift]), np.array([0.0, phi0])),
+                           heel_off_swing_pitch(config, s)):
+                m = (t >= tk[0]) & (t < tk[-1])
+                out[m] = rest_to_rest(tk, vk)(t[m])
             continue
         if config.stair_foot_pitch == 0.0:
             continue
