@@ -90,3 +90,18 @@ def test_a_3_ms_delay_ends_pid_not_tde_ipid() -> None:
     s = _limited("pid", 14, 0.003)
     assert s["status"] == "fallen" and s["fall_time_s"] < 9.0
     assert _limited("tde-ipid", 14, 0.003)["walk_success"]
+
+
+def test_tde_ipidesmc_goes_down_0_10_m_stairs_past_the_sixth_step_on_harmonic_drives(
+        ) -> None:
+    """exocosim run --terrain stairs_down (4 stairs of 0.10 m down, the default harmonic
+    drives), TDE-iPIDESMC: with the rear foot's heel-off (gait.stair_heel_off = 0.3 rad)
+    the walk makes at least 6 touchdowns (of 7 planned swings) and does not fall before
+    8.5 s (the sixth touchdown is planned at 8.66 s, the closing step lifts at 8.9 s). It
+    walks to the end in 6 of 8 starts (q0 perturbed by 0, ±1e-12, 2e-12, ±3e-12, ±5e-12 rad);
+    the other two fall in the closing step at 9.3 and 10.6 s. Flat-footed it fell at
+    6.3-6.5 s after 5 touchdowns, the rear ankle on its stop in double support."""
+    s = _walk("tde-ipidesmc", terrain="stairs_down")
+    assert s["steps_planned"] == 7
+    assert s["steps_completed"] >= 6, s["steps_completed"]
+    assert not s["fallen"] or s["fall_time_s"] >= 8.5, s["fall_time_s"]  # after swing 6

@@ -124,7 +124,8 @@ def test_every_tuned_law_walks_the_whole_default_walk(plant_fmu_path, tmp_path,
 def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path):
     """exocosim sweep examples/envelope.toml (192 walks, 2 workers), the README's envelope
     claim. Measured over nine variants (benchmarks/bench_spread.py): walk_success in 60 /
-    55-57 / 57-58 of 64 cells (TDE-iPIDESMC / TDE-iPID / PID), mean RMS error over the
+    55-57 / 57-58 of 64 cells (TDE-iPIDESMC / TDE-iPID / PID; since the stairs-down heel-off
+    63 / 56 / 58 in the nominal variant), mean RMS error over the
     envelope 0.50 / 0.89-0.93 / 0.87-0.97 deg: TDE-iPIDESMC's is the lowest by far in every
     variant, TDE-iPID's and PID's swap within the spread (not ordered). Thresholds: one cell
     fewer than the lowest measured; ESMC's error ≤ 0.65× either other law's (0.50/0.87 =
@@ -144,10 +145,9 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
     ok = {law: sum(r["walk_success"] == "true" for r in rows if r["controller.type"] == law)
           for law in LAWS}
     assert ok["tde-ipidesmc"] >= 59 and ok["tde-ipid"] >= 54 and ok["pid"] >= 56, ok
-    # the README's limits, 9 of 9 variants: no law walks down stairs; TDE-iPID and PID fall
-    # at a 4 ms step
-    down = [r for r in rows if r["case"] == "stairs down"]
-    assert len(down) == 12 and not any(r["walk_success"] == "true" for r in down)
+    # the README's limit, 9 of 9 variants: TDE-iPID and PID fall at a 4 ms step. (Stairs
+    # down: since the heel-off TDE-iPIDESMC walks 3 of its 4 cells in the nominal variant,
+    # but the 0.10 m cell only 2 of 4 starts perturbed by 1e-12 rad: chaotic, not asserted.)
     slow = [r for r in rows if r["case"] == "communication step" and
             float(r["master.step"]) == 0.004 and r["controller.type"] != "tde-ipidesmc"]
     assert len(slow) == 4 and all(r["fallen"] == "true" for r in slow), slow
