@@ -33,17 +33,19 @@ CELLS = {
     "wearer 100 kg 1.90 m": "[plant]\nparameters = { body_mass = 100.0, body_height = 1.90 }\n",
 }
 
-XFAIL: dict[str, str] = {}
-"""Cells that do not hold yet: name -> the measured outcome (none at present)."""
+XFAIL: dict[str, str] = {
+    "stairs down 0.15 m": (
+        "the issue's target, clean_walk, is not met: measured in none of 8 starts (q0 "
+        "perturbed by 0 to ±5e-12 rad), each with 4-8 unplanned lifts of 0.15-0.77 s and "
+        "1.3-2.1 s on a joint stop; walk_success in 4 of 8 (the others fall in the closing "
+        "step at 8.9-9.2 s), and under the other BLAS kernel a start falls at 6.8 s. "
+        "Flat-footed (before gait.stair_heel_off) it fell at 6.36 s in every start"),
+}
+"""Cells that do not hold yet: name -> the measured outcome."""
 
-NO_FALL_BEFORE: dict[str, float] = {"stairs down 0.15 m": 8.5}
-"""Cells whose walk_success is chaotic, whose walks all get this far: name -> the time [s]
-before which the walk does not fall (it may complete).
-
-Stairs down 0.15 m, measured with the rear foot's heel-off (gait.stair_heel_off = 0.3 rad):
-a walk_success in 4 of 8 starts (q0 perturbed by 0, ±1e-12, 2e-12, ±3e-12, ±5e-12 rad); the
-other four fall in the closing step at 8.9-9.2 s of 11.2 s. With a flat rear foot it fell at
-6.36 s after 5 of 7 swings, the rear ankle pitch saturated on its stop in double support."""
+CLEAN: frozenset[str] = frozenset({"stairs down 0.15 m"})
+"""Cells whose assertion is the clean-gait issue's own test, ``clean_walk`` (a walk_success
+with no stumble, landing within 5 cm, pelvis above 85 %, no time on a joint stop)."""
 
 IN_RANGE = {
     "communication step 4 ms": {"distance_fraction": 0.85, "landing_error_max_m": 0.35},
@@ -70,8 +72,8 @@ def _params(name: str):
 def test_envelope_cell_is_a_measured_walk_success(plant_fmu_path, tmp_path, name,
                                                   q0_perturbation):
     """The walk of this envelope cell completes every planned swing without a fall
-    (walk_success; for the cells of IN_RANGE and NO_FALL_BEFORE, the measured range there),
-    nominal and with the start perturbed by ~1e-12 rad."""
+    (walk_success; for the cells of IN_RANGE the measured range there, for those of CLEAN
+    a clean_walk), nominal and with the start perturbed by ~1e-12 rad."""
     cfg = tmp_path / "cell.toml"
     body = CELLS[name]
     fmu_line = (f'fmu = "{plant_fmu_path}"\nactuators = "ideal"\n'
@@ -85,8 +87,8 @@ def test_envelope_cell_is_a_measured_walk_success(plant_fmu_path, tmp_path, name
     seen = (f"{name}: status {s['status']}, fell at {s['fall_time_s']}, steps "
             f"{s['steps_completed']}/{s['steps_planned']}, {s['distance_walked_m']:.2f} of "
             f"{s['planned_distance_m']:.2f} m, worst landing {s['landing_error_max_m']:.3f} m")
-    if name in NO_FALL_BEFORE:
-        assert s["status"] == "completed" or s["fall_time_s"] >= NO_FALL_BEFORE[name], seen
+    if name in CLEAN:
+        assert s["clean_walk"] is True, seen
         return
     bounds = IN_RANGE.get(name)
     if bounds is None:
