@@ -72,15 +72,16 @@ def heel_off(config: GaitConfig, s: Swing) -> float:
     return config.stair_heel_off if s.g_to < s.g_from else 0.0
 
 
-def heel_off_swing_pitch(config: GaitConfig, s: Swing
-                         ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Knots ``(t, pitch)`` [s], [rad] of a heel-off swing's toe-down pitch (rest-to-rest):
-    the lift-off pitch at lift-off, 0 at :data:`CLIMB_PITCH_END` of the swing. (Holding the
-    pitch to mid-swing, tried, lowered the toe for longer and the clearance rule then lifted
-    the foot 10 cm higher: worse knee margins.)"""
-    sw = s.t_land - s.t_lift
-    return (np.array([s.t_lift, s.t_lift + CLIMB_PITCH_END * sw]),
-            np.array([heel_off(config, s), 0.0]))
+def heel_off_pitch_knots(config: GaitConfig, s: Swing
+                         ) -> tuple[tuple[NDArray[np.float64], NDArray[np.float64]], ...]:
+    """Knots ``(t, pitch)`` [s], [rad] of a heel-off foot's toe-down pitch (rest-to-rest
+    splines): in the double support from 0 to the lift-off pitch, then in the swing back
+    to 0 at :data:`CLIMB_PITCH_END`. (Holding the pitch to mid-swing, tried, lowered the
+    toe for longer and the clearance rule then lifted the foot 10 cm higher: worse knee
+    margins.)"""
+    sw, phi0 = s.t_land - s.t_lift, heel_off(config, s)
+    return ((np.array([s.t_start, s.t_lift]), np.array([0.0, phi0])),
+            (np.array([s.t_lift, s.t_lift + CLIMB_PITCH_END * sw]), np.array([phi0, 0.0])))
 
 
 def pivot_ankle(params: ExoParams, x_toe: float, g: float, phi: NDArray[np.float64],
@@ -125,19 +126,19 @@ def swing_knots(config: GaitConfig, params: ExoParams, s: Swing
     # a stair swing lifts the foot before it moves forward, then sets it down from above
     sw, dx = s.t_land - s.t_lift, s.x_to - s.x_from
     t_x = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU) * sw, [s.t_land]])
-    down = s.g_to < s.g_from
-    prog = DESCEND_X if down else CLIMB_X
+    prog = DESCEND_X if s.g_to < s.g_from else CLIMB_X
     x = np.concatenate([[x0], s.x_from + np.asarray(prog) * dx, [s.x_to]])
     t_z = np.concatenate([[s.t_lift], s.t_lift + np.asarray(CLIMB_TAU_Z) * sw, [s.t_land]])
     spans = [(s.x_from - params.l_fb, s.x_from + 0.5 * dx + params.l_ff),
              (s.x_from + 0.3 * dx - params.l_fb, s.x_to + params.l_ff)]
-    if down and config.stair_heel_off > 0.0:  # the sole where the foot is at t_z[2]
+    pivots = heel_off(config, s) > 0.0
+    if pivots:  # the sole where the foot is at t_z[2]
         x_b = float(rest_to_rest(t_x, x)(t_z[2]))
         spans[1] = (x_b - params.l_fb, x_b + params.l_ff)
     ground = [float(terrain_height(config, np.linspace(a, b, 50)).max()) for a, b in spans]
     z = np.array([z0, max(z0, ground[0] + params.l_fh + config.stair_H),
                   ground[1] + params.l_fh + config.stair_H, z1])
-    if down and config.stair_heel_off > 0.0:
+    if pivots:
         z = _clear_edges(config, params, s, t_x, x, t_z, z)
     return t_x, x, t_z, z
 
@@ -153,7 +154,7 @@ def _clear_edges(config: GaitConfig, params: ExoParams, s: Swing, t_x: NDArray[n
     landing tread while it passes over it [m]."""
     tt = np.linspace(s.t_lift, s.t_land, 241)
     ax = rest_to_rest(t_x, x)(tt)
-    tk, vk = heel_off_swing_pitch(config, s)
+    tk, vk = heel_off_pitch_knots(config, s)[1]
     pitch = held(rest_to_rest(tk, vk), tk[0], tk[-1], tt)
     u = np.linspace(-params.l_fb, params.l_ff, 61)[None, :]  # 4 mm apart
     c, sn = np.cos(pitch)[:, None], np.sin(pitch)[:, None]
@@ -204,10 +205,9 @@ def ankle_trajectory(config: GaitConfig, params: ExoParams, timeline: Timeline, 
     for s in timeline.swings:
         if s.side != side:
             continue
-        phi0 = heel_off(config, s)
-        if phi0 > 0.0:  # heel-off: the foot pivots about its toe edge in the double support
+        if heel_off(config, s) > 0.0:  # the foot pivots about its toe edge in the DS
             ds = (t >= s.t_start) & (t < s.t_lift)
-            sp = rest_to_rest([s.t_start, s.t_lift], [0.0, phi0])
+            sp = rest_to_rest(*heel_off_pitch_knots(config, s)[0])
             td = t[ds]
             px, pz = pivot_ankle(params, s.x_from + params.l_ff, s.g_from, sp(td),
                                  sp(td, 1), sp(td, 2), nu)
@@ -248,10 +248,8 @@ def foot_pitch(config: GaitConfig, timeline: Timeline, side: str, t: ArrayLike
         if s.side != side:
             continue
         sw = s.t_land - s.t_lift
-        phi0 = heel_off(config, s)
-        if phi0 > 0.0:  # heel-off in the double support, level again late in the swing
-            for tk, vk in ((np.array([s.t_start, s.t_lift]), np.array([0.0, phi0])),
-                           heel_off_swing_pitch(config, s)):
+        if heel_off(config, s) > 0.0:  # heel-off in the double support, level late in the swing
+            for tk, vk in heel_off_pitch_knots(config, s):
                 m = (t >= tk[0]) & (t < tk[-1])
                 out[m] = rest_to_rest(tk, vk)(t[m])
             continue
