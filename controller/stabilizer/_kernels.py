@@ -36,11 +36,11 @@ __all__ = ["CONST", "ICONST", "OUT", "STATE", "TAB", "estimate_com", "reanchor_i
            "stabilizer_step"]
 
 
-
 PIVOT_TILT = 1e-3
 """Planned sole pitch [rad] above which a loaded foot in a planned double support is on its
 toe edge (heel-off, ``gait.stair_heel_off``): its pitch offset then keeps the planned tilt
 (sole levelling) instead of steering its CoP."""
+
 
 @njit
 def estimate_com(q: NDArray[np.float64], rpy: NDArray[np.float64],
@@ -332,6 +332,13 @@ def _reanchor(ld: tuple[bool, bool], ank: NDArray[np.float64], row: NDArray[np.f
 
 
 @njit
+def _pitch_error(R: NDArray[np.float64], ref: float) -> float:
+    """Measured sole pitch ``asin(-R[2, 0])`` of the foot rotation ``R`` (3, 3) minus the
+    planned ``ref`` [rad]."""
+    return math.asin(-clip(R[2, 0], -1.0, 1.0)) - ref
+
+
+@njit
 def _offsets(F: tuple[float, float], ld: tuple[bool, bool], ank: NDArray[np.float64], p: NDArray[np.float64],
              zmp_ref: NDArray[np.float64], cop_r: NDArray[np.float64],
              cop_l: NDArray[np.float64], rpy: NDArray[np.float64], cf: NDArray[np.float64],
@@ -371,12 +378,11 @@ def _offsets(F: tuple[float, float], ld: tuple[bool, bool], ank: NDArray[np.floa
             rate[f, 1] -= offset[f, 1] / cf[P_T_ANKLE]
             if planned_ds and cf[P_T_LEVEL] > 0.0 and abs(tilt_ref[2 * f]) > PIVOT_TILT:
                 # on its toe edge (planned heel-off): the pitch keeps the planned tilt
-                R = R_feet[f]
-                tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0)) - tilt_ref[2 * f]
-                rate[f, 0] = signs[1, f, 0] * tilt0 / cf[P_T_LEVEL]
+                rate[f, 0] = signs[1, f, 0] * _pitch_error(R_feet[f], tilt_ref[2 * f]) \
+                    / cf[P_T_LEVEL]
         elif cf[P_T_LEVEL] > 0.0:  # unloaded: keep the sole at its planned tilt
             R = R_feet[f]
-            tilt0 = math.asin(-clip(R[2, 0], -1.0, 1.0)) - tilt_ref[2 * f]
+            tilt0 = _pitch_error(R, tilt_ref[2 * f])
             tilt1 = math.atan2(R[2, 1], R[2, 2]) - tilt_ref[2 * f + 1]
             rate[f, 0] = signs[1, f, 0] * tilt0 / cf[P_T_LEVEL]
             rate[f, 1] = signs[1, f, 1] * tilt1 / cf[P_T_LEVEL]
