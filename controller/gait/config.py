@@ -151,10 +151,10 @@ class GaitConfig:
     x_ed: float = 0.2000  # [m]
     y_sd: float = 0.0213  # [m]
     y_ed: float = 0.0522  # [m]
-    x_start: float = 0.0075  # [m]
-    x_stop: float = 0.0035  # [m]
-    y_start: float = 0.0121  # [m]
-    y_stop: float = 0.0103  # [m]
+    x_start: float = 0.0077  # [m]
+    x_stop: float = 0.0046  # [m]
+    y_start: float = 0.0078  # [m]
+    y_stop: float = 0.0077  # [m]
     steps: int = 10
     terrain: str = "flat"
     stair_count: int = 4

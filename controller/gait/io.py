@@ -57,6 +57,7 @@ def plan_summary(plan: GaitPlan, extra: dict[str, Any] | None = None) -> dict[st
         "n_samples": int(plan.t.shape[0]),
         "zmp_in_support_fraction": plan.zmp_in_support_fraction,
         "min_zmp_margin_m": plan.min_zmp_margin,
+        "min_ds_margin_m": plan.min_ds_margin,
         "J": plan.J,
         "J_s": plan.J_s,
         "J_d": plan.J_d,

@@ -5,9 +5,11 @@ The paper maximises the GA fitness ``C_max - J``; we minimise ``J`` itself with
 seeded, with an optional map-like ``workers`` (e.g. ``dask.distributed.Client.map``
 wrapped to return a list, or ``multiprocessing.Pool.map``). Samples for J are taken every
 ``config.dt_opt``. A penalty keeps the planned ZMP at least ``min_margin`` inside the
-support polygon and the joints inside ``ExoParams.q_min/q_max``: the objective is
-``J + penalty · (Σ max(0, min_margin - margin)² + Σ_joints excess² / 3)`` [m², rad²]
-(``penalty = 0`` gives the paper's pure J).
+support polygon, in double support at least ``min_ds_margin`` inside the band between the
+two feet (:func:`~controller.gait.planner.double_support_margin`: neither stance foot is
+planned to carry nothing), and the joints inside ``ExoParams.q_min/q_max``: the objective
+is ``J + penalty · (Σ max(0, min_margin - margin)² + Σ_DS max(0, min_ds_margin -
+ds_margin)² + Σ_joints excess² / 3)`` [m², rad²] (``penalty = 0`` gives the paper's pure J).
 
 The evaluator :class:`GaitCost` precomputes everything that does not depend on the four
 parameters (timeline, ankle trajectories, hip z, support polygons) so that one J costs a
@@ -33,6 +35,7 @@ from controller.gait.planner import (
     kinematic_state,
     sample_times,
     support_of,
+    double_support_margin,
     zmp_and_margin,
 )
 from controller.gait.trajectories import ankle_trajectory, foot_pitch, hip_knots
@@ -70,15 +73,19 @@ class GaitCost:
         Weight of the margin penalty (0: the paper's J).
     min_margin : float [m]
         Required ZMP margin inside the support polygon.
+    min_ds_margin : float [m]
+        Required double-support margin inside the band between the feet (``-inf``: none).
     names : sequence of str
         Config fields that ``x`` sets (default the paper's four; the start/stop offsets
         ``x_start, x_stop, y_start, y_stop`` may be added).
     """
 
     def __init__(self, config: GaitConfig, params: ExoParams, *, penalty: float = 1e4,
-                 min_margin: float = 0.02, names: Sequence[str] = PARAM_NAMES) -> None:
+                 min_margin: float = 0.02, min_ds_margin: float = 0.02,
+                 names: Sequence[str] = PARAM_NAMES) -> None:
         self.config, self.params, self.names = config, params, tuple(names)
         self.penalty, self.min_margin = penalty, min_margin
+        self.min_ds_margin = min_ds_margin
         self.timeline = build_timeline(config, params)
         self.t = sample_times(self.timeline.t_end, config.dt_opt)
         self.support = support_of(config, params, self.timeline, self.t)
@@ -108,7 +115,12 @@ class GaitCost:
                           *self.weights)
         J = J_s + J_d
         short = np.maximum(0.0, self.min_margin - margin)
-        excess = float(np.sum(short * short)) + float(np.sum(over * over)) / 3.0
+        n = self.t.shape[0]
+        ds = double_support_margin(zmp[:, 1], self.ankles3[0][n:2 * n, 1],
+                                   self.ankles3[1][n:2 * n, 1], self.support.stance_flags)
+        short_ds = np.maximum(0.0, self.min_ds_margin - ds)
+        excess = (float(np.sum(short * short)) + float(np.sum(short_ds * short_ds))
+                  + float(np.sum(over * over)) / 3.0)
         return J, float(margin.min()), J + self.penalty * excess
 
     def __call__(self, x: ArrayLike) -> float:
@@ -150,8 +162,8 @@ def optimize_gait(config: GaitConfig, params: ExoParams | None = None, *,
                   bounds: Sequence[tuple[float, float]] = DEFAULT_BOUNDS, seed: int = 0,
                   maxiter: int = 30, popsize: int = 10, tol: float = 1e-6,
                   workers: int | Callable[..., Any] = 1, penalty: float = 1e4,
-                  min_margin: float = 0.02, polish: bool = False,
-                  names: Sequence[str] = PARAM_NAMES) -> OptimumResult:
+                  min_margin: float = 0.02, min_ds_margin: float = 0.02,
+                  polish: bool = False, names: Sequence[str] = PARAM_NAMES) -> OptimumResult:
     """Minimise the (penalised) cost J over ``(x_sd, x_ed, y_sd, y_ed)`` within ``bounds``.
 
     The config's own values seed the initial population (``x0``), so the result is never
@@ -161,7 +173,8 @@ def optimize_gait(config: GaitConfig, params: ExoParams | None = None, *,
     params = ExoParams() if params is None else params
     if len(bounds) != len(names):
         raise ValueError(f"optimize_gait: {len(bounds)} bounds for {len(names)} parameters")
-    cost = GaitCost(config, params, penalty=penalty, min_margin=min_margin, names=names)
+    cost = GaitCost(config, params, penalty=penalty, min_margin=min_margin,
+                    min_ds_margin=min_ds_margin, names=names)
     x0 = np.array([getattr(config, n) for n in names])
     lo = np.array([b[0] for b in bounds])
     hi = np.array([b[1] for b in bounds])

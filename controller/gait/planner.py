@@ -16,6 +16,9 @@ attribute          shape      meaning [unit]
 ``com, dcom``      (N, 3)     whole-body CoM [m] and its velocity [m/s]
 ``zmp``            (N, 2)     planned multi-mass ZMP, Eq. (7)-(8) [m]
 ``margin``         (N,)       signed ZMP distance to the support polygon's edge [m]
+``ds_margin``      (N,)       in double support, the ZMP's lateral distance inside the band
+                              between the feet's centre lines [m] (+inf in single
+                              support; :func:`double_support_margin`)
 ``foot_pitch``     (N, 2)     toe-down pitch of the right / left foot in its leg's plane
                               [rad] (0 on flat ground; pass to ``leg_ik`` as
                               ``pitch_right`` / ``pitch_left`` when re-solving the IK)
@@ -73,6 +76,7 @@ __all__ = [
     "GaitPlan",
     "Support",
     "body_scaled",
+    "double_support_margin",
     "max_stretch",
     "plan_gait",
     "sample_times",
@@ -149,6 +153,35 @@ class GaitPlan:
     def min_zmp_margin(self) -> float:
         """Smallest signed ZMP margin over the plan [m]."""
         return float(self.margin.min())
+
+    @property
+    def ds_margin(self) -> NDArray[np.float64]:
+        """Per sample :func:`double_support_margin` of the planned ZMP [m]."""
+        return double_support_margin(self.zmp[:, 1], self.ankle_right[:, 1],
+                                     self.ankle_left[:, 1], self.stance_flags)
+
+    @property
+    def min_ds_margin(self) -> float:
+        """Smallest :attr:`ds_margin` over the plan [m]."""
+        return float(self.ds_margin.min())
+
+
+def double_support_margin(zmp_y: NDArray[np.float64], y_right: NDArray[np.float64],
+                          y_left: NDArray[np.float64], stance_flags: NDArray[np.bool_]
+                          ) -> NDArray[np.float64]:
+    """How far inside the band between the two feet the planned ZMP stays in double support.
+
+    Per sample with both feet on the ground, ``min(zmp_y - y_right, y_left - zmp_y)`` [m]:
+    the ZMP's lateral distance from the nearer foot's centre line (the feet walk along x at
+    fixed y). A negative value puts the ZMP beyond that foot's centre line: the other foot,
+    a stance foot by the plan, is planned to carry (almost) nothing and lifts off unplanned
+    (the start gait's push toward the first swing foot did this before the double-support
+    penalty of :class:`~controller.gait.optimize.GaitCost`). ``+inf`` in single support.
+
+    ``zmp_y``, ``y_right``, ``y_left`` (N,) [m]; ``stance_flags`` (N, 2) bool (right, left).
+    """
+    inside = np.minimum(np.asarray(zmp_y) - y_right, np.asarray(y_left) - zmp_y)
+    return np.where(np.all(stance_flags, axis=1), inside, np.inf)
 
 
 def sample_times(t_end: float, dt: float) -> NDArray[np.float64]:

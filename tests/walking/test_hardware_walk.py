@@ -36,6 +36,21 @@ def test_every_law_walks_the_default_walk_on_harmonic_drives(hd: dict[str, dict]
     assert s["actuators"] == "harmonic-drive"
 
 
+@pytest.mark.parametrize("kind", ("tde-ipid", "tde-ipidesmc"))
+def test_tde_laws_walk_the_default_walk_clean_on_harmonic_drives(hd: dict[str, dict],
+                                                                kind: str) -> None:
+    """Both TDE laws' default walk is a ``clean_walk``: no unplanned lift, no extra
+    touchdown, landings within 5 cm, pelvis above 85 %, never on a joint stop. Measured in
+    4 starts each (as planned and moved by ±1e-12, 3e-12 rad): no lift at all, landing error
+    at most 0.008 m, pelvis fraction ≥ 0.998. Before the start and stop gait kept both feet
+    loaded in double support (``GaitPlan.min_ds_margin``) the start's push toward the first
+    swing foot unloaded the stance foot: 1–3 lifts of 0.031–0.052 s in every start."""
+    s = hd[kind]
+    assert s["clean_walk"], {k: s[k] for k in ("unplanned_lifts", "unplanned_lift_max_s",
+                                                "extra_touchdowns", "landing_error_max_m")}
+    assert s["landing_error_max_m"] < 0.02 and s["min_pelvis_height_fraction"] > 0.99
+
+
 def test_tde_laws_follow_the_plan_better_than_pid_on_harmonic_drives(
         hd: dict[str, dict]) -> None:
     """Against the plan, both TDE laws' mean RMS error is under 0.7 of PID's (ratios

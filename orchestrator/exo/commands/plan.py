@@ -98,7 +98,8 @@ def run(args: argparse.Namespace) -> int:
     figs = write_figures(plan, args.out)
     print(f"plan: {plan.n_steps} swings, {plan.t[-1]:.2f} s, ZMP inside "
           f"{100 * plan.zmp_in_support_fraction:.1f} % of samples, min margin "
-          f"{100 * plan.min_zmp_margin:.2f} cm, J = {plan.J:.4g} m² -> {args.out}/ "
+          f"{100 * plan.min_zmp_margin:.2f} cm (double support: {100 * plan.min_ds_margin:.2f} "
+          f"cm inside the feet), J = {plan.J:.4g} m² -> {args.out}/ "
           f"(plan.csv, plan_summary.json, {', '.join(f.name for f in figs)})",
           file=sys.stdout)
     return 0

@@ -9,9 +9,12 @@ gait with :func:`controller.gait.planner.plan_gait` on the ``dt_opt`` grid and t
 .. math::
 
     J + \\text{penalty}\\,\\Big(\\sum_k \\max(0, m_{min} - m_k)^2
+        + \\sum_{k \\in DS} \\max(0, d_{min} - d_k)^2
         + \\sum_{k, i} \\text{excess}_{k,i}^2\\Big)
 
-(``excess`` = how far ``q`` leaves ``[q_min, q_max]`` [rad]; :class:`GaitCost` sums it over
+(``d_k`` = in double support, the ZMP's lateral distance from the nearer foot's ankle line,
+taken here from the plan's ZMP and ankle arrays;
+``excess`` = how far ``q`` leaves ``[q_min, q_max]`` [rad]; :class:`GaitCost` sums it over
 the samples at ``t - h, t, t + h`` and divides by 3, which agrees when no joint leaves its
 limits, as at every optimum checked here).
 """
@@ -30,11 +33,17 @@ __all__ = ["planned_objective"]
 
 
 def planned_objective(config: GaitConfig, params: ExoParams, x: Mapping[str, float], *,
-                      penalty: float, min_margin: float = 0.02) -> tuple[float, float]:
+                      penalty: float, min_margin: float = 0.02,
+                      min_ds_margin: float = 0.02) -> tuple[float, float]:
     """``(J [m²], penalised objective)`` of ``config`` with the parameters ``x`` [m] set,
     from :func:`plan_gait` sampled every ``config.dt_opt``."""
     plan = plan_gait(config.replace(dt=config.dt_opt, **x), params)
     q_min, q_max = np.asarray(params.q_min), np.asarray(params.q_max)
     over = np.maximum(0.0, plan.q - q_max) + np.maximum(0.0, q_min - plan.q)
     short = np.maximum(0.0, min_margin - plan.margin)
-    return plan.J, plan.J + penalty * float(np.sum(short * short) + np.sum(over * over))
+    both = plan.stance_flags[:, 0] & plan.stance_flags[:, 1]
+    y = plan.zmp[both, 1]
+    d = np.minimum(y - plan.ankle_right[both, 1], plan.ankle_left[both, 1] - y)
+    short_ds = np.maximum(0.0, min_ds_margin - d)
+    return plan.J, plan.J + penalty * float(np.sum(short * short) + np.sum(short_ds * short_ds)
+                                            + np.sum(over * over))

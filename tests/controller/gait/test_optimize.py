@@ -56,3 +56,21 @@ def test_cost_penalises_margin_shortfall():
     assert m >= 0.01 and obj == J
     J, m, obj = good.evaluate([0.08, 0.25, 0.01, 0.08])
     assert np.isfinite(J) and m < 0.01 and obj > J
+
+
+def test_cost_penalises_a_double_support_zmp_beyond_a_foot():
+    """With the former flat start/stop offsets (y_start 0.0121 m) the start gait's ZMP passes
+    the left foot's centre line in double support: the penalised objective exceeds the one
+    without the double-support term, and both equal the objective re-planned independently
+    with plan_gait (the band computed from the plan's own ZMP and ankle arrays)."""
+    names = ("x_start", "x_stop", "y_start", "y_stop")
+    cfg = GaitConfig(steps=1)
+    x = {"x_start": 0.0075, "x_stop": 0.0035, "y_start": 0.0121, "y_stop": 0.0103}
+    with_ds = GaitCost(cfg, P, penalty=1e4, names=names).evaluate(list(x.values()))
+    without = GaitCost(cfg, P, penalty=1e4, min_ds_margin=-np.inf,
+                       names=names).evaluate(list(x.values()))
+    _, planned = planned_objective(cfg, P, x, penalty=1e4)
+    _, planned_without = planned_objective(cfg, P, x, penalty=1e4, min_ds_margin=-np.inf)
+    assert with_ds[2] > without[2] + 1.0
+    assert with_ds[2] == pytest.approx(planned, rel=1e-9)
+    assert without[2] == pytest.approx(planned_without, rel=1e-9)

@@ -8,6 +8,7 @@ import pytest
 from controller.gait import default_config, plan_gait
 from controller.gait.footsteps import sole_clearance
 from controller.gait.kinematics import foot_pitches, leg_ik
+from controller.gait.planner import double_support_margin
 from plant_fmu.kinematics import body_frames_from_right_foot
 from plant_fmu.params import ExoParams
 
@@ -40,6 +41,17 @@ def test_default_plan_zmp_inside_support_with_1cm_margin(name, request):
     plan = request.getfixturevalue(name)
     assert plan.zmp_in_support_fraction == 1.0
     assert plan.min_zmp_margin >= 0.01
+
+
+def test_double_support_margin_is_the_zmp_distance_inside_the_band():
+    """Feet at y = ±0.11 m: in double support the margin is the ZMP's distance from the
+    nearer foot's centre line (0.11 m at the midline, 0.01 m at y = 0.10 m, −0.02 m at
+    y = −0.13 m, beyond the right foot); in single support it is +inf."""
+    y = np.array([0.0, 0.10, -0.13, 0.10])
+    flags = np.array([[True, True], [True, True], [True, True], [True, False]])
+    d = double_support_margin(y, np.full(4, -0.11), np.full(4, 0.11), flags)
+    assert d[:3] == pytest.approx([0.11, 0.01, -0.02], abs=1e-15)
+    assert d[3] == np.inf
 
 
 def test_default_flat_plan_has_start_10_steps_and_stop(flat):
