@@ -36,11 +36,18 @@ def stairs():
 
 
 @pytest.mark.parametrize("name", ["flat", "stairs"])
-def test_default_plan_zmp_inside_support_with_1cm_margin(name, request):
-    """The default plan's multi-mass ZMP is ≥ 1 cm inside the support polygon at every sample."""
+def test_default_plan_zmp_inside_support_and_both_feet_loaded_in_double_support(name,
+                                                                              request):
+    """The default plan's multi-mass ZMP is inside the support polygon at every sample, ≥ 0.8 cm
+    (measured 0.86 cm flat, 1.13 cm stairs, at the first lift-off and the last touchdown),
+    and in double support ≥ 1.5 cm inside the band between the feet (measured 1.72 / 1.85
+    cm), so no stance foot is planned to carry nothing. The start/stop offsets trade the
+    two: before the double-support penalty the flat plan kept 1.60 cm in the polygon but
+    its start gait put the ZMP 0.34 cm beyond the left foot's centre line."""
     plan = request.getfixturevalue(name)
     assert plan.zmp_in_support_fraction == 1.0
-    assert plan.min_zmp_margin >= 0.01
+    assert plan.min_zmp_margin >= 0.008
+    assert plan.min_ds_margin >= 0.015
 
 
 def test_double_support_margin_is_the_zmp_distance_inside_the_band():
