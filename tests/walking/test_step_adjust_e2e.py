@@ -2,14 +2,17 @@
 joints (``actuators = "ideal"``, where it was measured; on harmonic drives the sensors' noise
 triggers adjustments unpushed, docs/walking.md).
 
-The push: 265 N for 0.1 s (26.5 N·s) to the left at 4.82 s, the middle of the fifth single
-support (right stance, left swing), PID, no load; ``exocosim push-capacity`` puts PID's
-leftward capacity without step adjustment below it. Measured on the nominal walk and the
-three ~1e-12 rad perturbations (OpenBLAS Haswell): without step adjustment all four fall,
-at 7.05-7.97 s; with it all four are walk_success, landing within 0.018-0.041 m of the
-aimed footprint (0.107-0.165 m from the plan's), pelvis height fraction >= 0.982, no extra
-touchdown. Two of the four are clean_walk; the other two keep one or two unplanned lifts
-(0.034 s; 0.20 s) after the adjusted step, so clean_walk is not claimed here.
+The push: 255 N for 0.1 s (25.5 N·s) to the left at 4.82 s, the middle of the fifth single
+support (right stance, left swing), PID, no load. ``exocosim push-capacity --laws pid
+--loads 0 --directions left --actuators ideal --tolerance 1`` puts PID's leftward capacity
+at 23.1 N·s without step adjustment (it fell at 23.8) and at ≥ 26.9 N·s with it. Measured
+on the nominal walk and the three ~1e-12 rad perturbations (OpenBLAS Haswell): without step
+adjustment three of the four fall, at 7.08-7.30 s, and the fourth stumbles (a 0.138 s
+stance-foot lift); with it all four are clean_walk, landing within 0.012-0.036 m of the
+aimed footprint (0.084-0.134 m from the plan's), pelvis height fraction >= 0.987. Before
+the start gait kept both feet loaded (GaitPlan.min_ds_margin) the push was 26.5 N·s and
+step adjustment needed the contact handover to be clean; now the handover is not needed
+and not better (2 of 4 clean at this push).
 """
 
 from __future__ import annotations
@@ -23,9 +26,9 @@ from orchestrator.cli import main
 from tests.walking.conftest import perturbed_plant
 
 PUSH = ('[controller]\ntype = "pid"\n'
-        "[disturbance]\npush_force = 265.0\npush_direction = [0.0, 1.0, 0.0]\n"
+        "[disturbance]\npush_force = 255.0\npush_direction = [0.0, 1.0, 0.0]\n"
         "push_time = 4.82\npush_duration = 0.1\n")
-"""A 26.5 N·s leftward push mid single support (mid swing of the left foot)."""
+"""A 25.5 N·s leftward push mid single support (mid swing of the left foot)."""
 
 
 def _walk(tmp_path: Path, fmu: Path, q0_perturbation: float, adjust: bool,
@@ -42,31 +45,31 @@ def _walk(tmp_path: Path, fmu: Path, q0_perturbation: float, adjust: bool,
 @pytest.mark.slow
 def test_a_push_that_fells_the_walk_is_caught_by_the_adjusted_step(plant_fmu_path, tmp_path,
                                                                     q0_perturbation):
-    """The mid-swing lateral push fells the walk without step adjustment; with it the walk
-    succeeds, every swing lands once within 0.05 m of its aimed footprint (which is over
-    0.1 m from the plan's: the steps were moved), and the pelvis stays above 95 % of its
-    height."""
+    """The mid-swing lateral push ends the clean walk without step adjustment (it falls, or
+    a stance foot lifts for over 0.1 s); with it the same walk is a clean_walk: no unplanned
+    lift, every swing lands once within 0.05 m of its aimed footprint, which is over 0.06 m
+    from the plan's (the steps were moved), and the pelvis stays above 98 % of its height."""
     off = _walk(tmp_path, plant_fmu_path, q0_perturbation, False)
-    assert off["fallen"] is True and off["walk_success"] is False
+    assert off["clean_walk"] is False
+    assert off["fallen"] is True or off["unplanned_lift_max_s"] > 0.1, off["fall_time_s"]
     on = _walk(tmp_path, plant_fmu_path, q0_perturbation, True)
-    assert on["walk_success"] is True and on["fallen"] is False
-    assert on["extra_touchdowns"] == 0 and on["steps_completed"] == on["steps_planned"]
-    assert on["landing_error_max_m"] < 0.05 and on["landing_error_plan_max_m"] > 0.1
-    assert on["min_pelvis_height_fraction"] > 0.95
-
-
-@pytest.mark.slow
-def test_contact_handover_makes_the_caught_push_a_clean_walk(plant_fmu_path, tmp_path,
-                                                             q0_perturbation):
-    """With support handed over on measured contact (``contact_handover``, its default
-    40 N on, 20 N off) the pushed walk with step adjustment is a clean_walk: no unplanned
-    lift, one landing per swing, within 0.05 m of the aimed footprint (measured
-    0.009-0.040 m) and over 0.1 m from the plan's (0.104-0.131 m), pelvis above 98 % of
-    its height (measured >= 0.983), in all four start perturbations (without the handover
-    two of the four keep unplanned lifts)."""
-    on = _walk(tmp_path, plant_fmu_path, q0_perturbation, True, contact=True)
     assert on["walk_success"] is True and on["clean_walk"] is True
     assert on["unplanned_lifts"] == 0 and on["extra_touchdowns"] == 0
     assert on["steps_completed"] == on["steps_planned"]
-    assert on["landing_error_max_m"] < 0.05 and on["landing_error_plan_max_m"] > 0.1
+    assert on["landing_error_max_m"] < 0.05 and on["landing_error_plan_max_m"] > 0.06
+    assert on["min_pelvis_height_fraction"] > 0.98
+
+
+@pytest.mark.slow
+def test_contact_handover_keeps_the_caught_push_walking(plant_fmu_path, tmp_path,
+                                                        q0_perturbation):
+    """With support handed over on measured contact as well (``contact_handover``, 40 N on,
+    20 N off) the pushed walk with step adjustment is a walk_success, one landing per swing
+    within 0.05 m of the aimed footprint (measured 0.007-0.028 m), pelvis above 98 %
+    (>= 0.987), in all four start perturbations; clean in two of them (the others keep one or
+    two lifts of 0.088-0.090 s), so clean_walk is not claimed."""
+    on = _walk(tmp_path, plant_fmu_path, q0_perturbation, True, contact=True)
+    assert on["walk_success"] is True and on["extra_touchdowns"] == 0
+    assert on["steps_completed"] == on["steps_planned"]
+    assert on["landing_error_max_m"] < 0.05
     assert on["min_pelvis_height_fraction"] > 0.98

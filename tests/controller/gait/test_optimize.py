@@ -49,13 +49,15 @@ def test_optimizer_reproducible_and_accepts_map_like_workers():
 
 
 def test_cost_penalises_margin_shortfall():
-    """The penalised objective equals J when the ZMP keeps the margin and exceeds it otherwise."""
-    good = GaitCost(GaitConfig(steps=1), P, penalty=1e4, min_margin=0.01)
+    """The penalised objective equals J when the ZMP keeps the margins (the default plan's:
+    0.85 cm in the polygon, 1.72 cm inside the feet in double support) and exceeds it
+    otherwise."""
+    good = GaitCost(GaitConfig(steps=1), P, penalty=1e4, min_margin=0.008, min_ds_margin=0.015)
     J, m, obj = good.evaluate([good.config.x_sd, good.config.x_ed, good.config.y_sd,
                                good.config.y_ed])
-    assert m >= 0.01 and obj == J
+    assert m >= 0.008 and obj == J
     J, m, obj = good.evaluate([0.08, 0.25, 0.01, 0.08])
-    assert np.isfinite(J) and m < 0.01 and obj > J
+    assert np.isfinite(J) and m < 0.008 and obj > J
 
 
 def test_cost_penalises_a_double_support_zmp_beyond_a_foot():
