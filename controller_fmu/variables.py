@@ -50,7 +50,7 @@ _S, _M, _RAD, _ONE = "s", "m", "rad", "1"
 GAIT_UNITS: dict[str, str] = {
     "T_c": _S, "T_d": _S, "T_o": _S, "D_s": _M, "L": _M, "H": _M, "z_h": _M, "x_sd": _M,
     "x_ed": _M, "y_sd": _M, "y_ed": _M, "x_start": _M, "x_stop": _M, "y_start": _M,
-    "y_stop": _M, "stair_rise": _M, "stair_run": _M, "stair_start": _M, "stair_H": _M,
+    "y_stop": _M, "y_sd_start": _M, "y_sd_stop": _M, "stair_rise": _M, "stair_run": _M, "stair_start": _M, "stair_H": _M,
     "stair_hip_lead": _ONE, "stair_foot_pitch": _RAD, "stair_heel_off": _RAD,
     "t_rest": _S, "T_start": _S,
     "T_stop": _S, "dt": _S, "dt_opt": _S}

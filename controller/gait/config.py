@@ -55,8 +55,8 @@ _COUNTS = {"steps": 0, "stair_count": 1}
 _OPTIONAL = ("T_o", "L")
 _POSITIVE = ("T_c", "T_d", "H", "z_h", "stair_rise", "stair_run", "stair_H", "T_start",
              "T_stop", "dt", "dt_opt")
-_NON_NEGATIVE = ("D_s", "t_rest", "y_sd", "y_ed", "y_start", "y_stop", "stair_hip_lead",
-                 "stair_heel_off")
+_NON_NEGATIVE = ("D_s", "t_rest", "y_sd", "y_ed", "y_start", "y_stop", "y_sd_start",
+                 "y_sd_stop", "stair_hip_lead", "stair_heel_off")
 _AT_MOST_ONE = ("stair_hip_lead", "stair_heel_off")  # [-], [rad]
 
 
@@ -102,6 +102,9 @@ class GaitConfig:
     y_stop : float
         Lateral hip offset past the midline, away from the last stance foot, at the last
         touchdown + T_d [m].
+    y_sd_start, y_sd_stop : float
+        Lateral hip offset toward the stance foot at the start gait's lift-off / at the
+        last touchdown [m] (``y_sd`` at every other step's lift-off and start).
     steps : int
         Full walking steps between the start half step and the closing half step (flat
         terrain; on stairs the footprints follow the stairs).
@@ -151,10 +154,12 @@ class GaitConfig:
     x_ed: float = 0.2000  # [m]
     y_sd: float = 0.0213  # [m]
     y_ed: float = 0.0522  # [m]
-    x_start: float = 0.0077  # [m]
-    x_stop: float = 0.0046  # [m]
-    y_start: float = 0.0078  # [m]
-    y_stop: float = 0.0077  # [m]
+    x_start: float = 0.0063  # [m]
+    x_stop: float = 0.0112  # [m]
+    y_start: float = 0.0003  # [m]
+    y_stop: float = 0.0001  # [m]
+    y_sd_start: float = 0.0272  # [m]
+    y_sd_stop: float = 0.0274  # [m]
     steps: int = 10
     terrain: str = "flat"
     stair_count: int = 4

@@ -26,9 +26,12 @@ everywhere. Via-points per step ``j`` (times from the :class:`Timeline`):
   of its weight shift, the stop ``x_final + x_stop`` at the last touchdown and ``x_final`` at
   rest.
 - y start / stop: the weight shift first moves the hip ``y_start`` toward the swing foot
-  (at lift-off − ``T_d``) and then ``y_sd`` toward the stance foot at lift-off, like a
-  steady double support; after the last touchdown the hip goes to ``y_stop`` past the
-  midline (at touchdown + ``T_d``) and then to 0.
+  (at lift-off − ``T_d``) and then ``y_sd_start`` toward the stance foot at lift-off, like
+  a steady double support; the last swing lands with the hip ``y_sd_stop`` toward its
+  stance foot, which then goes to ``y_stop`` past the midline (at touchdown + ``T_d``) and
+  then to 0. (Their own offsets, not ``y_sd``: with ``y_sd`` the start and stop could not
+  keep the ZMP both inside the stance foot at the first lift-off / last touchdown and
+  inside the feet in double support.)
 - y (Eq. 13): ``-s y_sd`` at the step start, ``s y_sd`` at lift-off and ``s y_ed`` at the
   apex, ``s = ±1`` toward the stance foot (left = +y); 0 at rest. Eq. (14)'s zero lateral
   velocity at the apex holds by symmetry for a mid-swing apex (``T_o = (T_c+T_d)/2``).
@@ -287,7 +290,7 @@ def hip_knots(config: GaitConfig, timeline: Timeline, x_sd: float, x_ed: float,
     t_x, xs = [sw[0].t_start, sw[0].t_lift], [0.0, config.x_start]
     s0 = sw[0].stance_sign
     t_y = [sw[0].t_start, sw[0].t_lift - config.T_d, sw[0].t_lift, sw[0].t_apex]
-    ys = [0.0, -s0 * config.y_start, s0 * y_sd, s0 * y_ed]
+    ys = [0.0, -s0 * config.y_start, s0 * config.y_sd_start, s0 * y_ed]
     t_z, zs = [sw[0].t_start], [config.z_h]
     for s in sw[1:]:
         sigma = (s.x_stance - s.x_from) / config.D_s if config.D_s > 0.0 else 0.0
@@ -304,7 +307,7 @@ def hip_knots(config: GaitConfig, timeline: Timeline, x_sd: float, x_ed: float,
     t_x += [last.t_land, timeline.t_motion_end]
     xs += [timeline.x_final + config.x_stop, timeline.x_final]
     t_y += [last.t_land, last.t_land + config.T_d, timeline.t_motion_end]
-    ys += [last.stance_sign * y_sd, -last.stance_sign * config.y_stop, 0.0]
+    ys += [last.stance_sign * config.y_sd_stop, -last.stance_sign * config.y_stop, 0.0]
     t_z += [timeline.t_motion_end]
     zs += [config.z_h + timeline.g_final]
     f = np.asarray

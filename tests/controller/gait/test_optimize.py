@@ -49,15 +49,14 @@ def test_optimizer_reproducible_and_accepts_map_like_workers():
 
 
 def test_cost_penalises_margin_shortfall():
-    """The penalised objective equals J when the ZMP keeps the margins (the default plan's:
-    0.85 cm in the polygon, 1.72 cm inside the feet in double support) and exceeds it
+    """The penalised objective equals J when the ZMP keeps the margins and exceeds it
     otherwise."""
-    good = GaitCost(GaitConfig(steps=1), P, penalty=1e4, min_margin=0.008, min_ds_margin=0.015)
+    good = GaitCost(GaitConfig(steps=1), P, penalty=1e4, min_margin=0.01, min_ds_margin=0.02)
     J, m, obj = good.evaluate([good.config.x_sd, good.config.x_ed, good.config.y_sd,
                                good.config.y_ed])
-    assert m >= 0.008 and obj == J
+    assert m >= 0.01 and obj == J
     J, m, obj = good.evaluate([0.08, 0.25, 0.01, 0.08])
-    assert np.isfinite(J) and m < 0.008 and obj > J
+    assert np.isfinite(J) and m < 0.01 and obj > J
 
 
 def test_cost_penalises_a_double_support_zmp_beyond_a_foot():
@@ -68,6 +67,7 @@ def test_cost_penalises_a_double_support_zmp_beyond_a_foot():
     names = ("x_start", "x_stop", "y_start", "y_stop")
     cfg = GaitConfig(steps=1)
     x = {"x_start": 0.0075, "x_stop": 0.0035, "y_start": 0.0121, "y_stop": 0.0103}
+    cfg = cfg.replace(y_sd_start=cfg.y_sd, y_sd_stop=cfg.y_sd)
     with_ds = GaitCost(cfg, P, penalty=1e4, names=names).evaluate(list(x.values()))
     without = GaitCost(cfg, P, penalty=1e4, min_ds_margin=-np.inf,
                        names=names).evaluate(list(x.values()))

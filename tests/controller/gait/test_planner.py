@@ -38,16 +38,16 @@ def stairs():
 @pytest.mark.parametrize("name", ["flat", "stairs"])
 def test_default_plan_zmp_inside_support_and_both_feet_loaded_in_double_support(name,
                                                                               request):
-    """The default plan's multi-mass ZMP is inside the support polygon at every sample, ≥ 0.8 cm
-    (measured 0.86 cm flat, 1.13 cm stairs, at the first lift-off and the last touchdown),
-    and in double support ≥ 1.5 cm inside the band between the feet (measured 1.72 / 1.85
-    cm), so no stance foot is planned to carry nothing. The start/stop offsets trade the
-    two: before the double-support penalty the flat plan kept 1.60 cm in the polygon but
-    its start gait put the ZMP 0.34 cm beyond the left foot's centre line."""
+    """The default plan's multi-mass ZMP is ≥ 1 cm inside the support polygon at every sample
+    (measured 1.97 cm flat, 1.43 cm stairs) and in double support ≥ 2 cm inside the band
+    between the feet (2.25 / 3.55 cm), so no stance foot is planned to carry nothing. Before
+    the start and stop had their own lateral offsets (``y_sd_start``, ``y_sd_stop``) and the
+    optimiser its double-support penalty, the flat start gait put the ZMP 0.34 cm beyond the
+    left foot's centre line (polygon margin 1.60 cm)."""
     plan = request.getfixturevalue(name)
     assert plan.zmp_in_support_fraction == 1.0
-    assert plan.min_zmp_margin >= 0.008
-    assert plan.min_ds_margin >= 0.015
+    assert plan.min_zmp_margin >= 0.01
+    assert plan.min_ds_margin >= 0.02
 
 
 def test_double_support_margin_is_the_zmp_distance_inside_the_band():
@@ -182,13 +182,12 @@ def test_ik_matches_plan_q(flat):
 
 @pytest.mark.parametrize("steps", [0, 1, 3])
 def test_any_number_of_steps_keeps_the_margin(steps):
-    """Short plans (0, 1, 3 full steps) also keep the ZMP ≥ 0.8 cm inside the support polygon
-    and ≥ 1.5 cm inside the feet's band in double support (measured 0.83-0.86 and 1.72-1.74
-    cm) and have steps + 2 swings."""
+    """Short plans (0, 1, 3 full steps) also keep the ZMP ≥ 1 cm inside the support polygon
+    and ≥ 2 cm inside the feet's band in double support, and have steps + 2 swings."""
     plan = plan_gait(default_config("flat", steps=steps, dt=0.002))
     assert plan.n_steps == steps + 2
-    assert plan.min_zmp_margin >= 0.008
-    assert plan.min_ds_margin >= 0.015
+    assert plan.min_zmp_margin >= 0.01
+    assert plan.min_ds_margin >= 0.02
 
 
 @pytest.mark.parametrize("name", ["flat", "stairs"])
