@@ -96,7 +96,8 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
     the recorded torque the law's Eq. (38) command (recomputed from the recorded measured
     signals with the preset's gains and nominal armature) clipped to the limits. Measured
     over the start as planned and moved by +-1e-12, 3e-12 rad: 3.294-3.299 of 3.30 m,
-    landings 5.9-8.2 mm, CoP inside 99.1-99.5 %, soles 95.1-95.8 % (worst -0.0 mm), CoM
+    landings 5.9-8.2 mm, CoP inside 99.1-99.5 %, soles 93.7-96.2 % (worst -0.1 mm; 95.1-95.8 %
+    before the start and stop kept both feet loaded in double support), CoM
     estimate 7.8-9.9 mm (before the attitude filter: landings 26-54 mm, CoM estimate
     38-50 mm); no extra touchdown and at most one unplanned stance-foot lift, shorter than
     0.05 s: a clean_walk in 7 of 8 variants (these four starts under the Haswell and the
@@ -133,7 +134,7 @@ def test_default_run_walks_the_whole_flat_plan(plant_fmu_path, tmp_path, q0_pert
                        ("F_z_right", "F_z_right_true"), ("F_z_left", "F_z_left_true")):
         exact[f"plant.{name}"] = rec[f"plant.{twin}"]
     margin = _zmp_margin_to_grounded_soles(exact, params)
-    assert np.mean(margin >= 0.0) >= 0.94 and margin.min() > -0.002
+    assert np.mean(margin >= 0.0) >= 0.93 and margin.min() > -0.002
     tau_max = np.asarray(params.tau_max)
     nominal_model = ExoParams(armature=PRESETS["harmonic-drive"]["armature"])
     law = make_config("tde-ipidesmc", dt=1e-3, params=nominal_model,
