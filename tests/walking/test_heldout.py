@@ -125,7 +125,8 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
     """exocosim sweep examples/envelope.toml (192 walks, 2 workers), the README's envelope
     claim. Measured over nine variants (benchmarks/bench_spread.py): walk_success in 60 /
     55-57 / 57-58 of 64 cells (TDE-iPIDESMC / TDE-iPID / PID; since the stairs-down heel-off
-    63 / 56 / 58 in the nominal variant), mean RMS error over the
+    63 / 56 / 58 in the nominal variant, the same since the start and stop keep both feet
+    loaded), mean RMS error over the
     envelope 0.50 / 0.89-0.93 / 0.87-0.97 deg: TDE-iPIDESMC's is the lowest by far in every
     variant, TDE-iPID's and PID's swap within the spread (not ordered). Thresholds: one cell
     fewer than the lowest measured; ESMC's error ≤ 0.65× either other law's (0.50/0.87 =
@@ -158,9 +159,10 @@ def test_the_whole_envelope_with_the_packaged_defaults(plant_fmu_path, tmp_path)
         err[law] = math.degrees(float(np.mean(vals)))
     assert err["tde-ipidesmc"] <= 0.65 * min(err["tde-ipid"], err["pid"]), err
     assert err["tde-ipidesmc"] <= 0.55, err
-    # clean_walk (README): far rarer than walk_success for the TDE laws, whose walks keep
-    # one short stance-foot lift at the closing step; measured once (nominal variant, after
-    # the stairs reference change): PID 46, TDE-iPIDESMC 8, TDE-iPID 2 of 64 cells
+    # clean_walk (README): on ideal joints far rarer than walk_success for the TDE laws,
+    # whose walks keep one short stance-foot lift at a landing (the closing step's);
+    # measured once (nominal variant, since the start and stop keep both feet loaded):
+    # PID 39, TDE-iPIDESMC 7, TDE-iPID 1 of 64 cells (46 / 8 / 2 before)
     clean = {law: sum(r["clean_walk"] == "true" for r in rows if r["controller.type"] == law)
              for law in LAWS}
-    assert clean["pid"] >= 36 and clean["tde-ipidesmc"] <= 20 and clean["tde-ipid"] <= 10, clean
+    assert clean["pid"] >= 33 and clean["tde-ipidesmc"] <= 20 and clean["tde-ipid"] <= 10, clean
