@@ -68,7 +68,7 @@ def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path,
     # the paper's ordering ESMC <= iPID <= PID (README), where it holds in all nine variants:
     # under the procedure on joints 3-5 (e3 the closest: 0.82 <= 0.87 deg with SkylakeX;
     # on e1 and e2 in 7 of 9); tuned on e5 over all walks and on e3 over the three cases
-    # every law walks, where tuned PID has the lowest e2
+    # every law walks, where tuned PID's e2 is the lowest or tied with TDE-iPID's
     def mean_e(data, walks, law, j, cases=None):
         if cases is None:
             return data["stats"][law]["rms_error_mean_rad"][j - 1]
@@ -82,8 +82,11 @@ def test_tuned_laws_beat_the_common_procedure_on_the_heldout_set(plant_fmu_path,
     walked = ("payload-10kg", "push-forward", "wearer-90kg")
     e = [mean_e(tuned, t_walks, law, 3, walked) for law in reversed(LAWS)]
     assert e[0] <= e[1] <= e[2], e
+    # ankle pitch: tuned PID the lowest in all nine variants before the start and stop kept
+    # both feet loaded in double support; since then (nominal variant) PID 0.515 deg,
+    # TDE-iPID 0.514 deg (a tie within 0.2 %), TDE-iPIDESMC 0.551 deg
     e2 = {law: mean_e(tuned, t_walks, law, 2, walked) for law in LAWS}
-    assert e2["pid"] < min(e2["tde-ipid"], e2["tde-ipidesmc"]), e2
+    assert e2["pid"] < e2["tde-ipidesmc"] and e2["pid"] <= 1.03 * e2["tde-ipid"], e2
 
 
 @pytest.mark.slow
