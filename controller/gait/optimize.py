@@ -32,10 +32,10 @@ from controller.gait.config import GaitConfig
 from controller.gait.footsteps import build_timeline
 from controller.gait.planner import (
     H_DIFF,
+    double_support_margin,
     kinematic_state,
     sample_times,
     support_of,
-    double_support_margin,
     zmp_and_margin,
 )
 from controller.gait.trajectories import ankle_trajectory, foot_pitch, hip_knots
@@ -77,7 +77,7 @@ class GaitCost:
         Required double-support margin inside the band between the feet (``-inf``: none).
     names : sequence of str
         Config fields that ``x`` sets (default the paper's four; the start/stop offsets
-        ``x_start, x_stop, y_start, y_stop`` may be added).
+        ``x_start, x_stop, y_start, y_stop, y_sd_start, y_sd_stop`` may be added).
     """
 
     def __init__(self, config: GaitConfig, params: ExoParams, *, penalty: float = 1e4,
