@@ -95,6 +95,8 @@ class GaitCost:
         self.pitches3 = (foot_pitch(config, self.timeline, "right", self.t3),
                          foot_pitch(config, self.timeline, "left", self.t3))
         self.edges = polygon_edges(self.support.polygons, self.support.polygon_index)
+        n = self.t.shape[0]  # the feet's y on the cost grid (middle third of t3)
+        self.y_feet = (self.ankles3[0][n:2 * n, 1], self.ankles3[1][n:2 * n, 1])
         self.q_min, self.q_max = np.array(params.q_min), np.array(params.q_max)
         self.weights = cost_weights(params.foot_width, params.foot_length)
 
@@ -115,9 +117,7 @@ class GaitCost:
                           *self.weights)
         J = J_s + J_d
         short = np.maximum(0.0, self.min_margin - margin)
-        n = self.t.shape[0]
-        ds = double_support_margin(zmp[:, 1], self.ankles3[0][n:2 * n, 1],
-                                   self.ankles3[1][n:2 * n, 1], self.support.stance_flags)
+        ds = double_support_margin(zmp[:, 1], *self.y_feet, self.support.stance_flags)
         short_ds = np.maximum(0.0, self.min_ds_margin - ds)
         excess = (float(np.sum(short * short)) + float(np.sum(short_ds * short_ds))
                   + float(np.sum(over * over)) / 3.0)
