@@ -66,16 +66,41 @@ def test_click_on_a_plot_moves_the_scene_time(walk_dir, open_report):
 
 
 def test_play_advances_the_timeline(walk_dir, open_report):
-    """Pressing play moves the scene's time forward; pressing it again pauses it."""
+    """Pressing play moves the scene's time forward; pressing it again pauses it, before
+    the end of the run (so the pause is the click's, not the replay's own stop at the end).
+
+    Waits on the condition, not on a fixed delay: on a loaded machine a software-GL
+    redraw can stall the page for seconds (CI once saw play run to the end meanwhile)."""
+    r = open_report(walk_dir / "report.html")
+    r.seek(0.5)
+    r.page.select_option("#speed", "0.25")
+    r.page.click("#play")
+    assert r.page.inner_text("#play") == "pause"
+    r.page.wait_for_function("window.exoReport.time() > 0.6", timeout=60000)
+    r.page.click("#play")
+    assert r.page.inner_text("#play") == "play"
+    t1 = r.page.evaluate("window.exoReport.time()")
+    r.page.wait_for_timeout(300)
+    assert 0.6 < t1 < r.page.evaluate("window.exoReport.frameTimes.at(-1)")
+    assert r.page.evaluate("window.exoReport.time()") == t1
+    assert r.errors == []
+
+
+def test_a_stalled_page_resumes_where_it_was(walk_dir, open_report):
+    """A main thread blocked for 3 s during play advances the replay by one bounded frame
+    step (0.1 s at 1x) plus the 0.5 s played after it, well under 2 s; unbounded, the
+    stall's 3 s would be added (measured 0.2 s bounded, 3.6 s unbounded)."""
     r = open_report(walk_dir / "report.html")
     r.seek(0.5)
     r.page.click("#play")
-    r.page.wait_for_timeout(800)
+    r.page.wait_for_function("window.exoReport.time() > 0.55", timeout=60000)
+    t_before = r.page.evaluate("""() => { const t = window.exoReport.time();
+        const end = performance.now() + 3000; while (performance.now() < end) {}
+        return t; }""")
+    r.page.wait_for_timeout(500)
+    t_after = r.page.evaluate("window.exoReport.time()")
     r.page.click("#play")
-    t1 = r.page.evaluate("window.exoReport.time()")
-    r.page.wait_for_timeout(300)
-    assert t1 > 0.6
-    assert r.page.evaluate("window.exoReport.time()") == t1
+    assert t_after - t_before < 2.0
     assert r.errors == []
 
 

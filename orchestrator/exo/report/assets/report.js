@@ -250,6 +250,7 @@
   const SCENE_CONFIG = Object.assign({ plotGlPixelRatio: Math.max(1, window.devicePixelRatio || 1) }, CONFIG);
 
   // ---------------------------------------------------------------- state and controls
+  const MAX_FRAME_S = 0.1;  // [s] wall time one animation frame may advance the replay by
   let k = 0, playing = false, simT = times[0], lastTs = null, busy = false, pending = null, lastCursor = 0;
   const slider = $("scrub"), clock = $("clock"), play = $("play"), speed = $("speed");
   slider.max = String(times.length - 1);
@@ -275,7 +276,9 @@
   function seek(t) { simT = t; return show(nearest(t), true); }
   function tick(ts) {
     if (!playing) return;
-    if (lastTs !== null) simT += (ts - lastTs) / 1000 * Number(speed.value);
+    // A stalled page (a slow software-GL redraw, a busy machine) resumes where it was:
+    // one animation frame advances at most MAX_FRAME_S of wall time, not the whole stall.
+    if (lastTs !== null) simT += Math.min((ts - lastTs) / 1000, MAX_FRAME_S) * Number(speed.value);
     lastTs = ts;
     if (simT >= times[times.length - 1]) { simT = times[times.length - 1]; pause(); show(times.length - 1, true); return; }
     const kn = frameAt(simT, times);
