@@ -139,6 +139,21 @@ def test_encoder_quantises_to_two_pi_over_two_to_the_bits_and_differences() -> N
         prev = o.q.copy()
 
 
+def test_encoder_acceleration_is_the_velocity_difference_over_the_dart_step() -> None:
+    """With an encoder the measured acceleration is the backward difference of the measured
+    velocity over the DART step, to the bit: a law stepping at the DART step that
+    differences ``dq`` itself (``estimate_ddy``, as the harmonic-drive tuning does) sees
+    the same numbers as one reading ``ddq``."""
+    p = _fixed(ActuatorParams(encoder_bits=(14,) * 10))
+    prev = p.outputs().dq.copy()
+    for k in range(60):
+        p.set_torques(np.full(10, 30.0 * np.sin(0.1 * k)))
+        p.advance(DT)
+        o = p.outputs()
+        assert np.array_equal(o.ddq, (o.dq - prev) / DT)
+        prev = o.dq.copy()
+
+
 @pytest.mark.parametrize("speed_fraction", [0.0, 0.5, 1.0])
 def test_torque_speed_line_at_three_speeds(speed_fraction: float) -> None:
     """The DC-motor line: the torque available in the direction of motion is
