@@ -12,11 +12,17 @@ from controller._law_kernels import G_ROWS, META, law_step, memory_rows
 from controller.config import PIDConfig
 from controller.errors import ControllerError
 
-__all__ = ["LawBase"]
+__all__ = ["LawBase", "window_samples"]
 
 _DT_RTOL = 1e-6  # relative tolerance on the sample spacing t_k - t_{k-1} = dt
 _ND, _F8 = np.ndarray, np.dtype(np.float64)
 _INPUTS = ("y", "dy", "ddy", "y_ref", "dy_ref", "ddy_ref")
+
+
+def window_samples(window: float, dt: float) -> int:
+    """Samples of an estimate window of ``window`` [s] at period ``dt`` [s]: the nearest
+    whole number, at least 1 (``window`` 0: no window)."""
+    return max(1, round(window / dt))
 
 
 class LawBase:
@@ -45,7 +51,8 @@ class LawBase:
                 self._G[i] = np.asarray(v, dtype=float)
         self._eps_steps = int(getattr(config, "eps_steps", 1))  # delay line [periods]
         self._estimate_ddy = bool(getattr(config, "estimate_ddy", False))  # ÿ from ẏ
-        self._rows = memory_rows(self._eps_steps)
+        self._window = window_samples(float(getattr(config, "tde_window", 0.0)), self.dt)
+        self._rows = memory_rows(self._eps_steps, self._window)
         self._mem = np.zeros((self._rows["size"], n))
         self._meta = np.zeros(len(META), dtype=np.int64)
         self._u = np.zeros(n)
@@ -61,6 +68,7 @@ class LawBase:
         self._meta[:] = 0
         self._meta[META.index("estimate_ddy")] = int(self._estimate_ddy)
         self._meta[META.index("delay")] = self._eps_steps
+        self._meta[META.index("window")] = self._window
         self.u_last = np.zeros(self.n_joints)
 
     def step(self, t: float, y: ArrayLike, dy: ArrayLike, ddy: ArrayLike, y_ref: ArrayLike,

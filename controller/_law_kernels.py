@@ -7,7 +7,7 @@ numpy form of the equations as the oracle it is checked against (to 1e-12 per st
 Arguments: the law (:data:`PID`, :data:`TDE_IPID`, :data:`TDE_IPIDESMC`), the six input
 arrays (n,) of ``JointController.step``, the gains ``G`` (8, n) (rows :data:`G_ROWS`,
 unused rows ignored), the sample period ``dt`` [s], the law's memory ``mem`` (rows of
-:func:`memory_rows`) and ``meta`` (6,) (:data:`META`), and ``u`` (n,), which receives the
+:func:`memory_rows`) and ``meta`` (9,) (:data:`META`), and ``u`` (n,), which receives the
 torque [N·m].
 
 Units: SI (rad, s, N·m); α in rad/(s²·N·m).
@@ -30,35 +30,40 @@ PID, TDE_IPID, TDE_IPIDESMC = 0, 1, 2
 G_ROWS = ("Kp", "Ki", "Kd", "tau_max", "alpha", "c", "K", "delta")
 """Rows of the gain matrix ``G``."""
 
-META = ("oldest_acc", "oldest_tau", "filled", "has_dy_last", "estimate_ddy", "delay")
+META = ("oldest_acc", "oldest_tau", "filled", "has_dy_last", "estimate_ddy", "delay",
+        "window_head", "window_count", "window")
 """Entries of ``meta`` (int64): the delay line's oldest acceleration and torque slots, 1 once
 the line is filled, 1 once a velocity is remembered, 1 when the acceleration is the
-backward difference of the velocity (``estimate_ddy``), and the delay line's length m
-(``eps_steps``)."""
+backward difference of the velocity (``estimate_ddy``), the delay line's length m
+(``eps_steps``), and the estimate window's next slot, how many of its w slots hold an
+estimate, and w (``tde_window`` in samples; 1: no window)."""
 
 
 _ROW_NAMES = ("dy_last", "F_hat", "acc_now", "integral", "s")
 
 
 @njit
-def _rows(m: int) -> tuple[int, int, int, int, int, int]:
+def _rows(m: int, w: int) -> tuple[int, int, int, int, int, int, int]:
     """Rows ``dy_last, F_hat, acc_now, integral, s`` of the memory for a delay line of ``m``
-    samples (after the two ring buffers of m rows each), and the memory's row count."""
-    return 2 * m, 2 * m + 1, 2 * m + 2, 2 * m + 3, 2 * m + 4, 2 * m + 5
+    samples (after the two ring buffers of m rows each), the first row of the estimate
+    window's ring of ``w`` rows (after them), and the memory's row count."""
+    return 2 * m, 2 * m + 1, 2 * m + 2, 2 * m + 3, 2 * m + 4, 2 * m + 5, 2 * m + 5 + w
 
 
-def memory_rows(eps_steps: int) -> dict[str, int]:
+def memory_rows(eps_steps: int, window: int = 1) -> dict[str, int]:
     """First row of each part of the memory ``mem`` for a delay of ``m = eps_steps``
-    periods, and its row count under ``"size"``.
+    periods and an estimate window of ``window`` samples, and its row count under
+    ``"size"``.
 
     ``acc``/``tau``: the ring buffers of the last m accelerations [rad/s²] and applied
     torques [N·m] (Eq. 23); ``dy_last`` [rad/s]; ``F_hat`` [rad/s²] and ``acc_now``
     [rad/s²], the last estimate and acceleration; ``integral`` [rad·s]; ``s`` [rad/s], the
-    sliding variable (TDE-iPIDESMC).
+    sliding variable (TDE-iPIDESMC); ``window``: the last w per-sample estimates [rad/s²].
     """
-    m = int(eps_steps)
-    *single, size = _rows(m)
-    return {"acc": 0, "tau": m, **dict(zip(_ROW_NAMES, single, strict=True)), "size": size}
+    m, w = int(eps_steps), int(window)
+    *single, ring, size = _rows(m, w)
+    return {"acc": 0, "tau": m, **dict(zip(_ROW_NAMES, single, strict=True)),
+            "window": ring, "size": size}
 
 
 @njit
@@ -123,7 +128,10 @@ def law_step(law: int, y: NDArray[np.float64], dy: NDArray[np.float64],
     torque with the advanced integral exceeds ``tau_max``, the integral keeps its old value
     when the advance moved the torque further towards that limit. The TDE laws take
     F̂ = ÿ(t-ε) - α u(t-ε) (Eq. 23) from the oldest entries of the delay line and then
-    store this sample's acceleration and the *applied* (saturated) torque.
+    store this sample's acceleration and the *applied* (saturated) torque. With a window
+    of w > 1 samples the estimate used is the mean of the last w such per-sample estimates
+    (fewer at the start): a moving average of F̂, which with ``estimate_ddy`` and m = 1 is
+    ``(dy_k - dy_{k-w})/(w dt) - α mean(u_{k-1}, ..., u_{k-w})``.
     """
     n = u.shape[0]
     tde = law != PID
@@ -131,7 +139,8 @@ def law_step(law: int, y: NDArray[np.float64], dy: NDArray[np.float64],
     if not _inputs_ok(n, y, dy, ddy, y_ref, dy_ref, ddy_ref, tde and not est):
         return -1
     m = meta[5]
-    r_dy, r_F, r_acc, r_int, r_s, _ = _rows(m)
+    w = max(1, meta[8])
+    r_dy, r_F, r_acc, r_int, r_s, r_win, _ = _rows(m, w)
     acc = np.zeros(n)
     F = np.zeros(n)
     slot = 0
@@ -151,6 +160,17 @@ def law_step(law: int, y: NDArray[np.float64], dy: NDArray[np.float64],
             else:
                 a_old, tau_old = mem[(meta[0] + 1) % m, j], mem[m + meta[1], j]
             F[j] = a_old - G[4, j] * tau_old
+    F_one = F.copy() if w > 1 else F  # this sample's estimate, before the window's mean
+    if tde and w > 1:
+        full = meta[7] >= w
+        count = w if full else meta[7] + 1
+        # oldest first, this sample's last (full: the slot it overwrites is left out)
+        first, kept = (meta[6] + 1, w - 1) if full else (0, meta[7])
+        for j in range(n):
+            total = 0.0
+            for i in range(kept):
+                total += mem[r_win + (first + i) % w, j]
+            F[j] = (total + F_one[j]) / count
     new_i = np.empty(n)
     s_new = np.zeros(n)
     for j in range(n):
@@ -190,4 +210,9 @@ def law_step(law: int, y: NDArray[np.float64], dy: NDArray[np.float64],
         meta[1] = (meta[1] + 1) % m
         mem[r_dy] = dy
         meta[3] = 1
+        if w > 1:
+            mem[r_win + meta[6]] = F_one
+            meta[6] = (meta[6] + 1) % w
+            if meta[7] < w:
+                meta[7] += 1
     return 0

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from confcheck.checks import boolean, integer, joint_tuple, number
 
-__all__ = ["ControllerConfig", "PIDConfig", "TDEiPIDConfig", "TDEiPIDESMCConfig"]
+__all__ = ["TDE_WINDOW_MAX", "ControllerConfig", "PIDConfig", "TDEiPIDConfig", "TDEiPIDESMCConfig"]
 
 _set = object.__setattr__  # a frozen dataclass stores its validated values
 
@@ -60,6 +60,11 @@ class PIDConfig:
         return len(self.Kp)
 
 
+TDE_WINDOW_MAX = 0.1
+"""Longest estimate window ``tde_window`` [s]: an estimate of the present dynamics older than
+this is not one (and the window's ring holds one row per sample)."""
+
+
 @dataclass(frozen=True, kw_only=True)
 class TDEiPIDConfig(PIDConfig):
     """TDE-iPID, Eq. (23)-(24), on the ultra-local model :math:`\\ddot y = F + \\alpha u`.
@@ -82,11 +87,18 @@ class TDEiPIDConfig(PIDConfig):
     estimate_ddy : bool
         Estimate ÿ by backward differences of ẏ, ``(dy_k - dy_{k-1})/dt``, instead of using
         the measured ``ddy`` (which is then ignored).
+    tde_window : float
+        Window of the estimate [s] (0 to :data:`TDE_WINDOW_MAX`): the F̂ used is the mean of the per-sample
+        estimates of Eq. (23) over the last ``max(1, round(tde_window/dt))`` samples (a
+        moving average; with ``estimate_ddy`` the velocity difference over the window paired
+        with the mean torque over it). 0, or anything up to 1.5·dt: one sample, Eq. (23)
+        as written.
     """
 
     alpha: tuple[float, ...]
     eps_steps: int = 1
     estimate_ddy: bool = False
+    tde_window: float = 0.0  # [s]
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -94,6 +106,8 @@ class TDEiPIDConfig(PIDConfig):
                                         lower=0.0, strict=True))
         _set(self, "eps_steps", integer("controller.eps_steps", self.eps_steps, lower=1))
         boolean("controller.estimate_ddy", self.estimate_ddy)
+        _set(self, "tde_window", number("controller.tde_window", self.tde_window, lower=0.0,
+                                        upper=TDE_WINDOW_MAX))
 
     @property
     def eps(self) -> float:

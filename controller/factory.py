@@ -27,7 +27,7 @@ __all__ = ["KINDS", "MODELS", "OVERRIDE_KEYS", "make_config", "make_controller"]
 
 _PROCEDURE_KEYS = ("bandwidth", "alpha_margin", "s_pole_ratio")
 _PAPER_KEYS = ("Kp", "Ki", "Kd", "alpha", "c", "E", "eta", "delta", "tau_max", "eps_steps",
-               "estimate_ddy")
+               "estimate_ddy", "tde_window")
 OVERRIDE_KEYS: tuple[str, ...] = _PROCEDURE_KEYS + _PAPER_KEYS
 """Keys an ``overrides`` mapping may hold (besides ``type``), each a scalar or per-joint list.
 
@@ -199,7 +199,9 @@ def make_config(kind: str, *, dt: float, n_joints: int | None = None, model: str
     if kind == "pid":
         return PIDConfig(**common)
     tde = {"alpha": tuple(alpha), "eps_steps": value("eps_steps"),
-           "estimate_ddy": value("estimate_ddy")}
+           "estimate_ddy": value("estimate_ddy"),
+           # [s]; a tuning file written before the key existed has none: no window
+           "tde_window": ov.get("tde_window", section.get("tde_window", 0.0))}
     if kind == "tde-ipid":
         return TDEiPIDConfig(**common, **tde)
     E = joints("E", value("E"))

@@ -247,6 +247,9 @@ def ctrl_value(key: str) -> st.SearchStrategy[Any]:
         return st.one_of(st.integers(-2, 5), HUGE, WILD)
     if key == "estimate_ddy":
         return st.one_of(st.booleans(), WILD)
+    if key == "tde_window":
+        return st.one_of(st.floats(-1e-3, 0.2), st.sampled_from([math.inf, math.nan, 1e300]),
+                         WILD)
     if key == "type":
         return st.one_of(st.sampled_from(KINDS), WILD)
     scalar = st.one_of(near(CTRL_NEAR[key]), st.sampled_from([math.inf, -1.0, 0.0]))
@@ -278,6 +281,7 @@ def test_controller_make_config(kind: str, dt: Any, n_joints: int,
             assert len(values) == n_joints and all(v >= 0.0 for v in values)
         if isinstance(cfg, TDEiPIDConfig):
             assert all(math.isfinite(a) and a > 0.0 for a in cfg.alpha) and cfg.eps_steps >= 1
+            assert 0.0 <= cfg.tde_window <= 0.1
         if isinstance(cfg, TDEiPIDESMCConfig):
             assert all(v > 0.0 for v in cfg.c + cfg.eta + cfg.delta)
 

@@ -50,6 +50,9 @@ class ReferenceLaw:
             self.tau_line: list[NDArray[np.float64]] = [np.zeros(n)] * m  # newest last
             self.m = m
             self.dy_last: NDArray[np.float64] | None = None
+            # the estimate window: the last w per-sample estimates, newest last
+            self.w = max(1, round(config.tde_window / config.dt))
+            self.F_line: list[NDArray[np.float64]] = []
         if self.kind == "tde-ipidesmc":
             self.c = np.asarray(config.c, dtype=float)
             self.K = np.asarray(config.K, dtype=float)
@@ -57,7 +60,8 @@ class ReferenceLaw:
 
     def _estimate(self, ddy: NDArray[np.float64], dy: NDArray[np.float64]
                   ) -> NDArray[np.float64]:
-        """F̂ = ÿ_{k-m+1} - α u_{k-m} (Eq. 23; missing samples: the first ÿ, zero torque)."""
+        """F̂ = ÿ_{k-m+1} - α u_{k-m} (Eq. 23; missing samples: the first ÿ, zero torque),
+        averaged over the last w samples' such estimates (``tde_window``)."""
         if self.config.estimate_ddy:
             acc = np.zeros_like(dy) if self.dy_last is None else (dy - self.dy_last) / self.dt
             self.dy_last = dy.copy()
@@ -67,7 +71,9 @@ class ReferenceLaw:
             self.acc_line = [acc] * self.m
         else:
             self.acc_line = [*self.acc_line[1:], acc]
-        return self.acc_line[0] - self.alpha * self.tau_line[0]
+        F_one = self.acc_line[0] - self.alpha * self.tau_line[0]
+        self.F_line = [*self.F_line, F_one][-self.w:]  # the window (fewer at first)
+        return np.mean(self.F_line, axis=0)
 
     def step(self, y, dy, ddy, y_ref, dy_ref, ddy_ref) -> NDArray[np.float64]:
         """Applied torque [N·m] of one sample (inputs (n,) [rad, rad/s, rad/s²])."""

@@ -40,6 +40,9 @@ ESMC2 = {**TWO, "alpha": (1.0, 1.0), "c": (5.0, 5.0), "E": (1.0, 1.0), "eta": (1
     ("eps_steps", 0, "controller.eps_steps"),
     ("eps_steps", 1.5, "controller.eps_steps"),
     ("estimate_ddy", 1, "controller.estimate_ddy"),
+    ("tde_window", -1e-3, "controller.tde_window"),
+    ("tde_window", 0.5, "controller.tde_window"),
+    ("tde_window", float("nan"), "controller.tde_window"),
     ("dt", -1e-3, "controller.dt"),
 ])
 def test_bad_config_value_raises_config_error_naming_key(key, value, named):

@@ -16,19 +16,21 @@ from plant_fmu.params import ExoParams
 from tests.controller.reference_laws import ReferenceLaw
 from tests.controller.tolerance import RNG_SEED, assert_close
 
-LAW_CASES = [("pid", 1, False)] + [(law, m, est) for law in ("tde-ipid", "tde-ipidesmc")
-                                   for m in (1, 3) for est in (False, True)]
+LAW_CASES = [("pid", 1, False, 0.0)] + [
+    (law, m, est, win) for law in ("tde-ipid", "tde-ipidesmc") for m in (1, 3)
+    for est in (False, True) for win in (0.0, 0.004)]
 
 
-@pytest.mark.parametrize(("law", "eps_steps", "estimate_ddy"), LAW_CASES)
-def test_law_kernel_equals_the_numpy_equations(law, eps_steps, estimate_ddy):
+@pytest.mark.parametrize(("law", "eps_steps", "estimate_ddy", "tde_window"), LAW_CASES)
+def test_law_kernel_equals_the_numpy_equations(law, eps_steps, estimate_ddy, tde_window):
     """Each control law's compiled step equals the numpy form of its equations
     (``tests/controller/reference_laws.py``) within RTOL (torque, integral, F̂, sliding
-    variable), with the measured and the differenced acceleration, over random samples
-    that saturate the torque and trigger the anti-windup."""
+    variable), with the measured and the differenced acceleration, with and without a
+    4-sample estimate window, over random samples that saturate the torque and trigger
+    the anti-windup."""
     ov: dict = {}
     if law != "pid":
-        ov.update(eps_steps=eps_steps, estimate_ddy=estimate_ddy)
+        ov.update(eps_steps=eps_steps, estimate_ddy=estimate_ddy, tde_window=tde_window)
     fast = make_controller(law, dt=1e-3, overrides=ov, params=ExoParams())
     slow = ReferenceLaw(make_config(law, dt=1e-3, overrides=ov, params=ExoParams()))
     rng = np.random.default_rng(RNG_SEED + eps_steps)

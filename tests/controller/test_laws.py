@@ -116,6 +116,37 @@ def test_estimate_ddy_uses_backward_differences_and_ignores_ddy():
     np.testing.assert_allclose(ctrl.F_hat, (dy1 - dy0) / 1e-3 - 2.0 * u0, rtol=1e-12)
 
 
+@pytest.mark.parametrize("kind", ["tde-ipid", "tde-ipidesmc"])
+def test_tde_window_cancels_a_two_sample_flicker_of_the_acceleration(kind):
+    """An exact plant ÿ_k = F + α u_{k-1} whose measured acceleration flickers by ±A from
+    one sample to the next (an encoder read every other sample): one sample's estimate is
+    F ± A, the mean over a 2-sample window (``tde_window`` = 2 dt) is F again, to rounding.
+    With the velocity differenced instead (``estimate_ddy``), a velocity that moves only on
+    every other sample gives the same: the window's difference is the true mean
+    acceleration."""
+    F, A, a = np.array([3.0, -2.0, 0.5]), np.array([40.0, 25.0, 60.0]), 2.0
+    for window, tol in ((0.0, None), (2e-3, 1e-9)):
+        ctrl = _ctrl(kind, tde_window=window)
+        u_prev = np.zeros(N)
+        for k in range(40):
+            ddy = F + a * u_prev + (A if k % 2 else -A)
+            u_prev = ctrl.step(k * 1e-3, Z, Z, ddy, Z, Z, Z)
+            if k >= 2 and tol is None:
+                np.testing.assert_allclose(np.abs(ctrl.F_hat - F), A, rtol=1e-9)
+            elif k >= 2:
+                np.testing.assert_allclose(ctrl.F_hat, F, rtol=0, atol=tol)
+    ctrl = _ctrl(kind, estimate_ddy=True, tde_window=2e-3)
+    nan, dy, u_prev = np.full(N, np.nan), np.zeros(N), np.zeros(N)
+    true_dy = np.zeros(N)
+    for k in range(40):
+        true_dy = true_dy + (F + a * u_prev) * 1e-3
+        if k % 2 == 0:  # the encoder's velocity moves every other sample only
+            dy = true_dy.copy()
+        u_prev = ctrl.step(k * 1e-3, Z, dy, nan, Z, Z, Z)
+        if k >= 4 and k % 2 == 0:  # windows that end on a fresh reading span both samples
+            np.testing.assert_allclose(ctrl.F_hat, F, rtol=0, atol=1e-6)
+
+
 @pytest.mark.parametrize("kind", KINDS)
 def test_reset_reproduces_the_same_torques(kind):
     """After reset() the same inputs give bit-identical torques (deterministic, no leftovers)."""

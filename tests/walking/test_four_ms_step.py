@@ -99,3 +99,24 @@ def test_on_harmonic_drives_the_tde_laws_walk_at_2_ms(plant_fmu_path, tmp_path, 
     s = json.loads((out / "summary.json").read_text())
     assert s["walk_success"] is True, (s["status"], s["fall_time_s"])
     assert s["landing_error_max_m"] < 0.05
+
+
+@pytest.mark.parametrize("payload", [0.0, 20.0])
+def test_on_harmonic_drives_tde_ipidesmc_walks_at_half_a_millisecond(plant_fmu_path,
+                                                                     tmp_path, payload):
+    """At h = 0.5 ms the encoders (read once per 1 ms DART period) move every other
+    sample; the harmonic-drive tuning's 1 ms estimate window (``tde_window``) averages the
+    two. TDE-iPIDESMC's default walk is then a ``walk_success`` at 0 and 20 kg: measured in
+    4 of 4 starts each (q0 perturbed by 0, +-1e-12, 3e-12 rad; TDE-iPID 8 of 8 too), 3 of
+    the 16 clean. Before the window it fell at 0 and 20 kg (6.0 and 8.8 s with
+    ``estimate_ddy``, 7.8 s reading ``ddq``)."""
+    cfg = tmp_path / "walk.toml"
+    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nactuators = "harmonic-drive"\n'
+                   f'[plant.parameters]\npayload_mass = {payload}\n'
+                   '[controller]\ntype = "tde-ipidesmc"\n[master]\nstep = 0.0005\n'
+                   '[output]\nfigures = false\n')
+    out = tmp_path / "out"
+    main(["run", "--config", str(cfg), "--out", str(out)])
+    s = json.loads((out / "summary.json").read_text())
+    assert s["walk_success"] is True, (s["status"], s["fall_time_s"])
+    assert s["landing_error_max_m"] < 0.05
