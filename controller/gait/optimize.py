@@ -36,6 +36,8 @@ from controller.gait.planner import (
     kinematic_state,
     sample_times,
     support_of,
+    trailing_pitch,
+    with_trailing_pitch,
     zmp_and_margin,
 )
 from controller.gait.trajectories import ankle_trajectory, foot_pitch, hip_knots
@@ -107,6 +109,16 @@ class GaitCost:
             knots = hip_knots(cfg, self.timeline, cfg.x_sd, cfg.x_ed, cfg.y_sd, cfg.y_ed)
             _, q, coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3,
                                          self.pitches3)
+            n = self.t.shape[0]  # plan_gait's trailing swing-foot pitch, on the middle third
+            mid = slice(n, 2 * n)
+            extra = trailing_pitch(cfg, self.params, self.timeline, self.t, q[mid],
+                                   (self.ankles3[0][mid], self.ankles3[1][mid]),
+                                   (self.pitches3[0][mid], self.pitches3[1][mid]))
+            if extra["right"] or extra["left"]:
+                pitches = (with_trailing_pitch(extra["right"], self.pitches3[0], self.t3),
+                           with_trailing_pitch(extra["left"], self.pitches3[1], self.t3))
+                _, q, coms = kinematic_state(cfg, self.params, knots, self.ankles3, self.t3,
+                                             pitches)
         except (PlanningError, ConfigError):
             return np.inf, -np.inf, 1e12
         over = np.maximum(0.0, q - self.q_max) + np.maximum(0.0, self.q_min - q)

@@ -20,8 +20,10 @@ attribute          shape      meaning [unit]
                               between the feet's centre lines [m] (+inf in single
                               support; :func:`double_support_margin`)
 ``foot_pitch``     (N, 2)     toe-down pitch of the right / left foot in its leg's plane
-                              [rad] (0 on flat ground; pass to ``leg_ik`` as
-                              ``pitch_right`` / ``pitch_left`` when re-solving the IK)
+                              [rad] (0 on the ground's level parts, except a swing foot
+                              trailing the hip, :func:`trailing_pitch`; pass to
+                              ``leg_ik`` as ``pitch_right`` / ``pitch_left`` when
+                              re-solving the IK)
 ``phase``          (N,)       0 double support / standing, 1 right stance (left swing),
                               2 left stance (right swing)
 ``stance_flags``   (N, 2)     bool, foot on the ground: column 0 right, 1 left
@@ -47,12 +49,14 @@ from numpy.typing import NDArray
 
 from confcheck import ConfigError
 from controller.gait.config import GaitConfig
-from controller.gait.footsteps import Timeline, build_timeline
+from controller.gait.footsteps import Timeline, build_timeline, sole_clearance
 from controller.gait.kinematics import leg_ik, segment_coms, segment_masses
+from controller.gait.splines import rest_to_rest
 from controller.gait.trajectories import (
     HipKnots,
     ankle_trajectory,
     foot_pitch,
+    heel_off,
     hip_knots,
     hip_trajectory,
 )
@@ -72,6 +76,8 @@ __all__ = [
     "H_DIFF",
     "KNEE_STATIC_SHARE",
     "STAIR_MAX_STRETCH",
+    "SWING_ANKLE_MARGIN",
+    "TRAILING_PITCH_MAX",
     "Footstep",
     "GaitPlan",
     "Support",
@@ -82,6 +88,8 @@ __all__ = [
     "sample_times",
     "static_knee_torque",
     "support_of",
+    "trailing_pitch",
+    "with_trailing_pitch",
 ]
 
 H_DIFF = 1e-4
@@ -340,6 +348,76 @@ def _stair_hip_height(config: GaitConfig, params: ExoParams) -> float:
     return lo
 
 
+SWING_ANKLE_MARGIN = 0.015
+"""Distance a swing foot's ankle pitch keeps from its dorsiflexion stop [rad]: where the
+level foot would bring it closer, the foot pitches toe-down (:func:`trailing_pitch`). The
+default wearer's plan keeps 0.017 rad and has no such pitch."""
+
+TRAILING_PITCH_MAX = 0.3
+"""Largest toe-down pitch :func:`trailing_pitch` gives a swing foot [rad]."""
+
+_ANKLE_PITCH = {"right": (1, 1.0), "left": (8, -1.0)}
+"""Per side: the ankle-pitch column of ``q`` and the sign of dorsiflexion (a toe-down pitch
+φ moves it by ``-sign·φ``, :func:`~controller.gait.kinematics.leg_ik`)."""
+
+
+def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
+                   t: NDArray[np.float64], q: NDArray[np.float64],
+                   ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
+                   pitches: tuple[NDArray[np.float64], NDArray[np.float64]]
+                   ) -> dict[str, list[tuple[NDArray[np.float64], NDArray[np.float64]]]]:
+    """Knots ``(t, pitch)`` [s], [rad] of the extra toe-down pitch that keeps each swing
+    foot's ankle :data:`SWING_ANKLE_MARGIN` off its dorsiflexion stop, per side.
+
+    A foot lifted while still behind the hip (the closing half step, a short wearer's
+    stride) and held level bends its ankle up to or past the stop. The ankle pitch is linear
+    in the foot's pitch (``q2 - φ``, ``q9 + φ``), so the pitch needed is the excess itself;
+    it is given as one rest-to-rest bump from lift-off to touchdown peaking where the
+    excess does, scaled to cover the excess at every sample, at most
+    :data:`TRAILING_PITCH_MAX` and no lower than keeps the toe above the terrain. Swings
+    with a heel-off, and excess while the foot is on the ground, are left alone (the
+    summary's ``reference_margin_rad`` reports them).
+
+    ``t`` (N,) [s]; ``q`` (N, 10) [rad] the plan with ``pitches`` (N,) each [rad];
+    ``ankles`` (N, 3) each [m]. Empty lists where no swing needs a pitch.
+    """
+    out: dict[str, list[tuple[NDArray[np.float64], NDArray[np.float64]]]] = \
+        {"right": [], "left": []}
+    for s in timeline.swings:
+        if s.g_to != s.g_from or heel_off(config, s) > 0.0:
+            continue
+        col, sign = _ANKLE_PITCH[s.side]
+        stop = params.q_max[col] if sign > 0.0 else -params.q_min[col]
+        m = (t > s.t_lift) & (t < s.t_land)
+        need = sign * q[m, col] - (stop - SWING_ANKLE_MARGIN)
+        if not m.any() or need.max() <= 0.0:
+            continue
+        tm = t[m]
+        tk = np.array([s.t_lift, tm[int(np.argmax(need))], s.t_land])
+        bump = rest_to_rest(tk, np.array([0.0, 1.0, 0.0]))(tm)
+        over = need > 0.0
+        amp = float(np.max(need[over] / np.maximum(bump[over], 1e-3)))
+        amp = min(amp, TRAILING_PITCH_MAX)
+        k = 0 if s.side == "right" else 1
+        ankle, base = ankles[k][m], pitches[k][m]
+        for _ in range(30):  # the pitched toe stays above the terrain
+            if sole_clearance(config, params, ankle, pitch=base + amp * bump).min() >= 0.0:
+                break
+            amp *= 0.8
+        out[s.side].append((tk, amp * np.array([0.0, 1.0, 0.0])))
+    return out
+
+
+def with_trailing_pitch(knots: list[tuple[NDArray[np.float64], NDArray[np.float64]]],
+                pitch: NDArray[np.float64], tt: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``pitch`` (N,) [rad] plus the bumps of ``knots`` evaluated at times ``tt`` (N,) [s]."""
+    out = pitch.copy()
+    for tk, vk in knots:
+        m = (tt > tk[0]) & (tt < tk[-1])
+        out[m] += rest_to_rest(tk, vk)(tt[m])
+    return out
+
+
 def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None) -> GaitPlan:
     """Plan a gait: footsteps, splines, IK, multi-mass ZMP, margins and cost J.
 
@@ -366,13 +444,21 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
     timeline = build_timeline(config, params)
     t = sample_times(timeline.t_end, config.dt)
     knots = hip_knots(config, timeline, config.x_sd, config.x_ed, config.y_sd, config.y_ed)
-    states = []
+    base = []
     for off in (-H_DIFF, 0.0, H_DIFF):
         tt = t + off
         ank = (ankle_trajectory(config, params, timeline, "right", tt),
                ankle_trajectory(config, params, timeline, "left", tt))
-        pitch = (foot_pitch(config, timeline, "right", tt),
-                 foot_pitch(config, timeline, "left", tt))
+        base.append((tt, ank, (foot_pitch(config, timeline, "right", tt),
+                               foot_pitch(config, timeline, "left", tt))))
+    _, ank0, pitch0 = base[1]
+    extra = trailing_pitch(config, params, timeline, t,
+                           kinematic_state(config, params, knots, ank0, t, pitch0)[1],
+                           ank0, pitch0)
+    states = []
+    for tt, ank, pitch in base:
+        pitch = (with_trailing_pitch(extra["right"], pitch[0], tt),
+                 with_trailing_pitch(extra["left"], pitch[1], tt))
         states.append((ank, kinematic_state(config, params, knots, ank, tt, pitch), pitch))
     (a_r, a_l), (hip, q, com0), _ = states[1]
     qm, qp = states[0][1][1], states[2][1][1]

@@ -273,3 +273,38 @@ def test_heel_off_brings_the_descent_plan_toward_the_joint_limits(rise):
     assert flat.max() == pytest.approx(measured[0], abs=0.02)
     assert heel.max() == pytest.approx(measured[1], abs=0.02)
     assert max(heel[2], heel[7]) <= -0.075
+
+
+@pytest.mark.parametrize("wearer", [(50.0, 1.55, 0.834), (45.0, 1.45, None)])
+def test_a_short_wearers_trailing_swing_foot_pitches_to_keep_the_ankle_off_its_stop(wearer):
+    """A short wearer's feet trail the hip in the closing half step: held level, the
+    lifted right foot bent the 50 kg x 1.55 m wearer's ankle to 0.834 rad (measured),
+    0.034 rad past its 0.8 rad stop. The planner pitches such a swing foot toe-down instead:
+    every joint keeps SWING_ANKLE_MARGIN from its ExoParams limits, the ankle angle is the
+    level-foot IK's minus the pitch (q2 - φ_r, q9 + φ_l, re-solved here), the pitch is
+    toe-down and only while the foot is in the air (flat at lift-off and touchdown), the
+    sole stays above the floor, and dq, ddq stay the derivatives of q."""
+    from controller.gait.planner import SWING_ANKLE_MARGIN
+
+    body_mass, body_height, level_peak = wearer
+    p = ExoParams(body_mass=body_mass, body_height=body_height)
+    plan = plan_gait(default_config("flat"), p)
+    lo, hi = np.array(p.q_min), np.array(p.q_max)
+    assert np.minimum(plan.q - lo, hi - plan.q).min() >= SWING_ANKLE_MARGIN - 1e-9
+    half = np.array([0.0, 0.5 * p.l_1, 0.0])
+    level = leg_ik(p, plan.hip - half, plan.hip + half, plan.ankle_right, plan.ankle_left)
+    phi_r, phi_l = plan.foot_pitch[:, 0], plan.foot_pitch[:, 1]
+    assert np.allclose(plan.q[:, 1], level[:, 1] - phi_r, atol=1e-9)
+    assert np.allclose(plan.q[:, 8], level[:, 8] + phi_l, atol=1e-9)
+    if level_peak is not None:
+        assert level[:, 1].max() == pytest.approx(level_peak, abs=0.002)
+    assert phi_r.max() > 0.02  # the guard acted
+    assert plan.foot_pitch.min() >= -1e-3  # toe-down (a spline's undershoot aside)
+    assert np.all(plan.foot_pitch[plan.stance_flags] == 0.0)
+    for k, ankle in enumerate((plan.ankle_right, plan.ankle_left)):
+        assert sole_clearance(plan.config, p, ankle, pitch=plan.foot_pitch[:, k]).min() > -1e-12
+    dt = plan.config.dt
+    ddq_fd = np.gradient(plan.dq, dt, axis=0)
+    assert np.max(np.abs(np.gradient(plan.q, dt, axis=0) - plan.dq)[1:-1]) < \
+        2e-3 * max(1.0, np.abs(plan.dq).max())
+    assert np.max(np.abs(ddq_fd - plan.ddq)[1:-1]) < 0.05 * np.abs(plan.ddq).max()
