@@ -133,3 +133,27 @@ def test_heel_off_keeps_the_rear_ankle_off_its_stop_going_down_stairs() -> None:
     assert w.sum() == 600  # the walk got past 5.6 s
     assert q2.max() < 0.79, q2.max()
     assert np.mean(np.abs(u2) >= 199.9) < 0.35, np.mean(np.abs(u2) >= 199.9)
+
+
+@pytest.mark.parametrize("kind", ("tde-ipid", "tde-ipidesmc"))
+def test_the_short_wearers_walk_keeps_every_joint_off_its_stop(kind: str,
+                                                               q0_perturbation: float) -> None:
+    """The 50 kg x 1.55 m wearer (the envelope's light wearer, no payload) on harmonic
+    drives: the reference keeps every joint at least SWING_ANKLE_MARGIN (0.015 rad) inside
+    its limits, and no joint touches a stop. Before the trailing swing foot pitched toe-down
+    (controller.gait.planner.trailing_pitch) the closing half step asked the right ankle
+    for 0.834 rad (stop 0.8) and TDE-iPIDESMC's walk rested on the stop for 0.147 s (no law
+    was a clean_walk in that cell). Measured since, over the start as planned and moved by
+    ±1e-12, 3e-12 rad under the Haswell and SkylakeX kernels, at 0 and 20 kg: no time on a
+    stop and no extra touchdown in all 32 walks of the two TDE laws; TDE-iPID a clean_walk in
+    all 16, TDE-iPIDESMC in 12 (SkylakeX at 20 kg: one 0.030 s lift each)."""
+    s = _walk(kind, q0_perturbation=q0_perturbation,
+              parameters={"body_mass": 50.0, "body_height": 1.55})
+    seen = {k: s[k] for k in ("joint_limit_time_s", "unplanned_lifts", "unplanned_lift_max_s",
+                              "extra_touchdowns", "landing_error_max_m")}
+    assert s["walk_success"] is True, seen
+    assert min(s["reference_margin_rad"]) >= 0.015 - 1e-6
+    assert s["joint_limit_time_s"] == 0.0 and s["extra_touchdowns"] == 0, seen
+    assert s["unplanned_lifts"] <= 1 and s["unplanned_lift_max_s"] < 0.04, seen
+    if kind == "tde-ipid":
+        assert s["clean_walk"] is True, seen
