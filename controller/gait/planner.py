@@ -56,7 +56,6 @@ from controller.gait.trajectories import (
     HipKnots,
     ankle_trajectory,
     foot_pitch,
-    heel_off,
     hip_knots,
     hip_trajectory,
 )
@@ -374,21 +373,29 @@ def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
     in the foot's pitch (``q2 - φ``, ``q9 + φ``), so the pitch needed is the excess itself;
     it is given as one rest-to-rest bump from lift-off to touchdown peaking where the
     excess does, scaled to cover the excess at every sample, at most
-    :data:`TRAILING_PITCH_MAX` and no lower than keeps the toe above the terrain. Swings
-    with a heel-off, and excess while the foot is on the ground, are left alone (the
-    summary's ``reference_margin_rad`` reports them).
+    :data:`TRAILING_PITCH_MAX` and no lower than keeps the toe above the terrain. Only
+    in plans whose feet are otherwise held level (``stair_foot_pitch`` and
+    ``stair_heel_off`` both 0, as on flat ground by default), and only on level swings:
+    the stair terrains' own pitch rules keep their feet (on ``stairs_down``, where the
+    level swings have no pitch rule, adding it there cut TDE-iPIDESMC's walk_success on
+    harmonic drives from 10 to 5 of 16 walks, 4 starts x 0.10 / 0.15 m x 0 / 10 kg).
+    Excess while the foot is on the ground is left alone (the summary's
+    ``reference_margin_rad`` reports it).
 
     ``t`` (N,) [s]; ``q`` (N, 10) [rad] the plan with ``pitches`` (N,) each [rad];
     ``ankles`` (N, 3) each [m]. Empty lists where no swing needs a pitch.
     """
     out: dict[str, list[tuple[NDArray[np.float64], NDArray[np.float64]]]] = \
         {"right": [], "left": []}
+    if config.stair_foot_pitch != 0.0 or config.stair_heel_off != 0.0:
+        return out  # the stair rules shape the feet of this plan
     for s in timeline.swings:
-        if s.g_to != s.g_from or heel_off(config, s) > 0.0:
+        k = 0 if s.side == "right" else 1
+        m = (t > s.t_lift) & (t < s.t_land)
+        if s.g_to != s.g_from or np.any(pitches[k][m] != 0.0):
             continue
         col, sign = _ANKLE_PITCH[s.side]
         stop = params.q_max[col] if sign > 0.0 else -params.q_min[col]
-        m = (t > s.t_lift) & (t < s.t_land)
         need = sign * q[m, col] - (stop - SWING_ANKLE_MARGIN)
         if not m.any() or need.max() <= 0.0:
             continue
@@ -398,7 +405,6 @@ def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
         over = need > 0.0
         amp = float(np.max(need[over] / np.maximum(bump[over], 1e-3)))
         amp = min(amp, TRAILING_PITCH_MAX)
-        k = 0 if s.side == "right" else 1
         ankle, base = ankles[k][m], pitches[k][m]
         for _ in range(30):  # the pitched toe stays above the terrain
             if sole_clearance(config, params, ankle, pitch=base + amp * bump).min() >= 0.0:
