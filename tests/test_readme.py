@@ -80,3 +80,26 @@ def test_docs_command_parses(line):
         build_parser().parse_args(shlex.split(cmd)[1:])
     except SystemExit as exc:
         pytest.fail(f"{page}: command does not parse ({exc.code}): {cmd}")
+
+
+def _envelope_totals(table: Path) -> dict[str, tuple[int, int]]:
+    """Per law ``(walk_success, clean_walk)`` cell counts of a sweep table's ``all`` rows."""
+    out = {}
+    for line in table.read_text(encoding="utf-8").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 7 and cells[1] == "all":
+            runs = int(cells[2])
+            out[cells[0]] = (round(float(cells[6]) * runs), round(float(cells[7]) * runs))
+    return out
+
+
+def test_readme_harmonic_drive_envelope_counts_are_the_results_tables():
+    """The README's harmonic-drive envelope counts (walk_success and clean_walk per law)
+    are those of docs/results/envelope_harmonic_drive.md, the table the sweep wrote, and its
+    percentages of clean cells for the TDE laws are that table's."""
+    t = _envelope_totals(ROOT / "docs" / "results" / "envelope_harmonic_drive.md")
+    text = re.sub(r"\s+", " ", README.read_text(encoding="utf-8"))
+    (sp, cp), (si, ci), (se, ce) = t["pid"], t["tde-ipid"], t["tde-ipidesmc"]
+    assert (f"`walk_success` PID {sp}, TDE-iPID {si}, TDE-iPIDESMC {se} of 64 and "
+            f"`clean_walk` **{cp} / {ci} / {ce}**") in text
+    assert f"({round(100 * ci / 64)} % and {round(100 * ce / 64)} %)" in text
