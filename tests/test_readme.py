@@ -103,3 +103,29 @@ def test_readme_harmonic_drive_envelope_counts_are_the_results_tables():
     assert (f"`walk_success` PID {sp}, TDE-iPID {si}, TDE-iPIDESMC {se} of 64 and "
             f"`clean_walk` **{cp} / {ci} / {ce}**") in text
     assert f"({round(100 * ci / 64)} % and {round(100 * ce / 64)} %)" in text
+
+
+def test_readme_envelope_table_is_the_results_tables():
+    """Each row of the README's envelope table (preset, law: walk_success, clean_walk, fell,
+    mean RMS error) is the ``all`` row of the sweep table that preset's envelope wrote
+    (docs/results/envelope.md on ideal joints, envelope_harmonic_drive.md on harmonic
+    drives)."""
+    tables = {"ideal": ROOT / "docs" / "results" / "envelope.md",
+              "harmonic-drive": ROOT / "docs" / "results" / "envelope_harmonic_drive.md"}
+    laws = {"PID": "pid", "TDE-iPID": "tde-ipid", "TDE-iPIDESMC": "tde-ipidesmc"}
+    rows = re.findall(r"^\| (ideal|harmonic-drive) \| (PID|TDE-iPID|TDE-iPIDESMC) \| (\d+) \| "
+                      r"(\d+) \| (\d+) \| ([\d.]+) \|$", README.read_text(encoding="utf-8"),
+                      flags=re.MULTILINE)
+    assert len(rows) == 6
+    for preset, law, success, clean, fell, rms in rows:
+        for line in tables[preset].read_text(encoding="utf-8").splitlines():
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if len(cells) > 8 and cells[:2] == [laws[law], "all"]:
+                runs = int(cells[2])
+                assert (int(success), int(clean), int(fell)) == (
+                    round(float(cells[6]) * runs), round(float(cells[7]) * runs),
+                    int(cells[4])), (preset, law)
+                assert float(rms) == round(float(cells[8]), 2), (preset, law)
+                break
+        else:
+            raise AssertionError(f"no 'all' row for {law} in {tables[preset].name}")
