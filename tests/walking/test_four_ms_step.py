@@ -80,6 +80,19 @@ def test_on_harmonic_drives_the_plants_ddq_breaks_the_tde_loops_at_4_ms(plant_fm
         assert math.degrees(np.max(s["max_error_rad"])) > 9.0, law
 
 
+def _hd_walk(plant_fmu_path, tmp_path, law: str, payload: float, step: float) -> dict:
+    """``summary.json`` of the default walk on harmonic drives with ``law``, ``payload``
+    [kg] on the pelvis and communication step ``step`` [s]."""
+    cfg = tmp_path / "walk.toml"
+    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nactuators = "harmonic-drive"\n'
+                   f'[plant.parameters]\npayload_mass = {payload}\n'
+                   f'[controller]\ntype = "{law}"\n[master]\nstep = {step!r}\n'
+                   '[output]\nfigures = false\n')
+    out = tmp_path / "out"
+    main(["run", "--config", str(cfg), "--out", str(out)])
+    return json.loads((out / "summary.json").read_text())
+
+
 @pytest.mark.parametrize(("law", "payload"), [("tde-ipid", 0.0), ("tde-ipid", 20.0),
                                               ("tde-ipidesmc", 20.0)])
 def test_on_harmonic_drives_the_tde_laws_walk_at_2_ms(plant_fmu_path, tmp_path, law,
@@ -89,14 +102,7 @@ def test_on_harmonic_drives_the_tde_laws_walk_at_2_ms(plant_fmu_path, tmp_path, 
     by 0, +-1e-12, 3e-12 rad): TDE-iPID 4 of 4 at 0 and at 20 kg, TDE-iPIDESMC 4 of 4 at
     20 kg (at 0 kg 3 of 4: one start falls at 5.6 s, so that cell is not asserted). Not
     clean: 6-16 unplanned lifts of 0.06-0.3 s, mostly at touchdowns."""
-    cfg = tmp_path / "walk.toml"
-    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nactuators = "harmonic-drive"\n'
-                   f'[plant.parameters]\npayload_mass = {payload}\n'
-                   f'[controller]\ntype = "{law}"\n[master]\nstep = 0.002\n'
-                   '[output]\nfigures = false\n')
-    out = tmp_path / "out"
-    main(["run", "--config", str(cfg), "--out", str(out)])
-    s = json.loads((out / "summary.json").read_text())
+    s = _hd_walk(plant_fmu_path, tmp_path, law, payload, 0.002)
     assert s["walk_success"] is True, (s["status"], s["fall_time_s"])
     assert s["landing_error_max_m"] < 0.05
 
@@ -110,13 +116,6 @@ def test_on_harmonic_drives_tde_ipidesmc_walks_at_half_a_millisecond(plant_fmu_p
     4 of 4 starts each (q0 perturbed by 0, +-1e-12, 3e-12 rad; TDE-iPID 8 of 8 too), 3 of
     the 16 clean. Before the window it fell at 0 and 20 kg (6.0 and 8.8 s with
     ``estimate_ddy``, 7.8 s reading ``ddq``)."""
-    cfg = tmp_path / "walk.toml"
-    cfg.write_text(f'[plant]\nfmu = "{plant_fmu_path}"\nactuators = "harmonic-drive"\n'
-                   f'[plant.parameters]\npayload_mass = {payload}\n'
-                   '[controller]\ntype = "tde-ipidesmc"\n[master]\nstep = 0.0005\n'
-                   '[output]\nfigures = false\n')
-    out = tmp_path / "out"
-    main(["run", "--config", str(cfg), "--out", str(out)])
-    s = json.loads((out / "summary.json").read_text())
+    s = _hd_walk(plant_fmu_path, tmp_path, "tde-ipidesmc", payload, 0.0005)
     assert s["walk_success"] is True, (s["status"], s["fall_time_s"])
     assert s["landing_error_max_m"] < 0.05
