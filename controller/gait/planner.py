@@ -457,15 +457,16 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
                ankle_trajectory(config, params, timeline, "left", tt))
         base.append((tt, ank, (foot_pitch(config, timeline, "right", tt),
                                foot_pitch(config, timeline, "left", tt))))
-    _, ank0, pitch0 = base[1]
-    extra = trailing_pitch(config, params, timeline, t,
-                           kinematic_state(config, params, knots, ank0, t, pitch0)[1],
-                           ank0, pitch0)
-    states = []
-    for tt, ank, pitch in base:
-        pitch = (with_trailing_pitch(extra["right"], pitch[0], tt),
-                 with_trailing_pitch(extra["left"], pitch[1], tt))
-        states.append((ank, kinematic_state(config, params, knots, ank, tt, pitch), pitch))
+    states = [(ank, kinematic_state(config, params, knots, ank, tt, pitch), pitch)
+              for tt, ank, pitch in base]
+    extra = trailing_pitch(config, params, timeline, t, states[1][1][1], base[1][1],
+                           base[1][2])
+    if extra["right"] or extra["left"]:  # re-solved with the trailing feet pitched
+        states = []
+        for tt, ank, pitch in base:
+            pitch = (with_trailing_pitch(extra["right"], pitch[0], tt),
+                     with_trailing_pitch(extra["left"], pitch[1], tt))
+            states.append((ank, kinematic_state(config, params, knots, ank, tt, pitch), pitch))
     (a_r, a_l), (hip, q, com0), _ = states[1]
     qm, qp = states[0][1][1], states[2][1][1]
     support = support_of(config, params, timeline, t)
