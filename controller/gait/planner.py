@@ -392,7 +392,7 @@ def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
     for s in timeline.swings:
         k = 0 if s.side == "right" else 1
         m = (t > s.t_lift) & (t < s.t_land)
-        if s.g_to != s.g_from or np.any(pitches[k][m] != 0.0):
+        if s.g_to != s.g_from:
             continue
         col, sign = _ANKLE_PITCH[s.side]
         stop = params.q_max[col] if sign > 0.0 else -params.q_min[col]
@@ -415,7 +415,8 @@ def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
 
 
 def with_trailing_pitch(knots: list[tuple[NDArray[np.float64], NDArray[np.float64]]],
-                pitch: NDArray[np.float64], tt: NDArray[np.float64]) -> NDArray[np.float64]:
+                        pitch: NDArray[np.float64], tt: NDArray[np.float64]
+                        ) -> NDArray[np.float64]:
     """``pitch`` (N,) [rad] plus the bumps of ``knots`` evaluated at times ``tt`` (N,) [s]."""
     out = pitch.copy()
     for tk, vk in knots:
