@@ -88,8 +88,9 @@ class TDEiPIDConfig(PIDConfig):
         Estimate ÿ by backward differences of ẏ, ``(dy_k - dy_{k-1})/dt``, instead of using
         the measured ``ddy`` (which is then ignored).
     tde_window : float
-        Window of the estimate [s] (0 to :data:`TDE_WINDOW_MAX`): the F̂ used is the mean of the per-sample
-        estimates of Eq. (23) over the last ``max(1, round(tde_window/dt))`` samples (a
+        Window of the estimate [s] (0 to :data:`TDE_WINDOW_MAX`): the F̂ used is the mean
+        of the per-sample estimates of Eq. (23) over the last ``max(1, round(tde_window/dt))``
+        samples (a
         moving average; with ``estimate_ddy`` the velocity difference over the window paired
         with the mean torque over it). 0, or anything up to 1.5·dt: one sample, Eq. (23)
         as written.

@@ -112,8 +112,7 @@ class GaitCost:
             n = self.t.shape[0]  # plan_gait's trailing swing-foot pitch, on the middle third
             mid = slice(n, 2 * n)
             extra = trailing_pitch(cfg, self.params, self.timeline, self.t, q[mid],
-                                   (self.ankles3[0][mid], self.ankles3[1][mid]),
-                                   (self.pitches3[0][mid], self.pitches3[1][mid]))
+                                   (self.ankles3[0][mid], self.ankles3[1][mid]))
             if extra["right"] or extra["left"]:
                 pitches = (with_trailing_pitch(extra["right"], self.pitches3[0], self.t3),
                            with_trailing_pitch(extra["left"], self.pitches3[1], self.t3))

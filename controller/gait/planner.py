@@ -362,8 +362,7 @@ _ANKLE_PITCH = {"right": (1, 1.0), "left": (8, -1.0)}
 
 def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
                    t: NDArray[np.float64], q: NDArray[np.float64],
-                   ankles: tuple[NDArray[np.float64], NDArray[np.float64]],
-                   pitches: tuple[NDArray[np.float64], NDArray[np.float64]]
+                   ankles: tuple[NDArray[np.float64], NDArray[np.float64]]
                    ) -> dict[str, list[tuple[NDArray[np.float64], NDArray[np.float64]]]]:
     """Knots ``(t, pitch)`` [s], [rad] of the extra toe-down pitch that keeps each swing
     foot's ankle :data:`SWING_ANKLE_MARGIN` off its dorsiflexion stop, per side.
@@ -382,8 +381,8 @@ def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
     Excess while the foot is on the ground is left alone (the summary's
     ``reference_margin_rad`` reports it).
 
-    ``t`` (N,) [s]; ``q`` (N, 10) [rad] the plan with ``pitches`` (N,) each [rad];
-    ``ankles`` (N, 3) each [m]. Empty lists where no swing needs a pitch.
+    ``t`` (N,) [s]; ``q`` (N, 10) [rad] the plan with level feet; ``ankles`` (N, 3) each
+    [m]. Empty lists where no swing needs a pitch.
     """
     out: dict[str, list[tuple[NDArray[np.float64], NDArray[np.float64]]]] = \
         {"right": [], "left": []}
@@ -405,9 +404,8 @@ def trailing_pitch(config: GaitConfig, params: ExoParams, timeline: Timeline,
         over = need > 0.0
         amp = float(np.max(need[over] / np.maximum(bump[over], 1e-3)))
         amp = min(amp, TRAILING_PITCH_MAX)
-        ankle, base = ankles[k][m], pitches[k][m]
         for _ in range(30):  # the pitched toe stays above the terrain
-            if sole_clearance(config, params, ankle, pitch=base + amp * bump).min() >= 0.0:
+            if sole_clearance(config, params, ankles[k][m], pitch=amp * bump).min() >= 0.0:
                 break
             amp *= 0.8
         out[s.side].append((tk, amp * np.array([0.0, 1.0, 0.0])))
@@ -460,8 +458,7 @@ def plan_gait(config: GaitConfig | None = None, params: ExoParams | None = None)
                                foot_pitch(config, timeline, "left", tt))))
     states = [(ank, kinematic_state(config, params, knots, ank, tt, pitch), pitch)
               for tt, ank, pitch in base]
-    extra = trailing_pitch(config, params, timeline, t, states[1][1][1], base[1][1],
-                           base[1][2])
+    extra = trailing_pitch(config, params, timeline, t, states[1][1][1], base[1][1])
     if extra["right"] or extra["left"]:  # re-solved with the trailing feet pitched
         states = []
         for tt, ank, pitch in base:

@@ -13,8 +13,9 @@ with the paper's closed form, Eq. (38),
 (ε = one period; ``u_{k-1}`` the recorded, applied torque, 0 before the first sample;
 ``ÿ_k`` the measured ``plant.ddq`` or, with ``estimate_ddy``, the recorded velocity
 differenced over one period, 0 at the first sample; with ``tde_window`` spanning w periods,
-F̂ the mean of the last w such estimates, fewer at the start), independently of the controller's composed form Eq. (26)/(34), its delay line and its
-anti-windup integral (the iPID terms cancel in Eq. 38).
+F̂ the mean of the last w such estimates, fewer at the start), independently of the
+controller's composed form Eq. (26)/(34), its delay line and its anti-windup integral (the
+iPID terms cancel in Eq. 38).
 """
 
 from __future__ import annotations
